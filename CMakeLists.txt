@@ -1,0 +1,95 @@
+cmake_minimum_required(VERSION 3.25)
+project(hybrid LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# Threads must come before glslang (its exported targets reference Threads::Threads).
+find_package(Threads REQUIRED)
+find_package(glslang REQUIRED)
+find_package(Vulkan REQUIRED)
+find_package(glfw3 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(GTest REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+
+include(cmake/shaders.cmake)
+
+# Static shaders: compiled to SPIR-V at build time and linked in as arrays.
+hybrid_static_shaders(hybrid_static_spirv
+  shaders/fullscreen.vert.glsl
+  shaders/resolve.comp.glsl
+  shaders/tonemap.comp.glsl)
+# Scene shaders: their sources are embedded and compiled at run time with the generated map().
+hybrid_embed_sources(hybrid_shader_sources
+  shaders/shared/bindings.h
+  shaders/shared/sdf_shapes.h
+  shaders/lib/camera.glsl
+  shaders/lib/march.glsl
+  shaders/lib/brdf.glsl
+  shaders/lib/sky.glsl
+  shaders/sdf.frag.glsl
+  shaders/lighting.comp.glsl)
+
+add_library(hybrid_core STATIC
+  src/core/log.cpp
+  src/core/file_io.cpp
+  src/core/image_io.cpp
+  src/core/hash.cpp)
+target_include_directories(hybrid_core PUBLIC src ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hybrid_core PUBLIC PkgConfig::STB)
+
+add_library(hybrid_scene STATIC
+  src/scene/sdf_node.cpp
+  src/scene/scene_json.cpp
+  src/scene/camera.cpp
+  src/scene/settings.cpp)
+target_link_libraries(hybrid_scene PUBLIC hybrid_core nlohmann_json::nlohmann_json)
+
+add_library(hybrid_compile STATIC
+  src/compile/sdf_program.cpp
+  src/compile/sdf_codegen.cpp
+  src/compile/sdf_eval.cpp)
+target_link_libraries(hybrid_compile PUBLIC hybrid_scene)
+
+add_library(hybrid_gpu STATIC
+  src/gpu/context.cpp
+  src/gpu/resources.cpp
+  src/gpu/shader_compiler.cpp
+  src/gpu/pipelines.cpp
+  src/gpu/timestamps.cpp)
+target_link_libraries(hybrid_gpu PUBLIC hybrid_core Vulkan::Vulkan glfw
+  glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits hybrid_shader_sources hybrid_static_spirv)
+
+add_library(hybrid_render STATIC
+  src/render/frame.cpp
+  src/render/targets.cpp
+  src/render/static_shaders.cpp
+  src/render/gpu_scene.cpp
+  src/render/sdf_pass.cpp
+  src/render/lighting_pass.cpp
+  src/render/resolve_pass.cpp
+  src/render/tonemap_pass.cpp
+  src/render/readback.cpp)
+target_link_libraries(hybrid_render PUBLIC hybrid_gpu hybrid_compile)
+
+add_executable(hybrid
+  src/app/main.cpp
+  src/app/cmd_render.cpp
+  src/app/cmd_inspect.cpp
+  src/app/cmd_bench.cpp
+  src/app/cmd_demo.cpp
+  src/app/demo_window.cpp)
+target_link_libraries(hybrid PRIVATE hybrid_render)
+target_compile_definitions(hybrid PRIVATE HYBRID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,50 @@
+# Build-time shader handling.
+#  hybrid_static_shaders(TARGET files...): glslangValidator → SPIR-V C arrays (with depfiles), one
+#    header per shader, plus spirv_table.h listing them.
+#  hybrid_embed_sources(TARGET files...): GLSL sources as C++ raw strings, for run-time compilation.
+
+function(hybrid_static_shaders target)
+  set(out_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/spirv)
+  file(MAKE_DIRECTORY ${out_dir})
+  set(headers)
+  set(table "#pragma once\n// Generated: static shaders compiled at build time.\n#include <cstdint>\n")
+  foreach(src ${ARGN})
+    get_filename_component(name ${src} NAME)
+    string(REGEX REPLACE "\\.glsl$" "" stem ${name})
+    string(REGEX MATCH "[a-z]+$" stage ${stem})
+    string(REPLACE "." "_" var ${stem})
+    set(header ${out_dir}/${var}.h)
+    add_custom_command(
+      OUTPUT ${header}
+      COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 -S ${stage} --vn spirv_${var}
+              -I${CMAKE_CURRENT_SOURCE_DIR}/shaders --depfile ${header}.d
+              -o ${header} ${CMAKE_CURRENT_SOURCE_DIR}/${src} > /dev/null
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src}
+      DEPFILE ${header}.d
+      COMMENT "glslang ${src}")
+    list(APPEND headers ${header})
+    string(APPEND table "#include \"${var}.h\"\n")
+  endforeach()
+  file(GENERATE OUTPUT ${out_dir}/spirv_table.h CONTENT "${table}")
+  add_custom_target(${target}_gen DEPENDS ${headers})
+  add_library(${target} INTERFACE)
+  add_dependencies(${target} ${target}_gen)
+  target_include_directories(${target} INTERFACE ${out_dir})
+endfunction()
+
+function(hybrid_embed_sources target)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/generated/shader_sources.cpp)
+  set(abs)
+  foreach(src ${ARGN})
+    list(APPEND abs ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+  endforeach()
+  string(REPLACE ";" "," joined "${abs}")  # a list cannot cross the command line as is
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -DOUT=${out} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/shaders
+            "-DFILES=${joined}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
+    DEPENDS ${abs} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
+    COMMENT "embedding shader sources")
+  add_library(${target} STATIC ${out})
+  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+endfunction()

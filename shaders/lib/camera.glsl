@@ -1,0 +1,18 @@
+// Pixel rays and depth, as DESIGN.md defines them.
+#ifndef HYBRID_CAMERA_GLSL
+#define HYBRID_CAMERA_GLSL
+
+// World direction through pixel centre `pixel` (x right, row 0 at the top), with unit forward part.
+vec3 pixelRay(vec2 pixel) {
+  vec2 ndc = (pixel + 0.5) * frame.resolution.zw * 2.0 - 1.0;
+  float t = frame.cameraPosition.w;
+  return ndc.x * frame.cameraRight.w * t * frame.cameraRight.xyz - ndc.y * t * frame.cameraUp.xyz +
+         frame.cameraForward.xyz;
+}
+
+// Linear view depth (along -Z) from reversed-Z depth d: nf / (d (f - n) + n).
+float linearDepth(float d) {
+  float n = frame.cameraUp.w, f = frame.cameraForward.w;
+  return n * f / (d * (f - n) + n);
+}
+#endif

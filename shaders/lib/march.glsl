@@ -1,0 +1,74 @@
+// Sphere tracing (Hart 1996) with a pixel-footprint hit epsilon, plus the secondary rays.
+// Needs map() from the generated scene code.
+#ifndef HYBRID_MARCH_GLSL
+#define HYBRID_MARCH_GLSL
+
+struct Hit {
+  bool hit;
+  float t;
+  int steps;
+};
+
+// March from tStart to tEnd; a hit when the distance drops below epsPerMetre * t (the cone of the
+// pixel's footprint), so far surfaces stop no sooner than a pixel can resolve.
+Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float epsPerMetre, float epsMin) {
+  Hit h = Hit(false, tStart, 0);
+  float t = tStart;
+  for (int i = 0; i < maxSteps; ++i) {
+    if (t > tEnd) break;
+    float d = map(origin + dir * t);
+    h.steps = i + 1;
+    if (d < max(epsPerMetre * t, epsMin)) {
+      h.hit = true;
+      h.t = t;
+      return h;
+    }
+    t += d;
+  }
+  h.t = t;
+  return h;
+}
+
+// Normal from the tetrahedral difference (four map() calls instead of six).
+vec3 sdfNormal(vec3 p, float h) {
+  const vec2 k = vec2(1.0, -1.0);
+  return normalize(k.xyy * map(p + k.xyy * h) + k.yyx * map(p + k.yyx * h) + k.yxy * map(p + k.yxy * h) +
+                   k.xxx * map(p + k.xxx * h));
+}
+
+// Soft shadow with Quilez's improved penumbra (2018): estimates the closest approach between
+// successive spheres, so the penumbra has no banding and no dark rim where the light nears a surface.
+// `k` sets the sharpness; the light's own size widens it (k / (1 + radius / tMax)).
+float softShadow(vec3 origin, vec3 dir, float tMin, float tMax, float k, int maxSteps) {
+  float res = 1.0;
+  float t = tMin;
+  float prev = 1e20;
+  for (int i = 0; i < maxSteps && t < tMax; ++i) {
+    float d = map(origin + dir * t);
+    if (d < 1e-5 * max(1.0, t)) return 0.0;
+    float y = d * d / (2.0 * prev);
+    float dd = sqrt(max(d * d - y * y, 0.0));
+    res = min(res, k * dd / max(t - y, 1e-6));
+    prev = d;
+    t += d;
+  }
+  res = clamp(res, 0.0, 1.0);
+  return res * res * (3.0 - 2.0 * res);
+}
+
+// Ambient occlusion marched along the normal (Evans 2006 / Quilez): samples at growing distances,
+// each weighted by how much nearer the scene is than the sample point.
+float normalAO(vec3 p, vec3 n, int samples, float reach) {
+  float occlusion = 0.0;
+  float weight = 1.0;
+  float total = 0.0;
+  for (int i = 1; i <= samples; ++i) {
+    float h = reach * float(i) / float(samples);
+    float d = map(p + n * h);
+    occlusion += weight * clamp(h - d, 0.0, h) / h;
+    total += weight;
+    weight *= 0.7;
+  }
+  return clamp(1.0 - occlusion / total, 0.0, 1.0);
+}
+#endif

@@ -1,0 +1,14 @@
+#ifndef HYBRID_SKY_GLSL
+#define HYBRID_SKY_GLSL
+// Sky radiance in direction d: a zenith-horizon-ground gradient, or the cubemap.
+vec3 skyColor(vec3 d) {
+#ifdef SKY_CUBEMAP
+  return texture(skyCube, d).rgb * frame.skyHorizon.w;
+#else
+  float y = d.y;
+  vec3 up = mix(frame.skyHorizon.rgb, frame.skyZenith.rgb, pow(clamp(y, 0.0, 1.0), 0.5));
+  vec3 down = mix(frame.skyHorizon.rgb, frame.skyGround.rgb, pow(clamp(-y, 0.0, 1.0), 0.4));
+  return (y >= 0.0 ? up : down) * frame.skyHorizon.w;
+#endif
+}
+#endif

@@ -1,0 +1,109 @@
+// Lighting pass, the same for every surface: direct light with soft shadows, ambient occlusion and
+// a mirror reflection ray, all marched against the scene's distance. The scene header is prepended.
+#include "lib/camera.glsl"
+#include "lib/march.glsl"
+#include "lib/brdf.glsl"
+#include "lib/sky.glsl"
+
+layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
+layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
+layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D gAlbedo;
+layout(set = 0, binding = BINDING_GNORMAL) uniform sampler2D gNormal;
+layout(set = 0, binding = BINDING_GEMISSIVE) uniform sampler2D gEmissive;
+layout(set = 0, binding = BINDING_GAUX) uniform sampler2D gAux;
+layout(set = 0, binding = BINDING_HDR, rgba16f) uniform writeonly image2D hdrOut;
+layout(set = 0, binding = BINDING_REFLECTION, rgba16f) uniform writeonly image2D reflectionOut;
+
+vec3 surface(vec3 n, vec3 v, vec3 l, vec3 albedo, float metallic, float roughness) {
+#ifdef LIGHTING_PHONG
+  return phong(n, v, l, albedo, metallic, roughness);
+#else
+  return ggx(n, v, l, albedo, metallic, roughness);
+#endif
+}
+
+// Direct light from every light at p; shadowed when `shadows`.
+vec3 directLight(vec3 p, vec3 origin, vec3 n, vec3 v, vec3 albedo, float metallic, float roughness, bool shadows) {
+  vec3 sum = vec3(0.0);
+  int count = int(frame.skyGround.w);
+  for (int i = 0; i < count; ++i) {
+    GpuLight light = frame.lights[i];
+    vec3 l;
+    float dist;
+    vec3 radiance = light.colorRadius.rgb;
+    float k = frame.shadow.y;
+    if (light.positionOrDirection.w == LIGHT_DIRECTIONAL) {
+      l = -light.positionOrDirection.xyz;
+      dist = frame.march.z;
+      k = min(k, 1.0 / max(tan(light.colorRadius.w), 1e-4));  // the sun's angular size sets the penumbra
+    } else {
+      vec3 toLight = light.positionOrDirection.xyz - p;
+      dist = length(toLight);
+      l = toLight / dist;
+      radiance /= max(dist * dist, 1e-4);
+      k = min(k, dist / max(light.colorRadius.w, 1e-4));  // penumbra of a sphere light of that radius
+    }
+    if (dot(n, l) <= 0.0) continue;
+    float s = 1.0;
+#ifdef SHADOWS
+    if (shadows) s = softShadow(origin, l, 0.0, dist, k, int(frame.shadow.x));
+#endif
+    sum += surface(n, v, l, albedo, metallic, roughness) * radiance * s;
+  }
+  return sum;
+}
+
+void main() {
+  ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+  if (px.x >= int(frame.resolution.x) || px.y >= int(frame.resolution.y)) return;
+  vec3 ray = pixelRay(vec2(px));
+  vec3 dir = normalize(ray);
+  vec4 aux = texelFetch(gAux, px, 0);
+  if (aux.x == LAYER_SKY) {
+    imageStore(hdrOut, px, vec4(skyColor(dir), 1.0));
+    imageStore(reflectionOut, px, vec4(0.0));
+    return;
+  }
+  vec4 albedoMetallic = texelFetch(gAlbedo, px, 0);
+  vec4 normalRoughness = texelFetch(gNormal, px, 0);
+  vec4 emissiveAO = texelFetch(gEmissive, px, 0);
+  vec3 n = normalize(normalRoughness.xyz);
+  vec3 albedo = albedoMetallic.rgb;
+  float metallic = albedoMetallic.a, roughness = normalRoughness.w;
+  float depth = linearDepth(texelFetch(depthTex, px, 0).r);
+  vec3 p = frame.cameraPosition.xyz + ray * depth;
+  vec3 v = -dir;
+  // Secondary rays start off the surface by a few hit epsilons, so they do not re-hit it.
+  float eps = frame.march.y * frame.march.w * depth * length(ray);
+  vec3 origin = p + n * max(4.0 * eps, 1e-4);
+
+  vec3 color = directLight(p, origin, n, v, albedo, metallic, roughness, true);
+
+  float ao = 1.0;
+#if defined(AO_NORMAL)
+  ao = normalAO(p, n, int(frame.ambientOcclusion.x), frame.ambientOcclusion.y);
+#elif defined(AO_FAST)
+  ao = emissiveAO.a;
+#endif
+  // Diffuse sky light, occluded; the specular part comes from the reflection (resolve pass).
+  color += albedo * (1.0 - metallic) * skyColor(n) * frame.ambientOcclusion.z * ao;
+  color += emissiveAO.rgb;
+
+  vec3 r = reflect(dir, n);
+  vec3 reflected = skyColor(r);
+#ifdef REFLECTIONS
+  Hit h = march(origin, r, 0.0, frame.march.z, int(frame.shadow.z), frame.march.y * frame.march.w, 1e-5);
+  if (h.hit) {
+    vec3 q = origin + r * h.t;
+    vec3 qn = sdfNormal(q, max(frame.march.w * h.t, 1e-4));
+    int m = int(mapMaterial(q).y);
+    vec4 cm = P[MATERIAL_BASE + 2 * m];
+    vec4 er = P[MATERIAL_BASE + 2 * m + 1];
+    // One bounce: the reflected surface lit directly without shadows, plus its sky light.
+    reflected = directLight(q, q + qn * 1e-3, qn, -r, cm.rgb, cm.a, er.w, false) +
+                cm.rgb * (1.0 - cm.a) * skyColor(qn) * frame.ambientOcclusion.z + er.rgb;
+  }
+#endif
+  imageStore(hdrOut, px, vec4(color, 1.0));
+  imageStore(reflectionOut, px, vec4(reflected * ao, 1.0));
+}

@@ -1,0 +1,43 @@
+// SDF pass: sphere-trace each pixel from the near plane and write the G-buffer and the depth, which
+// goes through the same projection matrix as the meshes (DESIGN.md's depth contract).
+// The scene header (bindings, P[], map(), mapMaterial()) is prepended at run time.
+#include "lib/camera.glsl"
+#include "lib/march.glsl"
+
+layout(location = 0) out vec4 outAlbedo;
+layout(location = 1) out vec4 outNormal;
+layout(location = 2) out vec4 outEmissive;
+layout(location = 3) out vec4 outAux;
+
+void main() {
+  vec2 pixel = floor(gl_FragCoord.xy);
+  vec3 ray = pixelRay(pixel);
+  float rayLength = length(ray);
+  vec3 dir = ray / rayLength;
+  vec3 origin = frame.cameraPosition.xyz;
+  // Distances along the unit ray: view depth z is t / rayLength.
+  float tNear = frame.cameraUp.w * rayLength;
+  float tFar = frame.march.z * rayLength;
+  float epsPerMetre = frame.march.y * frame.march.w;
+  Hit h = march(origin, dir, tNear, tFar, int(frame.march.x), epsPerMetre, 1e-6);
+
+  if (!h.hit) {
+    outAlbedo = vec4(0.0);
+    outNormal = vec4(0.0);
+    outEmissive = vec4(0.0);
+    outAux = vec4(LAYER_SKY, float(h.steps), 0.0, 0.0);
+    gl_FragDepth = 0.0;  // reversed Z: the far plane
+    return;
+  }
+  vec3 p = origin + dir * h.t;
+  vec3 n = sdfNormal(p, max(0.5 * epsPerMetre * h.t, 1e-5));
+  int m = int(mapMaterial(p).y);
+  vec4 colorMetallic = P[MATERIAL_BASE + 2 * m];
+  vec4 emissiveRoughness = P[MATERIAL_BASE + 2 * m + 1];
+  outAlbedo = colorMetallic;
+  outNormal = vec4(n, emissiveRoughness.w);
+  outEmissive = vec4(emissiveRoughness.rgb, 1.0 - float(h.steps) / frame.march.x);
+  outAux = vec4(LAYER_SDF, float(h.steps), 0.0, 0.0);
+  vec4 clip = frame.viewProjRel * vec4(dir * h.t, 1.0);
+  gl_FragDepth = clip.z / clip.w;
+}

@@ -1,0 +1,61 @@
+// Structs and bindings shared by C++ and GLSL: defined once, std140-compatible (vec4/mat4 only).
+#ifndef HYBRID_BINDINGS_H
+#define HYBRID_BINDINGS_H
+
+#ifdef __cplusplus
+#include <glm/glm.hpp>
+namespace hybrid::gpu {
+using vec4 = glm::vec4;
+using mat4 = glm::mat4;
+#endif
+
+#define MAX_LIGHTS 8
+#define LIGHT_DIRECTIONAL 0.0
+#define LIGHT_POINT 1.0
+#define LAYER_SKY 0.0
+#define LAYER_MESH 1.0
+#define LAYER_SDF 2.0
+#define LAYER_SPLAT 3.0
+#define COMPUTE_GROUP_X 8
+#define COMPUTE_GROUP_Y 8
+
+// Set 0 bindings. Every pass uses the same numbers for what it shares.
+#define BINDING_FRAME 0        // FrameUniforms
+#define BINDING_SCENE 1        // scene parameters: vec4 P[] (see compile/sdf_program.h)
+#define BINDING_DEPTH 2        // D32 reversed-Z depth (sampled)
+#define BINDING_GALBEDO 3      // rgb albedo, a metallic
+#define BINDING_GNORMAL 4      // xyz world normal, w roughness
+#define BINDING_GEMISSIVE 5    // rgb emissive, a fast-AO factor
+#define BINDING_GAUX 6         // x layer, y primary steps
+#define BINDING_HDR 7          // lit colour (storage)
+#define BINDING_REFLECTION 8   // reflected radiance (storage), a = hit
+#define BINDING_OUTPUT 9       // final colour (storage)
+#define BINDING_SKY 10         // sky cubemap
+
+struct GpuLight {
+  vec4 positionOrDirection;  // xyz: point position or direction the light travels; w: type
+  vec4 colorRadius;          // rgb: colour * intensity; w: radius (point) or angular radius (directional)
+};
+
+struct FrameUniforms {
+  mat4 viewProjRel;     // camera-relative world → clip (reversed Z, Vulkan y down)
+  vec4 cameraPosition;  // xyz; w: tan(fov_y / 2)
+  vec4 cameraRight;     // xyz; w: aspect (W / H)
+  vec4 cameraUp;        // xyz; w: near
+  vec4 cameraForward;   // xyz; w: far
+  vec4 resolution;      // W, H, 1/W, 1/H
+  vec4 march;           // max steps, epsilon scale (pixel footprints), march far, pixel angle (rad)
+  vec4 shadow;          // max steps, softness k, reflection max steps, reflection blur (px)
+  vec4 ambientOcclusion;  // samples, distance, ambient scale, exposure
+  vec4 skyZenith;       // rgb; w: sky type (0 gradient, 1 cubemap)
+  vec4 skyHorizon;      // rgb; w: intensity
+  vec4 skyGround;       // rgb; w: light count
+  GpuLight lights[MAX_LIGHTS];
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(GpuLight) == 32);
+static_assert(sizeof(FrameUniforms) == 64 + 11 * 16 + MAX_LIGHTS * 32);
+}  // namespace hybrid::gpu
+#endif
+#endif

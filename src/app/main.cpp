@@ -1,0 +1,81 @@
+// hybrid: a raster + ray-march engine. The subcommands are DESIGN.md's command line.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <regex>
+
+#include "app/app.h"
+#include "core/log.h"
+#include "scene/scene_json.h"
+
+namespace hybrid {
+
+int reportError(const Error& e, int code) {
+  std::fprintf(stderr, "error: %s\n", e.message().c_str());
+  return code;
+}
+
+int usageError(const std::string& what) {
+  std::fprintf(stderr, "error: %s (see `hybrid --help`)\n", what.c_str());
+  return kExitBadInput;
+}
+
+Expected<Scene> loadSceneWithOverrides(const std::string& path, const std::vector<std::string>& sets) {
+  auto scene = loadScene(path);
+  if (!scene) return scene.error();
+  for (const std::string& kv : sets) {
+    size_t eq = kv.find('=');
+    if (eq == std::string::npos) return Error{"--set", kv, "expected KEY=VALUE"};
+    if (Status e = setSetting(scene->settings, kv.substr(0, eq), kv.substr(eq + 1))) return Error{"--set", e->where, e->what};
+  }
+  return scene;
+}
+
+Expected<std::pair<int, int>> parseSize(const std::string& text) {
+  std::smatch m;
+  static const std::regex re(R"((\d{1,5})x(\d{1,5}))");
+  if (!std::regex_match(text, m, re)) return Error{"--size", text, "expected WxH, e.g. 640x360"};
+  int w = std::stoi(m[1]), h = std::stoi(m[2]);
+  if (w < 1 || h < 1 || w > 8192 || h > 8192) return Error{"--size", text, "each side must be in [1, 8192]"};
+  return std::make_pair(w, h);
+}
+
+Expected<std::unique_ptr<Context>> createContext(bool window) {
+  ContextOptions options;
+  options.validation = validationRequestedByEnvironment();
+  options.window = window;
+  auto ctx = Context::create(options);
+  if (!ctx) return ctx.error();
+  return std::unique_ptr<Context>(*ctx);
+}
+
+}  // namespace hybrid
+
+static const char* kUsage =
+    "usage:\n"
+    "  hybrid demo   [SCENE]                       interactive window; headless PNG when no display\n"
+    "  hybrid render SCENE --size WxH --out FILE.png [--aov NAME=FILE.pfm ...] [--set KEY=VALUE ...]\n"
+    "  hybrid inspect FILE [--json]                 what a scene file holds, or why it is invalid\n"
+    "  hybrid bench  SCENE [--json] [--size WxH] [--frames N] [--set KEY=VALUE ...]\n"
+    "AOVs: depth, layer, normal, steps. Settings: hybrid inspect --settings\n";
+
+int main(int argc, char** argv) {
+  using namespace hybrid;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    return args.empty() ? kExitBadInput : kExitOk;
+  }
+  std::string command = args[0];
+  args.erase(args.begin());
+  try {
+    if (command == "render") return cmdRender(args);
+    if (command == "inspect") return cmdInspect(args);
+    if (command == "bench") return cmdBench(args);
+    if (command == "demo") return cmdDemo(args);
+  } catch (const std::exception& e) {  // a bug, not bad input: still one line and a clean exit
+    std::fprintf(stderr, "error: internal: %s\n", e.what());
+    return kExitFailure;
+  }
+  return usageError("unknown command \"" + command + "\"");
+}

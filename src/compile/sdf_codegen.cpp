@@ -1,0 +1,212 @@
+#include "compile/sdf_codegen.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace hybrid {
+
+namespace {
+
+std::string P(int slot) { return "P[" + std::to_string(slot) + "]"; }
+std::string fn(char prefix, int node) { return std::string(1, prefix) + std::to_string(node); }
+std::string num(float v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  std::string t = s.str();
+  if (t.find_first_of(".e") == std::string::npos) t += ".0";
+  return t;
+}
+
+struct Generator {
+  const SdfProgram& prog;
+  std::ostringstream out;
+  GeneratedMap result;
+
+  std::string shapeCall(const FlatNode& n, int index) {
+    std::string a = n.slots.a >= 0 ? P(n.slots.a) : "";
+    std::string it = std::to_string(n.iterations);
+    switch (n.kind) {
+      case NodeKind::sphere: return "sdSphere(q, " + a + ".x)";
+      case NodeKind::box: return "sdBox(q, " + a + ".xyz)";
+      case NodeKind::round_box: return "sdRoundBox(q, " + a + ".xyz, " + a + ".w)";
+      case NodeKind::torus: return "sdTorus(q, " + a + ".x, " + a + ".y)";
+      case NodeKind::cylinder: return "sdCylinder(q, " + a + ".x, " + a + ".y)";
+      case NodeKind::capsule: return "sdCapsule(q, " + a + ".xyz, " + P(n.slots.b) + ".xyz, " + P(n.slots.b) + ".w)";
+      case NodeKind::cone: return "sdCone(q, " + a + ".x, " + a + ".y)";
+      case NodeKind::plane: return "sdPlane(q, " + a + ".xyz, " + a + ".w)";
+      case NodeKind::ellipsoid: return "sdEllipsoid(q, " + a + ".xyz)";
+      case NodeKind::octahedron: return "sdOctahedron(q, " + a + ".x)";
+      case NodeKind::mandelbulb: return "sdMandelbulb(q, " + a + ".x, " + it + ")";
+      case NodeKind::sierpinski: return "sdSierpinski(q, " + a + ".x, " + it + ")";
+      case NodeKind::julia: return "sdJulia(q, " + a + ", " + it + ")";
+      case NodeKind::custom: return fn('c', index) + "(q)";
+      default: return "1e30";
+    }
+  }
+
+  static bool isFractal(NodeKind k) {
+    return k == NodeKind::mandelbulb || k == NodeKind::sierpinski || k == NodeKind::julia;
+  }
+
+  // The body of node `index` in distance form (material = false) or (distance, material) form.
+  void node(int index, bool material) {
+    const FlatNode& n = prog.nodes[index];
+    int o = n.slots.base;
+    const char* type = material ? "vec2" : "float";
+    char self = material ? 'm' : 'n';
+    auto kid = [&](size_t i, const std::string& arg) { return fn(self, n.children[i]) + "(" + arg + ")"; };
+    std::string S = P(o + 3);
+    out << type << " " << fn(self, index) << "(vec3 p) {\n  vec3 q = XF(" << o << ", p);\n";
+
+    if (material && nodeClass(n.kind) == NodeClass::shape) {
+      out << "  return vec2(n" << index << "(p), " << S << ".z);\n}\n";
+      return;
+    }
+    switch (n.kind) {
+      case NodeKind::op_union: case NodeKind::op_intersect: case NodeKind::op_subtract:
+      case NodeKind::smooth_union: case NodeKind::smooth_intersect: case NodeKind::smooth_subtract: {
+        std::string k = n.slots.a >= 0 ? P(n.slots.a) + ".x" : "";
+        out << "  " << type << " d = " << kid(0, "q") << ";\n";
+        for (size_t i = 1; i < n.children.size(); ++i) {
+          if (!material) {
+            std::string c = kid(i, "q");
+            switch (n.kind) {
+              case NodeKind::op_union: out << "  d = min(d, " << c << ");\n"; break;
+              case NodeKind::op_intersect: out << "  d = max(d, " << c << ");\n"; break;
+              case NodeKind::op_subtract: out << "  d = max(d, -" << c << ");\n"; break;
+              case NodeKind::smooth_union: out << "  d = sminPoly(d, " << c << ", " << k << ");\n"; break;
+              case NodeKind::smooth_intersect: out << "  d = -sminPoly(-d, -" << c << ", " << k << ");\n"; break;
+              default: out << "  d = -sminPoly(-d, " << c << ", " << k << ");\n"; break;
+            }
+            continue;
+          }
+          out << "  { vec2 e = " << kid(i, "q") << ";\n";
+          switch (n.kind) {
+            case NodeKind::op_union: out << "    if (e.x < d.x) d = e; }\n"; break;
+            case NodeKind::op_intersect: out << "    if (e.x > d.x) d = e; }\n"; break;
+            case NodeKind::op_subtract: out << "    if (-e.x > d.x) d = vec2(-e.x, e.y); }\n"; break;
+            case NodeKind::smooth_union:
+              out << "    d = vec2(sminPoly(d.x, e.x, " << k << "), sminWeight(d.x, e.x, " << k
+                  << ") > 0.5 ? e.y : d.y); }\n";
+              break;
+            case NodeKind::smooth_intersect:
+              out << "    d = vec2(-sminPoly(-d.x, -e.x, " << k << "), sminWeight(-d.x, -e.x, " << k
+                  << ") > 0.5 ? e.y : d.y); }\n";
+              break;
+            default:
+              out << "    d = vec2(-sminPoly(-d.x, e.x, " << k << "), sminWeight(-d.x, e.x, " << k
+                  << ") > 0.5 ? e.y : d.y); }\n";
+              break;
+          }
+        }
+        out << (material ? "  return vec2(d.x * " + S + ".x, d.y);\n}\n" : "  return d * " + S + ".x;\n}\n");
+        return;
+      }
+      case NodeKind::twist: case NodeKind::bend: {
+        std::string C = P(n.slots.c);
+        out << "  float db = length(q - " << C << ".xyz) - " << C << ".w;\n";
+        out << "  if (db > " << S << ".w) return " << (material ? "vec2(db * " + S + ".x, " + S + ".z)" : "db * " + S + ".x")
+            << ";  // far outside: step to the bound\n";
+        out << "  " << type << " d = " << kid(0, std::string(n.kind == NodeKind::twist ? "twistY" : "bendX") + "(q, " + P(n.slots.a) + ".x)")
+            << ";\n";
+        out << (material ? "  return vec2(d.x * " + S + ".y * " + S + ".x, d.y);\n}\n"
+                         : "  return d * " + S + ".y * " + S + ".x;\n}\n");
+        return;
+      }
+      case NodeKind::repeat: { repeat(n, material); return; }
+      case NodeKind::mirror:
+        out << "  " << type << " d = " << kid(0, "mix(q, abs(q), " + P(n.slots.a) + ".xyz)") << ";\n";
+        break;
+      case NodeKind::elongate:
+        out << "  vec3 h = " << P(n.slots.a) << ".xyz;\n  " << type << " d = " << kid(0, "q - clamp(q, -h, h)") << ";\n";
+        break;
+      case NodeKind::round:
+        out << "  " << type << " d = " << kid(0, "q") << ";\n  d" << (material ? ".x" : "") << " -= " << P(n.slots.a) << ".x;\n";
+        break;
+      case NodeKind::onion: {
+        std::string dx = material ? "d.x" : "d";
+        out << "  " << type << " d = " << kid(0, "q") << ";\n  " << dx << " = abs(" << dx << ") - " << P(n.slots.a) << ".x;\n";
+        break;
+      }
+      default: {  // shapes, distance form
+        if (isFractal(n.kind)) {  // iterating far from the set is wasted work: step to its bound
+          float r = prog.bounds[index].radius / prog.nodes[index].source->scale;
+          out << "  float db = length(q) - " << num(r) << ";\n  if (db > " << num(0.1f * r) << ") return db * " << S << ".x;\n";
+        }
+        out << "  return " << shapeCall(n, index) << " * " << S << ".x * " << S << ".y;\n}\n";
+        return;
+      }
+    }
+    out << (material ? "  return vec2(d.x * " + S + ".x, d.y);\n}\n" : "  return d * " + S + ".x;\n}\n");
+  }
+
+  // Repetition: the own cell (and its neighbours when the child reaches into them), plus a bound
+  // on every instance not evaluated, so the march never steps into a neighbour (sdf_shapes.h).
+  void repeat(const FlatNode& n, bool material) {
+    const glm::vec4& period = prog.params[n.slots.a];
+    std::string A = P(n.slots.a), B = P(n.slots.b), C = P(n.slots.c), S = P(n.slots.base + 3);
+    const char* ax[] = {"x", "y", "z"};
+    out << "  vec3 per = " << A << ".xyz, cnt = " << B << ".xyz;\n  vec3 id = vec3(0.0);\n";
+    for (int i = 0; i < 3; ++i)
+      if (period[i] > 0) out << "  id." << ax[i] << " = repeatCell(q." << ax[i] << ", per." << ax[i] << ", cnt." << ax[i] << ");\n";
+    out << "  vec3 r = q - per * id;\n";
+    bool neighbours = n.repeatMode == RepeatMode::neighbours;
+    std::string k = neighbours ? "2.0" : "1.0";
+    out << "  float others = 1e30;\n";
+    for (int i = 0; i < 3; ++i)
+      if (period[i] > 0)
+        out << "  others = min(others, repeatOthers(r." << ax[i] << ", " << C << "." << ax[i] << ", " << C << ".w, per." << ax[i]
+            << ", cnt." << ax[i] << ", id." << ax[i] << ", " << k << "));\n";
+    std::string child = fn(material ? 'm' : 'n', n.children[0]);
+    if (!neighbours) {
+      if (material) out << "  vec2 d = " << child << "(r);\n  d.x = min(d.x, others);\n";
+      else out << "  float d = min(" << child << "(r), others);\n";
+    } else {
+      out << (material ? "  vec2 d = vec2(others, " + S + ".z);\n" : "  float d = others;\n");
+      for (int i = 0; i < 3; ++i)
+        out << "  for (int k" << ax[i] << " = " << (period[i] > 0 ? "-1" : "0") << "; k" << ax[i] << " <= "
+            << (period[i] > 0 ? "1" : "0") << "; ++k" << ax[i] << ")\n";
+      out << "  {\n    vec3 kk = vec3(kx, ky, kz);\n"
+          << "    if (!repeatHas(id.x + kk.x, cnt.x) || !repeatHas(id.y + kk.y, cnt.y) || !repeatHas(id.z + kk.z, cnt.z)) continue;\n";
+      if (material) out << "    vec2 e = " << child << "(r - per * kk);\n    if (e.x < d.x) d = e;\n  }\n";
+      else out << "    d = min(d, " << child << "(r - per * kk));\n  }\n";
+    }
+    out << (material ? "  return vec2(d.x * " + S + ".x, d.y);\n}\n" : "  return d * " + S + ".x;\n}\n");
+  }
+
+  void generate() {
+    int count = int(prog.nodes.size());
+    result.paramCount = std::max<int>(1, int(prog.params.size()));
+    out << "// Generated by hybrid: " << count << " SDF nodes, " << prog.params.size() << " parameter vec4s.\n";
+    out << "#define XF(o, p) vec3(dot(P[o], vec4(p, 1.0)), dot(P[o + 1], vec4(p, 1.0)), dot(P[o + 2], vec4(p, 1.0)))\n";
+    out << "#define MATERIAL_BASE " << prog.materialBase << "\n";
+    for (int i = 0; i < count; ++i)
+      if (prog.nodes[i].kind == NodeKind::custom) {
+        int k = int(result.customNodes.size());
+        result.customNodes.push_back(i);
+        out << "float c" << i << "(vec3 p) {\n#line 1 " << GeneratedMap::kCustomSourceBase + k << "\n"
+            << prog.nodes[i].source->source << "\n#line 10000 0\n}\n";
+      }
+    // Children have larger indices than their parents: define them first.
+    for (int i = count - 1; i >= 0; --i) node(i, false);
+    for (int i = count - 1; i >= 0; --i) node(i, true);
+    out << "float map(vec3 p) {\n  float d = 1e30;\n";
+    for (int r : prog.roots) out << "  d = min(d, n" << r << "(p));\n";
+    out << "  return d;\n}\n";
+    out << "vec2 mapMaterial(vec3 p) {\n  vec2 d = vec2(1e30, 0.0);\n";
+    for (int r : prog.roots) out << "  { vec2 e = m" << r << "(p); if (e.x < d.x) d = e; }\n";
+    out << "  return d;\n}\n";
+    result.glsl = out.str();
+  }
+};
+
+}  // namespace
+
+GeneratedMap generateMap(const SdfProgram& program) {
+  Generator g{program, {}, {}};
+  g.generate();
+  return std::move(g.result);
+}
+
+}  // namespace hybrid

@@ -1,0 +1,43 @@
+#pragma once
+// CPU evaluation of an SdfProgram in double precision: the same formulas (shaders/shared/sdf_shapes.h)
+// and the same parameters as the generated GLSL. Tests hold the two against each other; the splat
+// sampler, collision and the hard-case checks use it.
+#include <glm/glm.hpp>
+
+#include "compile/sdf_program.h"
+
+namespace hybrid {
+
+class SdfEvaluator {
+ public:
+  explicit SdfEvaluator(const SdfProgram& program) : prog_(program) {}
+  // False when the program holds nodes only the GPU can evaluate (custom GLSL).
+  bool supported() const;
+  double distance(glm::dvec3 p) const;
+  int material(glm::dvec3 p) const;
+  glm::dvec3 normal(glm::dvec3 p, double h = 1e-5) const;
+
+ private:
+  struct DM {
+    double d;
+    double m;
+  };
+  DM node(int index, glm::dvec3 p) const;
+  const SdfProgram& prog_;
+};
+
+// Sphere tracing in double precision with the engine's hit rule (hit when d < epsilon(t)).
+struct TraceResult {
+  bool hit = false;
+  double t = 0;  // distance along the (unit) ray
+  int steps = 0;
+};
+struct TraceParams {
+  int maxSteps = 128;
+  double tMin = 0, tMax = 500;
+  double epsilonPerMetre = 1e-3;  // hit epsilon = max(epsilonPerMetre * t, epsilonMin)
+  double epsilonMin = 1e-5;
+};
+TraceResult sphereTrace(const SdfEvaluator& eval, glm::dvec3 origin, glm::dvec3 dir, const TraceParams& params);
+
+}  // namespace hybrid

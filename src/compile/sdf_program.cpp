@@ -1,0 +1,204 @@
+#include "compile/sdf_program.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hybrid {
+
+namespace {
+
+bool usesA(NodeKind k) {
+  return k != NodeKind::op_union && k != NodeKind::op_intersect && k != NodeKind::op_subtract;
+}
+bool usesB(NodeKind k) { return k == NodeKind::capsule || k == NodeKind::repeat || k == NodeKind::custom; }
+bool usesC(NodeKind k) { return k == NodeKind::twist || k == NodeKind::bend || k == NodeKind::repeat; }
+
+Bound enclose(const Bound& a, const Bound& b) {
+  if (!a.finite() || !b.finite()) return {};
+  glm::vec3 d = b.centre - a.centre;
+  float dist = glm::length(d);
+  if (dist + b.radius <= a.radius) return a;
+  if (dist + a.radius <= b.radius) return b;
+  float r = 0.5f * (dist + a.radius + b.radius);
+  return {a.centre + d * ((r - a.radius) / std::max(dist, 1e-30f)), r};
+}
+
+Bound grow(Bound b, float by) {
+  if (b.finite()) b.radius += by;
+  return b;
+}
+
+// Bounding sphere of a shape in its own local space.
+Bound shapeBound(const SdfNode& n) {
+  switch (n.kind) {
+    case NodeKind::sphere: case NodeKind::octahedron: return {{0, 0, 0}, n.a.x};
+    case NodeKind::box: case NodeKind::round_box: return {{0, 0, 0}, glm::length(glm::vec3(n.a))};
+    case NodeKind::torus: return {{0, 0, 0}, n.a.x + n.a.y};
+    case NodeKind::cylinder: case NodeKind::cone: return {{0, 0, 0}, std::hypot(n.a.x, n.a.y)};
+    case NodeKind::capsule:
+      return {0.5f * (glm::vec3(n.a) + glm::vec3(n.b)), 0.5f * glm::length(glm::vec3(n.b - n.a)) + n.b.w};
+    case NodeKind::ellipsoid: return {{0, 0, 0}, std::max({n.a.x, n.a.y, n.a.z})};
+    case NodeKind::mandelbulb: return {{0, 0, 0}, n.a.x >= 8 ? 1.25f : 2.0f};
+    case NodeKind::sierpinski: return {{0, 0, 0}, std::sqrt(3.0f)};
+    case NodeKind::julia: return {{0, 0, 0}, 2.0f};
+    case NodeKind::custom: return n.b.w > 0 ? Bound{{0, 0, 0}, n.b.w} : Bound{};
+    default: return {};  // plane, mesh
+  }
+}
+
+struct Builder {
+  const Scene& scene;
+  SdfProgram& prog;
+  std::optional<Error> error;
+
+  int alloc(int count) {
+    int base = int(prog.params.size());
+    prog.params.resize(prog.params.size() + count, glm::vec4(0));
+    return base;
+  }
+
+  void failAt(const SdfNode& n, const std::string& what) {
+    if (!error) error = Error{scene.path, n.path, what};
+  }
+
+  // Returns the node's index; computes its bound in its parent's space.
+  int add(const SdfNode& n, int inheritedMaterial) {
+    int index = int(prog.nodes.size());
+    prog.nodes.push_back({});
+    prog.bounds.push_back({});
+    FlatNode fn;
+    fn.kind = n.kind;
+    fn.source = &n;
+    fn.iterations = n.iterations;
+    fn.material = n.material >= 0 ? n.material : inheritedMaterial;
+    fn.slots.base = alloc(4);
+    if (usesA(n.kind)) fn.slots.a = alloc(1);
+    if (usesB(n.kind)) fn.slots.b = alloc(1);
+    if (usesC(n.kind)) fn.slots.c = alloc(1);
+    for (const SdfNode& c : n.children) fn.children.push_back(add(c, fn.material));
+
+    // Parent-from-local is T R S; the shader needs local-from-parent: S^-1 R^T (p - t).
+    glm::mat3 rot = rotationFromDegrees(n.rotationDeg);
+    glm::mat3 inv = glm::transpose(rot) / n.scale;
+    glm::vec3 t = -(inv * n.position);
+    glm::vec4* P = prog.params.data();
+    for (int r = 0; r < 3; ++r) P[fn.slots.base + r] = glm::vec4(inv[0][r], inv[1][r], inv[2][r], t[r]);
+    float invLipschitz = 1, margin = 0;
+    if (fn.slots.a >= 0) P[fn.slots.a] = n.a;
+    if (fn.slots.b >= 0) P[fn.slots.b] = n.b;
+
+    Bound local = localBound(n, fn, invLipschitz, margin);
+    if (fn.slots.c >= 0) P[fn.slots.c] = glm::vec4(local.centre, local.radius);  // repeat: replaced below
+    P[fn.slots.base + 3] = glm::vec4(n.scale, invLipschitz, float(fn.material), margin);
+    if (local.finite()) local = {n.position + rot * (local.centre * n.scale), local.radius * n.scale};
+    prog.nodes[index] = std::move(fn);
+    prog.bounds[index] = local;
+    return index;
+  }
+
+  Bound childBound(const FlatNode& fn, size_t i) { return prog.bounds[fn.children[i]]; }
+
+  // The node's bound in its local space; sets the Lipschitz factor of space-stretching operators.
+  Bound localBound(const SdfNode& n, FlatNode& fn, float& invLipschitz, float& margin) {
+    switch (n.kind) {
+      case NodeKind::op_union: case NodeKind::smooth_union: {
+        Bound b = childBound(fn, 0);
+        for (size_t i = 1; i < fn.children.size(); ++i) b = enclose(b, childBound(fn, i));
+        // smooth union bulges outward by at most radius/4
+        return n.kind == NodeKind::smooth_union ? grow(b, n.a.x * 0.25f) : b;
+      }
+      case NodeKind::op_intersect: case NodeKind::smooth_intersect: {
+        Bound best;
+        for (size_t i = 0; i < fn.children.size(); ++i) {
+          Bound b = childBound(fn, i);
+          if (b.finite() && (!best.finite() || b.radius < best.radius)) best = b;
+        }
+        return best;
+      }
+      case NodeKind::op_subtract: case NodeKind::smooth_subtract: return childBound(fn, 0);
+      case NodeKind::twist: case NodeKind::bend: {
+        Bound c = childBound(fn, 0);
+        if (!c.finite()) {
+          failAt(n, std::string(nodeKindName(n.kind)) + " needs a bounded child (a plane or unbounded repeat is not)");
+          return {};
+        }
+        // Twist (about Y) keeps the distance to the Y axis and y; bend (about Z) keeps |xy| and z.
+        glm::vec3 centre = n.kind == NodeKind::twist ? glm::vec3(0, c.centre.y, 0) : glm::vec3(0, 0, c.centre.z);
+        float axial = n.kind == NodeKind::twist ? std::hypot(c.centre.x, c.centre.z) : std::hypot(c.centre.x, c.centre.y);
+        float radius = std::hypot(axial + c.radius, c.radius);
+        margin = 0.1f * radius + 1e-3f;
+        float rho = radius + margin, k = std::fabs(n.a.x) * rho;
+        // Spectral norm of the warp's Jacobian inside the bound: twist I + u e_y^T with u ⊥ e_y has
+        // (k + sqrt(k^2 + 4)) / 2; bend's general rank-one term gives 1 + k.
+        float lipschitz = n.kind == NodeKind::twist ? 0.5f * (k + std::sqrt(k * k + 4)) : 1 + k;
+        invLipschitz = 1 / lipschitz;
+        return {centre, radius};
+      }
+      case NodeKind::repeat: {
+        Bound c = childBound(fn, 0);
+        glm::vec3 period(n.a), count(n.b);
+        if (!c.finite()) {
+          failAt(n, "repeat needs a bounded child");
+          return {};
+        }
+        bool fits = true;
+        for (int i = 0; i < 3; ++i) {
+          if (period[i] <= 0) continue;
+          float reach = std::fabs(c.centre[i]) + c.radius;
+          if (reach >= 1.5f * period[i]) {
+            failAt(n, "the child (reach " + std::to_string(reach) + " m on axis " + char('x' + i) +
+                          ") overlaps beyond its neighbours: make the period at least " +
+                          std::to_string(reach / 1.5f) + " m");
+            return {};
+          }
+          fits = fits && reach < 0.5f * period[i];
+        }
+        fn.repeatMode = fits ? RepeatMode::own_cell : RepeatMode::neighbours;
+        // Bounded only when every repeated axis has a count.
+        float extent = 0;
+        for (int i = 0; i < 3; ++i) {
+          if (period[i] <= 0) continue;
+          if (count[i] <= 0) return {};  // unbounded along this axis
+          extent += std::pow(0.5f * (count[i] - 1) * period[i], 2.0f);
+        }
+        return {c.centre, c.radius + std::sqrt(extent)};
+      }
+      case NodeKind::mirror: {
+        Bound c = childBound(fn, 0);
+        if (!c.finite()) return c;
+        glm::vec3 centre = c.centre, shift(0);
+        for (int i = 0; i < 3; ++i)
+          if (n.a[i] > 0) shift[i] = c.centre[i], centre[i] = 0;
+        return {centre, c.radius + glm::length(shift)};
+      }
+      case NodeKind::elongate: return grow(childBound(fn, 0), glm::length(glm::vec3(n.a)));
+      case NodeKind::round: return grow(childBound(fn, 0), n.a.x);
+      case NodeKind::onion: return grow(childBound(fn, 0), n.a.x);
+      default: return shapeBound(n);
+    }
+  }
+};
+
+}  // namespace
+
+Expected<SdfProgram> buildSdfProgram(const Scene& scene) {
+  SdfProgram prog;
+  Builder b{scene, prog, std::nullopt};
+  for (const SdfNode& n : scene.sdf) prog.roots.push_back(b.add(n, 0));
+  if (b.error) return *b.error;
+  // Repeat's C slot holds the child's bound (radius >= 0) for the shader's neighbour term.
+  for (const FlatNode& fn : prog.nodes)
+    if (fn.kind == NodeKind::repeat) {
+      Bound c = prog.bounds[fn.children[0]];
+      prog.params[fn.slots.c] = glm::vec4(c.centre, c.radius);
+    }
+  prog.materialBase = int(prog.params.size());
+  prog.materialCount = int(scene.materials.size());
+  for (const Material& m : scene.materials) {
+    prog.params.push_back(glm::vec4(m.color, m.metallic));
+    prog.params.push_back(glm::vec4(m.emissive, m.roughness));
+  }
+  return prog;
+}
+
+}  // namespace hybrid

@@ -1,0 +1,56 @@
+#pragma once
+// The SDF tree flattened for the GPU and the CPU evaluator alike: every node's parameters live at a
+// fixed offset of one vec4 array (the scene-parameter uniform buffer), so a change of values is a
+// buffer update; only a change of structure (the generated code's text) needs a new shader.
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "scene/scene.h"
+
+namespace hybrid {
+
+// Per node, slots [base, base+4): world-from-parent transform rows (3) and
+// S = (scale, inverse Lipschitz bound, material, bound margin); then the kind's extras:
+// A (params a), B (params b), C (op-space bound: centre xyz, radius w) as nodeExtraSlots says.
+struct ParamSlots {
+  int base = 0;
+  int a = -1, b = -1, c = -1;
+};
+
+struct Bound {  // a bounding sphere in the node's parent space; radius < 0 means unbounded
+  glm::vec3 centre{0};
+  float radius = -1;
+  bool finite() const { return radius >= 0; }
+};
+
+enum class RepeatMode { own_cell, neighbours };
+
+struct FlatNode {
+  NodeKind kind;
+  std::vector<int> children;
+  ParamSlots slots;
+  int material = 0;  // effective material (shapes)
+  int iterations = 0;
+  RepeatMode repeatMode = RepeatMode::own_cell;
+  const SdfNode* source = nullptr;  // the scene node (path, GLSL source)
+};
+
+struct SdfProgram {
+  std::vector<FlatNode> nodes;    // parents before children
+  std::vector<int> roots;         // the top-level union
+  std::vector<glm::vec4> params;  // the uniform buffer contents
+  std::vector<Bound> bounds;      // per node, in its parent space
+  int materialBase = 0;           // params[materialBase + 2*i ...]: material i (color+metallic, emissive+roughness)
+  int materialCount = 0;
+};
+
+// Flattens the scene's SDF tree and computes parameters, bounds and Lipschitz factors. Errors name
+// the node (a twist of an unbounded child, a repeat whose child overlaps beyond its neighbours...).
+Expected<SdfProgram> buildSdfProgram(const Scene& scene);
+
+// Building is cheap (microseconds for hundreds of nodes): callers rebuild on every edit and compare
+// the generated code to decide whether a new shader is needed.
+
+}  // namespace hybrid

@@ -1,0 +1,65 @@
+#pragma once
+// Pipeline and descriptor helpers: compute pipelines and the fullscreen-triangle graphics pipeline
+// (dynamic rendering), descriptor layouts from a list of bindings.
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "gpu/context.h"
+
+namespace hybrid {
+
+VkShaderModule createShaderModule(Context& ctx, const uint32_t* code, size_t bytes);
+
+struct Binding {
+  uint32_t binding;
+  VkDescriptorType type;
+};
+
+struct PipelineLayout {
+  VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  std::vector<Binding> bindings;
+};
+PipelineLayout createPipelineLayout(Context& ctx, const std::vector<Binding>& bindings, VkShaderStageFlags stages);
+void destroyPipelineLayout(Context& ctx, PipelineLayout& layout);
+
+VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const std::vector<uint32_t>& spirv);
+VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const uint32_t* spirv, size_t bytes);
+
+struct FullscreenPipelineDesc {
+  VkPipelineLayout layout;
+  const uint32_t* vertex;
+  size_t vertexBytes;
+  const std::vector<uint32_t>* fragment;
+  std::vector<VkFormat> colorFormats;
+  VkFormat depthFormat = VK_FORMAT_UNDEFINED;
+  VkCompareOp depthCompare = VK_COMPARE_OP_GREATER_OR_EQUAL;  // reversed Z
+};
+VkPipeline createFullscreenPipeline(Context& ctx, const FullscreenPipelineDesc& desc);
+
+// A descriptor pool sized for `sets` sets of the given layout.
+VkDescriptorPool createDescriptorPool(Context& ctx, const std::vector<Binding>& bindings, uint32_t sets);
+VkDescriptorSet allocateSet(Context& ctx, VkDescriptorPool pool, VkDescriptorSetLayout layout);
+
+// Writes one set: buffers or image views per binding, in any order.
+struct DescriptorWrites {
+  std::vector<VkWriteDescriptorSet> writes;
+  std::vector<VkDescriptorBufferInfo> buffers;
+  std::vector<VkDescriptorImageInfo> images;
+  DescriptorWrites& buffer(uint32_t binding, VkBuffer buffer, VkDeviceSize size);
+  DescriptorWrites& sampled(uint32_t binding, VkImageView view, VkSampler sampler, VkImageLayout layout);
+  DescriptorWrites& storage(uint32_t binding, VkImageView view);
+  void apply(Context& ctx, VkDescriptorSet set);
+
+ private:
+  struct Pending {
+    uint32_t binding;
+    VkDescriptorType type;
+    int index;
+  };
+  std::vector<Pending> pending_;
+};
+
+}  // namespace hybrid

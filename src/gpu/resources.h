@@ -1,0 +1,36 @@
+#pragma once
+// Buffers and images: plain structs with one owner, destroyed explicitly.
+#include <vulkan/vulkan.h>
+
+#include "gpu/context.h"
+
+namespace hybrid {
+
+struct Buffer {
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkDeviceSize size = 0;
+  void* mapped = nullptr;  // host-visible buffers stay mapped
+};
+
+Buffer createBuffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible);
+void destroyBuffer(Context& ctx, Buffer& buffer);
+
+struct Image {
+  VkImage image = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;
+  VkFormat format = VK_FORMAT_UNDEFINED;
+  VkExtent2D extent{};
+  VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
+};
+
+Image createImage(Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage);
+void destroyImage(Context& ctx, Image& image);
+
+// One image layout transition with a full pipeline barrier between the given stages.
+void imageBarrier(VkCommandBuffer cmd, const Image& image, VkImageLayout from, VkImageLayout to,
+                  VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
+                  VkAccessFlags2 dstAccess);
+
+}  // namespace hybrid

@@ -1,0 +1,193 @@
+#include "render/frame.h"
+
+#include <cstring>
+
+#include "compile/sdf_program.h"
+#include "core/log.h"
+#include "render/static_shaders.h"
+
+namespace hybrid {
+
+Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) {
+  std::unique_ptr<Frame> f(new Frame(ctx));
+  f->targets_ = createTargets(ctx, extent);
+  PassResources& p = f->passes_;
+  p.sceneLayouts = createSceneLayouts(ctx);
+  const VkDescriptorType ubo = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, tex = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                         img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+  p.resolveLayout = createPipelineLayout(ctx,
+                                         {{BINDING_FRAME, ubo}, {BINDING_DEPTH, tex}, {BINDING_GALBEDO, tex},
+                                          {BINDING_GNORMAL, tex}, {BINDING_GAUX, tex}, {BINDING_HDR, img},
+                                          {BINDING_REFLECTION, img}, {BINDING_OUTPUT, img}},
+                                         VK_SHADER_STAGE_COMPUTE_BIT);
+  p.tonemapLayout = createPipelineLayout(ctx, {{BINDING_FRAME, ubo}, {BINDING_HDR, img}, {BINDING_OUTPUT, img}},
+                                         VK_SHADER_STAGE_COMPUTE_BIT);
+  StaticSpirv resolve = staticSpirv(StaticShader::resolve_comp), tonemap = staticSpirv(StaticShader::tonemap_comp);
+  p.resolve = createComputePipeline(ctx, p.resolveLayout.layout, resolve.code, resolve.bytes);
+  p.tonemap = createComputePipeline(ctx, p.tonemapLayout.layout, tonemap.code, tonemap.bytes);
+  std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
+  for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout})
+    all.insert(all.end(), l->bindings.begin(), l->bindings.end());
+  p.pool = createDescriptorPool(ctx, all, 4);
+  p.sdfSet = allocateSet(ctx, p.pool, p.sceneLayouts.sdf.setLayout);
+  p.lightingSet = allocateSet(ctx, p.pool, p.sceneLayouts.lighting.setLayout);
+  p.resolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
+  p.tonemapSet = allocateSet(ctx, p.pool, p.tonemapLayout.setLayout);
+  f->frameUniforms_ = createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+  f->timestamps_.create(ctx, 8);
+  return f;
+}
+
+Frame::~Frame() {
+  if (pending_.valid()) pending_.wait();
+  vkDeviceWaitIdle(ctx_.device);
+  if (pending_.valid()) {
+    auto r = pending_.get();
+    if (r) destroyScenePipelines(ctx_, **r);
+  }
+  if (pipelines_) destroyScenePipelines(ctx_, *pipelines_);
+  timestamps_.destroy(ctx_);
+  destroyBuffer(ctx_, frameUniforms_);
+  destroyBuffer(ctx_, sceneParams_);
+  vkDestroyDescriptorPool(ctx_.device, passes_.pool, nullptr);
+  vkDestroyPipeline(ctx_.device, passes_.resolve, nullptr);
+  vkDestroyPipeline(ctx_.device, passes_.tonemap, nullptr);
+  destroyPipelineLayout(ctx_, passes_.resolveLayout);
+  destroyPipelineLayout(ctx_, passes_.tonemapLayout);
+  destroySceneLayouts(ctx_, passes_.sceneLayouts);
+  destroyTargets(ctx_, targets_);
+}
+
+Status Frame::uploadValues(const Scene& scene) {
+  auto program = buildSdfProgram(scene);
+  if (!program) return program.error();
+  size_t bytes = std::max<size_t>(1, program->params.size()) * sizeof(glm::vec4);
+  if (bytes > ctx_.properties.limits.maxUniformBufferRange)
+    return Error{scene.path, "/sdf", "the scene needs " + std::to_string(bytes) + " bytes of parameters; this device allows " +
+                                         std::to_string(ctx_.properties.limits.maxUniformBufferRange)};
+  if (sceneParams_.size < bytes) {
+    vkDeviceWaitIdle(ctx_.device);
+    destroyBuffer(ctx_, sceneParams_);
+    sceneParams_ = createBuffer(ctx_, bytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+    writeDescriptors();
+  }
+  std::memcpy(sceneParams_.mapped, program->params.data(), program->params.size() * sizeof(glm::vec4));
+  gpu::FrameUniforms u = frameUniforms(scene, targets_.extent);
+  std::memcpy(frameUniforms_.mapped, &u, sizeof u);
+  scene_ = scene;
+  return std::nullopt;
+}
+
+Status Frame::setScene(const Scene& scene) {
+  if (pending_.valid()) poll();
+  auto program = buildSdfProgram(scene);
+  if (!program) return program.error();
+  auto sources = generateSceneShaders(scene, *program);
+  if (!sources) return sources.error();
+  if (!pipelines_ || pipelines_->structureKey != sources->key()) {
+    auto built = buildScenePipelines(ctx_, scene, *sources, passes_.sceneLayouts);
+    if (!built) return built.error();
+    adopt(std::move(*built));
+  }
+  return uploadValues(scene);
+}
+
+Status Frame::requestScene(const Scene& scene) {
+  auto program = buildSdfProgram(scene);
+  if (!program) return program.error();
+  auto sources = generateSceneShaders(scene, *program);
+  if (!sources) return sources.error();
+  if (pipelines_ && pipelines_->structureKey == sources->key() && !pending_.valid()) return uploadValues(scene);
+  if (pending_.valid()) pending_.wait();  // one build at a time; the newest request wins
+  if (pending_.valid()) {
+    auto stale = pending_.get();
+    if (stale) destroyScenePipelines(ctx_, **stale);
+  }
+  pendingScene_ = scene;
+  Context* ctx = &ctx_;
+  const SceneLayouts* layouts = &passes_.sceneLayouts;
+  pending_ = std::async(std::launch::async, [ctx, layouts, scene, src = std::move(*sources)] {
+    return buildScenePipelines(*ctx, scene, src, *layouts);
+  });
+  return std::nullopt;
+}
+
+std::optional<Error> Frame::poll() {
+  if (!pending_.valid() || pending_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return std::nullopt;
+  auto built = pending_.get();
+  if (!built) return built.error();
+  adopt(std::move(*built));
+  if (Status e = uploadValues(pendingScene_)) return e;
+  return std::nullopt;
+}
+
+void Frame::adopt(std::unique_ptr<ScenePipelines> pipelines) {
+  if (pipelines_) {
+    vkDeviceWaitIdle(ctx_.device);  // the old pipelines may still be in flight
+    destroyScenePipelines(ctx_, *pipelines_);
+  }
+  pipelines_ = std::move(pipelines);
+}
+
+void Frame::writeDescriptors() {
+  const Targets& t = targets_;
+  VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  DescriptorWrites()
+      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+      .buffer(BINDING_SCENE, sceneParams_.buffer, sceneParams_.size)
+      .apply(ctx_, passes_.sdfSet);
+  DescriptorWrites()
+      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+      .buffer(BINDING_SCENE, sceneParams_.buffer, sceneParams_.size)
+      .sampled(BINDING_DEPTH, t.depth.view, t.nearest, ro)
+      .sampled(BINDING_GALBEDO, t.albedo.view, t.nearest, ro)
+      .sampled(BINDING_GNORMAL, t.normal.view, t.nearest, ro)
+      .sampled(BINDING_GEMISSIVE, t.emissive.view, t.nearest, ro)
+      .sampled(BINDING_GAUX, t.aux.view, t.nearest, ro)
+      .storage(BINDING_HDR, t.hdr.view)
+      .storage(BINDING_REFLECTION, t.reflection.view)
+      .apply(ctx_, passes_.lightingSet);
+  DescriptorWrites()
+      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+      .sampled(BINDING_DEPTH, t.depth.view, t.nearest, ro)
+      .sampled(BINDING_GALBEDO, t.albedo.view, t.nearest, ro)
+      .sampled(BINDING_GNORMAL, t.normal.view, t.nearest, ro)
+      .sampled(BINDING_GAUX, t.aux.view, t.nearest, ro)
+      .storage(BINDING_HDR, t.hdr.view)
+      .storage(BINDING_REFLECTION, t.reflection.view)
+      .storage(BINDING_OUTPUT, t.resolved.view)
+      .apply(ctx_, passes_.resolveSet);
+  DescriptorWrites()
+      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+      .storage(BINDING_HDR, t.resolved.view)
+      .storage(BINDING_OUTPUT, t.ldr.view)
+      .apply(ctx_, passes_.tonemapSet);
+}
+
+void Frame::record(VkCommandBuffer cmd) {
+  HYBRID_CHECK(pipelines_ != nullptr, "Frame::record before a scene was set");
+  timestamps_.reset(cmd);
+  // 1-2. Depth prepass and mesh G-buffer: not yet (no meshes); the SDF pass clears instead.
+  // 3. SDF pass: sphere-trace every pixel, write G-buffer and depth.
+  timestamps_.begin(cmd, "sdf");
+  recordSdfPass(cmd, targets_, *pipelines_, passes_);
+  timestamps_.end(cmd);
+  // 4. Lighting: direct light, soft shadows, AO and reflection rays against the scene.
+  timestamps_.begin(cmd, "lighting");
+  recordLightingPass(cmd, targets_, *pipelines_, passes_);
+  timestamps_.end(cmd);
+  // 5. Reflection resolve: blur by roughness, weight by the environment BRDF.
+  timestamps_.begin(cmd, "resolve");
+  recordResolvePass(cmd, targets_, passes_);
+  timestamps_.end(cmd);
+  // 7. Tonemap into the 8-bit output.
+  timestamps_.begin(cmd, "tonemap");
+  recordTonemapPass(cmd, targets_, passes_);
+  timestamps_.end(cmd);
+}
+
+void Frame::renderOnce() {
+  ctx_.submitNow([&](VkCommandBuffer cmd) { record(cmd); });
+}
+
+}  // namespace hybrid

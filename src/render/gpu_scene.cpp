@@ -1,0 +1,146 @@
+#include "render/gpu_scene.h"
+
+#include <chrono>
+#include <sstream>
+
+#include "gpu/shader_compiler.h"
+#include "gpu/shader_sources.h"
+#include "render/static_shaders.h"
+#include "scene/camera.h"
+
+namespace hybrid {
+
+namespace {
+
+std::string entrySource(const char* path) {
+  for (const EmbeddedSource& s : embeddedShaderSources())
+    if (std::string(s.path) == path) return s.text;
+  return "";
+}
+
+// Structural settings become #defines: variants are generated code, not branches on uniforms.
+std::string preamble(const Scene& scene, const GeneratedMap& map) {
+  const RenderSettings& s = scene.settings;
+  std::ostringstream out;
+  out << "#version 460\n";
+  if (s.lighting == "phong") out << "#define LIGHTING_PHONG\n";
+  if (s.shadows) out << "#define SHADOWS\n";
+  if (s.reflections) out << "#define REFLECTIONS\n";
+  if (s.ao == "normal") out << "#define AO_NORMAL\n";
+  if (s.ao == "fast") out << "#define AO_FAST\n";
+  if (scene.sky.type == Sky::Type::cubemap) out << "#define SKY_CUBEMAP\n";
+  out << "#include \"shared/bindings.h\"\n"
+      << "layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };\n"
+      << "layout(set = 0, binding = BINDING_SCENE, std140) uniform SceneBlock { vec4 P[" << map.paramCount << "]; };\n"
+      << "#include \"shared/sdf_shapes.h\"\n"
+      << map.glsl;
+  return out.str();
+}
+
+// A custom function's compile error, named by its node's JSON path and its own line.
+Error describe(const Scene& scene, const SdfProgram& program, const GeneratedMap& map, const Error& e,
+               const std::vector<ShaderError>& errors) {
+  for (const ShaderError& se : errors) {
+    int k = se.sourceString - GeneratedMap::kCustomSourceBase;
+    if (k >= 0 && k < int(map.customNodes.size()))
+      return Error{scene.path, program.nodes[map.customNodes[k]].source->path + "/glsl",
+                   "line " + std::to_string(se.line) + ": " + se.message};
+  }
+  // Not the user's code: a bug in the generator. Still one line, with glslang's first complaint.
+  std::string first = errors.empty() ? e.what.substr(0, e.what.find('\n'))
+                                     : "line " + std::to_string(errors[0].line) + ": " + errors[0].message;
+  return Error{scene.path, "generated shader", first};
+}
+
+}  // namespace
+
+Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program) {
+  SceneShaderSources out;
+  out.map = generateMap(program);
+  std::string head = preamble(scene, out.map);
+  auto frag = expandIncludes(head + entrySource("sdf.frag.glsl"));
+  if (!frag) return frag.error();
+  auto light = expandIncludes(head + entrySource("lighting.comp.glsl"));
+  if (!light) return light.error();
+  out.sdfFragment = *frag;
+  out.lighting = *light;
+  return out;
+}
+
+SceneLayouts createSceneLayouts(Context& ctx) {
+  const VkDescriptorType ubo = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, tex = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                         img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+  SceneLayouts l;
+  l.sdf = createPipelineLayout(ctx, {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}}, VK_SHADER_STAGE_FRAGMENT_BIT);
+  l.lighting = createPipelineLayout(ctx,
+                                    {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_DEPTH, tex},
+                                     {BINDING_GALBEDO, tex}, {BINDING_GNORMAL, tex}, {BINDING_GEMISSIVE, tex},
+                                     {BINDING_GAUX, tex}, {BINDING_HDR, img}, {BINDING_REFLECTION, img}},
+                                    VK_SHADER_STAGE_COMPUTE_BIT);
+  return l;
+}
+
+void destroySceneLayouts(Context& ctx, SceneLayouts& l) {
+  destroyPipelineLayout(ctx, l.sdf);
+  destroyPipelineLayout(ctx, l.lighting);
+}
+
+Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, const Scene& scene,
+                                                              const SceneShaderSources& sources,
+                                                              const SceneLayouts& layouts) {
+  auto start = std::chrono::steady_clock::now();
+  auto program = buildSdfProgram(scene);
+  if (!program) return program.error();
+  std::vector<ShaderError> errors;
+  auto frag = compileGlsl(ShaderStage::fragment, sources.sdfFragment, "sdf.frag", &errors);
+  if (!frag) return describe(scene, *program, sources.map, frag.error(), errors);
+  auto light = compileGlsl(ShaderStage::compute, sources.lighting, "lighting.comp", &errors);
+  if (!light) return describe(scene, *program, sources.map, light.error(), errors);
+
+  auto p = std::make_unique<ScenePipelines>();
+  p->structureKey = sources.key();
+  p->paramCount = sources.map.paramCount;
+  StaticSpirv vs = staticSpirv(StaticShader::fullscreen_vert);
+  FullscreenPipelineDesc desc{layouts.sdf.layout, vs.code, vs.bytes, &frag->spirv,
+                              std::vector<VkFormat>(std::begin(kGBufferFormats), std::end(kGBufferFormats)),
+                              VK_FORMAT_D32_SFLOAT};
+  p->sdf = createFullscreenPipeline(ctx, desc);
+  p->lighting = createComputePipeline(ctx, layouts.lighting.layout, light->spirv);
+  p->compileMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return p;
+}
+
+void destroyScenePipelines(Context& ctx, ScenePipelines& p) {
+  if (p.sdf) vkDestroyPipeline(ctx.device, p.sdf, nullptr);
+  if (p.lighting) vkDestroyPipeline(ctx.device, p.lighting, nullptr);
+}
+
+gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
+  gpu::FrameUniforms u{};
+  CameraBasis b = cameraBasis(scene.camera, int(extent.width), int(extent.height));
+  u.viewProjRel = glm::mat4(projectionReversedZ(b) * viewRotation(b));
+  u.cameraPosition = glm::vec4(glm::vec3(b.position), float(b.tanHalfFov));
+  u.cameraRight = glm::vec4(glm::vec3(b.right), float(b.aspect));
+  u.cameraUp = glm::vec4(glm::vec3(b.up), float(b.near));
+  u.cameraForward = glm::vec4(glm::vec3(b.forward), float(b.far));
+  u.resolution = glm::vec4(float(extent.width), float(extent.height), 1.0f / extent.width, 1.0f / extent.height);
+  const RenderSettings& s = scene.settings;
+  float marchFar = s.sdfFar > 0 ? std::min(s.sdfFar, scene.camera.far) : scene.camera.far;
+  float pixelAngle = float(2.0 * b.tanHalfFov / extent.height);
+  u.march = glm::vec4(float(s.sdfMaxSteps), s.sdfEpsilonScale, marchFar, pixelAngle);
+  u.shadow = glm::vec4(float(s.shadowMaxSteps), s.shadowSoftness, float(s.reflectionMaxSteps), s.reflectionBlur);
+  u.ambientOcclusion = glm::vec4(float(s.aoSamples), s.aoDistance, s.ambient, s.exposure);
+  u.skyZenith = glm::vec4(scene.sky.zenith, scene.sky.type == Sky::Type::cubemap ? 1.0f : 0.0f);
+  u.skyHorizon = glm::vec4(scene.sky.horizon, scene.sky.intensity);
+  int count = std::min<int>(int(scene.lights.size()), MAX_LIGHTS);
+  u.skyGround = glm::vec4(scene.sky.ground, float(count));
+  for (int i = 0; i < count; ++i) {
+    const Light& l = scene.lights[i];
+    bool point = l.type == Light::Type::point;
+    u.lights[i].positionOrDirection = glm::vec4(point ? l.position : l.direction, point ? LIGHT_POINT : LIGHT_DIRECTIONAL);
+    u.lights[i].colorRadius = glm::vec4(l.color * l.intensity, l.radius);
+  }
+  return u;
+}
+
+}  // namespace hybrid

@@ -1,0 +1,46 @@
+#pragma once
+// What the GPU needs of a Scene: the generated scene shaders (SDF pass and lighting pass), their
+// pipelines, and the uniform buffers. Built off the render thread when the structure changes.
+#include <memory>
+#include <string>
+
+#include "compile/sdf_codegen.h"
+#include "gpu/pipelines.h"
+#include "gpu/resources.h"
+#include "render/targets.h"
+#include "scene/scene.h"
+#include "shaders/shared/bindings.h"
+
+namespace hybrid {
+
+struct ScenePipelines {
+  std::string structureKey;  // the generated source of both shaders: equal key, same pipelines
+  int paramCount = 0;
+  VkPipeline sdf = VK_NULL_HANDLE, lighting = VK_NULL_HANDLE;
+  double compileMs = 0;  // glslang + pipeline creation
+};
+
+// The generated sources for a scene (no GPU work): the key decides whether pipelines can be reused.
+struct SceneShaderSources {
+  std::string sdfFragment, lighting;
+  GeneratedMap map;
+  std::string key() const { return sdfFragment + lighting; }
+};
+Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program);
+
+// The layouts every scene pipeline uses (they never change, so Frame owns them).
+struct SceneLayouts {
+  PipelineLayout sdf, lighting;
+};
+SceneLayouts createSceneLayouts(Context& ctx);
+void destroySceneLayouts(Context& ctx, SceneLayouts& layouts);
+
+// Compiles and creates both pipelines; thread-safe (runs on a worker thread in the demo).
+Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, const Scene& scene,
+                                                              const SceneShaderSources& sources,
+                                                              const SceneLayouts& layouts);
+void destroyScenePipelines(Context& ctx, ScenePipelines& p);
+
+gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent);
+
+}  // namespace hybrid

@@ -1,0 +1,13 @@
+#pragma once
+// The shaders compiled at build time (glslangValidator), as SPIR-V words.
+#include <cstddef>
+#include <cstdint>
+
+namespace hybrid {
+enum class StaticShader { fullscreen_vert, resolve_comp, tonemap_comp };
+struct StaticSpirv {
+  const uint32_t* code;
+  size_t bytes;
+};
+StaticSpirv staticSpirv(StaticShader shader);
+}  // namespace hybrid

@@ -1,0 +1,35 @@
+#include "render/targets.h"
+
+namespace hybrid {
+
+Targets createTargets(Context& ctx, VkExtent2D e) {
+  Targets t;
+  t.extent = e;
+  const VkImageUsageFlags gbuffer = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+                                    VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  const VkImageUsageFlags storage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  t.depth = createImage(ctx, e, VK_FORMAT_D32_SFLOAT,
+                        VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+  t.albedo = createImage(ctx, e, kGBufferFormats[0], gbuffer);
+  t.normal = createImage(ctx, e, kGBufferFormats[1], gbuffer);
+  t.emissive = createImage(ctx, e, kGBufferFormats[2], gbuffer);
+  t.aux = createImage(ctx, e, kGBufferFormats[3], gbuffer);
+  t.hdr = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage);
+  t.reflection = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage);
+  t.resolved = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage);
+  t.ldr = createImage(ctx, e, VK_FORMAT_R8G8B8A8_UNORM, storage);
+  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  si.magFilter = si.minFilter = VK_FILTER_NEAREST;
+  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &t.nearest));
+  return t;
+}
+
+void destroyTargets(Context& ctx, Targets& t) {
+  for (Image* i : {&t.depth, &t.albedo, &t.normal, &t.emissive, &t.aux, &t.hdr, &t.reflection, &t.resolved, &t.ldr})
+    destroyImage(ctx, *i);
+  if (t.nearest) vkDestroySampler(ctx.device, t.nearest, nullptr);
+  t = {};
+}
+
+}  // namespace hybrid

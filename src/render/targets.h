@@ -1,0 +1,27 @@
+#pragma once
+// The frame's render targets: reversed-Z depth, the G-buffer, HDR and reflection buffers, output.
+#include "gpu/resources.h"
+
+namespace hybrid {
+
+struct Targets {
+  VkExtent2D extent{};
+  Image depth;       // D32_SFLOAT, reversed Z
+  Image albedo;      // RGBA16F: rgb albedo, a metallic
+  Image normal;      // RGBA16F: xyz normal, w roughness
+  Image emissive;    // RGBA16F: rgb emissive, a fast-AO factor
+  Image aux;         // RG32F: layer, steps
+  Image hdr;         // RGBA16F: lit colour
+  Image reflection;  // RGBA16F: reflected radiance
+  Image resolved;    // RGBA16F: lit colour + resolved reflection
+  Image ldr;         // RGBA8: tonemapped, sRGB-encoded
+  VkSampler nearest = VK_NULL_HANDLE;
+};
+
+constexpr VkFormat kGBufferFormats[] = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                        VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32_SFLOAT};
+
+Targets createTargets(Context& ctx, VkExtent2D extent);
+void destroyTargets(Context& ctx, Targets& t);
+
+}  // namespace hybrid

@@ -1,0 +1,25 @@
+#pragma once
+// The camera conventions of DESIGN.md, in double precision: tests build their analytic references
+// from these, and the GPU uniforms are filled from them.
+#include <glm/glm.hpp>
+
+#include "scene/scene.h"
+
+namespace hybrid {
+
+struct CameraBasis {
+  glm::dvec3 position, right, up, forward;  // orthonormal; the camera looks along forward (-Z)
+  double tanHalfFov, aspect, near, far;
+};
+
+CameraBasis cameraBasis(const Camera& camera, int width, int height);
+// Direction through pixel (i, j)'s centre with unit forward component (view depth = t along it).
+glm::dvec3 pixelRay(const CameraBasis& basis, int i, int j, int width, int height);
+// Reversed-Z projection for Vulkan (near -> 1, far -> 0, y down in NDC).
+glm::dmat4 projectionReversedZ(const CameraBasis& basis);
+// Camera-relative world -> view (rotation only; the translation is applied in camera-relative space).
+glm::dmat4 viewRotation(const CameraBasis& basis);
+// Reversed-Z depth of a point at view depth z (> 0 in front of the camera).
+double depthOfViewDistance(const CameraBasis& basis, double z);
+
+}  // namespace hybrid

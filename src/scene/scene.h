@@ -1,0 +1,71 @@
+#pragma once
+// The scene as plain data: loaded from and saved to JSON, never touches Vulkan.
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
+#include "scene/sdf_node.h"
+#include "scene/settings.h"
+
+namespace hybrid {
+
+struct Camera {
+  glm::vec3 position{0, 1.5f, 6};
+  glm::vec3 target{0, 0.5f, 0};
+  glm::vec3 up{0, 1, 0};
+  float fovYDeg = 50;
+  float near = 0.05f;
+  float far = 500;
+};
+
+struct Light {
+  enum class Type { directional, point } type = Type::directional;
+  glm::vec3 direction{-0.4f, -1, -0.3f};  // directional: the way the light travels
+  glm::vec3 position{0, 4, 0};             // point
+  glm::vec3 color{1};
+  float intensity = 3;
+  float radius = 0.1f;  // point: emitter size, sets the penumbra
+};
+
+struct Sky {
+  enum class Type { gradient, cubemap } type = Type::gradient;
+  glm::vec3 zenith{0.2f, 0.4f, 0.8f};
+  glm::vec3 horizon{0.8f, 0.9f, 1.0f};
+  glm::vec3 ground{0.35f, 0.32f, 0.3f};
+  std::string faces[6];  // cubemap: +x -x +y -y +z -z, resolved paths
+  float intensity = 1;
+};
+
+struct Material {
+  std::string name;
+  glm::vec3 color{0.8f};
+  float metallic = 0;
+  float roughness = 0.5f;
+  glm::vec3 emissive{0};
+};
+
+struct MeshInstance {
+  std::string file;  // resolved path
+  glm::vec3 position{0}, rotationDeg{0};
+  float scale = 1;
+};
+
+struct VolumeInstance {
+  std::string file, grid = "density";
+  glm::vec3 position{0};
+  float scale = 1, density = 1;
+};
+
+struct Scene {
+  std::string path;  // the file it came from ("" when built in code)
+  Camera camera;
+  std::vector<Light> lights;
+  Sky sky;
+  std::vector<Material> materials;  // [0] is the default material
+  std::vector<SdfNode> sdf;         // a union at the top level
+  std::vector<MeshInstance> meshes;
+  std::vector<VolumeInstance> volumes;
+  RenderSettings settings;
+};
+
+}  // namespace hybrid

@@ -1,0 +1,523 @@
+#include "scene/scene_json.h"
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "core/file_io.h"
+
+namespace hybrid {
+
+using json = nlohmann::json;
+
+namespace {
+
+// Thrown inside the loader only; loadScene turns it into an Error value.
+struct LoadError {
+  std::string where, what;
+};
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) { throw LoadError{where, what}; }
+
+std::string child(const std::string& path, const std::string& key) { return path + "/" + key; }
+std::string child(const std::string& path, size_t i) { return path + "/" + std::to_string(i); }
+
+const json* field(const json& obj, const char* key) {
+  auto it = obj.find(key);
+  return it == obj.end() ? nullptr : &*it;
+}
+
+void requireObject(const json& j, const std::string& path) {
+  if (!j.is_object()) fail(path.empty() ? "/" : path, "must be an object");
+}
+
+void allowOnly(const json& obj, const std::string& path, std::initializer_list<const char*> keys) {
+  std::set<std::string> allowed(keys.begin(), keys.end());
+  for (auto& [k, v] : obj.items())
+    if (!allowed.count(k)) fail(child(path, k), "unknown key");
+}
+
+float number(const json& j, const std::string& path) {
+  if (!j.is_number()) fail(path, "must be a number");
+  double v = j.get<double>();
+  if (!std::isfinite(v) || std::fabs(v) > 3.0e38) fail(path, "must be a finite number");
+  return float(v);
+}
+
+float positive(const json& j, const std::string& path) {
+  if (!j.is_number() || !(j.get<double>() > 0)) fail(path, "must be a positive number");
+  return number(j, path);
+}
+
+float nonNegative(const json& j, const std::string& path) {
+  if (!j.is_number() || !(j.get<double>() >= 0)) fail(path, "must be a non-negative number");
+  return number(j, path);
+}
+
+int integer(const json& j, const std::string& path, int lo, int hi) {
+  if (!j.is_number_integer() || j.get<long long>() < lo || j.get<long long>() > hi)
+    fail(path, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return j.get<int>();
+}
+
+template <int N>
+glm::vec<N, float> vec(const json& j, const std::string& path) {
+  if (!j.is_array() || j.size() != N) fail(path, "must be an array of " + std::to_string(N) + " numbers");
+  glm::vec<N, float> v;
+  for (int i = 0; i < N; ++i) v[i] = number(j[i], child(path, size_t(i)));
+  return v;
+}
+
+template <int N>
+glm::vec<N, float> positiveVec(const json& j, const std::string& path) {
+  auto v = vec<N>(j, path);
+  for (int i = 0; i < N; ++i)
+    if (!(v[i] > 0)) fail(child(path, size_t(i)), "must be a positive number");
+  return v;
+}
+
+glm::vec3 color(const json& j, const std::string& path) {
+  auto c = vec<3>(j, path);
+  for (int i = 0; i < 3; ++i)
+    if (c[i] < 0) fail(child(path, size_t(i)), "must be a non-negative number");
+  return c;
+}
+
+std::string string(const json& j, const std::string& path) {
+  if (!j.is_string()) fail(path, "must be a string");
+  return j.get<std::string>();
+}
+
+template <class T>
+T required(const json& obj, const char* key, const std::string& path, T (*read)(const json&, const std::string&)) {
+  const json* f = field(obj, key);
+  if (!f) fail(path, std::string("missing \"") + key + "\"");
+  return read(*f, child(path, key));
+}
+
+template <class T>
+T optional(const json& obj, const char* key, const std::string& path, T fallback,
+           T (*read)(const json&, const std::string&)) {
+  const json* f = field(obj, key);
+  return f ? read(*f, child(path, key)) : fallback;
+}
+
+struct Loader {
+  Scene& scene;
+  std::filesystem::path dir;
+
+  std::string resolve(const std::string& rel) const { return (dir / rel).lexically_normal().string(); }
+
+  Material material(const json& j, const std::string& path, const std::string& name) {
+    requireObject(j, path);
+    allowOnly(j, path, {"color", "metallic", "roughness", "emissive"});
+    Material m;
+    m.name = name;
+    m.color = optional(j, "color", path, m.color, color);
+    m.metallic = optional(j, "metallic", path, m.metallic, number);
+    m.roughness = optional(j, "roughness", path, m.roughness, number);
+    m.emissive = optional(j, "emissive", path, m.emissive, color);
+    if (m.metallic < 0 || m.metallic > 1) fail(child(path, "metallic"), "must be in [0, 1]");
+    if (m.roughness < 0 || m.roughness > 1) fail(child(path, "roughness"), "must be in [0, 1]");
+    return m;
+  }
+
+  int materialRef(const json& j, const std::string& path) {
+    if (j.is_string()) {
+      for (size_t i = 0; i < scene.materials.size(); ++i)
+        if (scene.materials[i].name == j.get<std::string>()) return int(i);
+      fail(path, "no material named \"" + j.get<std::string>() + "\"");
+    }
+    if (!j.is_object()) fail(path, "must be a material name or a material object");
+    scene.materials.push_back(material(j, path, ""));
+    return int(scene.materials.size() - 1);
+  }
+
+  void shapeParams(SdfNode& n, const json& j, const std::string& p) {
+    switch (n.kind) {
+      case NodeKind::sphere: n.a.x = required(j, "radius", p, positive); break;
+      case NodeKind::box: n.a = glm::vec4(required(j, "half_size", p, positiveVec<3>), 0); break;
+      case NodeKind::round_box:
+        n.a = glm::vec4(required(j, "half_size", p, positiveVec<3>), required(j, "radius", p, nonNegative));
+        break;
+      case NodeKind::torus:
+        n.a.x = required(j, "major_radius", p, positive);
+        n.a.y = required(j, "minor_radius", p, positive);
+        break;
+      case NodeKind::cylinder:
+      case NodeKind::cone:
+        n.a.x = required(j, "radius", p, positive);
+        n.a.y = required(j, "half_height", p, positive);
+        break;
+      case NodeKind::capsule:
+        n.a = glm::vec4(required(j, "a", p, vec<3>), 0);
+        n.b = glm::vec4(required(j, "b", p, vec<3>), required(j, "radius", p, positive));
+        break;
+      case NodeKind::plane: {
+        glm::vec3 normal = optional(j, "normal", p, glm::vec3(0, 1, 0), vec<3>);
+        if (glm::length(normal) < 1e-6f) fail(child(p, "normal"), "must not be the zero vector");
+        n.a = glm::vec4(glm::normalize(normal), optional(j, "offset", p, 0.0f, number));
+        break;
+      }
+      case NodeKind::ellipsoid: n.a = glm::vec4(required(j, "radii", p, positiveVec<3>), 0); break;
+      case NodeKind::octahedron: n.a.x = required(j, "radius", p, positive); break;
+      case NodeKind::mandelbulb:
+        n.a.x = optional(j, "power", p, 8.0f, positive);
+        n.iterations = field(j, "iterations") ? integer(j["iterations"], child(p, "iterations"), 1, 64) : 8;
+        break;
+      case NodeKind::sierpinski:
+        n.a.x = optional(j, "scale", p, 2.0f, positive);
+        if (n.a.x <= 1) fail(child(p, "scale"), "must be greater than 1");
+        n.iterations = field(j, "iterations") ? integer(j["iterations"], child(p, "iterations"), 1, 64) : 8;
+        break;
+      case NodeKind::julia:
+        n.a = optional(j, "c", p, glm::vec4(-0.2f, 0.6f, 0.2f, 0.2f), vec<4>);
+        n.iterations = field(j, "iterations") ? integer(j["iterations"], child(p, "iterations"), 1, 64) : 11;
+        break;
+      case NodeKind::custom:
+        n.source = required(j, "glsl", p, string);
+        n.b.w = optional(j, "bound_radius", p, 0.0f, nonNegative);  // 0 = unbounded
+        break;
+      case NodeKind::mesh:
+        n.file = resolve(required(j, "file", p, string));
+        fail(p, "shape \"mesh\" needs mesh distance fields, which this build does not have yet");
+      default: break;
+    }
+  }
+
+  void opParams(SdfNode& n, const json& j, const std::string& p) {
+    switch (n.kind) {
+      case NodeKind::smooth_union:
+      case NodeKind::smooth_intersect:
+      case NodeKind::smooth_subtract: n.a.x = required(j, "radius", p, positive); break;
+      case NodeKind::twist:
+      case NodeKind::bend: n.a.x = required(j, "rate", p, number); break;
+      case NodeKind::repeat: {
+        n.a = glm::vec4(required(j, "period", p, vec<3>), 0);
+        for (int i = 0; i < 3; ++i)
+          if (n.a[i] < 0) fail(child(child(p, "period"), size_t(i)), "must be a non-negative number (0 = no repetition)");
+        if (const json* c = field(j, "count")) {
+          if (!c->is_array() || c->size() != 3) fail(child(p, "count"), "must be an array of 3 integers");
+          for (int i = 0; i < 3; ++i) n.b[i] = float(integer((*c)[i], child(child(p, "count"), size_t(i)), 0, 100000));
+        }
+        break;
+      }
+      case NodeKind::mirror: {
+        n.a = glm::vec4(1, 0, 0, 0);
+        if (const json* axes = field(j, "axes")) {
+          n.a = glm::vec4(0);
+          if (!axes->is_string() || axes->get<std::string>().empty() ||
+              axes->get<std::string>().find_first_not_of("xyz") != std::string::npos)
+            fail(child(p, "axes"), "must be a string of axes, e.g. \"xz\"");
+          for (char c : axes->get<std::string>()) n.a[c - 'x'] = 1;
+        }
+        break;
+      }
+      case NodeKind::elongate: n.a = glm::vec4(required(j, "h", p, vec<3>), 0); break;
+      case NodeKind::round: n.a.x = required(j, "radius", p, positive); break;
+      case NodeKind::onion: n.a.x = required(j, "thickness", p, positive); break;
+      default: break;
+    }
+  }
+
+  SdfNode node(const json& j, const std::string& p) {
+    requireObject(j, p);
+    SdfNode n;
+    n.path = p;
+    const json* shape = field(j, "shape");
+    const json* op = field(j, "op");
+    if (bool(shape) == bool(op)) fail(p, "a node needs exactly one of \"shape\" or \"op\"");
+    std::string kindKey = shape ? "shape" : "op";
+    std::string name = string(shape ? *shape : *op, child(p, kindKey));
+    if (!nodeKindFromName(name, &n.kind) || (nodeClass(n.kind) == NodeClass::shape) != bool(shape))
+      fail(child(p, kindKey), "unknown " + kindKey + " \"" + name + "\"");
+
+    n.position = optional(j, "position", p, n.position, vec<3>);
+    n.rotationDeg = optional(j, "rotation_deg", p, n.rotationDeg, vec<3>);
+    n.scale = optional(j, "scale", p, n.scale, positive);
+    if (const json* m = field(j, "material")) n.material = materialRef(*m, child(p, "material"));
+
+    static const std::set<std::string> common = {"shape", "op", "position", "rotation_deg", "scale", "material",
+                                                 "children", "name"};
+    static const std::map<NodeKind, std::set<std::string>> extra = {
+        {NodeKind::sphere, {"radius"}}, {NodeKind::box, {"half_size"}}, {NodeKind::round_box, {"half_size", "radius"}},
+        {NodeKind::torus, {"major_radius", "minor_radius"}}, {NodeKind::cylinder, {"radius", "half_height"}},
+        {NodeKind::capsule, {"a", "b", "radius"}}, {NodeKind::cone, {"radius", "half_height"}},
+        {NodeKind::plane, {"normal", "offset"}}, {NodeKind::ellipsoid, {"radii"}}, {NodeKind::octahedron, {"radius"}},
+        {NodeKind::mandelbulb, {"power", "iterations"}}, {NodeKind::sierpinski, {"scale", "iterations"}},
+        {NodeKind::julia, {"c", "iterations"}}, {NodeKind::mesh, {"file"}}, {NodeKind::custom, {"glsl", "bound_radius"}},
+        {NodeKind::smooth_union, {"radius"}}, {NodeKind::smooth_intersect, {"radius"}},
+        {NodeKind::smooth_subtract, {"radius"}}, {NodeKind::twist, {"rate"}}, {NodeKind::bend, {"rate"}},
+        {NodeKind::repeat, {"period", "count"}}, {NodeKind::mirror, {"axes"}}, {NodeKind::elongate, {"h"}},
+        {NodeKind::round, {"radius"}}, {NodeKind::onion, {"thickness"}}};
+    for (auto& [k, v] : j.items()) {
+      auto it = extra.find(n.kind);
+      if (!common.count(k) && (it == extra.end() || !it->second.count(k))) fail(child(p, k), "unknown key");
+    }
+
+    if (nodeClass(n.kind) == NodeClass::shape) {
+      if (field(j, "children")) fail(child(p, "children"), "a shape has no children");
+      shapeParams(n, j, p);
+      return n;
+    }
+    opParams(n, j, p);
+    const json* kids = field(j, "children");
+    if (!kids) fail(p, "missing \"children\"");
+    if (!kids->is_array() || kids->empty()) fail(child(p, "children"), "must be a non-empty array of nodes");
+    if (nodeClass(n.kind) == NodeClass::domain && kids->size() != 1)
+      fail(child(p, "children"), "operator \"" + name + "\" takes exactly one child");
+    for (size_t i = 0; i < kids->size(); ++i) n.children.push_back(node((*kids)[i], child(child(p, "children"), i)));
+    return n;
+  }
+
+  void camera(const json& j, const std::string& p) {
+    requireObject(j, p);
+    allowOnly(j, p, {"position", "target", "up", "fov_y_deg", "near", "far"});
+    Camera& c = scene.camera;
+    c.position = optional(j, "position", p, c.position, vec<3>);
+    c.target = optional(j, "target", p, c.target, vec<3>);
+    c.up = optional(j, "up", p, c.up, vec<3>);
+    c.fovYDeg = optional(j, "fov_y_deg", p, c.fovYDeg, positive);
+    c.near = optional(j, "near", p, c.near, positive);
+    c.far = optional(j, "far", p, c.far, positive);
+    if (c.fovYDeg >= 179) fail(child(p, "fov_y_deg"), "must be below 179");
+    if (c.far <= c.near) fail(child(p, "far"), "must be greater than near");
+    glm::vec3 forward = c.target - c.position;
+    if (glm::length(forward) < 1e-6f) fail(child(p, "target"), "must differ from the position");
+    if (glm::length(glm::cross(forward, c.up)) < 1e-6f * glm::length(forward) * glm::length(c.up))
+      fail(child(p, "up"), "must not be parallel to the view direction");
+  }
+
+  Light light(const json& j, const std::string& p) {
+    requireObject(j, p);
+    allowOnly(j, p, {"type", "direction", "position", "color", "intensity", "radius"});
+    Light l;
+    std::string type = required(j, "type", p, string);
+    if (type == "directional") {
+      l.type = Light::Type::directional;
+      l.direction = required(j, "direction", p, vec<3>);
+      if (glm::length(l.direction) < 1e-6f) fail(child(p, "direction"), "must not be the zero vector");
+      l.direction = glm::normalize(l.direction);
+      l.radius = optional(j, "radius", p, 0.02f, nonNegative);  // angular radius in radians
+    } else if (type == "point") {
+      l.type = Light::Type::point;
+      l.position = required(j, "position", p, vec<3>);
+      l.radius = optional(j, "radius", p, l.radius, nonNegative);
+    } else {
+      fail(child(p, "type"), "unknown light type \"" + type + "\" (directional or point)");
+    }
+    l.color = optional(j, "color", p, l.color, color);
+    l.intensity = optional(j, "intensity", p, l.intensity, nonNegative);
+    return l;
+  }
+
+  void sky(const json& j, const std::string& p) {
+    requireObject(j, p);
+    allowOnly(j, p, {"type", "zenith", "horizon", "ground", "faces", "intensity"});
+    Sky& s = scene.sky;
+    std::string type = optional(j, "type", p, std::string("gradient"), string);
+    s.zenith = optional(j, "zenith", p, s.zenith, color);
+    s.horizon = optional(j, "horizon", p, s.horizon, color);
+    s.ground = optional(j, "ground", p, s.ground, color);
+    s.intensity = optional(j, "intensity", p, s.intensity, nonNegative);
+    if (type == "gradient") {
+      s.type = Sky::Type::gradient;
+    } else if (type == "cubemap") {
+      s.type = Sky::Type::cubemap;
+      const json* faces = field(j, "faces");
+      if (!faces) fail(p, "missing \"faces\"");
+      if (!faces->is_array() || faces->size() != 6)
+        fail(child(p, "faces"), "must be an array of 6 image paths (+x -x +y -y +z -z)");
+      for (size_t i = 0; i < 6; ++i) s.faces[i] = resolve(string((*faces)[i], child(child(p, "faces"), i)));
+    } else {
+      fail(child(p, "type"), "unknown sky type \"" + type + "\" (gradient or cubemap)");
+    }
+  }
+
+  void settings(const json& j, const std::string& p) {
+    requireObject(j, p);
+    for (auto& [k, v] : j.items()) {
+      std::string text = v.is_string() ? v.get<std::string>() : v.dump();
+      if (Status e = setSetting(scene.settings, k, text)) fail(child(p, k), e->what);
+    }
+  }
+
+  void load(const json& root) {
+    requireObject(root, "");
+    allowOnly(root, "", {"camera", "lights", "sky", "materials", "sdf", "meshes", "volumes", "settings"});
+    scene.materials.push_back(Material{"default", glm::vec3(0.8f), 0, 0.5f, glm::vec3(0)});
+    if (const json* c = field(root, "camera")) camera(*c, "/camera");
+    if (const json* l = field(root, "lights")) {
+      if (!l->is_array()) fail("/lights", "must be an array");
+      for (size_t i = 0; i < l->size(); ++i) scene.lights.push_back(light((*l)[i], child("/lights", i)));
+    }
+    if (const json* s = field(root, "sky")) sky(*s, "/sky");
+    if (const json* m = field(root, "materials")) {
+      requireObject(*m, "/materials");
+      for (auto& [name, v] : m->items()) scene.materials.push_back(material(v, child("/materials", name), name));
+    }
+    if (const json* s = field(root, "sdf")) {
+      if (!s->is_array()) fail("/sdf", "must be an array of nodes");
+      for (size_t i = 0; i < s->size(); ++i) scene.sdf.push_back(node((*s)[i], child("/sdf", i)));
+    }
+    if (const json* m = field(root, "meshes")) {
+      if (!m->is_array()) fail("/meshes", "must be an array");
+      for (size_t i = 0; i < m->size(); ++i) {
+        std::string p = child("/meshes", i);
+        const json& e = (*m)[i];
+        requireObject(e, p);
+        allowOnly(e, p, {"file", "position", "rotation_deg", "scale"});
+        MeshInstance mi;
+        mi.file = resolve(required(e, "file", p, string));
+        mi.position = optional(e, "position", p, mi.position, vec<3>);
+        mi.rotationDeg = optional(e, "rotation_deg", p, mi.rotationDeg, vec<3>);
+        mi.scale = optional(e, "scale", p, mi.scale, positive);
+        scene.meshes.push_back(mi);
+      }
+    }
+    if (const json* v = field(root, "volumes")) {
+      if (!v->is_array()) fail("/volumes", "must be an array");
+      for (size_t i = 0; i < v->size(); ++i) {
+        std::string p = child("/volumes", i);
+        const json& e = (*v)[i];
+        requireObject(e, p);
+        allowOnly(e, p, {"file", "grid", "position", "scale", "density"});
+        VolumeInstance vi;
+        vi.file = resolve(required(e, "file", p, string));
+        vi.grid = optional(e, "grid", p, vi.grid, string);
+        vi.position = optional(e, "position", p, vi.position, vec<3>);
+        vi.scale = optional(e, "scale", p, vi.scale, positive);
+        vi.density = optional(e, "density", p, vi.density, nonNegative);
+        scene.volumes.push_back(vi);
+      }
+    }
+    if (const json* s = field(root, "settings")) settings(*s, "/settings");
+  }
+};
+
+// Line and column of a byte offset, for JSON syntax errors.
+std::string lineOf(const std::string& text, size_t offset) {
+  size_t line = 1, col = 1;
+  for (size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') ++line, col = 1;
+    else ++col;
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(col);
+}
+
+}  // namespace
+
+Expected<Scene> parseScene(const std::string& text, const std::string& path) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    size_t pos = what.find("syntax error");
+    return Error{path, lineOf(text, e.byte > 0 ? e.byte - 1 : 0),
+                 "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos))};
+  } catch (const json::exception& e) {  // e.g. out_of_range for 1e999
+    std::string what = e.what();
+    size_t end = what.find("] ");
+    return Error{path, "", "invalid JSON: " + (end == std::string::npos ? what : what.substr(end + 2))};
+  }
+  Scene scene;
+  scene.path = path;
+  try {
+    Loader{scene, std::filesystem::path(path).parent_path()}.load(root);
+  } catch (const LoadError& e) {
+    return Error{path, e.where, e.what};
+  } catch (const std::exception& e) {  // nlohmann type errors we did not foresee
+    return Error{path, "", e.what()};
+  }
+  return scene;
+}
+
+Expected<Scene> loadScene(const std::string& path) {
+  auto text = readTextFile(path);
+  if (!text) return text.error();
+  return parseScene(*text, path);
+}
+
+namespace {
+json toJson(glm::vec3 v) { return json::array({v.x, v.y, v.z}); }
+
+json nodeToJson(const Scene& scene, const SdfNode& n) {
+  json j;
+  j[nodeClass(n.kind) == NodeClass::shape ? "shape" : "op"] = std::string(nodeKindName(n.kind));
+  if (n.position != glm::vec3(0)) j["position"] = toJson(n.position);
+  if (n.rotationDeg != glm::vec3(0)) j["rotation_deg"] = toJson(n.rotationDeg);
+  if (n.scale != 1) j["scale"] = n.scale;
+  if (n.material >= 0) {
+    const Material& m = scene.materials[n.material];
+    if (!m.name.empty()) j["material"] = m.name;
+    else j["material"] = {{"color", toJson(m.color)}, {"metallic", m.metallic}, {"roughness", m.roughness},
+                          {"emissive", toJson(m.emissive)}};
+  }
+  glm::vec3 a(n.a);
+  switch (n.kind) {
+    case NodeKind::sphere: case NodeKind::octahedron: j["radius"] = n.a.x; break;
+    case NodeKind::box: j["half_size"] = toJson(a); break;
+    case NodeKind::round_box: j["half_size"] = toJson(a); j["radius"] = n.a.w; break;
+    case NodeKind::torus: j["major_radius"] = n.a.x; j["minor_radius"] = n.a.y; break;
+    case NodeKind::cylinder: case NodeKind::cone: j["radius"] = n.a.x; j["half_height"] = n.a.y; break;
+    case NodeKind::capsule: j["a"] = toJson(a); j["b"] = toJson(glm::vec3(n.b)); j["radius"] = n.b.w; break;
+    case NodeKind::plane: j["normal"] = toJson(a); j["offset"] = n.a.w; break;
+    case NodeKind::ellipsoid: j["radii"] = toJson(a); break;
+    case NodeKind::mandelbulb: j["power"] = n.a.x; j["iterations"] = n.iterations; break;
+    case NodeKind::sierpinski: j["scale"] = n.a.x; j["iterations"] = n.iterations; break;
+    case NodeKind::julia: j["c"] = {n.a.x, n.a.y, n.a.z, n.a.w}; j["iterations"] = n.iterations; break;
+    case NodeKind::custom: j["glsl"] = n.source; if (n.b.w > 0) j["bound_radius"] = n.b.w; break;
+    case NodeKind::mesh: j["file"] = n.file; break;
+    case NodeKind::smooth_union: case NodeKind::smooth_intersect: case NodeKind::smooth_subtract:
+    case NodeKind::round: j["radius"] = n.a.x; break;
+    case NodeKind::twist: case NodeKind::bend: j["rate"] = n.a.x; break;
+    case NodeKind::repeat: j["period"] = toJson(a); if (n.b != glm::vec4(0)) j["count"] = {int(n.b.x), int(n.b.y), int(n.b.z)}; break;
+    case NodeKind::mirror: { std::string axes; for (int i = 0; i < 3; ++i) if (n.a[i] > 0) axes += char('x' + i); j["axes"] = axes; break; }
+    case NodeKind::elongate: j["h"] = toJson(a); break;
+    case NodeKind::onion: j["thickness"] = n.a.x; break;
+    default: break;
+  }
+  if (!n.children.empty()) {
+    j["children"] = json::array();
+    for (const SdfNode& c : n.children) j["children"].push_back(nodeToJson(scene, c));
+  }
+  return j;
+}
+}  // namespace
+
+std::string sceneToJson(const Scene& s) {
+  json j;
+  const Camera& c = s.camera;
+  j["camera"] = {{"position", toJson(c.position)}, {"target", toJson(c.target)}, {"up", toJson(c.up)},
+                 {"fov_y_deg", c.fovYDeg}, {"near", c.near}, {"far", c.far}};
+  j["lights"] = json::array();
+  for (const Light& l : s.lights) {
+    json lj = {{"color", toJson(l.color)}, {"intensity", l.intensity}, {"radius", l.radius}};
+    if (l.type == Light::Type::directional) lj["type"] = "directional", lj["direction"] = toJson(l.direction);
+    else lj["type"] = "point", lj["position"] = toJson(l.position);
+    j["lights"].push_back(lj);
+  }
+  j["sky"] = {{"type", s.sky.type == Sky::Type::gradient ? "gradient" : "cubemap"}, {"zenith", toJson(s.sky.zenith)},
+              {"horizon", toJson(s.sky.horizon)}, {"ground", toJson(s.sky.ground)}, {"intensity", s.sky.intensity}};
+  if (s.sky.type == Sky::Type::cubemap)
+    for (const std::string& f : s.sky.faces) j["sky"]["faces"].push_back(f);
+  j["materials"] = json::object();
+  for (size_t i = 1; i < s.materials.size(); ++i) {
+    const Material& m = s.materials[i];
+    if (m.name.empty()) continue;
+    j["materials"][m.name] = {{"color", toJson(m.color)}, {"metallic", m.metallic}, {"roughness", m.roughness},
+                              {"emissive", toJson(m.emissive)}};
+  }
+  j["sdf"] = json::array();
+  for (const SdfNode& n : s.sdf) j["sdf"].push_back(nodeToJson(s, n));
+  j["settings"] = json::object();
+  RenderSettings defaults;
+  for (const SettingInfo& info : settingsTable())
+    if (getSetting(s.settings, info.key) != getSetting(defaults, info.key))
+      j["settings"][info.key] = getSetting(s.settings, info.key);
+  return j.dump(2) + "\n";
+}
+
+}  // namespace hybrid

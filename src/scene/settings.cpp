@@ -1,0 +1,102 @@
+#include "scene/settings.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <variant>
+
+namespace hybrid {
+
+namespace {
+
+using Member = std::variant<int RenderSettings::*, float RenderSettings::*, bool RenderSettings::*,
+                            std::string RenderSettings::*>;
+struct Entry {
+  SettingInfo info;
+  Member member;
+  double min, max;  // numeric range
+};
+
+const std::vector<Entry>& entries() {
+  using R = RenderSettings;
+  static const std::vector<Entry> table = {
+      {{"mode", "march|splat", "primary visibility: sphere tracing or splats"}, &R::mode, 0, 0},
+      {{"sdf.max_steps", "int", "primary-ray step cap"}, &R::sdfMaxSteps, 1, 4096},
+      {{"sdf.epsilon_scale", "float", "hit epsilon in pixel footprints"}, &R::sdfEpsilonScale, 1e-4, 100},
+      {{"sdf.far", "float", "march limit in metres (0 = camera far)"}, &R::sdfFar, 0, 1e7},
+      {{"lighting.model", "ggx|phong", "surface model"}, &R::lighting, 0, 0},
+      {{"lighting.ambient", "float", "sky light scale"}, &R::ambient, 0, 100},
+      {{"shadow.enabled", "bool", "soft shadow rays"}, &R::shadows, 0, 1},
+      {{"shadow.max_steps", "int", "shadow-ray step cap"}, &R::shadowMaxSteps, 1, 4096},
+      {{"shadow.softness", "float", "penumbra factor k (larger = sharper)"}, &R::shadowSoftness, 0.5, 1000},
+      {{"ao.mode", "off|fast|normal", "ambient occlusion"}, &R::ao, 0, 0},
+      {{"ao.samples", "int", "AO samples along the normal"}, &R::aoSamples, 1, 64},
+      {{"ao.distance", "float", "AO reach in metres"}, &R::aoDistance, 1e-4, 100},
+      {{"reflection.enabled", "bool", "mirror reflection rays"}, &R::reflections, 0, 1},
+      {{"reflection.max_steps", "int", "reflection-ray step cap"}, &R::reflectionMaxSteps, 1, 4096},
+      {{"reflection.blur", "float", "blur radius in pixels at roughness 1"}, &R::reflectionBlur, 0, 64},
+      {{"tonemap.exposure", "float", "exposure multiplier"}, &R::exposure, 1e-4, 1e4},
+  };
+  return table;
+}
+
+const Entry* find(const std::string& key) {
+  for (const Entry& e : entries())
+    if (key == e.info.key) return &e;
+  return nullptr;
+}
+
+bool choiceAllowed(const char* choices, const std::string& value) {
+  std::string all = std::string("|") + choices + "|";
+  return value.find('|') == std::string::npos && all.find("|" + value + "|") != std::string::npos;
+}
+
+}  // namespace
+
+const std::vector<SettingInfo>& settingsTable() {
+  static const std::vector<SettingInfo> infos = [] {
+    std::vector<SettingInfo> v;
+    for (const Entry& e : entries()) v.push_back(e.info);
+    return v;
+  }();
+  return infos;
+}
+
+Status setSetting(RenderSettings& s, const std::string& key, const std::string& value) {
+  const Entry* e = find(key);
+  if (!e) return Error{"", key, "unknown setting"};
+  auto range = [&] { return " in [" + std::to_string(e->min) + ", " + std::to_string(e->max) + "]"; };
+  if (auto m = std::get_if<std::string RenderSettings::*>(&e->member)) {
+    if (!choiceAllowed(e->info.kind, value)) return Error{"", key, std::string("must be one of ") + e->info.kind};
+    s.*(*m) = value;
+  } else if (auto m = std::get_if<bool RenderSettings::*>(&e->member)) {
+    if (value == "true" || value == "1") s.*(*m) = true;
+    else if (value == "false" || value == "0") s.*(*m) = false;
+    else return Error{"", key, "must be true or false"};
+  } else {
+    char* end = nullptr;
+    double v = std::strtod(value.c_str(), &end);
+    bool isInt = std::holds_alternative<int RenderSettings::*>(e->member);
+    if (value.empty() || *end != '\0' || !std::isfinite(v) || (isInt && v != std::floor(v)))
+      return Error{"", key, std::string("must be ") + (isInt ? "an integer" : "a finite number")};
+    if (v < e->min || v > e->max) return Error{"", key, "must be" + range()};
+    if (isInt) s.*std::get<int RenderSettings::*>(e->member) = int(v);
+    else s.*std::get<float RenderSettings::*>(e->member) = float(v);
+  }
+  return std::nullopt;
+}
+
+std::string getSetting(const RenderSettings& s, const std::string& key) {
+  const Entry* e = find(key);
+  if (!e) return "";
+  return std::visit(
+      [&](auto m) -> std::string {
+        using T = std::decay_t<decltype(s.*m)>;
+        if constexpr (std::is_same_v<T, std::string>) return s.*m;
+        else if constexpr (std::is_same_v<T, bool>) return s.*m ? "true" : "false";
+        else return std::to_string(s.*m);
+      },
+      e->member);
+}
+
+}  // namespace hybrid

@@ -1,0 +1,41 @@
+#pragma once
+// Render settings: every one has a dotted key, usable in the scene's "settings" object and in
+// `--set KEY=VALUE` on the command line.
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+
+namespace hybrid {
+
+struct RenderSettings {
+  std::string mode = "march";     // march | splat (splat comes with the splat pass)
+  int sdfMaxSteps = 128;          // sdf.max_steps: primary-ray step cap
+  float sdfEpsilonScale = 0.5f;   // sdf.epsilon_scale: hit epsilon in pixel footprints
+  float sdfFar = 0;               // sdf.far: march limit in metres (0 = camera far)
+  std::string lighting = "ggx";   // lighting.model: ggx | phong
+  float ambient = 0.25f;          // lighting.ambient: sky light scale
+  bool shadows = true;            // shadow.enabled
+  int shadowMaxSteps = 64;        // shadow.max_steps
+  float shadowSoftness = 16;      // shadow.softness: penumbra factor k (larger = sharper)
+  std::string ao = "normal";      // ao.mode: off | fast (step count) | normal (marched along the normal)
+  int aoSamples = 5;              // ao.samples
+  float aoDistance = 0.5f;        // ao.distance: metres
+  bool reflections = true;        // reflection.enabled
+  int reflectionMaxSteps = 64;    // reflection.max_steps
+  float reflectionBlur = 6;       // reflection.blur: blur radius in pixels at roughness 1
+  float exposure = 1;             // tonemap.exposure
+};
+
+struct SettingInfo {
+  const char* key;
+  const char* kind;  // "int", "float", "bool", or "a|b|c" for a choice
+  const char* help;
+};
+const std::vector<SettingInfo>& settingsTable();
+
+// Sets one setting from its text form; the error says what is expected.
+Status setSetting(RenderSettings& settings, const std::string& key, const std::string& value);
+std::string getSetting(const RenderSettings& settings, const std::string& key);
+
+}  // namespace hybrid

@@ -1,0 +1,56 @@
+#include <gtest/gtest.h>
+
+#include "scene/scene_json.h"
+
+using namespace hybrid;
+
+TEST(SceneJson, ParsesTheDesignExample) {
+  auto s = parseScene(R"({
+    "camera": {"position": [0, 1.5, 6], "target": [0, 0.5, 0], "fov_y_deg": 50},
+    "materials": {"red": {"color": [0.8, 0.1, 0.1], "metallic": 0, "roughness": 0.5}},
+    "sdf": [
+      {"op": "smooth_union", "radius": 0.3, "children": [
+        {"shape": "sphere", "radius": 1, "position": [0, 1, 0], "material": "red"},
+        {"shape": "box", "half_size": [0.5, 0.5, 0.5], "position": [1, 1, 0], "rotation_deg": [0, 45, 0]}]},
+      {"shape": "plane", "normal": [0, 1, 0], "offset": 0}],
+    "settings": {"sdf.max_steps": 64}})",
+                      "a.json");
+  ASSERT_TRUE(s) << s.error().message();
+  ASSERT_EQ(s->sdf.size(), 2u);
+  EXPECT_EQ(s->sdf[0].kind, NodeKind::smooth_union);
+  EXPECT_EQ(s->sdf[0].children[0].material, 1);
+  EXPECT_EQ(s->settings.sdfMaxSteps, 64);
+}
+
+struct BadCase {
+  const char* json;
+  const char* message;
+};
+
+class SceneJsonErrors : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(SceneJsonErrors, NameTheJsonPath) {
+  auto s = parseScene(GetParam().json, "scenes/a.json");
+  ASSERT_FALSE(s);
+  EXPECT_EQ(s.error().message(), GetParam().message);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    All, SceneJsonErrors,
+    ::testing::Values(
+        BadCase{R"({"sdf": [{"shape": "sphere", "radius": -1}]})", "scenes/a.json: /sdf/0/radius: must be a positive number"},
+        BadCase{R"({"sdf": [{"shape": "blob"}]})", "scenes/a.json: /sdf/0/shape: unknown shape \"blob\""},
+        BadCase{R"({"sdf": [{"shape": "box"}]})", "scenes/a.json: /sdf/0: missing \"half_size\""},
+        BadCase{R"({"sdf": [{"shape": "sphere", "radius": "1"}]})", "scenes/a.json: /sdf/0/radius: must be a positive number"},
+        BadCase{R"({"sdf": [{"op": "union", "children": [{"shape": "sphere", "radius": 1e999}]}]})",
+                "scenes/a.json: invalid JSON: number overflow parsing '1e999'"},
+        BadCase{R"({"sdf": [{"op": "twist", "rate": 1, "children": []}]})",
+                "scenes/a.json: /sdf/0/children: must be a non-empty array of nodes"},
+        BadCase{R"({"sdf": [{"shape": "sphere", "radius": 1, "position": [0, NaN, 0]}]})",
+                "scenes/a.json: line 1, column 59: invalid JSON: syntax error while parsing value - invalid literal; last read: '0, N'"},
+        BadCase{R"({"camera": {"near": 1, "far": 0.5}})", "scenes/a.json: /camera/far: must be greater than near"},
+        BadCase{R"({"sdf": [{"shape": "sphere", "radius": 1, "material": "nope"}]})",
+                "scenes/a.json: /sdf/0/material: no material named \"nope\""},
+        BadCase{R"({"sdf": [{"shape": "sphere", "radius": 1, "colour": [1, 0, 0]}]})", "scenes/a.json: /sdf/0/colour: unknown key"},
+        BadCase{R"({"settings": {"sdf.max_steps": -3}})", "scenes/a.json: /settings/sdf.max_steps: must be in [1.000000, 4096.000000]"},
+        BadCase{R"([1, 2])", "scenes/a.json: /: must be an object"}));

@@ -1,0 +1,106 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "compile/sdf_codegen.h"
+#include "compile/sdf_eval.h"
+#include "scene/scene_json.h"
+
+using namespace hybrid;
+
+static Scene sceneOf(const std::string& sdf) {
+  auto s = parseScene(R"({"sdf": )" + sdf + "}", "test.json");
+  EXPECT_TRUE(s) << s.error().message();
+  return s ? *s : Scene{};
+}
+
+TEST(SdfEval, TransformedSphereIsExact) {
+  Scene s = sceneOf(R"([{"shape": "sphere", "radius": 0.5, "position": [1, 2, 3], "scale": 2}])");
+  auto prog = buildSdfProgram(s);
+  ASSERT_TRUE(prog);
+  SdfEvaluator eval(*prog);
+  EXPECT_NEAR(eval.distance({1, 2, 3}), -1.0, 1e-6);
+  EXPECT_NEAR(eval.distance({1, 2, 7}), 3.0, 1e-6);
+}
+
+TEST(SdfEval, RotationFollowsRzRyRx) {
+  // A thin box along X, rotated 90 degrees about Z, lies along Y.
+  Scene s = sceneOf(R"([{"shape": "box", "half_size": [2, 0.1, 0.1], "rotation_deg": [0, 0, 90]}])");
+  auto prog = buildSdfProgram(s);
+  SdfEvaluator eval(*prog);
+  EXPECT_NEAR(eval.distance({0, 1.9, 0}), -0.1, 1e-6);
+  EXPECT_NEAR(eval.distance({1.9, 0, 0}), 1.8, 1e-6);
+}
+
+TEST(SdfEval, SubtractAndMaterials) {
+  Scene s = sceneOf(R"([{"op": "subtract", "material": {"color": [1, 0, 0]}, "children": [
+      {"shape": "box", "half_size": [1, 1, 1]},
+      {"shape": "sphere", "radius": 1.2, "material": {"color": [0, 1, 0]}}]}])");
+  auto prog = buildSdfProgram(s);
+  SdfEvaluator eval(*prog);
+  EXPECT_GT(eval.distance({0, 0, 0}), 0.0);        // carved out
+  EXPECT_LT(eval.distance({0.95, 0.95, 0.95}), 0.0);  // corner kept
+  EXPECT_EQ(eval.material({0.95, 0.95, 0.95}), 1);  // the box's inherited material
+  EXPECT_EQ(eval.material({0.5, 0.5, 0.9705}), 2);  // the carved face takes the cutter's material
+}
+
+// The march never oversteps: the ball of radius f(p) around any outside point p holds no point of
+// the solid. (The field may jump where an operator switches to a bound; it must stay a lower bound.)
+class StretchedSpace : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(StretchedSpace, StepsNeverEnterTheSolid) {
+  Scene s = sceneOf(GetParam());
+  auto prog = buildSdfProgram(s);
+  ASSERT_TRUE(prog) << prog.error().message();
+  SdfEvaluator eval(*prog);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-4, 4), unit(-1, 1);
+  int violations = 0, checked = 0;
+  for (int i = 0; i < 4000; ++i) {
+    glm::dvec3 p(u(rng), u(rng), u(rng));
+    double d = eval.distance(p);
+    if (d <= 0) continue;
+    for (int k = 0; k < 32; ++k) {
+      glm::dvec3 offset(unit(rng), unit(rng), unit(rng));
+      if (glm::length(offset) > 1 || glm::length(offset) < 1e-9) continue;
+      // Half the samples on the sphere's surface, where a too-long step lands.
+      if (k % 2) offset = glm::normalize(offset);
+      ++checked;
+      if (eval.distance(p + offset * d * 0.999) < -1e-9) ++violations;
+    }
+  }
+  EXPECT_GT(checked, 10000);
+  EXPECT_EQ(violations, 0) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Operators, StretchedSpace,
+    ::testing::Values(
+        R"([{"op": "twist", "rate": 1.5, "children": [{"shape": "box", "half_size": [0.8, 1.5, 0.3]}]}])",
+        R"([{"op": "bend", "rate": 0.8, "children": [{"shape": "box", "half_size": [1.5, 0.2, 0.4]}]}])",
+        R"([{"op": "repeat", "period": [1, 0, 1], "children": [{"shape": "sphere", "radius": 0.3, "position": [0.1, 0, 0]}]}])",
+        R"([{"op": "repeat", "period": [1, 1, 0], "count": [3, 2, 0], "children": [{"shape": "sphere", "radius": 0.7}]}])",
+        R"([{"op": "smooth_union", "radius": 0.5, "children": [{"shape": "sphere", "radius": 1}, {"shape": "box", "half_size": [0.5, 0.5, 0.5], "position": [1, 0, 0]}]}])",
+        R"([{"op": "smooth_subtract", "radius": 0.3, "children": [{"shape": "box", "half_size": [1, 1, 1]}, {"shape": "sphere", "radius": 1.2}]}])"));
+
+TEST(SdfProgram, RefusesWhatCannotBeMarchedSafely) {
+  auto twistPlane = buildSdfProgram(sceneOf(R"([{"op": "twist", "rate": 1, "children": [{"shape": "plane"}]}])"));
+  ASSERT_FALSE(twistPlane);
+  EXPECT_EQ(twistPlane.error().where, "/sdf/0");
+  auto crowded = buildSdfProgram(
+      sceneOf(R"([{"op": "repeat", "period": [1, 0, 0], "children": [{"shape": "sphere", "radius": 2}]}])"));
+  ASSERT_FALSE(crowded);
+}
+
+TEST(SdfCodegen, HoldsOnlyTheNodeTypesUsed) {
+  GeneratedMap map = generateMap(*buildSdfProgram(sceneOf(R"([{"shape": "sphere", "radius": 1}])")));
+  EXPECT_NE(map.glsl.find("sdSphere"), std::string::npos);
+  EXPECT_EQ(map.glsl.find("sdBox"), std::string::npos);
+  EXPECT_EQ(map.glsl.find("sdMandelbulb"), std::string::npos);
+}
+
+TEST(SdfCodegen, ValuesDoNotChangeTheCode) {
+  auto a = generateMap(*buildSdfProgram(sceneOf(R"([{"shape": "sphere", "radius": 1, "position": [0, 1, 0]}])")));
+  auto b = generateMap(*buildSdfProgram(sceneOf(R"([{"shape": "sphere", "radius": 2, "position": [3, 1, 0]}])")));
+  EXPECT_EQ(a.glsl, b.glsl);
+}
