@@ -20,6 +20,10 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+# GCC 12 reports a false -Wfree-nonheap-object inside std::variant<unique_ptr, ...> (GCC bug 108088).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-free-nonheap-object)
+endif()
 
 include(cmake/shaders.cmake)
 

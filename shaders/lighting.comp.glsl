@@ -23,7 +23,7 @@ vec3 surface(vec3 n, vec3 v, vec3 l, vec3 albedo, float metallic, float roughnes
 }
 
 // Direct light from every light at p; shadowed when `shadows`.
-vec3 directLight(vec3 p, vec3 origin, vec3 n, vec3 v, vec3 albedo, float metallic, float roughness, bool shadows) {
+vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo, float metallic, float roughness, bool shadows) {
   vec3 sum = vec3(0.0);
   int count = int(frame.skyGround.w);
   for (int i = 0; i < count; ++i) {
@@ -46,7 +46,7 @@ vec3 directLight(vec3 p, vec3 origin, vec3 n, vec3 v, vec3 albedo, float metalli
     if (dot(n, l) <= 0.0) continue;
     float s = 1.0;
 #ifdef SHADOWS
-    if (shadows) s = softShadow(origin, l, 0.0, dist, k, int(frame.shadow.x));
+    if (shadows) s = softShadow(origin, n, offset, l, 0.0, dist, k, int(frame.shadow.x));
 #endif
     sum += surface(n, v, l, albedo, metallic, roughness) * radiance * s;
   }
@@ -75,9 +75,10 @@ void main() {
   vec3 v = -dir;
   // Secondary rays start off the surface by a few hit epsilons, so they do not re-hit it.
   float eps = frame.march.y * frame.march.w * depth * length(ray);
-  vec3 origin = p + n * max(4.0 * eps, 1e-4);
+  float offset = max(4.0 * eps, 1e-4);
+  vec3 origin = p + n * offset;
 
-  vec3 color = directLight(p, origin, n, v, albedo, metallic, roughness, true);
+  vec3 color = directLight(p, origin, offset, n, v, albedo, metallic, roughness, true);
 
   float ao = 1.0;
 #if defined(AO_NORMAL)
@@ -100,7 +101,7 @@ void main() {
     vec4 cm = P[MATERIAL_BASE + 2 * m];
     vec4 er = P[MATERIAL_BASE + 2 * m + 1];
     // One bounce: the reflected surface lit directly without shadows, plus its sky light.
-    reflected = directLight(q, q + qn * 1e-3, qn, -r, cm.rgb, cm.a, er.w, false) +
+    reflected = directLight(q, q + qn * 1e-3, 1e-3, qn, -r, cm.rgb, cm.a, er.w, false) +
                 cm.rgb * (1.0 - cm.a) * skyColor(qn) * frame.ambientOcclusion.z + er.rgb;
   }
 #endif

@@ -37,21 +37,27 @@ vec3 sdfNormal(vec3 p, float h) {
 }
 
 // Soft shadow with Quilez's improved penumbra (2018): estimates the closest approach between
-// successive spheres, so the penumbra has no banding and no dark rim where the light nears a surface.
-// `k` sets the sharpness; the light's own size widens it (k / (1 + radius / tMax)).
-float softShadow(vec3 origin, vec3 dir, float tMin, float tMax, float k, int maxSteps) {
+// successive spheres, so the penumbra has no banding from the step pattern. `k` sets the sharpness
+// (the light's size lowers it). Distances no nearer than the shaded point's own tangent plane
+// (offset + t n.l) are the receiver itself, whose falloff n.l already gives: they do not darken, so
+// a surface never self-shadows in terraces at grazing light, nor where the light nears a surface.
+float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float tMax, float k, int maxSteps) {
   float res = 1.0;
   float t = tMin;
   float prev = 1e20;
+  float nl = dot(n, dir);
   for (int i = 0; i < maxSteps && t < tMax; ++i) {
     float d = map(origin + dir * t);
     if (d < 1e-5 * max(1.0, t)) return 0.0;
     float y = d * d / (2.0 * prev);
     float dd = sqrt(max(d * d - y * y, 0.0));
-    res = min(res, k * dd / max(t - y, 1e-6));
+    if (d < 0.9 * (offset + t * nl)) res = min(res, k * dd / max(t - y, 1e-6));
     prev = d;
     t += d;
   }
+  // The light itself: where the march ends varies from pixel to pixel with its step pattern, so the
+  // penumbra of what lies near the light is taken at the light, not at the last sample.
+  if (t >= tMax && tMax < 1e6) res = min(res, k * map(origin + dir * tMax) / tMax);
   res = clamp(res, 0.0, 1.0);
   return res * res * (3.0 - 2.0 * res);
 }

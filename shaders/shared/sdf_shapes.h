@@ -129,6 +129,15 @@ SDF_FN vec3 twistY(vec3 p, real rate) {
   return vec3(c * p.x - s * p.z, p.y, s * p.x + c * p.z);
 }
 
+// Spectral norm of the twist's Jacobian at distance rho from the axis: I + u e_y^T with u ⊥ e_y,
+// |u| = rate rho, has largest singular value (|u| + sqrt(|u|^2 + 4)) / 2.
+SDF_FN real twistLipschitz(real rate, real rho) {
+  real u = abs(rate) * rho;
+  return 0.5 * (u + sqrt(u * u + 4.0));
+}
+// Bend's rank-one term has no such structure: 1 + |u| bounds it.
+SDF_FN real bendLipschitz(real rate, real rho) { return 1.0 + abs(rate) * rho; }
+
 SDF_FN vec3 bendX(vec3 p, real rate) {
   real c = cos(rate * p.x);
   real s = sin(rate * p.x);
@@ -144,16 +153,25 @@ SDF_FN real repeatCell(real q, real P, real n) {
   return clamp(floor(q / P + halfCount + 0.5), 0.0, n - 1.0) - halfCount;
 }
 SDF_FN bool repeatHas(real id, real n) { return n <= 0.0 || abs(id) <= 0.5 * (n - 1.0) + 0.25; }
-// Lower bound on the distance from r (relative to cell id) to the instances k cells away along this
-// axis, from the child's bounding sphere (centre c along the axis, radius R). Other instances
-// differ by at least k cells on some axis, so the minimum over axes bounds them all.
-SDF_FN real repeatOthers(real r, real c, real R, real P, real n, real id, real k) {
-  real d = 1e30;
-  if (repeatHas(id - k, n)) d = min(d, abs(r - c + k * P) - R);
-  if (repeatHas(id + k, n)) d = min(d, abs(r - c - k * P) - R);
+// Distance along one axis from r (relative to cell id) to the nearest instance centre k cells away
+// (c: the child's bound centre on this axis); 1e18 when there is none.
+SDF_FN real repeatNeighbour(real r, real c, real P, real n, real id, real k) {
+  real d = 1e18;
+  if (repeatHas(id - k, n)) d = min(d, abs(r - c + k * P));
+  if (repeatHas(id + k, n)) d = min(d, abs(r - c - k * P));
   return d;
 }
-
+// Lower bound on the distance to every instance not evaluated: such an instance is at least o[i]
+// away along some axis i and at least g[j] along every other axis (g: nearest centre on that axis,
+// o: nearest unevaluated one); R is the child's bound radius.
+SDF_FN real repeatBound(vec3 o, vec3 g, real R) {
+  vec3 g2 = g * g;
+  real all = g2.x + g2.y + g2.z;
+  real d = sqrt(all - g2.x + o.x * o.x);
+  d = min(d, sqrt(all - g2.y + o.y * o.y));
+  d = min(d, sqrt(all - g2.z + o.z * o.z));
+  return d - R;
+}
 #ifdef __cplusplus
 #undef SDF_FN
 }  // namespace hybrid::sdf

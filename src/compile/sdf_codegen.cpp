@@ -104,14 +104,19 @@ struct Generator {
         return;
       }
       case NodeKind::twist: case NodeKind::bend: {
-        std::string C = P(n.slots.c);
+        // max() of two lower bounds: the warped child over the warp's Lipschitz bound where the
+        // segment to the surface can reach (axis distance rho), and the distance to the bound. Both
+        // are continuous, so soft shadows see no ring where one takes over from the other.
+        bool twist = n.kind == NodeKind::twist;
+        std::string C = P(n.slots.c), rate = P(n.slots.a) + ".x";
         out << "  float db = length(q - " << C << ".xyz) - " << C << ".w;\n";
-        out << "  if (db > " << S << ".w) return " << (material ? "vec2(db * " + S + ".x, " + S + ".z)" : "db * " + S + ".x")
-            << ";  // far outside: step to the bound\n";
-        out << "  " << type << " d = " << kid(0, std::string(n.kind == NodeKind::twist ? "twistY" : "bendX") + "(q, " + P(n.slots.a) + ".x)")
-            << ";\n";
-        out << (material ? "  return vec2(d.x * " + S + ".y * " + S + ".x, d.y);\n}\n"
-                         : "  return d * " + S + ".y * " + S + ".x;\n}\n");
+        out << "  if (db > " << C << ".w) return " << (material ? "vec2(db * " + S + ".x, " + S + ".z)" : "db * " + S + ".x")
+            << ";  // far away: the bound alone\n";
+        out << "  float rho = max(length(" << (twist ? "q.xz" : "q.xy") << "), " << S << ".w);\n";
+        out << "  float L = " << (twist ? "twistLipschitz(" : "bendLipschitz(") << rate << ", rho);\n";
+        out << "  " << type << " d = " << kid(0, std::string(twist ? "twistY" : "bendX") + "(q, " + rate + ")") << ";\n";
+        out << (material ? "  return vec2(max(d.x / L, db) * " + S + ".x, d.y);\n}\n"
+                         : "  return max(d / L, db) * " + S + ".x;\n}\n");
         return;
       }
       case NodeKind::repeat: { repeat(n, material); return; }
@@ -153,11 +158,15 @@ struct Generator {
     out << "  vec3 r = q - per * id;\n";
     bool neighbours = n.repeatMode == RepeatMode::neighbours;
     std::string k = neighbours ? "2.0" : "1.0";
-    out << "  float others = 1e30;\n";
+    out << "  vec3 o = vec3(1e18), g = abs(r - " << C << ".xyz);\n";
     for (int i = 0; i < 3; ++i)
-      if (period[i] > 0)
-        out << "  others = min(others, repeatOthers(r." << ax[i] << ", " << C << "." << ax[i] << ", " << C << ".w, per." << ax[i]
-            << ", cnt." << ax[i] << ", id." << ax[i] << ", " << k << "));\n";
+      if (period[i] > 0) {
+        std::string args = "(r." + std::string(ax[i]) + ", " + C + "." + ax[i] + ", per." + ax[i] + ", cnt." + ax[i] +
+                           ", id." + ax[i] + ", ";
+        out << "  o." << ax[i] << " = repeatNeighbour" << args << k << ");\n";
+        if (neighbours) out << "  g." << ax[i] << " = min(g." << ax[i] << ", repeatNeighbour" << args << "1.0));\n";
+      }
+    out << "  float others = repeatBound(o, g, " << C << ".w);\n";
     std::string child = fn(material ? 'm' : 'n', n.children[0]);
     if (!neighbours) {
       if (material) out << "  vec2 d = " << child << "(r);\n  d.x = min(d.x, others);\n";

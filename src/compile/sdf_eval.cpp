@@ -71,10 +71,13 @@ SdfEvaluator::DM SdfEvaluator::node(int index, glm::dvec3 p) const {
       return scaled(d);
     }
     case NodeKind::twist: case NodeKind::bend: {
+      bool twist = n.kind == NodeKind::twist;
       double db = glm::length(q - glm::dvec3(C)) - C.w;
-      if (db > S.w) return {db * S.x, S.z};
-      DM d = kid(0, n.kind == NodeKind::twist ? twistY(q, a.x) : bendX(q, a.x));
-      return {d.d * S.y * S.x, d.m};
+      if (db > C.w) return {db * S.x, S.z};
+      double rho = std::max(twist ? std::hypot(q.x, q.z) : std::hypot(q.x, q.y), S.w);
+      double L = twist ? twistLipschitz(a.x, rho) : bendLipschitz(a.x, rho);
+      DM d = kid(0, twist ? twistY(q, a.x) : bendX(q, a.x));
+      return {std::max(d.d / L, db) * S.x, d.m};
     }
     case NodeKind::repeat: {
       glm::dvec3 per(a), cnt(b), id(0);
@@ -82,9 +85,13 @@ SdfEvaluator::DM SdfEvaluator::node(int index, glm::dvec3 p) const {
         if (P[n.slots.a][i] > 0) id[i] = repeatCell(q[i], per[i], cnt[i]);
       glm::dvec3 r = q - per * id;
       double k = n.repeatMode == RepeatMode::neighbours ? 2.0 : 1.0;
-      double others = 1e30;
+      glm::dvec3 o(1e18), g = glm::abs(r - glm::dvec3(C));
       for (int i = 0; i < 3; ++i)
-        if (P[n.slots.a][i] > 0) others = std::min(others, repeatOthers(r[i], C[i], C.w, per[i], cnt[i], id[i], k));
+        if (P[n.slots.a][i] > 0) {
+          o[i] = repeatNeighbour(r[i], C[i], per[i], cnt[i], id[i], k);
+          if (n.repeatMode == RepeatMode::neighbours) g[i] = std::min(g[i], repeatNeighbour(r[i], C[i], per[i], cnt[i], id[i], 1.0));
+        }
+      double others = repeatBound(o, g, C.w);
       if (n.repeatMode == RepeatMode::own_cell) {
         DM d = kid(0, r);
         d.d = std::min(d.d, others);

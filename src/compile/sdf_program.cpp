@@ -83,13 +83,13 @@ struct Builder {
     glm::vec3 t = -(inv * n.position);
     glm::vec4* P = prog.params.data();
     for (int r = 0; r < 3; ++r) P[fn.slots.base + r] = glm::vec4(inv[0][r], inv[1][r], inv[2][r], t[r]);
-    float invLipschitz = 1, margin = 0;
+    float invLipschitz = 1, axisRadius = 0;
     if (fn.slots.a >= 0) P[fn.slots.a] = n.a;
     if (fn.slots.b >= 0) P[fn.slots.b] = n.b;
 
-    Bound local = localBound(n, fn, invLipschitz, margin);
+    Bound local = localBound(n, fn, invLipschitz, axisRadius);
     if (fn.slots.c >= 0) P[fn.slots.c] = glm::vec4(local.centre, local.radius);  // repeat: replaced below
-    P[fn.slots.base + 3] = glm::vec4(n.scale, invLipschitz, float(fn.material), margin);
+    P[fn.slots.base + 3] = glm::vec4(n.scale, invLipschitz, float(fn.material), axisRadius);
     if (local.finite()) local = {n.position + rot * (local.centre * n.scale), local.radius * n.scale};
     prog.nodes[index] = std::move(fn);
     prog.bounds[index] = local;
@@ -99,7 +99,8 @@ struct Builder {
   Bound childBound(const FlatNode& fn, size_t i) { return prog.bounds[fn.children[i]]; }
 
   // The node's bound in its local space; sets the Lipschitz factor of space-stretching operators.
-  Bound localBound(const SdfNode& n, FlatNode& fn, float& invLipschitz, float& margin) {
+  Bound localBound(const SdfNode& n, FlatNode& fn, float& invLipschitz, float& axisRadius) {
+    (void)invLipschitz;  // 1 for every kind today; the slot stays for fractal safety factors
     switch (n.kind) {
       case NodeKind::op_union: case NodeKind::smooth_union: {
         Bound b = childBound(fn, 0);
@@ -122,16 +123,12 @@ struct Builder {
           failAt(n, std::string(nodeKindName(n.kind)) + " needs a bounded child (a plane or unbounded repeat is not)");
           return {};
         }
-        // Twist (about Y) keeps the distance to the Y axis and y; bend (about Z) keeps |xy| and z.
+        // Twist (about Y) keeps the distance to the Y axis and y; bend (about Z) keeps |xy| and z. The
+        // shader divides by the warp's Lipschitz bound at max(axis distance, this radius).
         glm::vec3 centre = n.kind == NodeKind::twist ? glm::vec3(0, c.centre.y, 0) : glm::vec3(0, 0, c.centre.z);
         float axial = n.kind == NodeKind::twist ? std::hypot(c.centre.x, c.centre.z) : std::hypot(c.centre.x, c.centre.y);
+        axisRadius = axial + c.radius;
         float radius = std::hypot(axial + c.radius, c.radius);
-        margin = 0.1f * radius + 1e-3f;
-        float rho = radius + margin, k = std::fabs(n.a.x) * rho;
-        // Spectral norm of the warp's Jacobian inside the bound: twist I + u e_y^T with u ⊥ e_y has
-        // (k + sqrt(k^2 + 4)) / 2; bend's general rank-one term gives 1 + k.
-        float lipschitz = n.kind == NodeKind::twist ? 0.5f * (k + std::sqrt(k * k + 4)) : 1 + k;
-        invLipschitz = 1 / lipschitz;
         return {centre, radius};
       }
       case NodeKind::repeat: {

@@ -12,7 +12,8 @@
 namespace hybrid {
 
 // Per node, slots [base, base+4): world-from-parent transform rows (3) and
-// S = (scale, inverse Lipschitz bound, material, bound margin); then the kind's extras:
+// S = (scale, inverse Lipschitz bound, material, twist/bend: radius about the axis that holds the
+// child); then the kind's extras:
 // A (params a), B (params b), C (op-space bound: centre xyz, radius w) as nodeExtraSlots says.
 struct ParamSlots {
   int base = 0;

@@ -167,8 +167,8 @@ struct Loader {
         n.iterations = field(j, "iterations") ? integer(j["iterations"], child(p, "iterations"), 1, 64) : 8;
         break;
       case NodeKind::sierpinski:
-        n.a.x = optional(j, "scale", p, 2.0f, positive);
-        if (n.a.x <= 1) fail(child(p, "scale"), "must be greater than 1");
+        n.a.x = optional(j, "factor", p, 2.0f, positive);  // "scale" is the node's transform
+        if (n.a.x <= 1) fail(child(p, "factor"), "must be greater than 1");
         n.iterations = field(j, "iterations") ? integer(j["iterations"], child(p, "iterations"), 1, 64) : 8;
         break;
       case NodeKind::julia:
@@ -245,7 +245,7 @@ struct Loader {
         {NodeKind::torus, {"major_radius", "minor_radius"}}, {NodeKind::cylinder, {"radius", "half_height"}},
         {NodeKind::capsule, {"a", "b", "radius"}}, {NodeKind::cone, {"radius", "half_height"}},
         {NodeKind::plane, {"normal", "offset"}}, {NodeKind::ellipsoid, {"radii"}}, {NodeKind::octahedron, {"radius"}},
-        {NodeKind::mandelbulb, {"power", "iterations"}}, {NodeKind::sierpinski, {"scale", "iterations"}},
+        {NodeKind::mandelbulb, {"power", "iterations"}}, {NodeKind::sierpinski, {"factor", "iterations"}},
         {NodeKind::julia, {"c", "iterations"}}, {NodeKind::mesh, {"file"}}, {NodeKind::custom, {"glsl", "bound_radius"}},
         {NodeKind::smooth_union, {"radius"}}, {NodeKind::smooth_intersect, {"radius"}},
         {NodeKind::smooth_subtract, {"radius"}}, {NodeKind::twist, {"rate"}}, {NodeKind::bend, {"rate"}},
@@ -466,7 +466,7 @@ json nodeToJson(const Scene& scene, const SdfNode& n) {
     case NodeKind::plane: j["normal"] = toJson(a); j["offset"] = n.a.w; break;
     case NodeKind::ellipsoid: j["radii"] = toJson(a); break;
     case NodeKind::mandelbulb: j["power"] = n.a.x; j["iterations"] = n.iterations; break;
-    case NodeKind::sierpinski: j["scale"] = n.a.x; j["iterations"] = n.iterations; break;
+    case NodeKind::sierpinski: j["factor"] = n.a.x; j["iterations"] = n.iterations; break;
     case NodeKind::julia: j["c"] = {n.a.x, n.a.y, n.a.z, n.a.w}; j["iterations"] = n.iterations; break;
     case NodeKind::custom: j["glsl"] = n.source; if (n.b.w > 0) j["bound_radius"] = n.b.w; break;
     case NodeKind::mesh: j["file"] = n.file; break;

@@ -28,7 +28,7 @@ bool nodeKindFromName(std::string_view name, NodeKind* out);
 //   torus: a.x major, a.y minor   cylinder: a.x radius, a.y half_height
 //   capsule: a.xyz a, b.xyz b, b.w radius                      cone: a.x radius, a.y half_height
 //   plane: a.xyz unit normal, a.w offset                        ellipsoid: a.xyz radii
-//   octahedron: a.x radius        mandelbulb: a.x power          sierpinski: a.x scale
+//   octahedron: a.x radius        mandelbulb: a.x power          sierpinski: a.x factor
 //   julia: a = c (quaternion)     smooth_*: a.x radius           twist/bend: a.x rate (rad/m)
 //   repeat: a.xyz period (0 = not on that axis), b.xyz count (0 = unbounded)
 //   mirror: a.xyz 1 where mirrored                               elongate: a.xyz h

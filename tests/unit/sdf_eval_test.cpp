@@ -104,3 +104,17 @@ TEST(SdfCodegen, ValuesDoNotChangeTheCode) {
   auto b = generateMap(*buildSdfProgram(sceneOf(R"([{"shape": "sphere", "radius": 2, "position": [3, 1, 0]}])")));
   EXPECT_EQ(a.glsl, b.glsl);
 }
+
+// The bound on unevaluated instances must stay useful away from the array (a loose one makes the
+// march crawl and soft shadows go dark above a repeat).
+TEST(SdfEval, RepeatBoundIsTightAwayFromTheArray) {
+  for (const char* sdf :
+       {R"([{"op": "repeat", "period": [0.6, 0, 0.6], "count": [4, 0, 3], "children": [{"shape": "sphere", "radius": 0.15}]}])",
+        R"([{"op": "repeat", "period": [1, 0, 0], "children": [{"shape": "sphere", "radius": 0.7}]}])"}) {
+    auto prog = buildSdfProgram(sceneOf(sdf));
+    ASSERT_TRUE(prog);
+    SdfEvaluator eval(*prog);
+    EXPECT_GT(eval.distance({0.3, 5, 0.3}), 5 - 0.7 - 0.5) << sdf;
+    EXPECT_GT(eval.distance({-0.2, 0, 6}), 6 - 0.7 - 0.5) << sdf;
+  }
+}
