@@ -10,8 +10,23 @@
 
 namespace hybrid {
 
+// One line, printable: control bytes and non-ASCII from a broken file are escaped as \xNN.
+static std::string printable(const std::string& text) {
+  std::string out;
+  for (unsigned char c : text) {
+    if (c == '\n' || c == '\t') out += ' ';
+    else if (c < 0x20 || c >= 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02X", c);
+      out += buf;
+    } else out += char(c);
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
 int reportError(const Error& e, int code) {
-  std::fprintf(stderr, "error: %s\n", e.message().c_str());
+  std::fprintf(stderr, "error: %s\n", printable(e.message()).c_str());
   return code;
 }
 

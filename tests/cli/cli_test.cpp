@@ -1,0 +1,100 @@
+// The hybrid command on bad input: one line `error: <file>: <where>: <what>`, exit code 2, no
+// output file; and on good input, the files it promises.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+Result run(const std::string& args) {
+  std::string cmd = std::string(HYBRID_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string data(const std::string& rel) { return std::string(HYBRID_SOURCE_DIR) + "/tests/data/" + rel; }
+std::string tmp(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("hybrid-cli-" + name)).string();
+}
+
+TEST(Cli, BadSceneFilesGiveOneLineAndExitTwo) {
+  std::ifstream table(data("bad_scenes/expected.txt"));
+  std::string line;
+  int cases = 0;
+  while (std::getline(table, line)) {
+    size_t tab = line.find('\t');
+    std::string file = data("bad_scenes/" + line.substr(0, tab));
+    std::string out = tmp("bad.png");
+    std::filesystem::remove(out);
+    Result r = run("render " + file + " --size 32x32 --out " + out);
+    EXPECT_EQ(r.code, 2) << file << "\n" << r.output;
+    EXPECT_EQ(r.output, "error: " + file + ": " + line.substr(tab + 1) + "\n");
+    EXPECT_FALSE(std::filesystem::exists(out)) << "a failed render must not leave " << out;
+    ++cases;
+  }
+  EXPECT_GE(cases, 14);
+}
+
+TEST(Cli, BadArgumentsExitTwo) {
+  std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/default.json";
+  struct Case {
+    std::string args, message;
+  } cases[] = {
+      {"render", "error: render needs a SCENE file (see `hybrid --help`)\n"},
+      {"render " + scene, "error: render needs --out FILE.png (see `hybrid --help`)\n"},
+      {"render " + scene + " --out x.png --size 10by10", "error: --size: 10by10: expected WxH, e.g. 640x360\n"},
+      {"render " + scene + " --out x.png --size 0x10", "error: --size: 0x10: each side must be in [1, 8192]\n"},
+      {"render " + scene + " --out x.png --aov colour=x.pfm", "error: unknown AOV \"colour\" (depth, layer, normal, steps) (see `hybrid --help`)\n"},
+      {"render " + scene + " --out x.png --set sdf.max_steps=-1", "error: --set: sdf.max_steps: must be in [1.000000, 4096.000000]\n"},
+      {"render " + scene + " --out x.png --set nosuch=1", "error: --set: nosuch: unknown setting\n"},
+      {"render /no/such/scene.json --out x.png", "error: /no/such/scene.json: No such file or directory\n"},
+      {"render " + std::string(HYBRID_SOURCE_DIR) + " --out x.png", "error: " + std::string(HYBRID_SOURCE_DIR) + ": is a directory, not a file\n"},
+      {"bench " + scene + " --frames 0", "error: --frames must be an integer in [1, 10000] (see `hybrid --help`)\n"},
+      {"frobnicate", "error: unknown command \"frobnicate\" (see `hybrid --help`)\n"},
+  };
+  for (const Case& c : cases) {
+    Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args;
+    EXPECT_EQ(r.output, c.message) << c.args;
+  }
+}
+
+TEST(Cli, UnwritableOutputIsAFailureWithoutPartialFiles) {
+  std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/default.json";
+  Result r = run("render " + scene + " --size 16x16 --out /no/such/dir/x.png");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.output.rfind("error: /no/such/dir/x.png: cannot write: ", 0), 0u) << r.output;
+}
+
+TEST(Cli, RenderWritesPngAndAovs) {
+  std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/default.json";
+  std::string png = tmp("ok.png"), depth = tmp("depth.pfm"), normal = tmp("normal.pfm");
+  Result r = run("render " + scene + " --size 48x32 --out " + png + " --aov depth=" + depth + " --aov normal=" + normal);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_GT(std::filesystem::file_size(png), 100u);
+  // PFM: header, then W*H*channels float32 values.
+  EXPECT_EQ(std::filesystem::file_size(depth), std::string("Pf\n48 32\n-1.0\n").size() + 48 * 32 * 4);
+  EXPECT_EQ(std::filesystem::file_size(normal), std::string("PF\n48 32\n-1.0\n").size() + 48 * 32 * 12);
+}
+
+TEST(Cli, InspectDescribesAScene) {
+  Result r = run("inspect " + std::string(HYBRID_SOURCE_DIR) + "/content/scenes/csg.json --json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"sdf_nodes\": 20"), std::string::npos) << r.output;
+}
+
+}  // namespace

@@ -1,0 +1,70 @@
+// Golden images, one per feature, 128x96. Tolerance: 99% of pixels within 10/255 per channel and a
+// mean difference below 1.5/255 (lavapipe is deterministic; the slack absorbs LLVM code-generation
+// differences between CPUs). HYBRID_UPDATE_GOLDENS=1 rewrites them (tools/update_goldens.sh).
+#include <cstdlib>
+
+#include "core/image_io.h"
+#include "render/render_fixture.h"
+
+namespace hybrid::test {
+
+struct GoldenCase {
+  const char* name;
+  const char* scene;
+  std::vector<std::string> sets;
+};
+
+class Golden : public RenderTest, public ::testing::WithParamInterface<GoldenCase> {};
+
+TEST_P(Golden, MatchesGoldenImage) {
+  const GoldenCase& c = GetParam();
+  Scene scene = load(c.scene);
+  for (const std::string& kv : c.sets) {
+    size_t eq = kv.find('=');
+    ASSERT_FALSE(setSetting(scene.settings, kv.substr(0, eq), kv.substr(eq + 1)));
+  }
+  FrameOutputs out = render(scene, 128, 96);
+  std::string golden = sourcePath(std::string("tests/render/golden/") + c.name + ".png");
+  if (std::getenv("HYBRID_UPDATE_GOLDENS")) {
+    ASSERT_FALSE(writePng(golden, out.color));
+    GTEST_SKIP() << "updated " << golden;
+  }
+  auto expected = readImage(golden);
+  ASSERT_TRUE(expected) << expected.error().message();
+  ASSERT_EQ(expected->width, out.color.width);
+  ASSERT_EQ(expected->height, out.color.height);
+  size_t far = 0, pixels = size_t(out.color.width) * out.color.height;
+  double sum = 0;
+  for (size_t p = 0; p < pixels; ++p) {
+    int worst = 0;
+    for (int ch = 0; ch < 3; ++ch) {
+      int d = std::abs(int(out.color.pixels[4 * p + ch]) - int(expected->pixels[4 * p + ch]));
+      worst = std::max(worst, d);
+      sum += d;
+    }
+    if (worst > 10) ++far;
+  }
+  double mean = sum / (3.0 * pixels);
+  if (far > pixels / 100 || mean > 1.5) {
+    writePng(std::string(c.name) + ".actual.png", out.color);
+    ADD_FAILURE() << c.name << ": " << far << " pixels differ by more than 10/255, mean difference " << mean
+                  << "; wrote " << c.name << ".actual.png";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Features, Golden,
+    ::testing::Values(GoldenCase{"default_ggx", "content/scenes/default.json", {}},
+                      GoldenCase{"default_phong", "content/scenes/default.json", {"lighting.model=phong"}},
+                      GoldenCase{"default_no_shadows", "content/scenes/default.json", {"shadow.enabled=false"}},
+                      GoldenCase{"default_no_reflections", "content/scenes/default.json", {"reflection.enabled=false"}},
+                      GoldenCase{"cornell1_normal_ao", "content/scenes/cornell1.json", {}},
+                      GoldenCase{"cornell1_fast_ao", "content/scenes/cornell1.json", {"ao.mode=fast"}},
+                      GoldenCase{"cornell2_mirror", "content/scenes/cornell2.json", {}},
+                      GoldenCase{"cornell3_rough_metals", "content/scenes/cornell3.json", {}},
+                      GoldenCase{"fractals", "content/scenes/fractals.json", {}},
+                      GoldenCase{"csg", "content/scenes/csg.json", {}},
+                      GoldenCase{"domain", "content/scenes/domain.json", {}}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace hybrid::test

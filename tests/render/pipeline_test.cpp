@@ -1,0 +1,102 @@
+// The scene compiles to what it needs: value changes upload without a new shader; a structural
+// change compiles off the render thread while the old pipelines keep drawing; custom GLSL errors
+// name their node and line.
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "render/render_fixture.h"
+
+namespace hybrid::test {
+
+static const char* kSphere = R"({"sdf": [{"shape": "sphere", "radius": 1, "position": [0, 0.5, 0]}]})";
+
+static double meanDepth(const FrameOutputs& out) {
+  double sum = 0;
+  int n = 0;
+  for (float d : out.depth.pixels)
+    if (std::isfinite(d)) sum += d, ++n;
+  return n ? sum / n : 0;
+}
+
+TEST_F(RenderTest, ValueChangeNeedsNoNewPipeline) {
+  auto f = frame(64, 64);
+  ASSERT_FALSE(f->setScene(parse(kSphere)));
+  f->renderOnce();
+  double before = meanDepth(f->readback());
+  Scene moved = parse(R"({"sdf": [{"shape": "sphere", "radius": 1, "position": [0, 0.5, -1.5]}]})");
+  ASSERT_FALSE(f->requestScene(moved));
+  EXPECT_FALSE(f->compiling());  // no compile for a value change
+  f->renderOnce();
+  EXPECT_NEAR(meanDepth(f->readback()) - before, 1.5, 0.2);
+}
+
+TEST_F(RenderTest, StructuralChangeKeepsTheOldPipelineDrawing) {
+  auto f = frame(64, 64);
+  ASSERT_FALSE(f->setScene(parse(kSphere)));
+  f->renderOnce();
+  FrameOutputs sphere = f->readback();
+  Scene boxes = parse(R"({"sdf": [{"op": "union", "children": [{"shape": "box", "half_size": [0.2, 0.2, 0.2]},
+      {"shape": "torus", "major_radius": 1.5, "minor_radius": 0.1}]}]})");
+  ASSERT_FALSE(f->requestScene(boxes));
+  ASSERT_TRUE(f->compiling());
+  f->renderOnce();  // still the sphere while the new pipelines compile
+  FrameOutputs during = f->readback();
+  EXPECT_EQ(during.depth.pixels, sphere.depth.pixels);
+  auto start = std::chrono::steady_clock::now();
+  while (f->compiling()) {
+    auto error = f->poll();
+    ASSERT_FALSE(error) << error->message();
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  f->renderOnce();
+  EXPECT_NE(f->readback().depth.pixels, sphere.depth.pixels);
+}
+
+TEST_F(RenderTest, CustomFunctionRendersLikeTheBuiltIn) {
+  FrameOutputs builtin = render(parse(kSphere), 64, 64);
+  FrameOutputs custom = render(parse(R"({"sdf": [{"shape": "custom", "position": [0, 0.5, 0],
+      "glsl": "float r = 1.0;\nreturn length(p) - r;"}]})"), 64, 64);
+  ASSERT_EQ(builtin.depth.pixels.size(), custom.depth.pixels.size());
+  for (size_t i = 0; i < builtin.depth.pixels.size(); ++i)
+    if (std::isfinite(builtin.depth.pixels[i])) EXPECT_NEAR(custom.depth.pixels[i], builtin.depth.pixels[i], 1e-5);
+}
+
+TEST_F(RenderTest, CustomFunctionErrorNamesNodeAndLine) {
+  Scene scene = parse(R"({"sdf": [{"shape": "plane"}, {"op": "union", "children": [
+      {"shape": "custom", "glsl": "float r = 1.0;\nreturn length(p) - radius;"}]}]})");
+  auto f = frame(32, 32);
+  Status e = f->setScene(scene);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->where, "/sdf/1/children/0/glsl");
+  EXPECT_EQ(e->what.rfind("line 2: ", 0), 0u) << e->what;
+  EXPECT_NE(e->what.find("radius"), std::string::npos) << e->what;
+  // A failed request leaves the last good scene drawing.
+  ASSERT_FALSE(f->setScene(parse(kSphere)));
+  ASSERT_FALSE(f->requestScene(scene));
+  auto start = std::chrono::steady_clock::now();
+  std::optional<Error> error;
+  while (f->compiling() && !error) {
+    error = f->poll();
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+  }
+  ASSERT_TRUE(error);
+  EXPECT_EQ(error->where, "/sdf/1/children/0/glsl");
+  f->renderOnce();
+  EXPECT_GT(meanDepth(f->readback()), 0);
+}
+
+TEST_F(RenderTest, EveryContentSceneRendersWithoutValidationMessages) {
+  int scenes = 0;
+  for (auto& entry : std::filesystem::directory_iterator(sourcePath("content/scenes"))) {
+    if (entry.path().extension() != ".json") continue;
+    Scene scene = load("content/scenes/" + entry.path().filename().string());
+    FrameOutputs out = render(scene, 64, 48);
+    EXPECT_EQ(out.color.width, 64) << entry.path();
+    ++scenes;
+  }
+  EXPECT_GE(scenes, 7);
+}
+
+}  // namespace hybrid::test

@@ -1,0 +1,57 @@
+#pragma once
+// Render tests run on the Vulkan device (lavapipe here) with the Khronos validation layer on; any
+// validation message fails the test that caused it.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+
+#include "render/frame.h"
+#include "scene/scene_json.h"
+
+namespace hybrid::test {
+
+inline std::string sourcePath(const std::string& rel) { return std::string(HYBRID_SOURCE_DIR) + "/" + rel; }
+
+class RenderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ContextOptions options;
+    options.validation = true;
+    auto ctx = Context::create(options);
+    ASSERT_TRUE(ctx) << ctx.error().message();
+    context_.reset(*ctx);
+  }
+  static void TearDownTestSuite() { context_.reset(); }
+  void SetUp() override { messagesBefore_ = Context::validationMessages; }
+  void TearDown() override { EXPECT_EQ(Context::validationMessages - messagesBefore_, 0) << "validation messages"; }
+
+  static Scene load(const std::string& rel) {
+    auto s = loadScene(sourcePath(rel));
+    EXPECT_TRUE(s) << s.error().message();
+    return s ? *s : Scene{};
+  }
+  static Scene parse(const std::string& json) {
+    auto s = parseScene(json, "inline.json");
+    EXPECT_TRUE(s) << s.error().message();
+    return s ? *s : Scene{};
+  }
+  std::unique_ptr<Frame> frame(int w, int h) {
+    auto f = Frame::create(*context_, {uint32_t(w), uint32_t(h)});
+    EXPECT_TRUE(f);
+    return std::move(*f);
+  }
+  FrameOutputs render(const Scene& scene, int w, int h) {
+    auto f = frame(w, h);
+    Status e = f->setScene(scene);
+    EXPECT_FALSE(e) << (e ? e->message() : "");
+    if (e) return {};
+    f->renderOnce();
+    return f->readback();
+  }
+
+  static inline std::unique_ptr<Context> context_;
+  int messagesBefore_ = 0;
+};
+
+}  // namespace hybrid::test
