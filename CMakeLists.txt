@@ -17,6 +17,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)  # Debian's libimgui.a holds the GLFW and Vulkan backends
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
@@ -69,7 +70,8 @@ add_library(hybrid_gpu STATIC
   src/gpu/resources.cpp
   src/gpu/shader_compiler.cpp
   src/gpu/pipelines.cpp
-  src/gpu/timestamps.cpp)
+  src/gpu/timestamps.cpp
+  src/gpu/swapchain.cpp)
 target_link_libraries(hybrid_gpu PUBLIC hybrid_core Vulkan::Vulkan glfw
   glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits hybrid_shader_sources hybrid_static_spirv)
 
@@ -91,8 +93,10 @@ add_executable(hybrid
   src/app/cmd_inspect.cpp
   src/app/cmd_bench.cpp
   src/app/cmd_demo.cpp
-  src/app/demo_window.cpp)
-target_link_libraries(hybrid PRIVATE hybrid_render)
+  src/app/demo_window.cpp
+  src/app/demo_ui.cpp
+  src/app/fly_camera.cpp)
+target_link_libraries(hybrid PRIVATE hybrid_render PkgConfig::IMGUI)
 target_compile_definitions(hybrid PRIVATE HYBRID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 enable_testing()

@@ -1,8 +1,298 @@
-// The demo window: placeholder until the GLFW + ImGui front end lands in this file.
+// The demo window: GLFW + the engine's frame, blitted to the swapchain, with the ImGui panel on top.
+// One frame in flight: the uniform buffers are rewritten only after the previous frame finished.
+#include <vulkan/vulkan.h>  // before GLFW, so it declares glfwCreateWindowSurface
+#define GLFW_INCLUDE_VULKAN
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_vulkan.h>
+#include <imgui.h>
+
+#include <chrono>
+#include <cmath>
+
 #include "app/app.h"
+#include "app/demo_ui.h"
+#include "app/fly_camera.h"
+#include "core/file_io.h"
+#include "gpu/swapchain.h"
+#include "render/frame.h"
+#include "scene/scene_json.h"
 
 namespace hybrid {
-int runDemoWindow(const std::string& scenePath, Scene) {
-  return reportError(Error{scenePath, "", "the interactive window is not built yet; use --headless"}, kExitFailure);
+
+namespace {
+
+void checkVk(VkResult r) {
+  if (r < 0) vkFailed(__FILE__, __LINE__, "ImGui Vulkan backend", r);
 }
+
+struct UiPass {
+  VkRenderPass renderPass = VK_NULL_HANDLE;
+  std::vector<VkFramebuffer> framebuffers;
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+};
+
+VkRenderPass createUiRenderPass(Context& ctx, VkFormat format) {
+  VkAttachmentDescription color{};
+  color.format = format;
+  color.samples = VK_SAMPLE_COUNT_1_BIT;
+  color.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;  // the blitted frame is below the UI
+  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  color.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  color.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  color.initialLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  color.finalLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+  VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+  VkSubpassDescription sub{};
+  sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+  sub.colorAttachmentCount = 1;
+  sub.pColorAttachments = &ref;
+  VkSubpassDependency dep{};
+  dep.srcSubpass = VK_SUBPASS_EXTERNAL;
+  dep.srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
+  dep.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+  dep.dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+  dep.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+  VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+  ci.attachmentCount = 1;
+  ci.pAttachments = &color;
+  ci.subpassCount = 1;
+  ci.pSubpasses = &sub;
+  ci.dependencyCount = 1;
+  ci.pDependencies = &dep;
+  VkRenderPass rp;
+  VK_CHECK(vkCreateRenderPass(ctx.device, &ci, nullptr, &rp));
+  return rp;
+}
+
+void createFramebuffers(Context& ctx, UiPass& ui, const Swapchain& sc) {
+  for (VkFramebuffer f : ui.framebuffers) vkDestroyFramebuffer(ctx.device, f, nullptr);
+  ui.framebuffers.clear();
+  for (VkImageView v : sc.views) {
+    VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+    fi.renderPass = ui.renderPass;
+    fi.attachmentCount = 1;
+    fi.pAttachments = &v;
+    fi.width = sc.extent.width;
+    fi.height = sc.extent.height;
+    fi.layers = 1;
+    VkFramebuffer f;
+    VK_CHECK(vkCreateFramebuffer(ctx.device, &fi, nullptr, &f));
+    ui.framebuffers.push_back(f);
+  }
+}
+
+VkExtent2D scaled(VkExtent2D e, float s) {
+  return {std::max(1u, uint32_t(std::lround(e.width * s))), std::max(1u, uint32_t(std::lround(e.height * s)))};
+}
+
+// Blits the frame's 8-bit output onto the swapchain image (scaled, linear filter) for the UI pass.
+void blitToSwapchain(VkCommandBuffer cmd, const Image& ldr, VkImage target, VkExtent2D targetExtent) {
+  Image swapImage;
+  swapImage.image = target;
+  imageBarrier(cmd, ldr, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+  imageBarrier(cmd, swapImage, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+               VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  VkImageBlit blit{};
+  blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  blit.srcOffsets[1] = {int32_t(ldr.extent.width), int32_t(ldr.extent.height), 1};
+  blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  blit.dstOffsets[1] = {int32_t(targetExtent.width), int32_t(targetExtent.height), 1};
+  vkCmdBlitImage(cmd, ldr.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit,
+                 VK_FILTER_LINEAR);
+  imageBarrier(cmd, swapImage, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+               VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+}
+
+}  // namespace
+
+int runDemoWindow(const std::string& scenePath, Scene scene) {
+  if (!glfwInit()) return reportError(Error{"", "", "cannot open a window (glfwInit failed); try --headless"}, kExitFailure);
+  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+  GLFWwindow* window = glfwCreateWindow(1280, 720, "hybrid", nullptr, nullptr);
+  if (!window) {
+    glfwTerminate();
+    return reportError(Error{"", "", "cannot create a window; try --headless"}, kExitFailure);
+  }
+  auto ctxResult = createContext(true);
+  if (!ctxResult) return reportError(ctxResult.error(), kExitFailure);
+  Context& ctx = **ctxResult;
+  Swapchain sc;
+  VK_CHECK(glfwCreateWindowSurface(ctx.instance, window, nullptr, &sc.surface));
+  createSwapchain(ctx, sc, {1280, 720});
+
+  float renderScale = 0.5f, currentScale = renderScale;  // lavapipe: a quarter of the pixels by default
+  auto frameResult = Frame::create(ctx, scaled(sc.extent, renderScale));
+  if (!frameResult) return reportError(frameResult.error(), kExitFailure);
+  std::unique_ptr<Frame> frame = std::move(*frameResult);
+  if (Status e = frame->setScene(scene)) return reportError(*e);
+
+  UiPass ui;
+  ui.renderPass = createUiRenderPass(ctx, sc.format);
+  createFramebuffers(ctx, ui, sc);
+  ui.pool = createDescriptorPool(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}}, 16);
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui_ImplGlfw_InitForVulkan(window, true);
+  ImGui_ImplVulkan_InitInfo ii{};
+  ii.Instance = ctx.instance;
+  ii.PhysicalDevice = ctx.physical;
+  ii.Device = ctx.device;
+  ii.QueueFamily = ctx.queueFamily;
+  ii.Queue = ctx.queue;
+  ii.DescriptorPool = ui.pool;
+  ii.MinImageCount = sc.minImageCount;
+  ii.ImageCount = uint32_t(sc.images.size());
+  ii.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+  ii.CheckVkResultFn = checkVk;
+  ImGui_ImplVulkan_Init(&ii, ui.renderPass);
+  ctx.submitNow([](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
+  ImGui_ImplVulkan_DestroyFontUploadObjects();
+
+  VkCommandBuffer cmd;
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = ctx.commandPool;
+  ai.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(ctx.device, &ai, &cmd));
+  VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  fci.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+  VkFence fence;
+  VK_CHECK(vkCreateFence(ctx.device, &fci, nullptr, &fence));
+  VkSemaphoreCreateInfo sci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+  VkSemaphore acquired;
+  VK_CHECK(vkCreateSemaphore(ctx.device, &sci, nullptr, &acquired));
+  std::vector<VkSemaphore> rendered(sc.images.size());  // one per image: presentation holds it
+  for (VkSemaphore& s : rendered) VK_CHECK(vkCreateSemaphore(ctx.device, &sci, nullptr, &s));
+
+  FlyCamera camera(scene.camera);
+  DemoStats stats;
+  std::string error;
+  bool resize = false, firstFrame = true;
+  auto last = std::chrono::steady_clock::now(), changeStart = last;
+  while (!glfwWindowShouldClose(window)) {
+    glfwPollEvents();
+    auto now = std::chrono::steady_clock::now();
+    double dt = std::chrono::duration<double>(now - last).count();
+    last = now;
+    stats.frameMs = dt * 1000;
+    if (stats.compiling) stats.longestFrameDuringMs = std::max(stats.longestFrameDuringMs, stats.frameMs);
+
+    int fw, fh;
+    glfwGetFramebufferSize(window, &fw, &fh);
+    if (fw == 0 || fh == 0) {  // minimised
+      glfwWaitEvents();
+      continue;
+    }
+    VK_CHECK(vkWaitForFences(ctx.device, 1, &fence, VK_TRUE, UINT64_MAX));
+    if (!firstFrame) stats.passMs = frame->passTimes();
+    if (resize || uint32_t(fw) != sc.extent.width || uint32_t(fh) != sc.extent.height) {
+      vkDeviceWaitIdle(ctx.device);
+      createSwapchain(ctx, sc, {uint32_t(fw), uint32_t(fh)});
+      createFramebuffers(ctx, ui, sc);
+      frame->resize(scaled(sc.extent, renderScale));
+      resize = false;
+    }
+    if (currentScale != renderScale) frame->resize(scaled(sc.extent, currentScale = renderScale));
+    stats.renderSize = frame->targets().extent;
+
+    ImGui_ImplVulkan_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    ImGuiIO& io = ImGui::GetIO();
+    bool moved = camera.update(window, dt, !io.WantCaptureKeyboard, !io.WantCaptureMouse);
+    DemoActions act = drawDemoUi(scene, scenePath, stats, error, renderScale);
+    ImGui::Render();
+    if (moved) scene.camera = camera.camera();
+    if (act.reload || (!io.WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_F5))) {
+      auto loaded = loadScene(scenePath);
+      if (!loaded) error = loaded.error().message();  // the last good scene keeps drawing
+      else scene = *loaded, camera = FlyCamera(scene.camera), act.edited = true;
+    }
+    if (act.save) {
+      std::string text = sceneToJson(scene);
+      Status e = writeFileAtomic(scenePath, text.data(), text.size());
+      error = e ? e->message() : "";
+    }
+    if (act.edited) {
+      bool wasCompiling = frame->compiling();
+      if (Status e = frame->requestScene(scene)) error = e->message();
+      else error.clear();
+      if (frame->compiling() && !wasCompiling) {
+        changeStart = now;
+        stats.longestFrameDuringMs = 0;
+      }
+    }
+    if (auto e = frame->poll()) error = e->message();
+    if (stats.compiling && !frame->compiling()) {
+      stats.lastSwapMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - changeStart).count();
+      stats.lastCompileMs = frame->lastCompileMs();
+    }
+    stats.compiling = frame->compiling();
+    if (moved) frame->setCamera(camera.camera());
+
+    uint32_t index;
+    VkResult r = vkAcquireNextImageKHR(ctx.device, sc.swapchain, UINT64_MAX, acquired, VK_NULL_HANDLE, &index);
+    if (r == VK_ERROR_OUT_OF_DATE_KHR) {
+      resize = true;
+      continue;
+    }
+    VK_CHECK(r);
+    VK_CHECK(vkResetFences(ctx.device, 1, &fence));
+    VK_CHECK(vkResetCommandBuffer(cmd, 0));
+    VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
+    frame->record(cmd);
+    blitToSwapchain(cmd, frame->targets().ldr, sc.images[index], sc.extent);
+    VkRenderPassBeginInfo rpb{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    rpb.renderPass = ui.renderPass;
+    rpb.framebuffer = ui.framebuffers[index];
+    rpb.renderArea = {{0, 0}, sc.extent};
+    vkCmdBeginRenderPass(cmd, &rpb, VK_SUBPASS_CONTENTS_INLINE);
+    ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
+    vkCmdEndRenderPass(cmd);
+    VK_CHECK(vkEndCommandBuffer(cmd));
+    VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT;
+    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    si.waitSemaphoreCount = 1;
+    si.pWaitSemaphores = &acquired;
+    si.pWaitDstStageMask = &waitStage;
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &cmd;
+    si.signalSemaphoreCount = 1;
+    si.pSignalSemaphores = &rendered[index];
+    VK_CHECK(vkQueueSubmit(ctx.queue, 1, &si, fence));
+    VkPresentInfoKHR pi{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
+    pi.waitSemaphoreCount = 1;
+    pi.pWaitSemaphores = &rendered[index];
+    pi.swapchainCount = 1;
+    pi.pSwapchains = &sc.swapchain;
+    pi.pImageIndices = &index;
+    r = vkQueuePresentKHR(ctx.queue, &pi);
+    if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) resize = true;
+    else VK_CHECK(r);
+    firstFrame = false;
+  }
+
+  vkDeviceWaitIdle(ctx.device);
+  ImGui_ImplVulkan_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  frame.reset();
+  for (VkSemaphore s : rendered) vkDestroySemaphore(ctx.device, s, nullptr);
+  vkDestroySemaphore(ctx.device, acquired, nullptr);
+  vkDestroyFence(ctx.device, fence, nullptr);
+  for (VkFramebuffer f : ui.framebuffers) vkDestroyFramebuffer(ctx.device, f, nullptr);
+  vkDestroyRenderPass(ctx.device, ui.renderPass, nullptr);
+  vkDestroyDescriptorPool(ctx.device, ui.pool, nullptr);
+  destroySwapchainImages(ctx, sc);
+  vkDestroySurfaceKHR(ctx.instance, sc.surface, nullptr);
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return Context::validationMessages > 0 ? kExitFailure : kExitOk;
+}
+
 }  // namespace hybrid

@@ -164,6 +164,20 @@ void Frame::writeDescriptors() {
       .apply(ctx_, passes_.tonemapSet);
 }
 
+void Frame::resize(VkExtent2D extent) {
+  vkDeviceWaitIdle(ctx_.device);
+  destroyTargets(ctx_, targets_);
+  targets_ = createTargets(ctx_, extent);
+  if (sceneParams_.buffer) writeDescriptors();
+  setCamera(scene_.camera);
+}
+
+void Frame::setCamera(const Camera& camera) {
+  scene_.camera = camera;
+  gpu::FrameUniforms u = frameUniforms(scene_, targets_.extent);
+  std::memcpy(frameUniforms_.mapped, &u, sizeof u);
+}
+
 void Frame::record(VkCommandBuffer cmd) {
   HYBRID_CHECK(pipelines_ != nullptr, "Frame::record before a scene was set");
   timestamps_.reset(cmd);

@@ -36,6 +36,11 @@ class Frame {
   bool compiling() const { return pending_.valid(); }
   double lastCompileMs() const { return pipelines_ ? pipelines_->compileMs : 0; }
 
+  // New targets at a new size; the pipelines do not depend on it and are kept.
+  void resize(VkExtent2D extent);
+  // Camera only: the frame uniforms, no program rebuild (the demo's fly camera, every frame).
+  void setCamera(const Camera& camera);
+
   void record(VkCommandBuffer cmd);
   void renderOnce();  // record, submit, wait
   std::vector<std::pair<std::string, double>> passTimes() { return timestamps_.read(ctx_); }

@@ -1,0 +1,184 @@
+#include "app/demo_ui.h"
+
+#include <imgui.h>
+#include <vulkan/vulkan.h>
+
+#include <cstring>
+#include <functional>
+
+namespace hybrid {
+
+namespace {
+
+bool editSettings(RenderSettings& s) {
+  bool changed = false;
+  for (const SettingInfo& info : settingsTable()) {
+    std::string key = info.key, value = getSetting(s, key), kind = info.kind;
+    std::string next = value;
+    if (kind == "int") {
+      int v = std::stoi(value);
+      if (ImGui::DragInt(info.key, &v, 1, 1, 4096)) next = std::to_string(v);
+    } else if (kind == "float") {
+      float v = std::stof(value);
+      if (ImGui::DragFloat(info.key, &v, std::max(0.001f, std::abs(v) * 0.01f), 0.0f, 1e6f, "%.3f")) next = std::to_string(v);
+    } else if (kind == "bool") {
+      bool v = value == "true";
+      if (ImGui::Checkbox(info.key, &v)) next = v ? "true" : "false";
+    } else {  // "a|b|c"
+      if (ImGui::BeginCombo(info.key, value.c_str())) {
+        size_t start = 0;
+        while (start <= kind.size()) {
+          size_t bar = kind.find('|', start);
+          std::string choice = kind.substr(start, bar == std::string::npos ? std::string::npos : bar - start);
+          if (ImGui::Selectable(choice.c_str(), choice == value)) next = choice;
+          if (bar == std::string::npos) break;
+          start = bar + 1;
+        }
+        ImGui::EndCombo();
+      }
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", info.help);
+    if (next != value && !setSetting(s, key, next)) changed = true;  // out-of-range edits are refused
+  }
+  return changed;
+}
+
+bool editMaterial(Material& m) {
+  bool c = ImGui::ColorEdit3("colour", &m.color.x);
+  c |= ImGui::SliderFloat("metallic", &m.metallic, 0, 1);
+  c |= ImGui::SliderFloat("roughness", &m.roughness, 0, 1);
+  c |= ImGui::ColorEdit3("emissive", &m.emissive.x, ImGuiColorEditFlags_HDR | ImGuiColorEditFlags_Float);
+  return c;
+}
+
+// Positive parameters stay positive; the loader's rules, enforced by the widgets' ranges.
+bool editNode(Scene& scene, SdfNode& n) {
+  bool c = ImGui::DragFloat3("position", &n.position.x, 0.01f);
+  c |= ImGui::DragFloat3("rotation", &n.rotationDeg.x, 0.5f);
+  c |= ImGui::DragFloat("scale", &n.scale, 0.01f, 0.01f, 1000.0f);
+  const char* current = n.material >= 0 ? (scene.materials[n.material].name.empty() ? "(inline)" : scene.materials[n.material].name.c_str()) : "(inherit)";
+  if (ImGui::BeginCombo("material", current)) {
+    if (ImGui::Selectable("(inherit)", n.material < 0)) n.material = -1, c = true;
+    for (size_t i = 0; i < scene.materials.size(); ++i)
+      if (!scene.materials[i].name.empty() && ImGui::Selectable(scene.materials[i].name.c_str(), int(i) == n.material))
+        n.material = int(i), c = true;
+    ImGui::EndCombo();
+  }
+  switch (n.kind) {
+    case NodeKind::sphere: case NodeKind::octahedron: case NodeKind::round: c |= ImGui::DragFloat("radius", &n.a.x, 0.005f, 0.001f, 1e4f); break;
+    case NodeKind::box: case NodeKind::ellipsoid: c |= ImGui::DragFloat3("size", &n.a.x, 0.005f, 0.001f, 1e4f); break;
+    case NodeKind::round_box:
+      c |= ImGui::DragFloat3("half size", &n.a.x, 0.005f, 0.001f, 1e4f);
+      c |= ImGui::DragFloat("radius", &n.a.w, 0.002f, 0.0f, std::min({n.a.x, n.a.y, n.a.z}));
+      break;
+    case NodeKind::torus: case NodeKind::cylinder: case NodeKind::cone: c |= ImGui::DragFloat2("sizes", &n.a.x, 0.005f, 0.001f, 1e4f); break;
+    case NodeKind::capsule:
+      c |= ImGui::DragFloat3("a", &n.a.x, 0.01f);
+      c |= ImGui::DragFloat3("b", &n.b.x, 0.01f);
+      c |= ImGui::DragFloat("radius", &n.b.w, 0.005f, 0.001f, 1e4f);
+      break;
+    case NodeKind::mandelbulb: c |= ImGui::DragFloat("power", &n.a.x, 0.02f, 1.0f, 16.0f); break;
+    case NodeKind::julia: c |= ImGui::DragFloat4("c", &n.a.x, 0.002f, -2.0f, 2.0f); break;
+    case NodeKind::smooth_union: case NodeKind::smooth_intersect: case NodeKind::smooth_subtract:
+      c |= ImGui::DragFloat("blend radius", &n.a.x, 0.005f, 0.001f, 10.0f);
+      break;
+    case NodeKind::twist: case NodeKind::bend: c |= ImGui::DragFloat("rate", &n.a.x, 0.01f, -20.0f, 20.0f); break;
+    case NodeKind::onion: c |= ImGui::DragFloat("thickness", &n.a.x, 0.001f, 0.0005f, 10.0f); break;
+    default: break;
+  }
+  return c;
+}
+
+}  // namespace
+
+DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoStats& stats, const std::string& error,
+                       float& renderScale) {
+  DemoActions act;
+  ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(360, 560), ImGuiCond_FirstUseEver);
+  ImGui::Begin("hybrid");
+  ImGui::Text("%.1f ms/frame (%.1f fps), %ux%u", stats.frameMs, stats.frameMs > 0 ? 1000.0 / stats.frameMs : 0.0,
+              stats.renderSize.width, stats.renderSize.height);
+  double gpu = 0;
+  for (auto& [name, ms] : stats.passMs) {
+    ImGui::Text("  %-10s %6.2f ms", name.c_str(), ms);
+    gpu += ms;
+  }
+  ImGui::Text("  %-10s %6.2f ms", "GPU total", gpu);
+  if (stats.compiling) ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "compiling the new scene shader...");
+  else if (stats.lastSwapMs > 0)
+    ImGui::Text("last structural change: %.0f ms to draw, compile %.0f ms,\nlongest frame meanwhile %.0f ms",
+                stats.lastSwapMs, stats.lastCompileMs, stats.longestFrameDuringMs);
+  if (!error.empty()) ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "%s", error.c_str());
+  ImGui::TextWrapped("%s", scenePath.c_str());
+  act.reload = ImGui::Button("Reload (F5)");
+  ImGui::SameLine();
+  act.save = ImGui::Button("Save");
+  ImGui::SliderFloat("render scale", &renderScale, 0.25f, 1.0f, "%.2f");
+  ImGui::TextDisabled("WASD/QE move, Shift faster, right mouse looks");
+
+  if (ImGui::CollapsingHeader("Settings")) act.edited |= editSettings(scene.settings);
+  if (ImGui::CollapsingHeader("Lights")) {
+    for (size_t i = 0; i < scene.lights.size(); ++i) {
+      Light& l = scene.lights[i];
+      ImGui::PushID(int(i));
+      if (ImGui::TreeNode(l.type == Light::Type::point ? "point light" : "directional light")) {
+        if (l.type == Light::Type::point) act.edited |= ImGui::DragFloat3("position", &l.position.x, 0.01f);
+        else if (ImGui::DragFloat3("direction", &l.direction.x, 0.01f) && glm::length(l.direction) > 1e-3f)
+          l.direction = glm::normalize(l.direction), act.edited = true;
+        act.edited |= ImGui::ColorEdit3("colour", &l.color.x);
+        act.edited |= ImGui::DragFloat("intensity", &l.intensity, 0.05f, 0.0f, 1e4f);
+        act.edited |= ImGui::DragFloat("radius", &l.radius, 0.002f, 0.0f, 10.0f);
+        ImGui::TreePop();
+      }
+      ImGui::PopID();
+    }
+  }
+  if (ImGui::CollapsingHeader("Materials")) {
+    for (size_t i = 1; i < scene.materials.size(); ++i) {
+      Material& m = scene.materials[i];
+      ImGui::PushID(int(i));
+      if (ImGui::TreeNode(m.name.empty() ? "(inline)" : m.name.c_str())) {
+        act.edited |= editMaterial(m);
+        ImGui::TreePop();
+      }
+      ImGui::PopID();
+    }
+  }
+  if (ImGui::CollapsingHeader("Objects", ImGuiTreeNodeFlags_DefaultOpen)) {
+    int id = 0;
+    std::function<void(std::vector<SdfNode>&)> list = [&](std::vector<SdfNode>& nodes) {
+      for (size_t i = 0; i < nodes.size(); ++i) {
+        SdfNode& n = nodes[i];
+        ImGui::PushID(id++);
+        if (ImGui::TreeNode(std::string(nodeKindName(n.kind)).c_str())) {
+          act.edited |= editNode(scene, n);
+          if (!n.children.empty()) list(n.children);
+          if (ImGui::SmallButton("delete")) {
+            nodes.erase(nodes.begin() + i);
+            act.edited = true;
+            ImGui::TreePop();
+            ImGui::PopID();
+            return;
+          }
+          ImGui::TreePop();
+        }
+        ImGui::PopID();
+      }
+    };
+    list(scene.sdf);
+    if (ImGui::Button("add sphere")) {  // a structural change: compiles while the old shader draws
+      SdfNode s;
+      s.kind = NodeKind::sphere;
+      s.a.x = 0.4f;
+      s.position = scene.camera.position + glm::normalize(scene.camera.target - scene.camera.position) * 3.0f;
+      s.path = "/sdf/" + std::to_string(scene.sdf.size());
+      scene.sdf.push_back(s);
+      act.edited = true;
+    }
+  }
+  ImGui::End();
+  return act;
+}
+
+}  // namespace hybrid
