@@ -104,7 +104,7 @@ DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoSta
     ImGui::Text("  %-10s %6.2f ms", name.c_str(), ms);
     gpu += ms;
   }
-  ImGui::Text("  %-10s %6.2f ms", "GPU total", gpu);
+  ImGui::Text("  %-10s %6.2f ms  (%s)", "GPU total", gpu, stats.baked ? "values baked in" : "live values");
   if (stats.compiling) ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "compiling the new scene shader...");
   else if (stats.lastSwapMs > 0)
     ImGui::Text("last structural change: %.0f ms to draw, compile %.0f ms,\nlongest frame meanwhile %.0f ms",

@@ -15,6 +15,7 @@ struct DemoStats {
   std::vector<std::pair<std::string, double>> passMs;
   VkExtent2D renderSize{};
   bool compiling = false;
+  bool baked = false;              // drawing with the values compiled in
   double lastCompileMs = 0;        // worker: glslang + pipeline creation
   double lastSwapMs = 0;           // structural change requested → new pipeline drawing
   double longestFrameDuringMs = 0; // the hitch: the longest frame meanwhile

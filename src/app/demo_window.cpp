@@ -127,7 +127,7 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
   auto frameResult = Frame::create(ctx, scaled(sc.extent, renderScale));
   if (!frameResult) return reportError(frameResult.error(), kExitFailure);
   std::unique_ptr<Frame> frame = std::move(*frameResult);
-  if (Status e = frame->setScene(scene)) return reportError(*e);
+  if (Status e = frame->setScene(scene, false)) return reportError(*e);  // live: edits need no new shader
 
   UiPass ui;
   ui.renderPass = createUiRenderPass(ctx, sc.format);
@@ -170,15 +170,15 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
   FlyCamera camera(scene.camera);
   DemoStats stats;
   std::string error;
-  bool resize = false, firstFrame = true;
-  auto last = std::chrono::steady_clock::now(), changeStart = last;
+  bool resize = false, firstFrame = true, measuring = false;
+  auto last = std::chrono::steady_clock::now(), changeStart = last, lastEdit = last;
   while (!glfwWindowShouldClose(window)) {
     glfwPollEvents();
     auto now = std::chrono::steady_clock::now();
     double dt = std::chrono::duration<double>(now - last).count();
     last = now;
     stats.frameMs = dt * 1000;
-    if (stats.compiling) stats.longestFrameDuringMs = std::max(stats.longestFrameDuringMs, stats.frameMs);
+    if (measuring) stats.longestFrameDuringMs = std::max(stats.longestFrameDuringMs, stats.frameMs);
 
     int fw, fh;
     glfwGetFramebufferSize(window, &fw, &fh);
@@ -220,17 +220,23 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
       bool wasCompiling = frame->compiling();
       if (Status e = frame->requestScene(scene)) error = e->message();
       else error.clear();
-      if (frame->compiling() && !wasCompiling) {
+      lastEdit = now;
+      if (frame->compiling() && !wasCompiling) {  // a structural change: time it
         changeStart = now;
+        measuring = true;
         stats.longestFrameDuringMs = 0;
       }
     }
     if (auto e = frame->poll()) error = e->message();
-    if (stats.compiling && !frame->compiling()) {
+    if (measuring && !frame->compiling()) {
       stats.lastSwapMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - changeStart).count();
       stats.lastCompileMs = frame->lastCompileMs();
+      measuring = false;
     }
-    stats.compiling = frame->compiling();
+    // Edits settled: compile the values in as constants (several times faster on lavapipe).
+    if (now - lastEdit > std::chrono::milliseconds(500)) frame->settle();
+    stats.compiling = measuring;
+    stats.baked = frame->drawingBaked();
     if (moved) frame->setCamera(camera.camera());
 
     uint32_t index;

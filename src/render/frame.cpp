@@ -39,13 +39,10 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
 }
 
 Frame::~Frame() {
-  if (pending_.valid()) pending_.wait();
+  waitPending();
   vkDeviceWaitIdle(ctx_.device);
-  if (pending_.valid()) {
-    auto r = pending_.get();
-    if (r) destroyScenePipelines(ctx_, **r);
-  }
-  if (pipelines_) destroyScenePipelines(ctx_, *pipelines_);
+  for (auto* p : {&live_, &baked_})
+    if (*p) destroyScenePipelines(ctx_, **p);
   timestamps_.destroy(ctx_);
   destroyBuffer(ctx_, frameUniforms_);
   destroyBuffer(ctx_, sceneParams_);
@@ -78,55 +75,106 @@ Status Frame::uploadValues(const Scene& scene) {
   return std::nullopt;
 }
 
-Status Frame::setScene(const Scene& scene) {
-  if (pending_.valid()) poll();
+const ScenePipelines* Frame::active() const { return bakedFresh_ && baked_ ? baked_.get() : live_ ? live_.get() : baked_.get(); }
+
+void Frame::replace(std::unique_ptr<ScenePipelines>& slot, std::unique_ptr<ScenePipelines> pipelines) {
+  if (slot) {
+    vkDeviceWaitIdle(ctx_.device);  // the old pipelines may still be in flight
+    destroyScenePipelines(ctx_, *slot);
+  }
+  slot = std::move(pipelines);
+}
+
+void Frame::waitPending() {
+  if (!pending_) return;
+  auto stale = pending_->result.get();
+  if (stale) destroyScenePipelines(ctx_, **stale);
+  pending_.reset();
+}
+
+Status Frame::setScene(const Scene& scene, bool bake) {
+  waitPending();
   auto program = buildSdfProgram(scene);
   if (!program) return program.error();
-  auto sources = generateSceneShaders(scene, *program);
+  auto sources = generateSceneShaders(scene, *program, bake);
   if (!sources) return sources.error();
-  if (!pipelines_ || pipelines_->structureKey != sources->key()) {
+  auto& slot = bake ? baked_ : live_;
+  if (!slot || slot->structureKey != sources->key()) {
     auto built = buildScenePipelines(ctx_, scene, *sources, passes_.sceneLayouts);
     if (!built) return built.error();
-    adopt(std::move(*built));
+    lastCompileMs_ = (*built)->compileMs;
+    replace(slot, std::move(*built));
   }
+  bakedFresh_ = bake;
+  ++edit_;
+  if (!bake) liveKey_ = sources->key();
   return uploadValues(scene);
+}
+
+void Frame::startBuild(const Scene& scene, SceneShaderSources sources, bool baked) {
+  waitPending();  // one build at a time; the newest request wins
+  Context* ctx = &ctx_;
+  const SceneLayouts* layouts = &passes_.sceneLayouts;
+  std::string key = sources.key();
+  pending_ = Pending{std::async(std::launch::async,
+                                [ctx, layouts, scene, src = std::move(sources)] {
+                                  return buildScenePipelines(*ctx, scene, src, *layouts);
+                                }),
+                     scene, baked, edit_, key};
 }
 
 Status Frame::requestScene(const Scene& scene) {
   auto program = buildSdfProgram(scene);
   if (!program) return program.error();
-  auto sources = generateSceneShaders(scene, *program);
+  auto sources = generateSceneShaders(scene, *program, false);
   if (!sources) return sources.error();
-  if (pipelines_ && pipelines_->structureKey == sources->key() && !pending_.valid()) return uploadValues(scene);
-  if (pending_.valid()) pending_.wait();  // one build at a time; the newest request wins
-  if (pending_.valid()) {
-    auto stale = pending_.get();
-    if (stale) destroyScenePipelines(ctx_, **stale);
+  ++edit_;
+  bakedFresh_ = false;
+  liveKey_ = sources->key();
+  // Same structure as the live pipelines: just the values. A build still running finishes on its
+  // own and is kept only if it still fits (poll).
+  if (live_ && live_->structureKey == liveKey_) return uploadValues(scene);
+  if (pending_ && !pending_->baked && pending_->key == liveKey_) {  // already compiling this one
+    pending_->scene = scene;
+    pending_->edit = edit_;
+    return std::nullopt;
   }
-  pendingScene_ = scene;
-  Context* ctx = &ctx_;
-  const SceneLayouts* layouts = &passes_.sceneLayouts;
-  pending_ = std::async(std::launch::async, [ctx, layouts, scene, src = std::move(*sources)] {
-    return buildScenePipelines(*ctx, scene, src, *layouts);
-  });
+  startBuild(scene, std::move(*sources), false);
   return std::nullopt;
+}
+
+void Frame::settle() {
+  if (bakedFresh_ || pending_ || !live_) return;
+  auto program = buildSdfProgram(scene_);
+  if (!program) return;
+  auto sources = generateSceneShaders(scene_, *program, true);
+  if (!sources) return;
+  if (baked_ && baked_->structureKey == sources->key()) {
+    bakedFresh_ = true;
+    return;
+  }
+  startBuild(scene_, std::move(*sources), true);
 }
 
 std::optional<Error> Frame::poll() {
-  if (!pending_.valid() || pending_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return std::nullopt;
-  auto built = pending_.get();
+  if (!pending_ || pending_->result.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return std::nullopt;
+  Pending p = std::move(*pending_);
+  pending_.reset();
+  auto built = p.result.get();
   if (!built) return built.error();
-  adopt(std::move(*built));
-  if (Status e = uploadValues(pendingScene_)) return e;
-  return std::nullopt;
-}
-
-void Frame::adopt(std::unique_ptr<ScenePipelines> pipelines) {
-  if (pipelines_) {
-    vkDeviceWaitIdle(ctx_.device);  // the old pipelines may still be in flight
-    destroyScenePipelines(ctx_, *pipelines_);
+  lastCompileMs_ = (*built)->compileMs;
+  if (p.baked) {
+    replace(baked_, std::move(*built));
+    bakedFresh_ = p.edit == edit_;
+    return std::nullopt;
   }
-  pipelines_ = std::move(pipelines);
+  if ((*built)->structureKey != liveKey_) {  // the scene moved on to another structure meanwhile
+    destroyScenePipelines(ctx_, **built);
+    return std::nullopt;
+  }
+  replace(live_, std::move(*built));
+  if (Status e = uploadValues(p.edit == edit_ ? p.scene : scene_)) return e;
+  return std::nullopt;
 }
 
 void Frame::writeDescriptors() {
@@ -179,16 +227,17 @@ void Frame::setCamera(const Camera& camera) {
 }
 
 void Frame::record(VkCommandBuffer cmd) {
-  HYBRID_CHECK(pipelines_ != nullptr, "Frame::record before a scene was set");
+  const ScenePipelines* scene = active();
+  HYBRID_CHECK(scene != nullptr, "Frame::record before a scene was set");
   timestamps_.reset(cmd);
   // 1-2. Depth prepass and mesh G-buffer: not yet (no meshes); the SDF pass clears instead.
   // 3. SDF pass: sphere-trace every pixel, write G-buffer and depth.
   timestamps_.begin(cmd, "sdf");
-  recordSdfPass(cmd, targets_, *pipelines_, passes_);
+  recordSdfPass(cmd, targets_, *scene, passes_);
   timestamps_.end(cmd);
   // 4. Lighting: direct light, soft shadows, AO and reflection rays against the scene.
   timestamps_.begin(cmd, "lighting");
-  recordLightingPass(cmd, targets_, *pipelines_, passes_);
+  recordLightingPass(cmd, targets_, *scene, passes_);
   timestamps_.end(cmd);
   // 5. Reflection resolve: blur by roughness, weight by the environment BRDF.
   timestamps_.begin(cmd, "resolve");

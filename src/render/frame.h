@@ -26,15 +26,20 @@ class Frame {
   static Expected<std::unique_ptr<Frame>> create(Context& ctx, VkExtent2D extent);
   ~Frame();
 
-  // Blocking: compiles when the structure differs from what is loaded, then uploads the values.
-  Status setScene(const Scene& scene);
-  // Non-blocking: values upload at once when the structure is unchanged; otherwise a worker
-  // compiles and the current pipelines keep drawing the last good scene.
+  // Blocking: compiles when needed, then uploads the values. `bake` (one-shot renders, benches)
+  // compiles the values in as constants; otherwise the live variant reads them from a buffer.
+  Status setScene(const Scene& scene, bool bake = true);
+  // Non-blocking, for editing: values upload at once into the live variant; a structural change
+  // compiles it on a worker while the current pipelines keep drawing the last good scene.
   Status requestScene(const Scene& scene);
+  // Once edits have settled: compiles the baked variant of the current scene in the background
+  // and draws with it when ready (until the next edit).
+  void settle();
   // Swaps in finished pipelines; returns the error of a failed compile (once).
   std::optional<Error> poll();
-  bool compiling() const { return pending_.valid(); }
-  double lastCompileMs() const { return pipelines_ ? pipelines_->compileMs : 0; }
+  bool compiling() const { return pending_.has_value(); }
+  bool drawingBaked() const { return bakedFresh_; }
+  double lastCompileMs() const { return lastCompileMs_; }
 
   // New targets at a new size; the pipelines do not depend on it and are kept.
   void resize(VkExtent2D extent);
@@ -50,17 +55,30 @@ class Frame {
 
  private:
   explicit Frame(Context& ctx) : ctx_(ctx) {}
+  struct Pending {
+    std::future<Expected<std::unique_ptr<ScenePipelines>>> result;
+    Scene scene;
+    bool baked;
+    uint64_t edit;  // the edit it was started for: a baked build of an older edit is stale
+    std::string key;
+  };
   Status uploadValues(const Scene& scene);
-  void adopt(std::unique_ptr<ScenePipelines> pipelines);
+  void startBuild(const Scene& scene, SceneShaderSources sources, bool baked);
+  void waitPending();
+  void replace(std::unique_ptr<ScenePipelines>& slot, std::unique_ptr<ScenePipelines> pipelines);
   void writeDescriptors();
+  const ScenePipelines* active() const;
 
   Context& ctx_;
   Targets targets_;
   PassResources passes_;
   Buffer frameUniforms_, sceneParams_;
-  std::unique_ptr<ScenePipelines> pipelines_;
-  std::future<Expected<std::unique_ptr<ScenePipelines>>> pending_;
-  Scene pendingScene_;
+  std::unique_ptr<ScenePipelines> live_, baked_;
+  bool bakedFresh_ = false;  // baked_ holds the current values: draw with it
+  std::optional<Pending> pending_;
+  uint64_t edit_ = 0;
+  std::string liveKey_;  // the live structure the current scene needs
+  double lastCompileMs_ = 0;
   Scene scene_;
   Timestamps timestamps_;
 };

@@ -1,6 +1,7 @@
 #include "render/gpu_scene.h"
 
 #include <chrono>
+#include <cstdio>
 #include <sstream>
 
 #include "gpu/shader_compiler.h"
@@ -19,7 +20,7 @@ std::string entrySource(const char* path) {
 }
 
 // Structural settings become #defines: variants are generated code, not branches on uniforms.
-std::string preamble(const Scene& scene, const GeneratedMap& map) {
+std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgram& program, bool bake) {
   const RenderSettings& s = scene.settings;
   std::ostringstream out;
   out << "#version 460\n";
@@ -31,8 +32,21 @@ std::string preamble(const Scene& scene, const GeneratedMap& map) {
   if (scene.sky.type == Sky::Type::cubemap) out << "#define SKY_CUBEMAP\n";
   out << "#include \"shared/bindings.h\"\n"
       << "layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };\n"
-      << "layout(set = 0, binding = BINDING_SCENE, std140) uniform SceneBlock { vec4 P[" << map.paramCount << "]; };\n"
-      << "#include \"shared/sdf_shapes.h\"\n"
+      ;
+  if (bake) {
+    // The values as constants: LLVM folds identity transforms, unit scales and the like away.
+    out << "const vec4 P[" << map.paramCount << "] = vec4[](\n";
+    for (int i = 0; i < map.paramCount; ++i) {
+      glm::vec4 v = i < int(program.params.size()) ? program.params[i] : glm::vec4(0);
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s  vec4(%.9g, %.9g, %.9g, %.9g)", i ? ",\n" : "", v.x, v.y, v.z, v.w);
+      out << buf;
+    }
+    out << ");\n";
+  } else {
+    out << "layout(set = 0, binding = BINDING_SCENE, std140) uniform SceneBlock { vec4 P[" << map.paramCount << "]; };\n";
+  }
+  out << "#include \"shared/sdf_shapes.h\"\n"
       << map.glsl;
   return out.str();
 }
@@ -54,10 +68,10 @@ Error describe(const Scene& scene, const SdfProgram& program, const GeneratedMap
 
 }  // namespace
 
-Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program) {
+Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake) {
   SceneShaderSources out;
   out.map = generateMap(program);
-  std::string head = preamble(scene, out.map);
+  std::string head = preamble(scene, out.map, program, bake);
   auto frag = expandIncludes(head + entrySource("sdf.frag.glsl"));
   if (!frag) return frag.error();
   auto light = expandIncludes(head + entrySource("lighting.comp.glsl"));

@@ -21,12 +21,14 @@ struct ScenePipelines {
 };
 
 // The generated sources for a scene (no GPU work): the key decides whether pipelines can be reused.
+// Live sources read every value from the scene uniform buffer (edits need no new shader); baked
+// ones hold the values as constants, 5-6x faster on lavapipe, and change with every edit.
 struct SceneShaderSources {
   std::string sdfFragment, lighting;
   GeneratedMap map;
   std::string key() const { return sdfFragment + lighting; }
 };
-Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program);
+Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake);
 
 // The layouts every scene pipeline uses (they never change, so Frame owns them).
 struct SceneLayouts {

@@ -8,12 +8,13 @@
 
 namespace hybrid::test {
 
-class CpuGpuAgreement : public RenderTest, public ::testing::WithParamInterface<const char*> {};
+class CpuGpuAgreement : public RenderTest, public ::testing::WithParamInterface<std::tuple<const char*, bool>> {};
 
 TEST_P(CpuGpuAgreement, DepthMatchesCpuSphereTracing) {
   const int W = 160, H = 120;
-  Scene scene = load(GetParam());
-  FrameOutputs out = render(scene, W, H);
+  auto [path, bake] = GetParam();
+  Scene scene = load(path);
+  FrameOutputs out = render(scene, W, H, bake);
   ASSERT_EQ(out.depth.width, W);
   auto program = buildSdfProgram(scene);
   ASSERT_TRUE(program);
@@ -64,13 +65,16 @@ TEST_P(CpuGpuAgreement, DepthMatchesCpuSphereTracing) {
   EXPECT_LE(double(depthFailures) / compared, 0.005) << depthFailures << " depth failures; worst relative " << worstRelative;
 }
 
+// Both variants of the scene shader: values baked in as constants, and live from the uniform buffer.
 INSTANTIATE_TEST_SUITE_P(Scenes, CpuGpuAgreement,
-                         ::testing::Values("content/scenes/default.json", "content/scenes/csg.json",
-                                           "content/scenes/domain.json", "content/scenes/fractals.json",
-                                           "content/scenes/cornell1.json", "content/scenes/cornell2.json"),
+                         ::testing::Combine(::testing::Values("content/scenes/default.json", "content/scenes/csg.json",
+                                                              "content/scenes/domain.json", "content/scenes/fractals.json",
+                                                              "content/scenes/cornell1.json", "content/scenes/cornell2.json"),
+                                            ::testing::Bool()),
                          [](const auto& info) {
-                           std::string s = info.param;
-                           return s.substr(s.rfind('/') + 1, s.rfind('.') - s.rfind('/') - 1);
+                           std::string s = std::get<0>(info.param);
+                           return s.substr(s.rfind('/') + 1, s.rfind('.') - s.rfind('/') - 1) +
+                                  (std::get<1>(info.param) ? "_baked" : "_live");
                          });
 
 // The depth of a plain sphere against the analytic intersection, in double precision.

@@ -19,9 +19,19 @@ static double meanDepth(const FrameOutputs& out) {
   return n ? sum / n : 0;
 }
 
+static void waitForBuild(Frame& f) {
+  auto start = std::chrono::steady_clock::now();
+  while (f.compiling()) {
+    auto error = f.poll();
+    ASSERT_FALSE(error) << error->message();
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
 TEST_F(RenderTest, ValueChangeNeedsNoNewPipeline) {
   auto f = frame(64, 64);
-  ASSERT_FALSE(f->setScene(parse(kSphere)));
+  ASSERT_FALSE(f->setScene(parse(kSphere), false));
   f->renderOnce();
   double before = meanDepth(f->readback());
   Scene moved = parse(R"({"sdf": [{"shape": "sphere", "radius": 1, "position": [0, 0.5, -1.5]}]})");
@@ -33,7 +43,7 @@ TEST_F(RenderTest, ValueChangeNeedsNoNewPipeline) {
 
 TEST_F(RenderTest, StructuralChangeKeepsTheOldPipelineDrawing) {
   auto f = frame(64, 64);
-  ASSERT_FALSE(f->setScene(parse(kSphere)));
+  ASSERT_FALSE(f->setScene(parse(kSphere), false));
   f->renderOnce();
   FrameOutputs sphere = f->readback();
   Scene boxes = parse(R"({"sdf": [{"op": "union", "children": [{"shape": "box", "half_size": [0.2, 0.2, 0.2]},
@@ -43,13 +53,7 @@ TEST_F(RenderTest, StructuralChangeKeepsTheOldPipelineDrawing) {
   f->renderOnce();  // still the sphere while the new pipelines compile
   FrameOutputs during = f->readback();
   EXPECT_EQ(during.depth.pixels, sphere.depth.pixels);
-  auto start = std::chrono::steady_clock::now();
-  while (f->compiling()) {
-    auto error = f->poll();
-    ASSERT_FALSE(error) << error->message();
-    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  waitForBuild(*f);
   f->renderOnce();
   EXPECT_NE(f->readback().depth.pixels, sphere.depth.pixels);
 }
@@ -73,7 +77,7 @@ TEST_F(RenderTest, CustomFunctionErrorNamesNodeAndLine) {
   EXPECT_EQ(e->what.rfind("line 2: ", 0), 0u) << e->what;
   EXPECT_NE(e->what.find("radius"), std::string::npos) << e->what;
   // A failed request leaves the last good scene drawing.
-  ASSERT_FALSE(f->setScene(parse(kSphere)));
+  ASSERT_FALSE(f->setScene(parse(kSphere), false));
   ASSERT_FALSE(f->requestScene(scene));
   auto start = std::chrono::steady_clock::now();
   std::optional<Error> error;
@@ -85,6 +89,36 @@ TEST_F(RenderTest, CustomFunctionErrorNamesNodeAndLine) {
   EXPECT_EQ(error->where, "/sdf/1/children/0/glsl");
   f->renderOnce();
   EXPECT_GT(meanDepth(f->readback()), 0);
+}
+
+// Values compiled in as constants draw the same image as values read from the uniform buffer.
+TEST_F(RenderTest, BakedValuesDrawTheSameImageAsLiveValues) {
+  Scene scene = load("content/scenes/default.json");
+  auto f = frame(96, 64);
+  ASSERT_FALSE(f->setScene(scene, false));
+  f->renderOnce();
+  FrameOutputs live = f->readback();
+  // An edit, then settling: the baked variant compiles in the background and takes over.
+  scene.sdf[2].position.x += 0.25f;
+  ASSERT_FALSE(f->requestScene(scene));
+  EXPECT_FALSE(f->compiling());
+  f->settle();
+  ASSERT_TRUE(f->compiling());
+  waitForBuild(*f);
+  EXPECT_TRUE(f->drawingBaked());
+  f->renderOnce();
+  FrameOutputs baked = f->readback();
+  ASSERT_FALSE(f->setScene(scene, false));  // live again, same values
+  EXPECT_FALSE(f->drawingBaked());
+  f->renderOnce();
+  FrameOutputs liveMoved = f->readback();
+  int differ = 0;
+  for (size_t i = 0; i < baked.depth.pixels.size(); ++i) {
+    float a = baked.depth.pixels[i], b = liveMoved.depth.pixels[i];
+    if (std::isinf(a) != std::isinf(b) || (!std::isinf(a) && std::abs(a - b) > 1e-3f * a)) ++differ;
+  }
+  EXPECT_LE(differ, int(baked.depth.pixels.size() / 200)) << "constant folding changed the march";
+  EXPECT_NE(live.depth.pixels, liveMoved.depth.pixels);  // the edit did move the sphere
 }
 
 TEST_F(RenderTest, EveryContentSceneRendersWithoutValidationMessages) {

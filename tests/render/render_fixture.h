@@ -41,9 +41,9 @@ class RenderTest : public ::testing::Test {
     EXPECT_TRUE(f);
     return std::move(*f);
   }
-  FrameOutputs render(const Scene& scene, int w, int h) {
+  FrameOutputs render(const Scene& scene, int w, int h, bool bake = true) {
     auto f = frame(w, h);
-    Status e = f->setScene(scene);
+    Status e = f->setScene(scene, bake);
     EXPECT_FALSE(e) << (e ? e->message() : "");
     if (e) return {};
     f->renderOnce();
