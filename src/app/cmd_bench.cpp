@@ -1,5 +1,7 @@
 // hybrid bench SCENE [--json] [--size WxH] [--frames N] [--set KEY=VALUE ...]: median GPU ms per pass.
 #include <algorithm>
+#include <chrono>
+#include <optional>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -14,14 +16,55 @@ static double median(std::vector<double> v) {
   return v.empty() ? 0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+// A structural change while drawing, as in the demo: live pipelines draw frames back to back; a
+// sphere is added; the worker compiles while the old pipeline keeps drawing. Reports the time from
+// the request to the first frame with the new pipeline, and the frame times before and meanwhile.
+static std::optional<nlohmann::ordered_json> measureStructureChange(Frame& frame, Scene scene) {
+  using clock = std::chrono::steady_clock;
+  if (frame.setScene(scene, false)) return std::nullopt;
+  auto timedFrame = [&] {
+    auto t0 = clock::now();
+    frame.renderOnce();
+    return std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  };
+  std::vector<double> before;
+  for (int i = 0; i < 5; ++i) before.push_back(timedFrame());
+  SdfNode sphere;
+  sphere.kind = NodeKind::sphere;
+  sphere.a.x = 0.3f;
+  sphere.position = scene.camera.target;
+  scene.sdf.push_back(sphere);
+  auto start = clock::now();
+  if (frame.requestScene(scene) || !frame.compiling()) return std::nullopt;
+  double longest = 0;
+  int during = 0;
+  while (frame.compiling()) {
+    if (frame.poll()) return std::nullopt;
+    if (!frame.compiling()) break;
+    longest = std::max(longest, timedFrame());
+    ++during;
+  }
+  double first = timedFrame();  // the first frame with the new pipeline
+  double total = std::chrono::duration<double, std::milli>(clock::now() - start).count();
+  nlohmann::ordered_json h;
+  h["request_to_new_pipeline_drawn_ms"] = total;
+  h["compile_ms"] = frame.lastCompileMs();
+  h["frame_ms_before"] = median(before);
+  h["frames_drawn_meanwhile"] = during;
+  h["longest_frame_meanwhile_ms"] = longest;
+  h["first_new_frame_ms"] = first;
+  return h;
+}
+
 int cmdBench(const std::vector<std::string>& args) {
   std::string scenePath, size = "640x360";
   std::vector<std::string> sets;
-  bool json = false;
+  bool json = false, hitch = false;
   int frames = 10;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--json") json = true;
+    else if (a == "--hitch") hitch = true;
     else if (a == "--size" || a == "--frames" || a == "--set" || a == "--sweep") {
       if (i + 1 >= args.size()) return usageError(a + " needs a value");
       const std::string& v = args[++i];
@@ -78,6 +121,10 @@ int cmdBench(const std::vector<std::string>& args) {
   j["total_ms"] = median(totals);
   j["steps_per_pixel"] = steps;
   j["pipeline_compile_ms"] = (*frame)->lastCompileMs();
+  if (hitch) {
+    if (auto h = measureStructureChange(**frame, *scene)) j["structure_change"] = *h;
+    else return reportError(Error{scenePath, "", "the structural change did not compile"}, kExitFailure);
+  }
   if (json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
@@ -85,6 +132,7 @@ int cmdBench(const std::vector<std::string>& args) {
                 wh->second, frames);
     for (const std::string& name : order) std::printf("  %-10s %8.2f ms\n", name.c_str(), median(passes[name]));
     std::printf("  %-10s %8.2f ms\n  steps/pixel %.2f\n", "total", median(totals), steps);
+    if (j.contains("structure_change")) std::printf("  structural change: %s\n", j["structure_change"].dump().c_str());
   }
   return Context::validationMessages > 0 ? kExitFailure : kExitOk;
 }

@@ -71,7 +71,7 @@ static const char* kUsage =
     "  hybrid demo   [SCENE]                       interactive window; headless PNG when no display\n"
     "  hybrid render SCENE --size WxH --out FILE.png [--aov NAME=FILE.pfm ...] [--set KEY=VALUE ...]\n"
     "  hybrid inspect FILE [--json]                 what a scene file holds, or why it is invalid\n"
-    "  hybrid bench  SCENE [--json] [--size WxH] [--frames N] [--set KEY=VALUE ...]\n"
+    "  hybrid bench  SCENE [--json] [--size WxH] [--frames N] [--hitch] [--set KEY=VALUE ...]\n"
     "AOVs: depth, layer, normal, steps. Settings: hybrid inspect --settings\n";
 
 int main(int argc, char** argv) {

@@ -57,7 +57,13 @@ struct Generator {
     char self = material ? 'm' : 'n';
     auto kid = [&](size_t i, const std::string& arg) { return fn(self, n.children[i]) + "(" + arg + ")"; };
     std::string S = P(o + 3);
-    out << type << " " << fn(self, index) << "(vec3 p) {\n  vec3 q = XF(" << o << ", p);\n";
+    // The transform's class is structure (sdf_program.h); its values stay in P[].
+    std::string sc = n.xform == XformClass::general ? " * " + S + ".x" : "";
+    if (n.xform == XformClass::translate)
+      out << type << " " << fn(self, index) << "(vec3 p) {\n  vec3 q = p + vec3(" << P(o) << ".w, " << P(o + 1) << ".w, "
+          << P(o + 2) << ".w);\n";
+    else
+      out << type << " " << fn(self, index) << "(vec3 p) {\n  vec3 q = XF(" << o << ", p);\n";
 
     if (material && nodeClass(n.kind) == NodeClass::shape) {
       out << "  return vec2(n" << index << "(p), " << S << ".z);\n}\n";
@@ -100,7 +106,7 @@ struct Generator {
               break;
           }
         }
-        out << (material ? "  return vec2(d.x * " + S + ".x, d.y);\n}\n" : "  return d * " + S + ".x;\n}\n");
+        out << (material ? "  return vec2(d.x" + sc + ", d.y);\n}\n" : "  return d" + sc + ";\n}\n");
         return;
       }
       case NodeKind::twist: case NodeKind::bend: {
@@ -110,13 +116,13 @@ struct Generator {
         bool twist = n.kind == NodeKind::twist;
         std::string C = P(n.slots.c), rate = P(n.slots.a) + ".x";
         out << "  float db = length(q - " << C << ".xyz) - " << C << ".w;\n";
-        out << "  if (db > " << C << ".w) return " << (material ? "vec2(db * " + S + ".x, " + S + ".z)" : "db * " + S + ".x")
+        out << "  if (db > " << C << ".w) return " << (material ? "vec2(db" + sc + ", " + S + ".z)" : "db" + sc)
             << ";  // far away: the bound alone\n";
         out << "  float rho = max(length(" << (twist ? "q.xz" : "q.xy") << "), " << S << ".w);\n";
         out << "  float L = " << (twist ? "twistLipschitz(" : "bendLipschitz(") << rate << ", rho);\n";
         out << "  " << type << " d = " << kid(0, std::string(twist ? "twistY" : "bendX") + "(q, " + rate + ")") << ";\n";
-        out << (material ? "  return vec2(max(d.x / L, db) * " + S + ".x, d.y);\n}\n"
-                         : "  return max(d / L, db) * " + S + ".x;\n}\n");
+        out << (material ? "  return vec2(max(d.x / L, db)" + sc + ", d.y);\n}\n"
+                         : "  return max(d / L, db)" + sc + ";\n}\n");
         return;
       }
       case NodeKind::repeat: { repeat(n, material); return; }
@@ -137,13 +143,13 @@ struct Generator {
       default: {  // shapes, distance form
         if (isFractal(n.kind)) {  // iterating far from the set is wasted work: step to its bound
           float r = prog.bounds[index].radius / prog.nodes[index].source->scale;
-          out << "  float db = length(q) - " << num(r) << ";\n  if (db > " << num(0.1f * r) << ") return db * " << S << ".x;\n";
+          out << "  float db = length(q) - " << num(r) << ";\n  if (db > " << num(0.1f * r) << ") return db" << sc << ";\n";
         }
-        out << "  return " << shapeCall(n, index) << " * " << S << ".x * " << S << ".y;\n}\n";
+        out << "  return " << shapeCall(n, index) << sc << ";\n}\n";
         return;
       }
     }
-    out << (material ? "  return vec2(d.x * " + S + ".x, d.y);\n}\n" : "  return d * " + S + ".x;\n}\n");
+    out << (material ? "  return vec2(d.x" + sc + ", d.y);\n}\n" : "  return d" + sc + ";\n}\n");
   }
 
   // Repetition: the own cell (and its neighbours when the child reaches into them), plus a bound
@@ -151,6 +157,7 @@ struct Generator {
   void repeat(const FlatNode& n, bool material) {
     const glm::vec4& period = prog.params[n.slots.a];
     std::string A = P(n.slots.a), B = P(n.slots.b), C = P(n.slots.c), S = P(n.slots.base + 3);
+    std::string sc = n.xform == XformClass::general ? " * " + S + ".x" : "";
     const char* ax[] = {"x", "y", "z"};
     out << "  vec3 per = " << A << ".xyz, cnt = " << B << ".xyz;\n  vec3 id = vec3(0.0);\n";
     for (int i = 0; i < 3; ++i)
@@ -181,7 +188,7 @@ struct Generator {
       if (material) out << "    vec2 e = " << child << "(r - per * kk);\n    if (e.x < d.x) d = e;\n  }\n";
       else out << "    d = min(d, " << child << "(r - per * kk));\n  }\n";
     }
-    out << (material ? "  return vec2(d.x * " + S + ".x, d.y);\n}\n" : "  return d * " + S + ".x;\n}\n");
+    out << (material ? "  return vec2(d.x" + sc + ", d.y);\n}\n" : "  return d" + sc + ";\n}\n");
   }
 
   void generate() {

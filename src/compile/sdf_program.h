@@ -28,6 +28,11 @@ struct Bound {  // a bounding sphere in the node's parent space; radius < 0 mean
 
 enum class RepeatMode { own_cell, neighbours };
 
+// How much of its transform a node's code applies: translation only (no rotation, unit scale), a
+// rigid motion, or one with scale. Structure, like the node kinds: moving a node keeps its class;
+// the first rotation or scale of it compiles a new shader (values stay in P[] either way).
+enum class XformClass { translate, rigid, general };
+
 struct FlatNode {
   NodeKind kind;
   std::vector<int> children;
@@ -35,6 +40,7 @@ struct FlatNode {
   int material = 0;  // effective material (shapes)
   int iterations = 0;
   RepeatMode repeatMode = RepeatMode::own_cell;
+  XformClass xform = XformClass::general;
   const SdfNode* source = nullptr;  // the scene node (path, GLSL source)
 };
 
