@@ -84,7 +84,8 @@ add_library(hybrid_render STATIC
   src/render/lighting_pass.cpp
   src/render/resolve_pass.cpp
   src/render/tonemap_pass.cpp
-  src/render/readback.cpp)
+  src/render/readback.cpp
+  src/render/sky_texture.cpp)
 target_link_libraries(hybrid_render PUBLIC hybrid_gpu hybrid_compile)
 
 add_executable(hybrid

@@ -1,5 +1,8 @@
 #ifndef HYBRID_SKY_GLSL
 #define HYBRID_SKY_GLSL
+#ifdef SKY_CUBEMAP
+layout(set = 0, binding = BINDING_SKY) uniform samplerCube skyCube;
+#endif
 // Sky radiance in direction d: a zenith-horizon-ground gradient, or the cubemap.
 vec3 skyColor(vec3 d) {
 #ifdef SKY_CUBEMAP

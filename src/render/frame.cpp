@@ -46,6 +46,7 @@ Frame::~Frame() {
   timestamps_.destroy(ctx_);
   destroyBuffer(ctx_, frameUniforms_);
   destroyBuffer(ctx_, sceneParams_);
+  destroySkyTexture(ctx_, sky_);
   vkDestroyDescriptorPool(ctx_.device, passes_.pool, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolve, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.tonemap, nullptr);
@@ -55,9 +56,23 @@ Frame::~Frame() {
   destroyTargets(ctx_, targets_);
 }
 
+// Loads the cubemap when the scene names other faces than the loaded ones (I/O errors are the
+// scene's errors), before any pipeline that samples it draws.
+Status Frame::prepareSky(const Scene& scene) {
+  if (sky_.image.image && sky_.key == skyKey(scene.sky)) return std::nullopt;
+  auto sky = loadSkyTexture(ctx_, scene);
+  if (!sky) return sky.error();
+  vkDeviceWaitIdle(ctx_.device);
+  destroySkyTexture(ctx_, sky_);
+  sky_ = std::move(*sky);
+  if (sceneParams_.buffer) writeDescriptors();
+  return std::nullopt;
+}
+
 Status Frame::uploadValues(const Scene& scene) {
   auto program = buildSdfProgram(scene);
   if (!program) return program.error();
+  if (Status e = prepareSky(scene)) return e;
   size_t bytes = std::max<size_t>(1, program->params.size()) * sizeof(glm::vec4);
   if (bytes > ctx_.properties.limits.maxUniformBufferRange)
     return Error{scene.path, "/sdf", "the scene needs " + std::to_string(bytes) + " bytes of parameters; this device allows " +
@@ -96,6 +111,7 @@ Status Frame::setScene(const Scene& scene, bool bake) {
   waitPending();
   auto program = buildSdfProgram(scene);
   if (!program) return program.error();
+  if (Status e = prepareSky(scene)) return e;
   auto sources = generateSceneShaders(scene, *program, bake);
   if (!sources) return sources.error();
   auto& slot = bake ? baked_ : live_;
@@ -126,6 +142,11 @@ void Frame::startBuild(const Scene& scene, SceneShaderSources sources, bool bake
 Status Frame::requestScene(const Scene& scene) {
   auto program = buildSdfProgram(scene);
   if (!program) return program.error();
+  if (skyKey(scene.sky) != sky_.key) {  // a new cubemap: check it loads before anything compiles
+    auto sky = loadSkyTexture(ctx_, scene);
+    if (!sky) return sky.error();
+    destroySkyTexture(ctx_, *sky);
+  }
   auto sources = generateSceneShaders(scene, *program, false);
   if (!sources) return sources.error();
   ++edit_;
@@ -194,6 +215,7 @@ void Frame::writeDescriptors() {
       .sampled(BINDING_GAUX, t.aux.view, t.nearest, ro)
       .storage(BINDING_HDR, t.hdr.view)
       .storage(BINDING_REFLECTION, t.reflection.view)
+      .sampled(BINDING_SKY, sky_.image.view, sky_.sampler, ro)
       .apply(ctx_, passes_.lightingSet);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)

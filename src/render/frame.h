@@ -9,6 +9,7 @@
 #include "core/image_io.h"
 #include "gpu/timestamps.h"
 #include "render/passes.h"
+#include "render/sky_texture.h"
 #include "scene/scene.h"
 
 namespace hybrid {
@@ -63,6 +64,7 @@ class Frame {
     std::string key;
   };
   Status uploadValues(const Scene& scene);
+  Status prepareSky(const Scene& scene);
   void startBuild(const Scene& scene, SceneShaderSources sources, bool baked);
   void waitPending();
   void replace(std::unique_ptr<ScenePipelines>& slot, std::unique_ptr<ScenePipelines> pipelines);
@@ -73,6 +75,7 @@ class Frame {
   Targets targets_;
   PassResources passes_;
   Buffer frameUniforms_, sceneParams_;
+  SkyTexture sky_;
   std::unique_ptr<ScenePipelines> live_, baked_;
   bool bakedFresh_ = false;  // baked_ holds the current values: draw with it
   std::optional<Pending> pending_;

@@ -89,7 +89,8 @@ SceneLayouts createSceneLayouts(Context& ctx) {
   l.lighting = createPipelineLayout(ctx,
                                     {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_DEPTH, tex},
                                      {BINDING_GALBEDO, tex}, {BINDING_GNORMAL, tex}, {BINDING_GEMISSIVE, tex},
-                                     {BINDING_GAUX, tex}, {BINDING_HDR, img}, {BINDING_REFLECTION, img}},
+                                     {BINDING_GAUX, tex}, {BINDING_HDR, img}, {BINDING_REFLECTION, img},
+                                     {BINDING_SKY, tex}},
                                     VK_SHADER_STAGE_COMPUTE_BIT);
   return l;
 }

@@ -42,11 +42,14 @@ TEST(Cli, BadSceneFilesGiveOneLineAndExitTwo) {
     std::filesystem::remove(out);
     Result r = run("render " + file + " --size 32x32 --out " + out);
     EXPECT_EQ(r.code, 2) << file << "\n" << r.output;
-    EXPECT_EQ(r.output, "error: " + file + ": " + line.substr(tab + 1) + "\n");
+    std::string expected = line.substr(tab + 1);
+    size_t dir = expected.find("{dir}");  // the folder of the bad files, wherever the checkout is
+    if (dir != std::string::npos) expected.replace(dir, 5, data("bad_scenes"));
+    EXPECT_EQ(r.output, "error: " + file + ": " + expected + "\n");
     EXPECT_FALSE(std::filesystem::exists(out)) << "a failed render must not leave " << out;
     ++cases;
   }
-  EXPECT_GE(cases, 14);
+  EXPECT_GE(cases, 16);
 }
 
 TEST(Cli, BadArgumentsExitTwo) {

@@ -1,0 +1,105 @@
+#include "render/sky_texture.h"
+
+#include <cstring>
+
+#include "core/image_io.h"
+
+namespace hybrid {
+
+std::string skyKey(const Sky& sky) {
+  if (sky.type != Sky::Type::cubemap) return "";
+  std::string key;
+  for (const std::string& f : sky.faces) key += f + "\n";
+  return key;
+}
+
+Expected<SkyTexture> loadSkyTexture(Context& ctx, const Scene& scene) {
+  std::vector<Rgba8Image> faces(6);
+  if (scene.sky.type == Sky::Type::cubemap) {
+    for (int i = 0; i < 6; ++i) {
+      auto img = readImage(scene.sky.faces[i]);
+      std::string where = "/sky/faces/" + std::to_string(i);
+      if (!img) return Error{scene.path, where, img.error().message()};
+      if (img->width != img->height) return Error{scene.path, where, scene.sky.faces[i] + ": a cube face must be square"};
+      if (i > 0 && img->width != faces[0].width)
+        return Error{scene.path, where, scene.sky.faces[i] + ": every face must have the size of the first"};
+      faces[i] = std::move(*img);
+    }
+  } else {
+    for (auto& f : faces) f = {1, 1, {255, 255, 255, 255}};
+  }
+  uint32_t size = uint32_t(faces[0].width);
+  SkyTexture sky;
+  sky.key = skyKey(scene.sky);
+  Image& img = sky.image;
+  img.format = VK_FORMAT_R8G8B8A8_SRGB;
+  img.extent = {size, size};
+  VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  ii.flags = VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT;
+  ii.imageType = VK_IMAGE_TYPE_2D;
+  ii.format = img.format;
+  ii.extent = {size, size, 1};
+  ii.mipLevels = 1;
+  ii.arrayLayers = 6;
+  ii.samples = VK_SAMPLE_COUNT_1_BIT;
+  ii.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  VK_CHECK(vkCreateImage(ctx.device, &ii, nullptr, &img.image));
+  VkMemoryRequirements req;
+  vkGetImageMemoryRequirements(ctx.device, img.image, &req);
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = req.size;
+  ai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  VK_CHECK(vkAllocateMemory(ctx.device, &ai, nullptr, &img.memory));
+  VK_CHECK(vkBindImageMemory(ctx.device, img.image, img.memory, 0));
+  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+  vi.image = img.image;
+  vi.viewType = VK_IMAGE_VIEW_TYPE_CUBE;
+  vi.format = img.format;
+  vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 6};
+  VK_CHECK(vkCreateImageView(ctx.device, &vi, nullptr, &img.view));
+
+  size_t faceBytes = size_t(size) * size * 4;
+  Buffer staging = createBuffer(ctx, faceBytes * 6, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+  for (int i = 0; i < 6; ++i) std::memcpy(static_cast<uint8_t*>(staging.mapped) + faceBytes * i, faces[i].pixels.data(), faceBytes);
+  ctx.submitNow([&](VkCommandBuffer cmd) {
+    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    b.srcStageMask = VK_PIPELINE_STAGE_2_NONE;
+    b.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    b.dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = img.image;
+    b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 6};
+    VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    di.imageMemoryBarrierCount = 1;
+    di.pImageMemoryBarriers = &b;
+    vkCmdPipelineBarrier2(cmd, &di);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 6};
+    region.imageExtent = {size, size, 1};
+    vkCmdCopyBufferToImage(cmd, staging.buffer, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    b.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    b.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    b.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    b.dstAccessMask = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
+    b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    vkCmdPipelineBarrier2(cmd, &di);
+  });
+  destroyBuffer(ctx, staging);
+
+  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  si.magFilter = si.minFilter = VK_FILTER_LINEAR;
+  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &sky.sampler));
+  return sky;
+}
+
+void destroySkyTexture(Context& ctx, SkyTexture& sky) {
+  destroyImage(ctx, sky.image);
+  if (sky.sampler) vkDestroySampler(ctx.device, sky.sampler, nullptr);
+  sky = {};
+}
+
+}  // namespace hybrid
