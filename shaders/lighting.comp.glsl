@@ -100,9 +100,13 @@ void main() {
     int m = int(mapMaterial(q).y);
     vec4 cm = P[MATERIAL_BASE + 2 * m];
     vec4 er = P[MATERIAL_BASE + 2 * m + 1];
-    // One bounce: the reflected surface lit directly without shadows, plus its sky light.
+    // One bounce: the reflected surface lit directly without shadows, plus its sky light, diffuse
+    // and (so a metal seen in a mirror is not black) specular from the sky in its mirror direction.
+    vec3 f0 = mix(vec3(0.04), cm.rgb, cm.a);
+    vec3 rr = reflect(r, qn);
     reflected = directLight(q, q + qn * 1e-3, 1e-3, qn, -r, cm.rgb, cm.a, er.w, false) +
-                cm.rgb * (1.0 - cm.a) * skyColor(qn) * frame.ambientOcclusion.z + er.rgb;
+                cm.rgb * (1.0 - cm.a) * skyColor(qn) * frame.ambientOcclusion.z +
+                fresnelSchlick(f0, max(dot(qn, -r), 0.0)) * skyColor(rr) + er.rgb;
   }
 #endif
   imageStore(hdrOut, px, vec4(color, 1.0));

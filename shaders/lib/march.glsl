@@ -3,6 +3,8 @@
 #ifndef HYBRID_MARCH_GLSL
 #define HYBRID_MARCH_GLSL
 
+const int HIT_REFINE_STEPS = 3;
+
 struct Hit {
   bool hit;
   float t;
@@ -19,6 +21,11 @@ Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float e
     float d = map(origin + dir * t);
     h.steps = i + 1;
     if (d < max(epsPerMetre * t, epsMin)) {
+      // Refine: the stop can be up to an epsilon short of the surface (a pixel footprint, far more
+      // than depth precision needs); a few more steps, which may go back, close the gap. Forward
+      // they go at most one epsilon, so a fractal keeps the level of detail the footprint gave it.
+      float limit = t + max(epsPerMetre * t, epsMin);
+      for (int j = 0; j < HIT_REFINE_STEPS; ++j) t = min(t + map(origin + dir * t), limit);
       h.hit = true;
       h.t = t;
       return h;
@@ -57,7 +64,10 @@ float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float 
   }
   // The light itself: where the march ends varies from pixel to pixel with its step pattern, so the
   // penumbra of what lies near the light is taken at the light, not at the last sample.
-  if (t >= tMax && tMax < 1e6) res = min(res, k * map(origin + dir * tMax) / tMax);
+  if (t >= tMax && tMax < 1e6) {
+    float d = map(origin + dir * tMax);
+    if (d < 0.9 * (offset + tMax * nl)) res = min(res, k * d / tMax);
+  }
   res = clamp(res, 0.0, 1.0);
   return res * res * (3.0 - 2.0 * res);
 }

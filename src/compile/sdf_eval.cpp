@@ -151,6 +151,8 @@ TraceResult sphereTrace(const SdfEvaluator& eval, glm::dvec3 origin, glm::dvec3 
   for (r.steps = 0; r.steps < params.maxSteps && t <= params.tMax; ++r.steps) {
     double d = eval.distance(origin + dir * t);
     if (d < std::max(params.epsilonPerMetre * t, params.epsilonMin)) {
+      double limit = t + std::max(params.epsilonPerMetre * t, params.epsilonMin);  // as march.glsl
+      for (int j = 0; j < params.refineSteps; ++j) t = std::min(t + eval.distance(origin + dir * t), limit);
       r.hit = true;
       r.t = t;
       return r;

@@ -37,6 +37,7 @@ struct TraceParams {
   double tMin = 0, tMax = 500;
   double epsilonPerMetre = 1e-3;  // hit epsilon = max(epsilonPerMetre * t, epsilonMin)
   double epsilonMin = 1e-5;
+  int refineSteps = 3;  // steps taken after the hit test, as the GPU march does
 };
 TraceResult sphereTrace(const SdfEvaluator& eval, glm::dvec3 origin, glm::dvec3 dir, const TraceParams& params);
 

@@ -1,5 +1,6 @@
 #include "scene/scene_json.h"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -298,7 +299,7 @@ struct Loader {
       l.type = Light::Type::directional;
       l.direction = required(j, "direction", p, vec<3>);
       if (glm::length(l.direction) < 1e-6f) fail(child(p, "direction"), "must not be the zero vector");
-      l.direction = glm::normalize(l.direction);
+      if (std::fabs(glm::length(l.direction) - 1.0f) > 1e-6f) l.direction = glm::normalize(l.direction);  // saved ones stay as they are
       l.radius = optional(j, "radius", p, 0.02f, nonNegative);  // angular radius in radians
     } else if (type == "point") {
       l.type = Light::Type::point;
@@ -441,42 +442,56 @@ Expected<Scene> loadScene(const std::string& path) {
 }
 
 namespace {
-json toJson(glm::vec3 v) { return json::array({v.x, v.y, v.z}); }
+// The shortest decimal that reads back as the same float: 0.05, not 0.05000000074505806.
+double shortest(float v) {
+  char buf[32];
+  auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return std::strtod(std::string(buf, end).c_str(), nullptr);
+}
+json toJson(glm::vec3 v) { return json::array({shortest(v.x), shortest(v.y), shortest(v.z)}); }
+json toJson(float v) { return shortest(v); }
+// Paths are written relative to the scene file, as they are read.
+std::string relativePath(const Scene& scene, const std::string& file) {
+  if (scene.path.empty()) return file;
+  auto dir = std::filesystem::path(scene.path).parent_path();
+  auto rel = std::filesystem::path(file).lexically_relative(dir);
+  return rel.empty() ? file : rel.string();
+}
 
 json nodeToJson(const Scene& scene, const SdfNode& n) {
   json j;
   j[nodeClass(n.kind) == NodeClass::shape ? "shape" : "op"] = std::string(nodeKindName(n.kind));
   if (n.position != glm::vec3(0)) j["position"] = toJson(n.position);
   if (n.rotationDeg != glm::vec3(0)) j["rotation_deg"] = toJson(n.rotationDeg);
-  if (n.scale != 1) j["scale"] = n.scale;
+  if (n.scale != 1) j["scale"] = toJson(n.scale);
   if (n.material >= 0) {
     const Material& m = scene.materials[n.material];
     if (!m.name.empty()) j["material"] = m.name;
-    else j["material"] = {{"color", toJson(m.color)}, {"metallic", m.metallic}, {"roughness", m.roughness},
+    else j["material"] = {{"color", toJson(m.color)}, {"metallic", toJson(m.metallic)}, {"roughness", toJson(m.roughness)},
                           {"emissive", toJson(m.emissive)}};
   }
   glm::vec3 a(n.a);
   switch (n.kind) {
-    case NodeKind::sphere: case NodeKind::octahedron: j["radius"] = n.a.x; break;
+    case NodeKind::sphere: case NodeKind::octahedron: j["radius"] = toJson(n.a.x); break;
     case NodeKind::box: j["half_size"] = toJson(a); break;
-    case NodeKind::round_box: j["half_size"] = toJson(a); j["radius"] = n.a.w; break;
-    case NodeKind::torus: j["major_radius"] = n.a.x; j["minor_radius"] = n.a.y; break;
-    case NodeKind::cylinder: case NodeKind::cone: j["radius"] = n.a.x; j["half_height"] = n.a.y; break;
-    case NodeKind::capsule: j["a"] = toJson(a); j["b"] = toJson(glm::vec3(n.b)); j["radius"] = n.b.w; break;
-    case NodeKind::plane: j["normal"] = toJson(a); j["offset"] = n.a.w; break;
+    case NodeKind::round_box: j["half_size"] = toJson(a); j["radius"] = toJson(n.a.w); break;
+    case NodeKind::torus: j["major_radius"] = toJson(n.a.x); j["minor_radius"] = toJson(n.a.y); break;
+    case NodeKind::cylinder: case NodeKind::cone: j["radius"] = toJson(n.a.x); j["half_height"] = toJson(n.a.y); break;
+    case NodeKind::capsule: j["a"] = toJson(a); j["b"] = toJson(glm::vec3(n.b)); j["radius"] = toJson(n.b.w); break;
+    case NodeKind::plane: j["normal"] = toJson(a); j["offset"] = toJson(n.a.w); break;
     case NodeKind::ellipsoid: j["radii"] = toJson(a); break;
-    case NodeKind::mandelbulb: j["power"] = n.a.x; j["iterations"] = n.iterations; break;
-    case NodeKind::sierpinski: j["factor"] = n.a.x; j["iterations"] = n.iterations; break;
-    case NodeKind::julia: j["c"] = {n.a.x, n.a.y, n.a.z, n.a.w}; j["iterations"] = n.iterations; break;
-    case NodeKind::custom: j["glsl"] = n.source; if (n.b.w > 0) j["bound_radius"] = n.b.w; break;
-    case NodeKind::mesh: j["file"] = n.file; break;
+    case NodeKind::mandelbulb: j["power"] = toJson(n.a.x); j["iterations"] = n.iterations; break;
+    case NodeKind::sierpinski: j["factor"] = toJson(n.a.x); j["iterations"] = n.iterations; break;
+    case NodeKind::julia: j["c"] = {n.a.x, n.a.y, n.a.z, toJson(n.a.w)}; j["iterations"] = n.iterations; break;
+    case NodeKind::custom: j["glsl"] = n.source; if (n.b.w > 0) j["bound_radius"] = toJson(n.b.w); break;
+    case NodeKind::mesh: j["file"] = relativePath(scene, n.file); break;
     case NodeKind::smooth_union: case NodeKind::smooth_intersect: case NodeKind::smooth_subtract:
-    case NodeKind::round: j["radius"] = n.a.x; break;
-    case NodeKind::twist: case NodeKind::bend: j["rate"] = n.a.x; break;
+    case NodeKind::round: j["radius"] = toJson(n.a.x); break;
+    case NodeKind::twist: case NodeKind::bend: j["rate"] = toJson(n.a.x); break;
     case NodeKind::repeat: j["period"] = toJson(a); if (n.b != glm::vec4(0)) j["count"] = {int(n.b.x), int(n.b.y), int(n.b.z)}; break;
     case NodeKind::mirror: { std::string axes; for (int i = 0; i < 3; ++i) if (n.a[i] > 0) axes += char('x' + i); j["axes"] = axes; break; }
     case NodeKind::elongate: j["h"] = toJson(a); break;
-    case NodeKind::onion: j["thickness"] = n.a.x; break;
+    case NodeKind::onion: j["thickness"] = toJson(n.a.x); break;
     default: break;
   }
   if (!n.children.empty()) {
@@ -491,23 +506,23 @@ std::string sceneToJson(const Scene& s) {
   json j;
   const Camera& c = s.camera;
   j["camera"] = {{"position", toJson(c.position)}, {"target", toJson(c.target)}, {"up", toJson(c.up)},
-                 {"fov_y_deg", c.fovYDeg}, {"near", c.near}, {"far", c.far}};
+                 {"fov_y_deg", toJson(c.fovYDeg)}, {"near", toJson(c.near)}, {"far", toJson(c.far)}};
   j["lights"] = json::array();
   for (const Light& l : s.lights) {
-    json lj = {{"color", toJson(l.color)}, {"intensity", l.intensity}, {"radius", l.radius}};
+    json lj = {{"color", toJson(l.color)}, {"intensity", toJson(l.intensity)}, {"radius", toJson(l.radius)}};
     if (l.type == Light::Type::directional) lj["type"] = "directional", lj["direction"] = toJson(l.direction);
     else lj["type"] = "point", lj["position"] = toJson(l.position);
     j["lights"].push_back(lj);
   }
   j["sky"] = {{"type", s.sky.type == Sky::Type::gradient ? "gradient" : "cubemap"}, {"zenith", toJson(s.sky.zenith)},
-              {"horizon", toJson(s.sky.horizon)}, {"ground", toJson(s.sky.ground)}, {"intensity", s.sky.intensity}};
+              {"horizon", toJson(s.sky.horizon)}, {"ground", toJson(s.sky.ground)}, {"intensity", toJson(s.sky.intensity)}};
   if (s.sky.type == Sky::Type::cubemap)
-    for (const std::string& f : s.sky.faces) j["sky"]["faces"].push_back(f);
+    for (const std::string& f : s.sky.faces) j["sky"]["faces"].push_back(relativePath(s, f));
   j["materials"] = json::object();
   for (size_t i = 1; i < s.materials.size(); ++i) {
     const Material& m = s.materials[i];
     if (m.name.empty()) continue;
-    j["materials"][m.name] = {{"color", toJson(m.color)}, {"metallic", m.metallic}, {"roughness", m.roughness},
+    j["materials"][m.name] = {{"color", toJson(m.color)}, {"metallic", toJson(m.metallic)}, {"roughness", toJson(m.roughness)},
                               {"emissive", toJson(m.emissive)}};
   }
   j["sdf"] = json::array();

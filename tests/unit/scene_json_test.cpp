@@ -54,3 +54,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"sdf": [{"shape": "sphere", "radius": 1, "colour": [1, 0, 0]}]})", "scenes/a.json: /sdf/0/colour: unknown key"},
         BadCase{R"({"settings": {"sdf.max_steps": -3}})", "scenes/a.json: /settings/sdf.max_steps: must be in [1.000000, 4096.000000]"},
         BadCase{R"([1, 2])", "scenes/a.json: /: must be an object"}));
+
+TEST(SceneJson, SaveThenLoadKeepsTheScene) {
+  for (const char* name : {"default", "csg", "domain", "fractals", "cornell3"}) {
+    std::string path = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/" + name + ".json";
+    auto a = loadScene(path);
+    ASSERT_TRUE(a) << a.error().message();
+    auto b = parseScene(sceneToJson(*a), path);
+    ASSERT_TRUE(b) << b.error().message();
+    EXPECT_EQ(sceneToJson(*b), sceneToJson(*a)) << name;
+    EXPECT_EQ(b->sdf.size(), a->sdf.size());
+    EXPECT_EQ(b->materials.size(), a->materials.size());
+  }
+}

@@ -1,0 +1,74 @@
+// Lighting behaviour a user sees: penumbrae without terraces, a light near a surface without dark
+// rims, metals tinting their reflections.
+#include "render/render_fixture.h"
+
+namespace hybrid::test {
+
+static float luminance(const Rgba8Image& img, int x, int y) {
+  const uint8_t* p = &img.pixels[(size_t(y) * img.width + x) * 4];
+  return 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2];
+}
+
+// Looking straight down on a floor with a box's shadow edge: across the penumbra the brightness
+// only rises (within 1/255 of noise) — no bands from the march's step pattern.
+TEST_F(RenderTest, PenumbraIsMonotonic) {
+  Scene scene = parse(R"({
+    "camera": {"position": [0, 6, 0.001], "target": [0, 0, 0], "up": [0, 0, -1], "fov_y_deg": 40},
+    "lights": [{"type": "directional", "direction": [1, -1, 0], "intensity": 3, "radius": 0.08}],
+    "sky": {"zenith": [0, 0, 0], "horizon": [0, 0, 0], "ground": [0, 0, 0]},
+    "sdf": [{"shape": "plane"}, {"shape": "box", "half_size": [0.5, 1.5, 3], "position": [-2.5, 1.5, 0]}],
+    "settings": {"ao.mode": "off", "reflection.enabled": false, "lighting.ambient": 0}})");
+  const int W = 160, H = 160;
+  FrameOutputs out = render(scene, W, H);
+  for (int y : {40, 80, 120}) {
+    float previous = -1, darkest = 1e9f, brightest = -1;
+    for (int x = W / 2 - 20; x < W - 4; ++x) {  // from inside the shadow out into the light
+      float l = luminance(out.color, x, y);
+      EXPECT_GE(l, previous - 1.0f) << "brightness falls at x=" << x << " y=" << y;
+      previous = std::max(previous, l);
+      darkest = std::min(darkest, l), brightest = std::max(brightest, l);
+    }
+    EXPECT_LT(darkest, 0.2f * brightest) << "the row must cross the shadow edge";
+  }
+}
+
+// A point light a few centimetres above a floor: the floor's brightness falls off monotonically
+// with distance from the light (the classic estimate darkens a ring round it).
+TEST_F(RenderTest, LightNearASurfaceHasNoDarkRim) {
+  Scene scene = parse(R"({
+    "camera": {"position": [0, 4, 0.001], "target": [0, 0, 0], "up": [0, 0, -1], "fov_y_deg": 50},
+    "lights": [{"type": "point", "position": [0, 0.05, 0], "intensity": 4, "radius": 0.02}],
+    "sky": {"zenith": [0, 0, 0], "horizon": [0, 0, 0], "ground": [0, 0, 0]},
+    "sdf": [{"shape": "plane", "material": {"roughness": 1}}],
+    "settings": {"ao.mode": "off", "reflection.enabled": false, "lighting.ambient": 0}})");
+  const int W = 128, H = 128;  // (a rough floor: a glossy one's Fresnel rise at grazing views is real)
+  FrameOutputs out = render(scene, W, H);
+  float previous = 1e9f;
+  for (int x = W / 2 + 2; x < W - 16; ++x) {
+    float l = luminance(out.color, x, H / 2);
+    EXPECT_LE(l, previous + 1.0f) << "brightness rises again at x=" << x;
+    if (getenv("PRINT")) printf("%d:%.0f ", x, l);
+    previous = std::min(previous, l);
+  }
+  EXPECT_GT(luminance(out.color, W / 2 + 4, H / 2), 60.0f);
+}
+
+// A gold mirror reflects a white sky as gold; a white dielectric reflects it untinted.
+TEST_F(RenderTest, MetalsTintTheirReflections) {
+  auto centreColour = [&](const char* material) {
+    Scene scene = parse(std::string(R"({
+      "camera": {"position": [0, 0, 4], "target": [0, 0, 0], "fov_y_deg": 20},
+      "lights": [],
+      "sky": {"zenith": [1, 1, 1], "horizon": [1, 1, 1], "ground": [1, 1, 1]},
+      "sdf": [{"shape": "sphere", "radius": 1, "material": )") + material + "}]}");
+    FrameOutputs out = render(scene, 32, 32);
+    const uint8_t* p = &out.color.pixels[(16 * 32 + 16) * 4];
+    return glm::vec3(p[0], p[1], p[2]);
+  };
+  glm::vec3 gold = centreColour(R"({"color": [1, 0.7, 0.2], "metallic": 1, "roughness": 0})");
+  glm::vec3 white = centreColour(R"({"color": [0.9, 0.9, 0.9], "metallic": 0, "roughness": 0})");
+  EXPECT_GT(gold.r, gold.b + 60) << "gold reflection is tinted";
+  EXPECT_NEAR(white.r, white.b, 3) << "dielectric reflection is not";
+}
+
+}  // namespace hybrid::test
