@@ -95,7 +95,7 @@ DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoSta
                        float& renderScale) {
   DemoActions act;
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(360, 560), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(420, 560), ImGuiCond_FirstUseEver);
   ImGui::Begin("hybrid");
   ImGui::Text("%.1f ms/frame (%.1f fps), %ux%u", stats.frameMs, stats.frameMs > 0 ? 1000.0 / stats.frameMs : 0.0,
               stats.renderSize.width, stats.renderSize.height);
