@@ -26,6 +26,15 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-free-nonheap-object)
 endif()
 
+# -DHYBRID_SANITIZE=ON: AddressSanitizer + UndefinedBehaviorSanitizer (CI's second build). vptr
+# checks are off: Debian's glslang is built without RTTI.
+option(HYBRID_SANITIZE "Build with ASan and UBSan" OFF)
+if(HYBRID_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+  add_compile_definitions(HYBRID_SANITIZE=1)
+endif()
+
 include(cmake/shaders.cmake)
 
 # Static shaders: compiled to SPIR-V at build time and linked in as arrays.

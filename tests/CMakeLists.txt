@@ -1,4 +1,5 @@
 # Unit tests (no GPU) and render tests (lavapipe with the validation layer on).
+# (Sanitizer builds: tools/test.sh sets LSAN_OPTIONS with tools/lsan.supp for the whole run.)
 add_executable(unit_tests
   unit/settings_test.cpp
   unit/scene_json_test.cpp

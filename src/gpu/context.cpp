@@ -1,6 +1,7 @@
 #include "gpu/context.h"
 
 #include <GLFW/glfw3.h>
+#include <dlfcn.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -56,7 +57,19 @@ static bool hasLayer(const char* name) {
   return false;
 }
 
+#ifdef HYBRID_SANITIZE
+// The loader unloads the driver and layer at vkDestroyInstance, which leaves LeakSanitizer's
+// reports of their leaks without module names; pinned, they can be suppressed by name
+// (tools/lsan.supp) while leaks of ours still fail.
+static void pinVulkanModules() {
+  for (const char* lib : {"libvulkan_lvp.so", "libVkLayer_khronos_validation.so"}) dlopen(lib, RTLD_NOW | RTLD_NODELETE);
+}
+#endif
+
 Expected<Context*> Context::create(const ContextOptions& options) {
+#ifdef HYBRID_SANITIZE
+  pinVulkanModules();
+#endif
   auto ctx = new Context();
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.pApplicationName = "hybrid";
