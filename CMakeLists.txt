@@ -74,6 +74,11 @@ add_library(hybrid_compile STATIC
   src/compile/sdf_eval.cpp)
 target_link_libraries(hybrid_compile PUBLIC hybrid_scene)
 
+add_library(hybrid_assets STATIC
+  src/assets/gltf_import.cpp
+  src/assets/mesh_processing.cpp)
+target_link_libraries(hybrid_assets PUBLIC hybrid_core nlohmann_json::nlohmann_json)
+
 add_library(hybrid_gpu STATIC
   src/gpu/context.cpp
   src/gpu/resources.cpp
@@ -106,7 +111,7 @@ add_executable(hybrid
   src/app/demo_window.cpp
   src/app/demo_ui.cpp
   src/app/fly_camera.cpp)
-target_link_libraries(hybrid PRIVATE hybrid_render PkgConfig::IMGUI)
+target_link_libraries(hybrid PRIVATE hybrid_render hybrid_assets PkgConfig::IMGUI)
 target_compile_definitions(hybrid PRIVATE HYBRID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 enable_testing()

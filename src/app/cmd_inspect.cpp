@@ -5,11 +5,56 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
+#include <cctype>
+
 #include "app/app.h"
+#include "assets/gltf_import.h"
 #include "compile/sdf_codegen.h"
 #include "scene/scene_json.h"
 
 namespace hybrid {
+
+static int inspectGltf(const std::string& path, bool json) {
+  auto start = std::chrono::steady_clock::now();
+  auto model = importGltf(path);
+  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (!model) return reportError(model.error());
+  nlohmann::ordered_json j;
+  j["file"] = path;
+  j["nodes"] = model->nodes;
+  j["materials"] = model->materials.size();
+  j["textures"] = model->textures.size();
+  j["images"] = model->images.size();
+  j["meshes"] = nlohmann::ordered_json::array();
+  size_t triangles = 0;
+  for (const ModelMesh& m : model->meshes) {
+    nlohmann::ordered_json mj;
+    mj["name"] = m.name;
+    mj["primitives"] = nlohmann::ordered_json::array();
+    for (const Primitive& p : m.primitives) {
+      mj["primitives"].push_back({{"mode", p.mode}, {"vertices", p.fileVertices}, {"indices", p.fileIndices}, {"material", p.material}});
+      triangles += p.indices.size() / 3;
+    }
+    j["meshes"].push_back(mj);
+  }
+  j["instances"] = model->instances.size();
+  j["cameras"] = model->cameras.size();
+  j["triangles"] = triangles;
+  j["bounds"] = {{"min", {model->boundsMin.x, model->boundsMin.y, model->boundsMin.z}},
+                 {"max", {model->boundsMax.x, model->boundsMax.y, model->boundsMax.z}}};
+  j["warnings"] = model->warnings;
+  j["import_ms"] = ms;
+  if (json) {
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("%s: glTF with %d nodes, %zu meshes, %zu triangles, %zu materials, %zu textures (imported in %.1f ms)\n",
+                path.c_str(), model->nodes, model->meshes.size(), triangles, model->materials.size(),
+                model->textures.size(), ms);
+    for (const std::string& w : model->warnings) std::printf("  warning: %s\n", w.c_str());
+  }
+  return kExitOk;
+}
 
 int cmdInspect(const std::vector<std::string>& args) {
   bool json = false;
@@ -25,8 +70,9 @@ int cmdInspect(const std::vector<std::string>& args) {
   }
   if (path.empty()) return usageError("inspect needs a FILE");
   std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".gltf" || ext == ".glb" || ext == ".vdb")
-    return reportError(Error{path, "", "inspecting " + ext + " files needs the glTF/VDB importers, not built yet"});
+  for (char& c : ext) c = char(std::tolower(c));
+  if (ext == ".gltf" || ext == ".glb") return inspectGltf(path, json);
+  if (ext == ".vdb") return reportError(Error{path, "", "inspecting .vdb files needs the VDB importer, not built yet"});
 
   auto scene = loadScene(path);
   if (!scene) return reportError(scene.error());

@@ -101,3 +101,18 @@ TEST(Cli, InspectDescribesAScene) {
 }
 
 }  // namespace
+
+namespace {
+TEST(Cli, InspectGltfJson) {
+  std::string assets = std::string(HYBRID_SOURCE_DIR) + "/../shared/assets/gltf/";
+  if (!std::filesystem::exists(assets)) GTEST_SKIP() << "no ../shared/assets";
+  Result r = run("inspect " + assets + "khronos-sample-models/Box/glTF-Embedded/Box.gltf --json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* key : {"\"nodes\": 2", "\"materials\": 1", "\"textures\": 0", "\"mode\": \"triangles\"",
+                          "\"vertices\": 24", "\"indices\": 36", "\"material\": 0", "\"bounds\""})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
+  Result bad = run("inspect " + assets + "assimp-glTF2/RecursiveNodes/RecursiveNodes.gltf");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.output, "error: " + assets + "assimp-glTF2/RecursiveNodes/RecursiveNodes.gltf: /nodes/0: is part of a cycle in the node hierarchy\n");
+}
+}  // namespace
