@@ -51,6 +51,18 @@ bool loadImage(tinygltf::Image* image, const int index, std::string* err, std::s
   return true;
 }
 
+// External buffers and images: our reader, which refuses directories and unreadable files with a
+// message instead of tinygltf's size -1 allocation.
+bool readExternal(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+  auto bytes = readBinaryFile(path);
+  if (!bytes) {
+    *err += bytes.error().message();
+    return false;
+  }
+  *out = std::move(*bytes);
+  return true;
+}
+
 size_t componentSize(int type) {
   switch (type) {
     case TINYGLTF_COMPONENT_TYPE_BYTE: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
@@ -628,6 +640,7 @@ Expected<Model> importGltfFromMemory(const uint8_t* data, size_t size, const std
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(loadImage, nullptr);
   loader.SetStoreOriginalJSONForExtrasAndExtensions(false);
+  loader.SetFsCallbacks({tinygltf::FileExists, tinygltf::ExpandFilePath, readExternal, tinygltf::WriteWholeFile, nullptr});
   tinygltf::Model g;
   std::string err, warn;
   bool ok = false;
