@@ -41,7 +41,11 @@ include(cmake/shaders.cmake)
 hybrid_static_shaders(hybrid_static_spirv
   shaders/fullscreen.vert.glsl
   shaders/resolve.comp.glsl
-  shaders/tonemap.comp.glsl)
+  shaders/tonemap.comp.glsl
+  shaders/mesh_depth.vert.glsl
+  shaders/mesh_depth.frag.glsl
+  shaders/mesh_gbuffer.vert.glsl
+  shaders/mesh_gbuffer.frag.glsl)
 # Scene shaders: their sources are embedded and compiled at run time with the generated map().
 hybrid_embed_sources(hybrid_shader_sources
   shaders/shared/bindings.h
@@ -99,8 +103,10 @@ add_library(hybrid_render STATIC
   src/render/resolve_pass.cpp
   src/render/tonemap_pass.cpp
   src/render/readback.cpp
-  src/render/sky_texture.cpp)
-target_link_libraries(hybrid_render PUBLIC hybrid_gpu hybrid_compile)
+  src/render/sky_texture.cpp
+  src/render/gpu_meshes.cpp
+  src/render/mesh_passes.cpp)
+target_link_libraries(hybrid_render PUBLIC hybrid_gpu hybrid_compile hybrid_assets)
 
 add_executable(hybrid
   src/app/main.cpp

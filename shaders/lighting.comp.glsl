@@ -80,11 +80,12 @@ void main() {
 
   vec3 color = directLight(p, origin, offset, n, v, albedo, metallic, roughness, true);
 
-  float ao = 1.0;
+  bool mesh = aux.x == LAYER_MESH;
+  float ao = mesh ? emissiveAO.a : 1.0;  // a mesh's occlusion texture
 #if defined(AO_NORMAL)
-  ao = normalAO(p, n, int(frame.ambientOcclusion.x), frame.ambientOcclusion.y);
+  ao *= normalAO(p, n, int(frame.ambientOcclusion.x), frame.ambientOcclusion.y);
 #elif defined(AO_FAST)
-  ao = emissiveAO.a;
+  if (!mesh) ao = emissiveAO.a;  // from the primary march's step count
 #endif
   // Diffuse sky light, occluded; the specular part comes from the reflection (resolve pass).
   color += albedo * (1.0 - metallic) * skyColor(n) * frame.ambientOcclusion.z * ao;

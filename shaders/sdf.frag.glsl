@@ -4,6 +4,8 @@
 #include "lib/camera.glsl"
 #include "lib/march.glsl"
 
+layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
+
 layout(location = 0) out vec4 outAlbedo;
 layout(location = 1) out vec4 outNormal;
 layout(location = 2) out vec4 outEmissive;
@@ -18,10 +20,13 @@ void main() {
   // Distances along the unit ray: view depth z is t / rayLength.
   float tNear = frame.cameraUp.w * rayLength;
   float tFar = frame.march.z * rayLength;
+  // The mesh depth bounds the march: nothing behind it can show (and the depth test composites).
+  float raster = texelFetch(rasterDepth, ivec2(pixel), 0).r;
+  if (raster > 0.0 && frame.options.x > 0.5) tFar = min(tFar, linearDepth(raster) * rayLength);
   float epsPerMetre = frame.march.y * frame.march.w;
   Hit h = march(origin, dir, tNear, tFar, int(frame.march.x), epsPerMetre, 1e-6);
 
-  if (!h.hit) {
+  if (!h.hit) {  // depth 0 fails the test where a mesh is: the mesh's G-buffer stays
     outAlbedo = vec4(0.0);
     outNormal = vec4(0.0);
     outEmissive = vec4(0.0);

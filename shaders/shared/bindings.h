@@ -31,6 +31,19 @@ using mat4 = glm::mat4;
 #define BINDING_REFLECTION 8   // reflected radiance (storage), a = hit
 #define BINDING_OUTPUT 9       // final colour (storage)
 #define BINDING_SKY 10         // sky cubemap
+#define BINDING_RASTER_DEPTH 11  // R32F copy of the mesh depth (the SDF march's bound)
+
+// Mesh passes (their own set layout): the frame, one material, its five textures.
+#define MESH_BINDING_FRAME 0
+#define MESH_BINDING_MATERIAL 1
+#define MESH_BINDING_BASE_COLOR 2
+#define MESH_BINDING_METAL_ROUGH 3
+#define MESH_BINDING_NORMAL 4
+#define MESH_BINDING_OCCLUSION 5
+#define MESH_BINDING_EMISSIVE 6
+#define ALPHA_OPAQUE 0
+#define ALPHA_MASK 1
+#define ALPHA_BLEND 2
 
 struct GpuLight {
   vec4 positionOrDirection;  // xyz: point position or direction the light travels; w: type
@@ -50,12 +63,32 @@ struct FrameUniforms {
   vec4 skyZenith;       // rgb; w: sky type (0 gradient, 1 cubemap)
   vec4 skyHorizon;      // rgb; w: intensity
   vec4 skyGround;       // rgb; w: light count
+  vec4 options;         // x: 1 when the SDF march stops at the raster depth
   GpuLight lights[MAX_LIGHTS];
 };
 
+// A glTF material: factors, which UV set each texture reads, and each texture's UV transform
+// (KHR_texture_transform) as the two rows of a 2x3 matrix.
+struct GpuMaterial {
+  vec4 baseColor;
+  vec4 emissive;     // rgb (times emissive strength); a: alpha cutoff
+  vec4 factors;      // metallic, roughness, normal scale, occlusion strength
+  vec4 texCoords;    // UV set of base colour, metal-roughness, normal, occlusion
+  vec4 options;      // x: UV set of emissive, y: alpha mode, z: has tangents (per draw, unused), w: 0
+  vec4 uvTransform[10];  // texture k: rows 2k and 2k+1
+};
+
+// Per draw: the instance's world matrix and its normal matrix (inverse transpose), camera-relative.
+struct MeshPush {
+  mat4 world;        // world-from-local, with the camera position subtracted
+  mat4 normalMatrix;
+};
+
 #ifdef __cplusplus
+static_assert(sizeof(GpuMaterial) == 15 * 16);
+static_assert(sizeof(MeshPush) == 128);
 static_assert(sizeof(GpuLight) == 32);
-static_assert(sizeof(FrameUniforms) == 64 + 11 * 16 + MAX_LIGHTS * 32);
+static_assert(sizeof(FrameUniforms) == 64 + 12 * 16 + MAX_LIGHTS * 32);
 }  // namespace hybrid::gpu
 #endif
 #endif

@@ -34,7 +34,8 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.resolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
   p.tonemapSet = allocateSet(ctx, p.pool, p.tonemapLayout.setLayout);
   f->frameUniforms_ = createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
-  f->timestamps_.create(ctx, 8);
+  f->meshPipelines_ = createMeshPipelines(ctx);
+  f->timestamps_.create(ctx, 12);
   return f;
 }
 
@@ -47,6 +48,8 @@ Frame::~Frame() {
   destroyBuffer(ctx_, frameUniforms_);
   destroyBuffer(ctx_, sceneParams_);
   destroySkyTexture(ctx_, sky_);
+  meshes_.reset();
+  destroyMeshPipelines(ctx_, meshPipelines_);
   vkDestroyDescriptorPool(ctx_.device, passes_.pool, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolve, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.tonemap, nullptr);
@@ -69,10 +72,27 @@ Status Frame::prepareSky(const Scene& scene) {
   return std::nullopt;
 }
 
+// Imports and uploads the scene's glTF files when they change (transforms are per frame).
+Status Frame::prepareMeshes(const Scene& scene) {
+  std::string key = GpuMeshes::key(scene);
+  if (key == meshKey_) return std::nullopt;
+  vkDeviceWaitIdle(ctx_.device);
+  meshes_.reset();
+  meshKey_ = "\x01";
+  if (!scene.meshes.empty()) {
+    auto meshes = GpuMeshes::create(ctx_, scene, frameUniforms_.buffer, meshPipelines_.setLayout);
+    if (!meshes) return meshes.error();
+    meshes_ = std::move(*meshes);
+  }
+  meshKey_ = key;
+  return std::nullopt;
+}
+
 Status Frame::uploadValues(const Scene& scene) {
   auto program = buildSdfProgram(scene);
   if (!program) return program.error();
   if (Status e = prepareSky(scene)) return e;
+  if (Status e = prepareMeshes(scene)) return e;
   size_t bytes = std::max<size_t>(1, program->params.size()) * sizeof(glm::vec4);
   if (bytes > ctx_.properties.limits.maxUniformBufferRange)
     return Error{scene.path, "/sdf", "the scene needs " + std::to_string(bytes) + " bytes of parameters; this device allows " +
@@ -204,6 +224,7 @@ void Frame::writeDescriptors() {
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
       .buffer(BINDING_SCENE, sceneParams_.buffer, sceneParams_.size)
+      .sampled(BINDING_RASTER_DEPTH, t.rasterDepth.view, t.nearest, ro)
       .apply(ctx_, passes_.sdfSet);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
@@ -252,8 +273,15 @@ void Frame::record(VkCommandBuffer cmd) {
   const ScenePipelines* scene = active();
   HYBRID_CHECK(scene != nullptr, "Frame::record before a scene was set");
   timestamps_.reset(cmd);
-  // 1-2. Depth prepass and mesh G-buffer: not yet (no meshes); the SDF pass clears instead.
-  // 3. SDF pass: sphere-trace every pixel, write G-buffer and depth.
+  // 1. Depth prepass: meshes into reversed-Z depth (clears it either way).
+  timestamps_.begin(cmd, "prepass");
+  recordDepthPrepass(cmd, targets_, meshPipelines_, meshes_.get(), scene_);
+  timestamps_.end(cmd);
+  // 2. Mesh G-buffer, depth test EQUAL (clears the G-buffer either way).
+  timestamps_.begin(cmd, "gbuffer");
+  recordMeshGBufferPass(cmd, targets_, meshPipelines_, meshes_.get(), scene_);
+  timestamps_.end(cmd);
+  // 3. SDF pass: sphere-trace every pixel up to the raster depth, write G-buffer and depth.
   timestamps_.begin(cmd, "sdf");
   recordSdfPass(cmd, targets_, *scene, passes_);
   timestamps_.end(cmd);

@@ -8,6 +8,8 @@
 
 #include "core/image_io.h"
 #include "gpu/timestamps.h"
+#include "render/gpu_meshes.h"
+#include "render/mesh_passes.h"
 #include "render/passes.h"
 #include "render/sky_texture.h"
 #include "scene/scene.h"
@@ -53,6 +55,7 @@ class Frame {
   FrameOutputs readback();
   const Targets& targets() const { return targets_; }
   const Scene& scene() const { return scene_; }
+  const GpuMeshes* meshes() const { return meshes_.get(); }
 
  private:
   explicit Frame(Context& ctx) : ctx_(ctx) {}
@@ -65,6 +68,7 @@ class Frame {
   };
   Status uploadValues(const Scene& scene);
   Status prepareSky(const Scene& scene);
+  Status prepareMeshes(const Scene& scene);
   void startBuild(const Scene& scene, SceneShaderSources sources, bool baked);
   void waitPending();
   void replace(std::unique_ptr<ScenePipelines>& slot, std::unique_ptr<ScenePipelines> pipelines);
@@ -76,6 +80,9 @@ class Frame {
   PassResources passes_;
   Buffer frameUniforms_, sceneParams_;
   SkyTexture sky_;
+  MeshPipelines meshPipelines_;
+  std::unique_ptr<GpuMeshes> meshes_;
+  std::string meshKey_ = "\x01";  // none loaded yet
   std::unique_ptr<ScenePipelines> live_, baked_;
   bool bakedFresh_ = false;  // baked_ holds the current values: draw with it
   std::optional<Pending> pending_;

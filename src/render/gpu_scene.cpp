@@ -85,7 +85,8 @@ SceneLayouts createSceneLayouts(Context& ctx) {
   const VkDescriptorType ubo = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, tex = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                          img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
   SceneLayouts l;
-  l.sdf = createPipelineLayout(ctx, {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}}, VK_SHADER_STAGE_FRAGMENT_BIT);
+  l.sdf = createPipelineLayout(ctx, {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_RASTER_DEPTH, tex}},
+                               VK_SHADER_STAGE_FRAGMENT_BIT);
   l.lighting = createPipelineLayout(ctx,
                                     {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_DEPTH, tex},
                                      {BINDING_GALBEDO, tex}, {BINDING_GNORMAL, tex}, {BINDING_GEMISSIVE, tex},
@@ -149,6 +150,7 @@ gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
   u.skyHorizon = glm::vec4(scene.sky.horizon, scene.sky.intensity);
   int count = std::min<int>(int(scene.lights.size()), MAX_LIGHTS);
   u.skyGround = glm::vec4(scene.sky.ground, float(count));
+  u.options = glm::vec4(s.sdfRasterBound ? 1.0f : 0.0f, 0, 0, 0);
   for (int i = 0; i < count; ++i) {
     const Light& l = scene.lights[i];
     bool point = l.type == Light::Type::point;

@@ -3,31 +3,21 @@
 namespace hybrid {
 
 void recordSdfPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r) {
+  // The mesh passes cleared and wrote the G-buffer and depth; the SDF pass adds to them.
   const Image* colors[] = {&t.albedo, &t.normal, &t.emissive, &t.aux};
-  for (const Image* c : colors)
-    imageBarrier(cmd, *c, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                 VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-  // No mesh prepass yet: the depth starts cleared to the far plane (0 in reversed Z).
-  imageBarrier(cmd, t.depth, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-               VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
-               VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
-
   VkRenderingAttachmentInfo color[4];
   for (int i = 0; i < 4; ++i) {
     color[i] = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     color[i].imageView = colors[i]->view;
     color[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    color[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    color[i].loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
     color[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   }
   VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   depth.imageView = t.depth.view;
   depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-  depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  depth.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
   depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  depth.clearValue.depthStencil = {0.0f, 0};
   VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
   ri.renderArea = {{0, 0}, t.extent};
   ri.layerCount = 1;

@@ -4,7 +4,9 @@
 #include <cstdint>
 
 namespace hybrid {
-enum class StaticShader { fullscreen_vert, resolve_comp, tonemap_comp };
+enum class StaticShader {
+  fullscreen_vert, resolve_comp, tonemap_comp, mesh_depth_vert, mesh_depth_frag, mesh_gbuffer_vert, mesh_gbuffer_frag
+};
 struct StaticSpirv {
   const uint32_t* code;
   size_t bytes;

@@ -14,6 +14,7 @@ Targets createTargets(Context& ctx, VkExtent2D e) {
   t.normal = createImage(ctx, e, kGBufferFormats[1], gbuffer);
   t.emissive = createImage(ctx, e, kGBufferFormats[2], gbuffer);
   t.aux = createImage(ctx, e, kGBufferFormats[3], gbuffer);
+  t.rasterDepth = createImage(ctx, e, kRasterDepthFormat, gbuffer);
   t.hdr = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage);
   t.reflection = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage);
   t.resolved = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage);
@@ -26,7 +27,7 @@ Targets createTargets(Context& ctx, VkExtent2D e) {
 }
 
 void destroyTargets(Context& ctx, Targets& t) {
-  for (Image* i : {&t.depth, &t.albedo, &t.normal, &t.emissive, &t.aux, &t.hdr, &t.reflection, &t.resolved, &t.ldr})
+  for (Image* i : {&t.depth, &t.albedo, &t.normal, &t.emissive, &t.aux, &t.rasterDepth, &t.hdr, &t.reflection, &t.resolved, &t.ldr})
     destroyImage(ctx, *i);
   if (t.nearest) vkDestroySampler(ctx.device, t.nearest, nullptr);
   t = {};

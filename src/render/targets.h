@@ -11,6 +11,7 @@ struct Targets {
   Image normal;      // RGBA16F: xyz normal, w roughness
   Image emissive;    // RGBA16F: rgb emissive, a fast-AO factor
   Image aux;         // RG32F: layer, steps
+  Image rasterDepth; // R32F: the mesh depth, written by the G-buffer pass, sampled by the SDF pass
   Image hdr;         // RGBA16F: lit colour
   Image reflection;  // RGBA16F: reflected radiance
   Image resolved;    // RGBA16F: lit colour + resolved reflection
@@ -18,6 +19,7 @@ struct Targets {
   VkSampler nearest = VK_NULL_HANDLE;
 };
 
+constexpr VkFormat kRasterDepthFormat = VK_FORMAT_R32_SFLOAT;
 constexpr VkFormat kGBufferFormats[] = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
                                         VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32_SFLOAT};
 

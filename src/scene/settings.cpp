@@ -24,6 +24,7 @@ const std::vector<Entry>& entries() {
       {{"sdf.max_steps", "int", "primary-ray step cap"}, &R::sdfMaxSteps, 1, 4096},
       {{"sdf.epsilon_scale", "float", "hit epsilon in pixel footprints"}, &R::sdfEpsilonScale, 1e-4, 100},
       {{"sdf.far", "float", "march limit in metres (0 = camera far)"}, &R::sdfFar, 0, 1e7},
+      {{"sdf.raster_bound", "bool", "the SDF march stops at the mesh depth"}, &R::sdfRasterBound, 0, 1},
       {{"lighting.model", "ggx|phong", "surface model"}, &R::lighting, 0, 0},
       {{"lighting.ambient", "float", "sky light scale"}, &R::ambient, 0, 100},
       {{"shadow.enabled", "bool", "soft shadow rays"}, &R::shadows, 0, 1},

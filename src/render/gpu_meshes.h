@@ -1,0 +1,74 @@
+#pragma once
+// The scene's glTF meshes on the GPU: one vertex and index buffer per primitive, textures (with
+// mipmaps; sRGB for colour), a uniform buffer and descriptor set per material, and the draw list.
+// Rebuilt when the scene's mesh files change; instance transforms are read every frame.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "assets/model.h"
+#include "gpu/pipelines.h"
+#include "gpu/resources.h"
+#include "scene/scene.h"
+#include "shaders/shared/bindings.h"
+
+namespace hybrid {
+
+struct MeshVertex {
+  glm::vec3 position;
+  glm::vec3 normal;
+  glm::vec4 tangent;  // xyz 0 when the primitive has none
+  glm::vec2 uv0, uv1;
+  glm::vec4 color;
+};
+static_assert(sizeof(MeshVertex) == 72);
+
+struct MeshDraw {
+  int sceneInstance;      // index into Scene::meshes
+  glm::mat4 modelWorld;   // the node's world matrix inside its glTF file
+  Buffer vertices, indices;
+  uint32_t indexCount;
+  int material;           // index into GpuMeshes::materials (a default one when the file has none)
+  bool doubleSided;
+};
+
+struct GpuMaterialSet {
+  Buffer uniforms;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+};
+
+class GpuMeshes {
+ public:
+  // Loads every mesh file of the scene; errors name the scene file, "/meshes/i/file" and the
+  // glTF's own problem. `frameUniforms` is bound in every material's set.
+  static Expected<std::unique_ptr<GpuMeshes>> create(Context& ctx, const Scene& scene, VkBuffer frameUniforms,
+                                                     VkDescriptorSetLayout layout);
+  ~GpuMeshes();
+  static std::string key(const Scene& scene);  // which files it holds
+
+  const std::vector<MeshDraw>& draws() const { return draws_; }
+  const std::vector<GpuMaterialSet>& materials() const { return materials_; }
+  size_t triangles() const { return triangles_; }
+  double importMs() const { return importMs_; }
+
+ private:
+  explicit GpuMeshes(Context& ctx) : ctx_(ctx) {}
+  Image& texture(const ModelImage& image, bool srgb);
+  Context& ctx_;
+  std::vector<MeshDraw> draws_;
+  std::vector<GpuMaterialSet> materials_;
+  std::vector<Image> images_;
+  std::vector<Buffer> ownedBuffers_;
+  std::map<std::pair<const ModelImage*, bool>, size_t> imageIndex_;
+  std::vector<VkSampler> samplers_;
+  VkDescriptorPool pool_ = VK_NULL_HANDLE;
+  Image white_, flatNormal_;
+  size_t triangles_ = 0;
+  double importMs_ = 0;
+};
+
+// The per-draw push constants: camera-relative world and normal matrices.
+gpu::MeshPush meshPush(const Scene& scene, const MeshDraw& draw);
+
+}  // namespace hybrid

@@ -1,0 +1,25 @@
+#pragma once
+// The mesh passes: the reversed-Z depth prepass, then the G-buffer pass with depth test EQUAL.
+// Both clear what they own, so the frame starts here whether or not the scene has meshes.
+#include "gpu/pipelines.h"
+#include "render/gpu_meshes.h"
+#include "render/targets.h"
+
+namespace hybrid {
+
+struct MeshPipelines {
+  VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  VkPipeline depth = VK_NULL_HANDLE, gbuffer = VK_NULL_HANDLE;
+};
+
+MeshPipelines createMeshPipelines(Context& ctx);
+void destroyMeshPipelines(Context& ctx, MeshPipelines& p);
+
+// `meshes` may be null (no meshes in the scene): the passes then only clear.
+void recordDepthPrepass(VkCommandBuffer cmd, const Targets& t, const MeshPipelines& p, const GpuMeshes* meshes,
+                        const Scene& scene);
+void recordMeshGBufferPass(VkCommandBuffer cmd, const Targets& t, const MeshPipelines& p, const GpuMeshes* meshes,
+                           const Scene& scene);
+
+}  // namespace hybrid
