@@ -77,13 +77,20 @@ void main() {
   float eps = frame.march.y * frame.march.w * depth * length(ray);
   float offset = max(4.0 * eps, 1e-4);
   vec3 origin = p + n * offset;
+  // On a rough field (a fractal) the surface point can sit in a crevice the normal does not
+  // face out of: push the origin out until it is clear of the surface by the offset.
+  for (int i = 0; i < 2; ++i) {
+    float d = map(origin);
+    if (d >= 0.5 * offset) break;
+    origin += n * (offset - d);
+  }
 
   vec3 color = directLight(p, origin, offset, n, v, albedo, metallic, roughness, true);
 
   bool mesh = aux.x == LAYER_MESH;
   float ao = mesh ? emissiveAO.a : 1.0;  // a mesh's occlusion texture
 #if defined(AO_NORMAL)
-  ao *= normalAO(p, n, int(frame.ambientOcclusion.x), frame.ambientOcclusion.y);
+  ao *= normalAO(origin, n, int(frame.ambientOcclusion.x), frame.ambientOcclusion.y);
 #elif defined(AO_FAST)
   if (!mesh) ao = emissiveAO.a;  // from the primary march's step count
 #endif

@@ -26,7 +26,10 @@ void main() {
   float epsPerMetre = frame.march.y * frame.march.w;
   Hit h = march(origin, dir, tNear, tFar, int(frame.march.x), epsPerMetre, 1e-6);
 
-  if (!h.hit) {  // depth 0 fails the test where a mesh is: the mesh's G-buffer stays
+  // Through the same projection as the meshes (a hit at the far plane rounds to depth 0: a miss).
+  vec4 clip = frame.viewProjRel * vec4(dir * h.t, 1.0);
+  float depth = clip.z / clip.w;
+  if (!h.hit || !(depth > 0.0)) {  // depth 0 fails the test where a mesh is: the mesh's G-buffer stays
     outAlbedo = vec4(0.0);
     outNormal = vec4(0.0);
     outEmissive = vec4(0.0);
@@ -35,7 +38,7 @@ void main() {
     return;
   }
   vec3 p = origin + dir * h.t;
-  vec3 n = sdfNormal(p, max(0.5 * epsPerMetre * h.t, 1e-5));
+  vec3 n = sdfNormal(origin + dir * h.tStop, max(0.5 * epsPerMetre * h.t, 1e-5));
   int m = int(mapMaterial(p).y);
   vec4 colorMetallic = P[MATERIAL_BASE + 2 * m];
   vec4 emissiveRoughness = P[MATERIAL_BASE + 2 * m + 1];
@@ -43,6 +46,5 @@ void main() {
   outNormal = vec4(n, emissiveRoughness.w);
   outEmissive = vec4(emissiveRoughness.rgb, 1.0 - float(h.steps) / frame.march.x);
   outAux = vec4(LAYER_SDF, float(h.steps), 0.0, 0.0);
-  vec4 clip = frame.viewProjRel * vec4(dir * h.t, 1.0);
-  gl_FragDepth = clip.z / clip.w;
+  gl_FragDepth = depth;
 }

@@ -7,32 +7,61 @@ const int HIT_REFINE_STEPS = 3;
 
 struct Hit {
   bool hit;
-  float t;
+  float t;      // on the surface (refined): depth and shading position
+  float tStop;  // where the hit test passed: the pixel footprint's level of detail (normals)
   int steps;
 };
 
 // March from tStart to tEnd; a hit when the distance drops below epsPerMetre * t (the cone of the
-// pixel's footprint), so far surfaces stop no sooner than a pixel can resolve.
+// pixel's footprint), so far surfaces stop no sooner than a pixel can resolve. The stop lies up
+// to an epsilon off the surface, along the ray epsilon / cos, far more than depth precision
+// needs: secant steps on the distance along the ray close the gap (exact for a plane in one).
 Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float epsPerMetre, float epsMin) {
-  Hit h = Hit(false, tStart, 0);
+  Hit h = Hit(false, tStart, tStart, 0);
   float t = tStart;
   for (int i = 0; i < maxSteps; ++i) {
     if (t > tEnd) break;
     float d = map(origin + dir * t);
     h.steps = i + 1;
     if (d < max(epsPerMetre * t, epsMin)) {
-      // Refine: the stop can be up to an epsilon short of the surface (a pixel footprint, far more
-      // than depth precision needs); a few more steps, which may go back, close the gap. Forward
-      // they go at most one epsilon, so a fractal keeps the level of detail the footprint gave it.
-      float limit = t + max(epsPerMetre * t, epsMin);
-      for (int j = 0; j < HIT_REFINE_STEPS; ++j) t = min(t + map(origin + dir * t), limit);
       h.hit = true;
-      h.t = t;
+      h.tStop = t;
+      float eps = max(epsPerMetre * t, epsMin);
+      float lo = t - eps, hi = t + 1024.0 * eps;
+      float t0 = t, d0 = d;
+      float t1 = clamp(t + d, lo, hi), d1 = map(origin + dir * t1);
+      float best = t, bestD = abs(d);  // the iterate nearest the surface (a rough field may not converge)
+      for (int j = 0; j < HIT_REFINE_STEPS; ++j) {
+        if (abs(d1) < bestD) best = t1, bestD = abs(d1);
+        if (abs(d0 - d1) < 1e-20) break;
+        float t2 = clamp(t1 + d1 * (t1 - t0) / (d0 - d1), lo, hi);
+        t0 = t1, d0 = d1;
+        t1 = t2, d1 = map(origin + dir * t1);
+      }
+      if (abs(d1) < bestD) best = t1;
+      h.t = best;
+      h.hit = best <= tEnd;  // refined past the far plane or the raster depth: not this pixel's
       return h;
     }
     t += d;
   }
+  // Out of steps (grazing rays crawl along a surface): as good as a hit when the last distance is
+  // within a few footprints; the refinement then finds the surface.
+  if (h.steps == maxSteps && t <= tEnd) {
+    float d = map(origin + dir * t);
+    float eps = max(epsPerMetre * t, epsMin);
+    if (d < 4.0 * eps) {
+      h.hit = true;
+      h.tStop = t;
+      float t1 = t + d, d1 = map(origin + dir * t1);
+      float t2 = abs(d - d1) > 1e-20 ? t1 + d1 * (t1 - t) / (d - d1) : t1;
+      h.t = abs(map(origin + dir * t2)) < abs(d1) ? t2 : t1;
+      h.hit = h.t <= tEnd;
+      return h;
+    }
+  }
   h.t = t;
+  h.tStop = t;
   return h;
 }
 

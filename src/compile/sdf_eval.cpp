@@ -1,5 +1,7 @@
 #include "compile/sdf_eval.h"
 
+#include <algorithm>
+
 #include "shaders/shared/sdf_shapes.h"
 
 namespace hybrid {
@@ -151,13 +153,38 @@ TraceResult sphereTrace(const SdfEvaluator& eval, glm::dvec3 origin, glm::dvec3 
   for (r.steps = 0; r.steps < params.maxSteps && t <= params.tMax; ++r.steps) {
     double d = eval.distance(origin + dir * t);
     if (d < std::max(params.epsilonPerMetre * t, params.epsilonMin)) {
-      double limit = t + std::max(params.epsilonPerMetre * t, params.epsilonMin);  // as march.glsl
-      for (int j = 0; j < params.refineSteps; ++j) t = std::min(t + eval.distance(origin + dir * t), limit);
-      r.hit = true;
+      // Secant refinement, as march.glsl does it.
+      double eps = std::max(params.epsilonPerMetre * t, params.epsilonMin);
+      double lo = t - eps, hi = t + 1024.0 * eps;
+      double t0 = t, d0 = d;
+      double t1 = std::clamp(t + d, lo, hi), d1 = eval.distance(origin + dir * t1);
+      double best = t, bestD = std::abs(d);
+      for (int j = 0; j < params.refineSteps; ++j) {
+        if (std::abs(d1) < bestD) best = t1, bestD = std::abs(d1);
+        if (std::abs(d0 - d1) < 1e-20) break;
+        double t2 = std::clamp(t1 + d1 * (t1 - t0) / (d0 - d1), lo, hi);
+        t0 = t1, d0 = d1;
+        t1 = t2, d1 = eval.distance(origin + dir * t1);
+      }
+      if (std::abs(d1) < bestD) best = t1;
+      t = best;
+      r.hit = t <= params.tMax;  // as march.glsl
       r.t = t;
       return r;
     }
     t += d;
+  }
+  if (r.steps == params.maxSteps && t <= params.tMax) {  // as march.glsl: out of steps but close
+    double d = eval.distance(origin + dir * t);
+    double eps = std::max(params.epsilonPerMetre * t, params.epsilonMin);
+    if (d < 4.0 * eps) {
+      double t1 = t + d, d1 = eval.distance(origin + dir * t1);
+      double t2 = std::abs(d - d1) > 1e-20 ? t1 + d1 * (t1 - t) / (d - d1) : t1;
+      r.hit = true;
+      r.t = std::abs(eval.distance(origin + dir * t2)) < std::abs(d1) ? t2 : t1;
+      r.hit = r.t <= params.tMax;
+      return r;
+    }
   }
   r.t = t;
   return r;

@@ -2,6 +2,7 @@
 // mean difference below 1.5/255 (lavapipe is deterministic; the slack absorbs LLVM code-generation
 // differences between CPUs). HYBRID_UPDATE_GOLDENS=1 rewrites them (tools/update_goldens.sh).
 #include <cstdlib>
+#include <filesystem>
 
 #include "core/image_io.h"
 #include "render/render_fixture.h"
@@ -67,4 +68,48 @@ INSTANTIATE_TEST_SUITE_P(
                       GoldenCase{"domain", "content/scenes/domain.json", {}}),
     [](const auto& info) { return std::string(info.param.name); });
 
+}  // namespace hybrid::test
+
+namespace hybrid::test {
+// glTF materials as the models should look: textures (BoxTextured), vertex colours, the Damaged
+// Helmet with all five maps, composited with SDF shapes.
+static std::string meshScene(const std::string& file, const std::string& camera) {
+  return R"({"camera": )" + camera + R"(, "lights": [{"type": "directional", "direction": [-0.5, -0.8, -0.6], "intensity": 3}],
+    "sdf": [{"shape": "plane", "offset": -0.6, "material": {"color": [0.4, 0.4, 0.42]}}],
+    "meshes": [{"file": ")" + std::string(HYBRID_SOURCE_DIR) + "/../shared/assets/gltf/" + file + R"("}]})";
+}
+
+TEST_F(RenderTest, MeshGoldens) {
+  if (!std::filesystem::exists(std::string(HYBRID_SOURCE_DIR) + "/../shared/assets/gltf")) GTEST_SKIP() << "no assets";
+  struct { const char* name; std::string json; } cases[] = {
+      {"mesh_box_textured", meshScene("assimp-glTF2/BoxTextured-glTF/BoxTextured.gltf",
+                                      R"({"position": [1.2, 1.0, 1.8], "target": [0, 0, 0]})")},
+      {"mesh_box_vertex_colors", meshScene("khronos-sample-models/BoxVertexColors/glTF-Embedded/BoxVertexColors.gltf",
+                                           R"({"position": [1.2, 1.0, 1.8], "target": [0, 0, 0]})")},
+      {"mesh_damaged_helmet", meshScene("other/DamagedHelmet-mjurczyk/damaged_helmet.glb",
+                                        R"({"position": [0.3, 0.4, 2.6], "target": [0, 0, 0]})")},
+  };
+  for (auto& c : cases) {
+    FrameOutputs out = render(parse(c.json), 128, 96);
+    std::string golden = sourcePath(std::string("tests/render/golden/") + c.name + ".png");
+    if (std::getenv("HYBRID_UPDATE_GOLDENS")) {
+      ASSERT_FALSE(writePng(golden, out.color));
+      continue;
+    }
+    auto expected = readImage(golden);
+    ASSERT_TRUE(expected) << expected.error().message();
+    size_t far = 0, pixels = size_t(out.color.width) * out.color.height;
+    double sum = 0;
+    for (size_t p = 0; p < pixels; ++p) {
+      int worst = 0;
+      for (int ch = 0; ch < 3; ++ch) {
+        int d = std::abs(int(out.color.pixels[4 * p + ch]) - int(expected->pixels[4 * p + ch]));
+        worst = std::max(worst, d), sum += d;
+      }
+      if (worst > 10) ++far;
+    }
+    EXPECT_LE(far, pixels / 100) << c.name;
+    EXPECT_LE(sum / (3.0 * pixels), 1.5) << c.name;
+  }
+}
 }  // namespace hybrid::test

@@ -47,7 +47,6 @@ TEST_F(RenderTest, LightNearASurfaceHasNoDarkRim) {
   for (int x = W / 2 + 2; x < W - 16; ++x) {
     float l = luminance(out.color, x, H / 2);
     EXPECT_LE(l, previous + 1.0f) << "brightness rises again at x=" << x;
-    if (getenv("PRINT")) printf("%d:%.0f ", x, l);
     previous = std::min(previous, l);
   }
   EXPECT_GT(luminance(out.color, W / 2 + 4, H / 2), 60.0f);

@@ -1,0 +1,182 @@
+// DESIGN.md's depth contract against an analytic reference in double precision, per pixel: a glTF
+// box (the Khronos sample, a unit cube) and analytic SDF shapes, composited by depth. Away from a
+// one-pixel band around silhouettes and intersection curves: no pixel with the wrong layer, and
+// depth within 1e-5 relative of the reference.
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <optional>
+
+#include "render/render_fixture.h"
+#include "scene/camera.h"
+
+namespace hybrid::test {
+
+namespace {
+
+struct Ray {
+  glm::dvec3 o, d;  // d unit
+};
+
+// The nearest hit of a ray with an axis-aligned box (centre c, half size h): slab test.
+std::optional<double> hitBox(const Ray& r, glm::dvec3 c, glm::dvec3 h) {
+  double t0 = -1e300, t1 = 1e300;
+  for (int i = 0; i < 3; ++i) {
+    double inv = 1.0 / r.d[i];
+    double a = (c[i] - h[i] - r.o[i]) * inv, b = (c[i] + h[i] - r.o[i]) * inv;
+    t0 = std::max(t0, std::min(a, b));
+    t1 = std::min(t1, std::max(a, b));
+  }
+  if (t1 < t0 || t1 < 0) return std::nullopt;
+  return t0 > 0 ? t0 : 0.0;
+}
+
+std::optional<double> hitSphere(const Ray& r, glm::dvec3 c, double radius) {
+  glm::dvec3 oc = r.o - c;
+  double b = glm::dot(oc, r.d), q = glm::dot(oc, oc) - radius * radius, disc = b * b - q;
+  if (disc < 0) return std::nullopt;
+  double t = -b - std::sqrt(disc);
+  if (t < 0) t = -b + std::sqrt(disc) >= 0 && q < 0 ? 0.0 : -1.0;
+  if (t < 0) return std::nullopt;
+  return t;
+}
+
+std::optional<double> hitPlaneY(const Ray& r, double y) {
+  if (std::abs(r.d.y) < 1e-12) return std::nullopt;
+  double t = (y - r.o.y) / r.d.y;
+  if (t < 0) return std::nullopt;
+  return t;
+}
+
+struct Case {
+  const char* name;
+  const char* json;  // scene (the box mesh at `box`)
+  glm::dvec3 boxCentre;
+  double boxHalf;
+  std::function<std::optional<double>(const Ray&)> sdf;  // the SDF layer's analytic hit
+};
+
+std::string boxFile() {
+  return std::string(HYBRID_SOURCE_DIR) + "/../shared/assets/gltf/khronos-sample-models/Box/glTF-Embedded/Box.gltf";
+}
+
+}  // namespace
+
+class DepthContract : public RenderTest, public ::testing::WithParamInterface<int> {};
+
+static const std::vector<Case>& cases() {
+  static const std::vector<Case> all = {
+      {"sphere_intersects_box",
+       R"({"camera": {"position": [0.6, 0.9, 3], "target": [0, 0, 0], "near": 0.05, "far": 100},
+           "sdf": [{"shape": "sphere", "radius": 0.55, "position": [0.45, 0.1, 0.2]}],
+           "meshes": [{"file": "BOX", "position": [0, 0, 0]}]})",
+       {0, 0, 0}, 0.5, [](const Ray& r) { return hitSphere(r, {0.45, 0.1, 0.2}, 0.55); }},
+      {"plane_cuts_box",
+       R"({"camera": {"position": [1.2, 1.6, 2.5], "target": [0, 0, 0], "near": 0.05, "far": 100},
+           "sdf": [{"shape": "plane", "normal": [0, 1, 0], "offset": 0.1}],
+           "meshes": [{"file": "BOX", "position": [0, 0, 0]}]})",
+       {0, 0, 0}, 0.5, [](const Ray& r) { return hitPlaneY(r, 0.1); }},
+      {"near_plane",
+       R"({"camera": {"position": [0, 0, 0.3], "target": [0, 0, 0], "near": 0.01, "far": 100},
+           "sdf": [{"shape": "sphere", "radius": 0.03, "position": [0.02, 0.01, 0.2]}],
+           "meshes": [{"file": "BOX", "position": [0, 0, 0], "scale": 0.1}]})",
+       {0, 0, 0}, 0.05, [](const Ray& r) { return hitSphere(r, {0.02, 0.01, 0.2}, 0.03); }},
+      {"far_plane",
+       R"({"camera": {"position": [0, 20, 480], "target": [0, 0, 0], "near": 0.5, "far": 500},
+           "sdf": [{"shape": "sphere", "radius": 20, "position": [16, 4, 5]}],
+           "meshes": [{"file": "BOX", "position": [0, 0, 0], "scale": 40}]})",
+       {0, 0, 0}, 20, [](const Ray& r) { return hitSphere(r, {16, 4, 5}, 20); }},
+      {"grazing",
+       R"({"camera": {"position": [-3, 0.12, 2.5], "target": [1, 0.0, -1], "near": 0.05, "far": 100},
+           "sdf": [{"shape": "plane", "normal": [0, 1, 0], "offset": -0.02}],
+           "meshes": [{"file": "BOX", "position": [0, 0.3, 0], "scale": 0.6}]})",
+       {0, 0.3, 0}, 0.3, [](const Ray& r) { return hitPlaneY(r, -0.02); }},
+      {"camera_inside_sdf",
+       R"({"camera": {"position": [0, 0, 2], "target": [0, 0, 0], "near": 0.05, "far": 100},
+           "sdf": [{"shape": "sphere", "radius": 3, "position": [0, 0, 0]}],
+           "meshes": [{"file": "BOX", "position": [0, 0, 0]}]})",
+       {0, 0, 0}, 0.5, [](const Ray& r) { return hitSphere(r, {0, 0, 0}, 3); }},
+  };
+  return all;
+}
+
+TEST_P(DepthContract, MatchesAnalyticReference) {
+  if (!std::filesystem::exists(boxFile())) GTEST_SKIP() << "no ../shared/assets";
+  const Case& c = cases()[GetParam()];
+  std::string json = c.json;
+  json.replace(json.find("BOX"), 3, boxFile());
+  Scene scene = parse(json);
+  scene.settings.ao = "off";
+  const int W = 160, H = 120;
+  FrameOutputs out = render(scene, W, H);
+  CameraBasis cam = cameraBasis(scene.camera, W, H);
+
+  // Reference layer and view depth per pixel.
+  std::vector<float> layer(W * H), depth(W * H);
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      glm::dvec3 ray = pixelRay(cam, i, j, W, H);
+      double len = glm::length(ray);
+      Ray r{cam.position, ray / len};
+      double tNear = cam.near * len, tFar = cam.far * len;
+      auto m = hitBox(r, c.boxCentre, glm::dvec3(c.boxHalf));
+      auto s = c.sdf(r);
+      if (s && *s < tNear) s = tNear;  // inside the solid: the near plane is its surface
+      if (m && (*m < tNear || *m > tFar)) m.reset();
+      if (s && *s > tFar) s.reset();
+      int k = j * W + i;
+      if (s && (!m || *s <= *m)) layer[k] = 2, depth[k] = float(*s / len);
+      else if (m) layer[k] = 1, depth[k] = float(*m / len);
+      else layer[k] = 0, depth[k] = INFINITY;
+    }
+  int wrongLayer = 0, badDepth = 0, compared = 0;
+  double worst = 0;
+  for (int j = 1; j < H - 1; ++j)
+    for (int i = 1; i < W - 1; ++i) {
+      int k = j * W + i;
+      bool band = false;  // a silhouette or intersection curve within one pixel
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) band |= layer[(j + dj) * W + i + di] != layer[k];
+      if (band) continue;
+      ++compared;
+      if (out.layer.at(i, j) != layer[k]) {
+        ++wrongLayer;
+        continue;
+      }
+      if (layer[k] == 0) continue;
+      double rel = std::abs(out.depth.at(i, j) - depth[k]) / depth[k];
+      worst = std::max(worst, rel);
+      if (rel > 1e-5) ++badDepth;
+    }
+  EXPECT_GT(compared, W * H / 2);
+  EXPECT_EQ(wrongLayer, 0) << c.name;
+  EXPECT_EQ(badDepth, 0) << c.name << ": worst relative depth error " << worst;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, DepthContract, ::testing::Range(0, int(cases().size())),
+                         [](const auto& info) { return std::string(cases()[info.param].name); });
+
+// A mesh and an SDF surface at the same world point get depths within a few ulp: the same box
+// as a glTF mesh and as an SDF box, rendered apart.
+TEST_F(RenderTest, CoincidentMeshAndSdfSurfacesAgree) {
+  if (!std::filesystem::exists(boxFile())) GTEST_SKIP() << "no ../shared/assets";
+  std::string camera = R"("camera": {"position": [0.7, 0.8, 2.2], "target": [0, 0, 0], "near": 0.05, "far": 100})";
+  FrameOutputs mesh = render(parse("{" + camera + R"(, "meshes": [{"file": ")" + boxFile() + R"("}]})"), 128, 96);
+  FrameOutputs sdf = render(parse("{" + camera + R"(, "sdf": [{"shape": "box", "half_size": [0.5, 0.5, 0.5]}]})"), 128, 96);
+  int compared = 0;
+  double worst = 0;
+  for (int j = 1; j < 95; ++j)
+    for (int i = 1; i < 127; ++i) {
+      bool inside = true;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) inside &= mesh.layer.at(i + di, j + dj) == 1 && sdf.layer.at(i + di, j + dj) == 2;
+      if (!inside) continue;
+      double a = mesh.depth.at(i, j), b = sdf.depth.at(i, j);
+      worst = std::max(worst, std::abs(a - b) / a);
+      ++compared;
+    }
+  EXPECT_GT(compared, 2000);
+  EXPECT_LT(worst, 1e-6) << "a few float ulp";
+}
+
+}  // namespace hybrid::test
