@@ -45,7 +45,8 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/mesh_depth.vert.glsl
   shaders/mesh_depth.frag.glsl
   shaders/mesh_gbuffer.vert.glsl
-  shaders/mesh_gbuffer.frag.glsl)
+  shaders/mesh_gbuffer.frag.glsl
+  shaders/mesh_forward.frag.glsl)
 # Scene shaders: their sources are embedded and compiled at run time with the generated map().
 hybrid_embed_sources(hybrid_shader_sources
   shaders/shared/bindings.h

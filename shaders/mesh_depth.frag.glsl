@@ -8,7 +8,7 @@ layout(location = 0) in vec2 inUV0;
 layout(location = 1) in vec2 inUV1;
 
 void main() {
-  if (int(material.options.y) != ALPHA_MASK) return;
+  if (int(material.options.y) != ALPHA_MASK) return;  // (blended surfaces are not drawn here)
   vec2 uv = material.texCoords.x > 0.5 ? inUV1 : inUV0;
   vec2 t = vec2(dot(material.uvTransform[0].xyz, vec3(uv, 1.0)), dot(material.uvTransform[1].xyz, vec3(uv, 1.0)));
   if (texture(baseColorTex, t).a * material.baseColor.a < material.emissive.a) discard;

@@ -28,7 +28,7 @@ vec2 uvFor(int k, float set) {
 void main() {
   vec4 base = texture(baseColorTex, uvFor(0, material.texCoords.x)) * material.baseColor * inColor;
   int alphaMode = int(material.options.y);
-  if (alphaMode != ALPHA_OPAQUE && base.a < material.emissive.a) discard;  // (blend is drawn as masked)
+  if (alphaMode == ALPHA_MASK && base.a < material.emissive.a) discard;  // (blended surfaces: the forward pass)
   vec4 mr = texture(metalRoughTex, uvFor(1, material.texCoords.y));
   float metallic = clamp(material.factors.x * mr.b, 0.0, 1.0);
   float roughness = clamp(material.factors.y * mr.g, 0.0, 1.0);

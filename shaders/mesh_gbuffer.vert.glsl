@@ -14,6 +14,7 @@ layout(location = 1) out vec4 outTangent;
 layout(location = 2) out vec2 outUV0;
 layout(location = 3) out vec2 outUV1;
 layout(location = 4) out vec4 outColor;
+layout(location = 5) out vec3 outRelPosition;  // camera-relative world position (the forward pass)
 
 void main() {
   gl_Position = meshClipPosition();
@@ -22,4 +23,5 @@ void main() {
   outUV0 = inUV0;
   outUV1 = inUV1;
   outColor = inColor;
+  outRelPosition = (draw.world * vec4(inPosition, 1.0)).xyz;
 }

@@ -143,9 +143,7 @@ class Importer {
   }
 
   void checkBuffersAndViews() {
-    for (size_t i = 0; i < g_.buffers.size(); ++i)
-      if (g_.buffers[i].data.empty() && !g_.bufferViews.empty())
-        ;  // an empty buffer is fine until a view reads from it (checked below)
+    // An empty buffer is fine until a view reads from it.
     for (size_t i = 0; i < g_.bufferViews.size(); ++i) {
       const auto& v = g_.bufferViews[i];
       std::string w = at("bufferViews", i);

@@ -293,6 +293,10 @@ void Frame::record(VkCommandBuffer cmd) {
   timestamps_.begin(cmd, "resolve");
   recordResolvePass(cmd, targets_, passes_);
   timestamps_.end(cmd);
+  // 5b. Alpha-blended mesh surfaces, lit forward, back to front.
+  timestamps_.begin(cmd, "blend");
+  recordForwardBlendPass(cmd, targets_, meshPipelines_, meshes_.get(), scene_);
+  timestamps_.end(cmd);
   // 7. Tonemap into the 8-bit output.
   timestamps_.begin(cmd, "tonemap");
   recordTonemapPass(cmd, targets_, passes_);

@@ -243,6 +243,7 @@ Expected<std::unique_ptr<GpuMeshes>> GpuMeshes::create(Context& ctx, const Scene
         d.indexCount = uint32_t(prim.indices.size());
         d.material = prim.material >= 0 ? materialBase[mi] + prim.material : 0;
         d.doubleSided = prim.material >= 0 && model.materials[prim.material].doubleSided;
+        d.blend = prim.material >= 0 && model.materials[prim.material].alpha == ModelMaterial::Alpha::blend;
         g->triangles_ += prim.indices.size() / 3;
         g->draws_.push_back(d);
       }

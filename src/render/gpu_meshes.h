@@ -31,6 +31,7 @@ struct MeshDraw {
   uint32_t indexCount;
   int material;           // index into GpuMeshes::materials (a default one when the file has none)
   bool doubleSided;
+  bool blend;             // alpha mode BLEND: drawn by the forward pass, not the deferred ones
 };
 
 struct GpuMaterialSet {

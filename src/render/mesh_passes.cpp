@@ -1,12 +1,17 @@
 #include "render/mesh_passes.h"
 
+#include <algorithm>
+
 #include "render/static_shaders.h"
 
 namespace hybrid {
 
 namespace {
 
-VkPipeline createMeshPipeline(Context& ctx, VkPipelineLayout layout, StaticSpirv vs, StaticSpirv fs, bool gbuffer) {
+enum class MeshPass { depth, gbuffer, forward };
+
+VkPipeline createMeshPipeline(Context& ctx, VkPipelineLayout layout, StaticSpirv vs, StaticSpirv fs, MeshPass pass) {
+  bool gbuffer = pass != MeshPass::depth;  // the vertex stage and attributes of the G-buffer pass
   VkShaderModule v = createShaderModule(ctx, vs.code, vs.bytes), f = createShaderModule(ctx, fs.code, fs.bytes);
   VkPipelineShaderStageCreateInfo stages[2] = {
       {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, v, "main"},
@@ -41,12 +46,23 @@ VkPipeline createMeshPipeline(Context& ctx, VkPipelineLayout layout, StaticSpirv
   ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
   VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
   depth.depthTestEnable = VK_TRUE;
-  depth.depthWriteEnable = gbuffer ? VK_FALSE : VK_TRUE;
-  depth.depthCompareOp = gbuffer ? VK_COMPARE_OP_EQUAL : VK_COMPARE_OP_GREATER_OR_EQUAL;
+  depth.depthWriteEnable = pass == MeshPass::depth;
+  depth.depthCompareOp = pass == MeshPass::gbuffer ? VK_COMPARE_OP_EQUAL : VK_COMPARE_OP_GREATER_OR_EQUAL;
   std::vector<VkFormat> colors;
-  if (gbuffer) colors = {kGBufferFormats[0], kGBufferFormats[1], kGBufferFormats[2], kGBufferFormats[3], kRasterDepthFormat};
+  if (pass == MeshPass::gbuffer)
+    colors = {kGBufferFormats[0], kGBufferFormats[1], kGBufferFormats[2], kGBufferFormats[3], kRasterDepthFormat};
+  if (pass == MeshPass::forward) colors = {VK_FORMAT_R16G16B16A16_SFLOAT};
   std::vector<VkPipelineColorBlendAttachmentState> blends(colors.size());
   for (auto& b : blends) b.colorWriteMask = 0xf;
+  if (pass == MeshPass::forward) {  // premultiplied alpha over the lit image
+    blends[0].blendEnable = VK_TRUE;
+    blends[0].srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
+    blends[0].dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+    blends[0].colorBlendOp = VK_BLEND_OP_ADD;
+    blends[0].srcAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
+    blends[0].dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    blends[0].alphaBlendOp = VK_BLEND_OP_ADD;
+  }
   VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
   blend.attachmentCount = uint32_t(blends.size());
   blend.pAttachments = blends.data();
@@ -85,9 +101,17 @@ void setViewport(VkCommandBuffer cmd, VkExtent2D e) {
   vkCmdSetScissor(cmd, 0, 1, &sc);
 }
 
-void drawAll(VkCommandBuffer cmd, const MeshPipelines& p, const GpuMeshes* meshes, const Scene& scene) {
+void drawAll(VkCommandBuffer cmd, const MeshPipelines& p, const GpuMeshes* meshes, const Scene& scene, bool blended) {
   if (!meshes) return;
-  for (const MeshDraw& d : meshes->draws()) {
+  std::vector<const MeshDraw*> draws;
+  for (const MeshDraw& d : meshes->draws())
+    if (d.blend == blended) draws.push_back(&d);
+  if (blended) {  // back to front by the distance of each draw's origin
+    auto distance = [&](const MeshDraw* d) { return glm::length(glm::vec3(meshPush(scene, *d).world[3])); };
+    std::stable_sort(draws.begin(), draws.end(), [&](auto* a, auto* b) { return distance(a) > distance(b); });
+  }
+  for (const MeshDraw* dp : draws) {
+    const MeshDraw& d = *dp;
     gpu::MeshPush push = meshPush(scene, d);
     vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout, 0, 1, &meshes->materials()[d.material].set, 0, nullptr);
@@ -120,15 +144,18 @@ MeshPipelines createMeshPipelines(Context& ctx) {
   pi.pPushConstantRanges = &range;
   VK_CHECK(vkCreatePipelineLayout(ctx.device, &pi, nullptr, &p.layout));
   p.depth = createMeshPipeline(ctx, p.layout, staticSpirv(StaticShader::mesh_depth_vert),
-                               staticSpirv(StaticShader::mesh_depth_frag), false);
+                               staticSpirv(StaticShader::mesh_depth_frag), MeshPass::depth);
   p.gbuffer = createMeshPipeline(ctx, p.layout, staticSpirv(StaticShader::mesh_gbuffer_vert),
-                                 staticSpirv(StaticShader::mesh_gbuffer_frag), true);
+                                 staticSpirv(StaticShader::mesh_gbuffer_frag), MeshPass::gbuffer);
+  p.forward = createMeshPipeline(ctx, p.layout, staticSpirv(StaticShader::mesh_gbuffer_vert),
+                                 staticSpirv(StaticShader::mesh_forward_frag), MeshPass::forward);
   return p;
 }
 
 void destroyMeshPipelines(Context& ctx, MeshPipelines& p) {
   if (p.depth) vkDestroyPipeline(ctx.device, p.depth, nullptr);
   if (p.gbuffer) vkDestroyPipeline(ctx.device, p.gbuffer, nullptr);
+  if (p.forward) vkDestroyPipeline(ctx.device, p.forward, nullptr);
   if (p.layout) vkDestroyPipelineLayout(ctx.device, p.layout, nullptr);
   if (p.setLayout) vkDestroyDescriptorSetLayout(ctx.device, p.setLayout, nullptr);
   p = {};
@@ -153,7 +180,7 @@ void recordDepthPrepass(VkCommandBuffer cmd, const Targets& t, const MeshPipelin
   vkCmdBeginRendering(cmd, &ri);
   setViewport(cmd, t.extent);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.depth);
-  drawAll(cmd, p, meshes, scene);
+  drawAll(cmd, p, meshes, scene, false);
   vkCmdEndRendering(cmd);
   imageBarrier(cmd, t.depth, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
@@ -190,7 +217,7 @@ void recordMeshGBufferPass(VkCommandBuffer cmd, const Targets& t, const MeshPipe
   vkCmdBeginRendering(cmd, &ri);
   setViewport(cmd, t.extent);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.gbuffer);
-  drawAll(cmd, p, meshes, scene);
+  drawAll(cmd, p, meshes, scene, false);
   vkCmdEndRendering(cmd);
   // The SDF pass keeps writing the G-buffer and samples the raster depth as its march bound.
   for (int i = 0; i < 4; ++i)
@@ -201,6 +228,49 @@ void recordMeshGBufferPass(VkCommandBuffer cmd, const Targets& t, const MeshPipe
   imageBarrier(cmd, t.rasterDepth, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+}
+
+void recordForwardBlendPass(VkCommandBuffer cmd, const Targets& t, const MeshPipelines& p, const GpuMeshes* meshes,
+                            const Scene& scene) {
+  bool any = false;
+  if (meshes)
+    for (const MeshDraw& d : meshes->draws()) any |= d.blend;
+  if (!any) return;
+  // Depth: sampled so far; now a read-only attachment too (DEPTH_READ_ONLY_OPTIMAL allows both).
+  imageBarrier(cmd, t.depth, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL,
+               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+               VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+  imageBarrier(cmd, t.resolved, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+               VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  color.imageView = t.resolved.view;
+  color.imageLayout = VK_IMAGE_LAYOUT_GENERAL;
+  color.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  depth.imageView = t.depth.view;
+  depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL;
+  depth.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+  depth.storeOp = VK_ATTACHMENT_STORE_OP_NONE;
+  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  ri.renderArea = {{0, 0}, t.extent};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachments = &color;
+  ri.pDepthAttachment = &depth;
+  vkCmdBeginRendering(cmd, &ri);
+  setViewport(cmd, t.extent);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.forward);
+  drawAll(cmd, p, meshes, scene, true);
+  vkCmdEndRendering(cmd);
+  imageBarrier(cmd, t.resolved, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL,
+               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+  imageBarrier(cmd, t.depth, VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+               VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+               VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
 }
 
 }  // namespace hybrid

@@ -10,7 +10,7 @@ namespace hybrid {
 struct MeshPipelines {
   VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
   VkPipelineLayout layout = VK_NULL_HANDLE;
-  VkPipeline depth = VK_NULL_HANDLE, gbuffer = VK_NULL_HANDLE;
+  VkPipeline depth = VK_NULL_HANDLE, gbuffer = VK_NULL_HANDLE, forward = VK_NULL_HANDLE;
 };
 
 MeshPipelines createMeshPipelines(Context& ctx);
@@ -21,5 +21,8 @@ void recordDepthPrepass(VkCommandBuffer cmd, const Targets& t, const MeshPipelin
                         const Scene& scene);
 void recordMeshGBufferPass(VkCommandBuffer cmd, const Targets& t, const MeshPipelines& p, const GpuMeshes* meshes,
                            const Scene& scene);
+// Alpha-blended surfaces, back to front, lit forward over the resolved image (depth read-only).
+void recordForwardBlendPass(VkCommandBuffer cmd, const Targets& t, const MeshPipelines& p, const GpuMeshes* meshes,
+                            const Scene& scene);
 
 }  // namespace hybrid

@@ -17,7 +17,7 @@ Targets createTargets(Context& ctx, VkExtent2D e) {
   t.rasterDepth = createImage(ctx, e, kRasterDepthFormat, gbuffer);
   t.hdr = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage);
   t.reflection = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage);
-  t.resolved = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage);
+  t.resolved = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT);
   t.ldr = createImage(ctx, e, VK_FORMAT_R8G8B8A8_UNORM, storage);
   VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   si.magFilter = si.minFilter = VK_FILTER_NEAREST;

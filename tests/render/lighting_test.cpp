@@ -71,3 +71,27 @@ TEST_F(RenderTest, MetalsTintTheirReflections) {
 }
 
 }  // namespace hybrid::test
+
+namespace hybrid::test {
+// Alpha mode BLEND: a half-transparent red glTF quad in front of a white SDF sphere. Where they
+// overlap both show (red over white); the quad alone is red over the dark sky; the layer AOV
+// keeps what is behind the glass.
+TEST_F(RenderTest, BlendedMeshesComposeOverTheScene) {
+  Scene scene = parse(std::string(R"({"camera": {"position": [0, 0, 3], "target": [0, 0, 0], "fov_y_deg": 30},
+    "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": 2}],
+    "sky": {"zenith": [0.1, 0.1, 0.1], "horizon": [0.1, 0.1, 0.1], "ground": [0.1, 0.1, 0.1]},
+    "sdf": [{"shape": "sphere", "radius": 0.5, "position": [0, 0, -1], "material": {"color": [0.9, 0.9, 0.9]}}],
+    "meshes": [{"file": ")") + sourcePath("tests/data/gltf/blend_quad.gltf") + R"(", "position": [0.25, 0, 0]}]})");
+  FrameOutputs out = render(scene, 128, 128);
+  auto rgb = [&](int x, int y) {
+    const uint8_t* p = &out.color.pixels[(size_t(y) * 128 + x) * 4];
+    return glm::ivec3(p[0], p[1], p[2]);
+  };
+  glm::ivec3 overlap = rgb(70, 64), glassOnly = rgb(110, 64), sphereOnly = rgb(39, 64);
+  EXPECT_GT(overlap.r, overlap.g + 30) << "red glass over the sphere";
+  EXPECT_GT(overlap.g, glassOnly.g + 30) << "the sphere shows through";
+  EXPECT_GT(glassOnly.r, glassOnly.g + 60);
+  EXPECT_NEAR(sphereOnly.r, sphereOnly.g, 4) << "no glass there";
+  EXPECT_EQ(out.layer.at(70, 64), 2.0f);  // the SDF sphere behind the glass
+}
+}  // namespace hybrid::test
