@@ -79,11 +79,9 @@ void main() {
   vec3 origin = p + n * offset;
   // On a rough field (a fractal) the surface point can sit in a crevice the normal does not
   // face out of: push the origin out until it is clear of the surface by the offset.
-  for (int i = 0; i < 2; ++i) {
-    float d = map(origin);
-    if (d >= 0.5 * offset) break;
-    origin += n * (offset - d);
-  }
+  // (One step, one map() call site: every call site inlines the whole scene.)
+  float clearance = map(origin);
+  if (clearance < 0.5 * offset) origin += n * (offset - clearance);
 
   vec3 color = directLight(p, origin, offset, n, v, albedo, metallic, roughness, true);
 

@@ -13,55 +13,55 @@ struct Hit {
 };
 
 // March from tStart to tEnd; a hit when the distance drops below epsPerMetre * t (the cone of the
-// pixel's footprint), so far surfaces stop no sooner than a pixel can resolve. The stop lies up
-// to an epsilon off the surface, along the ray epsilon / cos, far more than depth precision
-// needs: secant steps on the distance along the ray close the gap (exact for a plane in one).
+// pixel's footprint), so far surfaces stop no sooner than a pixel can resolve; out of steps
+// (grazing rays crawl along a surface) within four footprints counts as a hit too. The stop lies
+// up to an epsilon off the surface, along the ray epsilon / cos, far more than depth precision
+// needs: secant steps on the distance along the ray close the gap (exact for a plane in one), and
+// the iterate nearest the surface is kept (a rough field such as a fractal may not converge).
+// One loop holds every map() call: the scene's code is inlined once, not at each call site.
 Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float epsPerMetre, float epsMin) {
   Hit h = Hit(false, tStart, tStart, 0);
   float t = tStart;
-  for (int i = 0; i < maxSteps; ++i) {
-    if (t > tEnd) break;
+  int refine = -1;  // -1 while marching, then the secant steps taken
+  float t0 = 0.0, d0 = 0.0, lo = 0.0, hi = 0.0, best = 0.0, bestD = 1e30, stopD = 0.0;
+  for (int i = 0; i < maxSteps + HIT_REFINE_STEPS + 2; ++i) {
+    if (refine < 0 && t > tEnd) break;
     float d = map(origin + dir * t);
-    h.steps = i + 1;
-    if (d < max(epsPerMetre * t, epsMin)) {
-      h.hit = true;
-      h.tStop = t;
+    if (refine < 0) {
+      h.steps = min(i + 1, maxSteps);
       float eps = max(epsPerMetre * t, epsMin);
-      float lo = t - eps, hi = t + 1024.0 * eps;
-      float t0 = t, d0 = d;
-      float t1 = clamp(t + d, lo, hi), d1 = map(origin + dir * t1);
-      float best = t, bestD = abs(d);  // the iterate nearest the surface (a rough field may not converge)
-      for (int j = 0; j < HIT_REFINE_STEPS; ++j) {
-        if (abs(d1) < bestD) best = t1, bestD = abs(d1);
-        if (abs(d0 - d1) < 1e-20) break;
-        float t2 = clamp(t1 + d1 * (t1 - t0) / (d0 - d1), lo, hi);
-        t0 = t1, d0 = d1;
-        t1 = t2, d1 = map(origin + dir * t1);
+      bool last = i >= maxSteps;  // after the last step, only the test
+      if (d < eps || (last && d < 4.0 * eps)) {
+        h.hit = true;
+        h.tStop = t;
+        t0 = t, d0 = d, best = t, bestD = abs(d), stopD = d;
+        lo = max(t - eps, tStart), hi = t + 1024.0 * eps;
+        refine = 0;
+        t = clamp(t + d, lo, hi);
+        continue;
       }
-      if (abs(d1) < bestD) best = t1;
-      h.t = best;
-      h.hit = best <= tEnd;  // refined past the far plane or the raster depth: not this pixel's
-      return h;
+      if (last) break;
+      t += d;
+      continue;
     }
-    t += d;
+    if (abs(d) < bestD) best = t, bestD = abs(d);
+    if (refine >= HIT_REFINE_STEPS || abs(d0 - d) < 1e-20) break;
+    float t2 = clamp(t + d * (t - t0) / (d0 - d), lo, hi);
+    t0 = t, d0 = d;
+    t = t2;
+    ++refine;
   }
-  // Out of steps (grazing rays crawl along a surface): as good as a hit when the last distance is
-  // within a few footprints; the refinement then finds the surface.
-  if (h.steps == maxSteps && t <= tEnd) {
-    float d = map(origin + dir * t);
-    float eps = max(epsPerMetre * t, epsMin);
-    if (d < 4.0 * eps) {
-      h.hit = true;
-      h.tStop = t;
-      float t1 = t + d, d1 = map(origin + dir * t1);
-      float t2 = abs(d - d1) > 1e-20 ? t1 + d1 * (t1 - t) / (d - d1) : t1;
-      h.t = abs(map(origin + dir * t2)) < abs(d1) ? t2 : t1;
-      h.hit = h.t <= tEnd;
-      return h;
-    }
+  if (h.hit) {
+    h.t = best;
+    // Refined past the far plane or the raster depth: not this pixel's. And an out-of-steps stop
+    // is a hit only if the refinement found the surface (a ray passing over one does not).
+    // (Starting inside a solid is a hit at the near plane.)
+    if (stopD <= 0.0 && !(bestD < max(epsPerMetre * best, epsMin))) h.t = h.tStop;
+    h.hit = h.t <= tEnd && (stopD <= 0.0 || bestD < max(epsPerMetre * best, epsMin));
+  } else {
+    h.t = t;
+    h.tStop = t;
   }
-  h.t = t;
-  h.tStop = t;
   return h;
 }
 

@@ -148,45 +148,44 @@ SdfEvaluator::DM SdfEvaluator::node(int index, glm::dvec3 p) const {
 }
 
 TraceResult sphereTrace(const SdfEvaluator& eval, glm::dvec3 origin, glm::dvec3 dir, const TraceParams& params) {
+  // The same loop as march.glsl, step for step.
   TraceResult r;
   double t = params.tMin;
-  for (r.steps = 0; r.steps < params.maxSteps && t <= params.tMax; ++r.steps) {
+  int refine = -1;
+  double t0 = 0, d0 = 0, lo = 0, hi = 0, best = 0, bestD = 1e30, stopD = 0, tStop = 0;
+  for (int i = 0; i < params.maxSteps + params.refineSteps + 2; ++i) {
+    if (refine < 0 && t > params.tMax) break;
     double d = eval.distance(origin + dir * t);
-    if (d < std::max(params.epsilonPerMetre * t, params.epsilonMin)) {
-      // Secant refinement, as march.glsl does it.
+    if (refine < 0) {
+      r.steps = std::min(i + 1, params.maxSteps);
       double eps = std::max(params.epsilonPerMetre * t, params.epsilonMin);
-      double lo = t - eps, hi = t + 1024.0 * eps;
-      double t0 = t, d0 = d;
-      double t1 = std::clamp(t + d, lo, hi), d1 = eval.distance(origin + dir * t1);
-      double best = t, bestD = std::abs(d);
-      for (int j = 0; j < params.refineSteps; ++j) {
-        if (std::abs(d1) < bestD) best = t1, bestD = std::abs(d1);
-        if (std::abs(d0 - d1) < 1e-20) break;
-        double t2 = std::clamp(t1 + d1 * (t1 - t0) / (d0 - d1), lo, hi);
-        t0 = t1, d0 = d1;
-        t1 = t2, d1 = eval.distance(origin + dir * t1);
+      bool last = i >= params.maxSteps;
+      if (d < eps || (last && d < 4.0 * eps)) {
+        r.hit = true;
+        t0 = t, d0 = d, best = t, bestD = std::abs(d), stopD = d, tStop = t;
+        lo = std::max(t - eps, params.tMin), hi = t + 1024.0 * eps;
+        refine = 0;
+        t = std::clamp(t + d, lo, hi);
+        continue;
       }
-      if (std::abs(d1) < bestD) best = t1;
-      t = best;
-      r.hit = t <= params.tMax;  // as march.glsl
-      r.t = t;
-      return r;
+      if (last) break;
+      t += d;
+      continue;
     }
-    t += d;
+    if (std::abs(d) < bestD) best = t, bestD = std::abs(d);
+    if (refine >= params.refineSteps || std::abs(d0 - d) < 1e-20) break;
+    double t2 = std::clamp(t + d * (t - t0) / (d0 - d), lo, hi);
+    t0 = t, d0 = d;
+    t = t2;
+    ++refine;
   }
-  if (r.steps == params.maxSteps && t <= params.tMax) {  // as march.glsl: out of steps but close
-    double d = eval.distance(origin + dir * t);
-    double eps = std::max(params.epsilonPerMetre * t, params.epsilonMin);
-    if (d < 4.0 * eps) {
-      double t1 = t + d, d1 = eval.distance(origin + dir * t1);
-      double t2 = std::abs(d - d1) > 1e-20 ? t1 + d1 * (t1 - t) / (d - d1) : t1;
-      r.hit = true;
-      r.t = std::abs(eval.distance(origin + dir * t2)) < std::abs(d1) ? t2 : t1;
-      r.hit = r.t <= params.tMax;
-      return r;
-    }
+  if (r.hit) {
+    bool found = bestD < std::max(params.epsilonPerMetre * best, params.epsilonMin);
+    r.t = stopD <= 0 && !found ? tStop : best;
+    r.hit = r.t <= params.tMax && (stopD <= 0 || found);
+  } else {
+    r.t = t;
   }
-  r.t = t;
   return r;
 }
 
