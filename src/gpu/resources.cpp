@@ -28,18 +28,21 @@ void destroyBuffer(Context& ctx, Buffer& b) {
   b = {};
 }
 
-Image createImage(Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage) {
+Image createImage(Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage, uint32_t mipLevels,
+                  bool cube) {
   Image img;
   img.format = format;
   img.extent = extent;
   bool depth = format == VK_FORMAT_D32_SFLOAT;
   img.aspect = depth ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+  uint32_t layers = cube ? 6 : 1;
   VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  ii.flags = cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
   ii.imageType = VK_IMAGE_TYPE_2D;
   ii.format = format;
   ii.extent = {extent.width, extent.height, 1};
-  ii.mipLevels = 1;
-  ii.arrayLayers = 1;
+  ii.mipLevels = mipLevels;
+  ii.arrayLayers = layers;
   ii.samples = VK_SAMPLE_COUNT_1_BIT;
   ii.tiling = VK_IMAGE_TILING_OPTIMAL;
   ii.usage = usage;
@@ -54,9 +57,9 @@ Image createImage(Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsage
   VK_CHECK(vkBindImageMemory(ctx.device, img.image, img.memory, 0));
   VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
   vi.image = img.image;
-  vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+  vi.viewType = cube ? VK_IMAGE_VIEW_TYPE_CUBE : VK_IMAGE_VIEW_TYPE_2D;
   vi.format = format;
-  vi.subresourceRange = {img.aspect, 0, 1, 0, 1};
+  vi.subresourceRange = {img.aspect, 0, mipLevels, 0, layers};
   VK_CHECK(vkCreateImageView(ctx.device, &vi, nullptr, &img.view));
   return img;
 }

@@ -25,7 +25,9 @@ struct Image {
   VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
 };
 
-Image createImage(Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage);
+// A 2D image (or, with `cube`, a cube of six layers) with `mipLevels` levels and a view of all.
+Image createImage(Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage, uint32_t mipLevels = 1,
+                  bool cube = false);
 void destroyImage(Context& ctx, Image& image);
 
 // One image layout transition with a full pipeline barrier between the given stages.

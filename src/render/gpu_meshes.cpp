@@ -26,31 +26,9 @@ Buffer upload(Context& ctx, const void* data, size_t bytes, VkBufferUsageFlags u
 // An RGBA8 image with a full mip chain made by linear blits.
 Image createTexture(Context& ctx, int w, int h, const uint8_t* rgba, bool srgb) {
   uint32_t levels = 1 + uint32_t(std::floor(std::log2(std::max(w, h))));
-  Image img;
-  img.format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
-  img.extent = {uint32_t(w), uint32_t(h)};
-  VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-  ii.imageType = VK_IMAGE_TYPE_2D;
-  ii.format = img.format;
-  ii.extent = {uint32_t(w), uint32_t(h), 1};
-  ii.mipLevels = levels;
-  ii.arrayLayers = 1;
-  ii.samples = VK_SAMPLE_COUNT_1_BIT;
-  ii.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  VK_CHECK(vkCreateImage(ctx.device, &ii, nullptr, &img.image));
-  VkMemoryRequirements req;
-  vkGetImageMemoryRequirements(ctx.device, img.image, &req);
-  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VK_CHECK(vkAllocateMemory(ctx.device, &ai, nullptr, &img.memory));
-  VK_CHECK(vkBindImageMemory(ctx.device, img.image, img.memory, 0));
-  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-  vi.image = img.image;
-  vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
-  vi.format = img.format;
-  vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, 1};
-  VK_CHECK(vkCreateImageView(ctx.device, &vi, nullptr, &img.view));
+  Image img = createImage(ctx, {uint32_t(w), uint32_t(h)}, srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM,
+                          VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                          levels);
 
   size_t bytes = size_t(w) * h * 4;
   Buffer staging = createBuffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);

@@ -31,32 +31,9 @@ Expected<SkyTexture> loadSkyTexture(Context& ctx, const Scene& scene) {
   uint32_t size = uint32_t(faces[0].width);
   SkyTexture sky;
   sky.key = skyKey(scene.sky);
+  sky.image = createImage(ctx, {size, size}, VK_FORMAT_R8G8B8A8_SRGB,
+                          VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, 1, true);
   Image& img = sky.image;
-  img.format = VK_FORMAT_R8G8B8A8_SRGB;
-  img.extent = {size, size};
-  VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-  ii.flags = VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT;
-  ii.imageType = VK_IMAGE_TYPE_2D;
-  ii.format = img.format;
-  ii.extent = {size, size, 1};
-  ii.mipLevels = 1;
-  ii.arrayLayers = 6;
-  ii.samples = VK_SAMPLE_COUNT_1_BIT;
-  ii.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-  VK_CHECK(vkCreateImage(ctx.device, &ii, nullptr, &img.image));
-  VkMemoryRequirements req;
-  vkGetImageMemoryRequirements(ctx.device, img.image, &req);
-  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VK_CHECK(vkAllocateMemory(ctx.device, &ai, nullptr, &img.memory));
-  VK_CHECK(vkBindImageMemory(ctx.device, img.image, img.memory, 0));
-  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-  vi.image = img.image;
-  vi.viewType = VK_IMAGE_VIEW_TYPE_CUBE;
-  vi.format = img.format;
-  vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 6};
-  VK_CHECK(vkCreateImageView(ctx.device, &vi, nullptr, &img.view));
 
   size_t faceBytes = size_t(size) * size * 4;
   Buffer staging = createBuffer(ctx, faceBytes * 6, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
