@@ -35,6 +35,13 @@ if(HYBRID_SANITIZE)
   add_compile_definitions(HYBRID_SANITIZE=1)
 endif()
 
+# -DHYBRID_FUZZ=ON (with clang): every library instrumented for libFuzzer, plus the fuzz targets.
+option(HYBRID_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(HYBRID_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+endif()
+
 include(cmake/shaders.cmake)
 
 # Static shaders: compiled to SPIR-V at build time and linked in as arrays.
@@ -123,3 +130,6 @@ target_compile_definitions(hybrid PRIVATE HYBRID_SOURCE_DIR="${CMAKE_CURRENT_SOU
 
 enable_testing()
 add_subdirectory(tests)
+if(HYBRID_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

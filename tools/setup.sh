@@ -13,6 +13,7 @@ packages=(
   libopenvdb-dev libboost-dev libimath-dev libtbb-dev libblosc-dev zlib1g-dev
   libtinygltf-dev libimgui-dev nlohmann-json3-dev libstb-dev
   libgtest-dev xvfb xauth
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

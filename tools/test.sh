@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite (unit, render and CLI tests, with
 # the Khronos validation layer on); then builds again with AddressSanitizer and
-# UndefinedBehaviorSanitizer in a separate folder and runs the suite there too. Any report fails.
+# UndefinedBehaviorSanitizer in a separate folder and runs the suite there too; then runs the
+# libFuzzer targets for a minute each (tools/fuzz.sh). Any report fails.
 # Usage: tools/test.sh [BUILD_DIR]   (the sanitizer build goes to BUILD_DIR-asan)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
@@ -18,3 +19,6 @@ cmake --build "$build-asan" -j"$(nproc)" >/dev/null
   UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
   ctest --output-on-failure -j"$(nproc)")
 echo "test: sanitizer build and run took $(( $(date +%s) - start )) s"
+
+echo "test: fuzzers, 60 s each"
+"$here/tools/fuzz.sh" 60 "$build-fuzz"

@@ -1,6 +1,11 @@
 #include "gpu/resources.h"
 
+#include <atomic>
+
 namespace hybrid {
+
+static std::atomic<int> g_live{0};
+int liveDeviceAllocations() { return g_live; }
 
 Buffer createBuffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible) {
   Buffer b;
@@ -19,10 +24,12 @@ Buffer createBuffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, b
   VK_CHECK(vkAllocateMemory(ctx.device, &ai, nullptr, &b.memory));
   VK_CHECK(vkBindBufferMemory(ctx.device, b.buffer, b.memory, 0));
   if (hostVisible) VK_CHECK(vkMapMemory(ctx.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
+  ++g_live;
   return b;
 }
 
 void destroyBuffer(Context& ctx, Buffer& b) {
+  if (b.memory) --g_live;
   if (b.buffer) vkDestroyBuffer(ctx.device, b.buffer, nullptr);
   if (b.memory) vkFreeMemory(ctx.device, b.memory, nullptr);
   b = {};
@@ -61,10 +68,12 @@ Image createImage(Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsage
   vi.format = format;
   vi.subresourceRange = {img.aspect, 0, mipLevels, 0, layers};
   VK_CHECK(vkCreateImageView(ctx.device, &vi, nullptr, &img.view));
+  ++g_live;
   return img;
 }
 
 void destroyImage(Context& ctx, Image& img) {
+  if (img.memory) --g_live;
   if (img.view) vkDestroyImageView(ctx.device, img.view, nullptr);
   if (img.image) vkDestroyImage(ctx.device, img.image, nullptr);
   if (img.memory) vkFreeMemory(ctx.device, img.memory, nullptr);

@@ -30,6 +30,9 @@ Image createImage(Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsage
                   bool cube = false);
 void destroyImage(Context& ctx, Image& image);
 
+// Buffers and images alive now (created, not yet destroyed): the soak test's device-memory check.
+int liveDeviceAllocations();
+
 // One image layout transition with a full pipeline barrier between the given stages.
 void imageBarrier(VkCommandBuffer cmd, const Image& image, VkImageLayout from, VkImageLayout to,
                   VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,

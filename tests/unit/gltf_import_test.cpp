@@ -138,6 +138,18 @@ TEST(MeshProcessing, StripsAndFansKeepTheirWinding) {
   EXPECT_GT(glm::dot(normal(0), normal(1)), 0.0f);
 }
 
+// Inputs the fuzzer once crashed on (tools/fuzz.sh), replayed: refused or imported, never a crash.
+TEST(GltfImport, FuzzRegressions) {
+  for (auto& e : std::filesystem::directory_iterator(std::string(HYBRID_SOURCE_DIR) + "/tests/fuzz/regressions/gltf")) {
+    auto bytes = readBinaryFile(e.path().string());
+    ASSERT_TRUE(bytes);
+    auto m = importGltfFromMemory(bytes->data(), bytes->size(), e.path().string(), "/nonexistent-fuzz-dir");
+    if (!m) {
+      EXPECT_EQ(m.error().message().find('\n'), std::string::npos);
+    }
+  }
+}
+
 TEST(GltfImport, BadBytesNeverCrash) {
   const char* inputs[] = {"", "{", "glTF", "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [{\"primitives\": [{}]}]}",
                           "{\"asset\": {\"version\": \"2.0\"}, \"accessors\": [{\"count\": 99999999999, \"componentType\": 5126, \"type\": \"VEC3\"}]}"};

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include "core/file_io.h"
 #include "scene/scene_json.h"
 
 using namespace hybrid;
@@ -65,5 +68,17 @@ TEST(SceneJson, SaveThenLoadKeepsTheScene) {
     EXPECT_EQ(sceneToJson(*b), sceneToJson(*a)) << name;
     EXPECT_EQ(b->sdf.size(), a->sdf.size());
     EXPECT_EQ(b->materials.size(), a->materials.size());
+  }
+}
+
+// Inputs the fuzzer once crashed on (tools/fuzz.sh), replayed.
+TEST(SceneJson, FuzzRegressions) {
+  for (auto& e : std::filesystem::directory_iterator(std::string(HYBRID_SOURCE_DIR) + "/tests/fuzz/regressions/scene")) {
+    auto text = readTextFile(e.path().string());
+    ASSERT_TRUE(text);
+    auto s = parseScene(*text, e.path().string());
+    if (!s) {
+      EXPECT_EQ(s.error().message().find('\n'), std::string::npos);
+    }
   }
 }
