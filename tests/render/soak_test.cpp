@@ -27,7 +27,11 @@ TEST_F(RenderTest, ThousandFramesKeepMemoryFlat) {
     if (i == 99) hostAfterWarmUp = residentKiB(), deviceAfterWarmUp = liveDeviceAllocations();
   }
   EXPECT_EQ(liveDeviceAllocations(), deviceAfterWarmUp) << "buffers or images leaked per frame";
+#ifndef HYBRID_SANITIZE  // ASan's quarantine holds freed memory, so RSS grows there; LSan checks leaks instead
   EXPECT_LT(residentKiB() - hostAfterWarmUp, 4096) << "host memory grew by more than 4 MiB over 900 frames";
+#else
+  (void)hostAfterWarmUp;
+#endif
 }
 
 }  // namespace hybrid::test
