@@ -115,7 +115,6 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
 
   auto p = std::make_unique<ScenePipelines>();
   p->structureKey = sources.key();
-  p->paramCount = sources.map.paramCount;
   StaticSpirv vs = staticSpirv(StaticShader::fullscreen_vert);
   FullscreenPipelineDesc desc{layouts.sdf.layout, vs.code, vs.bytes, &frag->spirv,
                               std::vector<VkFormat>(std::begin(kGBufferFormats), std::end(kGBufferFormats)),

@@ -15,7 +15,6 @@ namespace hybrid {
 
 struct ScenePipelines {
   std::string structureKey;  // the generated source of both shaders: equal key, same pipelines
-  int paramCount = 0;
   VkPipeline sdf = VK_NULL_HANDLE, lighting = VK_NULL_HANDLE;
   double compileMs = 0;  // glslang + pipeline creation
 };

@@ -20,7 +20,8 @@ struct Entry {
 const std::vector<Entry>& entries() {
   using R = RenderSettings;
   static const std::vector<Entry> table = {
-      {{"mode", "march|splat", "primary visibility: sphere tracing or splats"}, &R::mode, 0, 0},
+      // (splat joins the choices with the splat pass)
+      {{"mode", "march", "primary visibility: sphere tracing"}, &R::mode, 0, 0},
       {{"sdf.max_steps", "int", "primary-ray step cap"}, &R::sdfMaxSteps, 1, 4096},
       {{"sdf.epsilon_scale", "float", "hit epsilon in pixel footprints"}, &R::sdfEpsilonScale, 1e-4, 100},
       {{"sdf.far", "float", "march limit in metres (0 = camera far)"}, &R::sdfFar, 0, 1e7},

@@ -9,7 +9,7 @@
 namespace hybrid {
 
 struct RenderSettings {
-  std::string mode = "march";     // march | splat (splat comes with the splat pass)
+  std::string mode = "march";     // march (splat comes with the splat pass)
   int sdfMaxSteps = 128;          // sdf.max_steps: primary-ray step cap
   float sdfEpsilonScale = 0.5f;   // sdf.epsilon_scale: hit epsilon in pixel footprints
   float sdfFar = 0;               // sdf.far: march limit in metres (0 = camera far)

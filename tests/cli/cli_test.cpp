@@ -6,7 +6,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <cmath>
 #include <sstream>
+
+#include "core/image_io.h"
 
 namespace {
 
@@ -92,6 +95,15 @@ TEST(Cli, RenderWritesPngAndAovs) {
   // PFM: header, then W*H*channels float32 values.
   EXPECT_EQ(std::filesystem::file_size(depth), std::string("Pf\n48 32\n-1.0\n").size() + 48 * 32 * 4);
   EXPECT_EQ(std::filesystem::file_size(normal), std::string("PF\n48 32\n-1.0\n").size() + 48 * 32 * 12);
+  // The depth AOV: the sky (top row) at +inf, the floor (bottom row) at a finite view depth.
+  auto d = hybrid::readPfm(depth);
+  ASSERT_TRUE(d) << d.error().message();
+  EXPECT_TRUE(std::isinf(d->at(24, 0)));
+  EXPECT_TRUE(std::isfinite(d->at(24, 31)));
+  EXPECT_GT(d->at(24, 31), 0.05f);
+  auto n = hybrid::readPfm(normal);
+  ASSERT_TRUE(n);
+  EXPECT_NEAR(n->at(24, 31, 1), 1.0f, 1e-2f) << "the floor faces up";
 }
 
 TEST(Cli, InspectDescribesAScene) {
