@@ -13,6 +13,16 @@ VkShaderModule createShaderModule(Context& ctx, const uint32_t* code, size_t byt
   return m;
 }
 
+VkRenderingAttachmentInfo renderingAttachment(VkImageView view, VkImageLayout layout, VkAttachmentLoadOp load,
+                                              VkAttachmentStoreOp store) {
+  VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  a.imageView = view;
+  a.imageLayout = layout;
+  a.loadOp = load;
+  a.storeOp = store;
+  return a;  // clearValue zero: reversed-Z far depth, the sky layer, black
+}
+
 PipelineLayout createPipelineLayout(Context& ctx, const std::vector<Binding>& bindings, VkShaderStageFlags stages) {
   PipelineLayout pl;
   pl.bindings = bindings;

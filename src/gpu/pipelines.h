@@ -12,6 +12,11 @@ namespace hybrid {
 
 VkShaderModule createShaderModule(Context& ctx, const uint32_t* code, size_t bytes);
 
+// An attachment for dynamic rendering: cleared to zero or loaded, always stored (NONE for
+// read-only depth).
+VkRenderingAttachmentInfo renderingAttachment(VkImageView view, VkImageLayout layout, VkAttachmentLoadOp load,
+                                              VkAttachmentStoreOp store = VK_ATTACHMENT_STORE_OP_STORE);
+
 struct Binding {
   uint32_t binding;
   VkDescriptorType type;

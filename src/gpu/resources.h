@@ -33,9 +33,9 @@ void destroyImage(Context& ctx, Image& image);
 // Buffers and images alive now (created, not yet destroyed): the soak test's device-memory check.
 int liveDeviceAllocations();
 
-// One image layout transition with a full pipeline barrier between the given stages.
+// One image layout transition between the given stages: of every level and layer, or of `range`.
 void imageBarrier(VkCommandBuffer cmd, const Image& image, VkImageLayout from, VkImageLayout to,
                   VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
-                  VkAccessFlags2 dstAccess);
+                  VkAccessFlags2 dstAccess, const VkImageSubresourceRange* range = nullptr);
 
 }  // namespace hybrid

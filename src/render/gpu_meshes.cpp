@@ -35,21 +35,10 @@ Image createTexture(Context& ctx, int w, int h, const uint8_t* rgba, bool srgb) 
   std::memcpy(staging.mapped, rgba, bytes);
   ctx.submitNow([&](VkCommandBuffer cmd) {
     auto barrier = [&](uint32_t level, VkImageLayout from, VkImageLayout to, VkAccessFlags2 src, VkAccessFlags2 dst) {
-      VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-      b.srcStageMask = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
-      b.dstStageMask = to == VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL ? VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT
-                                                                      : VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
-      b.srcAccessMask = src;
-      b.dstAccessMask = dst;
-      b.oldLayout = from;
-      b.newLayout = to;
-      b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-      b.image = img.image;
-      b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, level, 1, 0, 1};
-      VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-      di.imageMemoryBarrierCount = 1;
-      di.pImageMemoryBarriers = &b;
-      vkCmdPipelineBarrier2(cmd, &di);
+      VkImageSubresourceRange one{VK_IMAGE_ASPECT_COLOR_BIT, level, 1, 0, 1};
+      bool sampled = to == VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+      imageBarrier(cmd, img, from, to, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, src,
+                   sampled ? VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT : VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, dst, &one);
     };
     for (uint32_t l = 0; l < levels; ++l)
       barrier(l, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0, VK_ACCESS_2_TRANSFER_WRITE_BIT);

@@ -6,18 +6,10 @@ void recordSdfPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& 
   // The mesh passes cleared and wrote the G-buffer and depth; the SDF pass adds to them.
   const Image* colors[] = {&t.albedo, &t.normal, &t.emissive, &t.aux};
   VkRenderingAttachmentInfo color[4];
-  for (int i = 0; i < 4; ++i) {
-    color[i] = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    color[i].imageView = colors[i]->view;
-    color[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    color[i].loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
-    color[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  }
-  VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  depth.imageView = t.depth.view;
-  depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-  depth.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
-  depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  for (int i = 0; i < 4; ++i)
+    color[i] = renderingAttachment(colors[i]->view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_LOAD);
+  VkRenderingAttachmentInfo depth =
+      renderingAttachment(t.depth.view, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_LOAD);
   VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
   ri.renderArea = {{0, 0}, t.extent};
   ri.layerCount = 1;
