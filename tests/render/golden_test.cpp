@@ -9,6 +9,37 @@
 
 namespace hybrid::test {
 
+// Compares `image` with tests/render/golden/NAME.png (or rewrites it under HYBRID_UPDATE_GOLDENS);
+// on failure writes NAME.actual.png beside the test for a look.
+static void expectGolden(const std::string& name, const Rgba8Image& image) {
+  std::string golden = sourcePath("tests/render/golden/" + name + ".png");
+  if (std::getenv("HYBRID_UPDATE_GOLDENS")) {
+    ASSERT_FALSE(writePng(golden, image));
+    return;
+  }
+  auto expected = readImage(golden);
+  ASSERT_TRUE(expected) << expected.error().message();
+  ASSERT_EQ(expected->width, image.width);
+  ASSERT_EQ(expected->height, image.height);
+  size_t far = 0, pixels = size_t(image.width) * image.height;
+  double sum = 0;
+  for (size_t p = 0; p < pixels; ++p) {
+    int worst = 0;
+    for (int ch = 0; ch < 3; ++ch) {
+      int d = std::abs(int(image.pixels[4 * p + ch]) - int(expected->pixels[4 * p + ch]));
+      worst = std::max(worst, d);
+      sum += d;
+    }
+    if (worst > 10) ++far;
+  }
+  double mean = sum / (3.0 * pixels);
+  if (far > pixels / 100 || mean > 1.5) {
+    writePng(name + ".actual.png", image);
+    ADD_FAILURE() << name << ": " << far << " pixels differ by more than 10/255, mean difference " << mean
+                  << "; wrote " << name << ".actual.png";
+  }
+}
+
 struct GoldenCase {
   const char* name;
   const char* scene;
@@ -25,32 +56,7 @@ TEST_P(Golden, MatchesGoldenImage) {
     ASSERT_FALSE(setSetting(scene.settings, kv.substr(0, eq), kv.substr(eq + 1)));
   }
   FrameOutputs out = render(scene, 128, 96);
-  std::string golden = sourcePath(std::string("tests/render/golden/") + c.name + ".png");
-  if (std::getenv("HYBRID_UPDATE_GOLDENS")) {
-    ASSERT_FALSE(writePng(golden, out.color));
-    GTEST_SKIP() << "updated " << golden;
-  }
-  auto expected = readImage(golden);
-  ASSERT_TRUE(expected) << expected.error().message();
-  ASSERT_EQ(expected->width, out.color.width);
-  ASSERT_EQ(expected->height, out.color.height);
-  size_t far = 0, pixels = size_t(out.color.width) * out.color.height;
-  double sum = 0;
-  for (size_t p = 0; p < pixels; ++p) {
-    int worst = 0;
-    for (int ch = 0; ch < 3; ++ch) {
-      int d = std::abs(int(out.color.pixels[4 * p + ch]) - int(expected->pixels[4 * p + ch]));
-      worst = std::max(worst, d);
-      sum += d;
-    }
-    if (worst > 10) ++far;
-  }
-  double mean = sum / (3.0 * pixels);
-  if (far > pixels / 100 || mean > 1.5) {
-    writePng(std::string(c.name) + ".actual.png", out.color);
-    ADD_FAILURE() << c.name << ": " << far << " pixels differ by more than 10/255, mean difference " << mean
-                  << "; wrote " << c.name << ".actual.png";
-  }
+  expectGolden(c.name, out.color);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -89,27 +95,6 @@ TEST_F(RenderTest, MeshGoldens) {
       {"mesh_damaged_helmet", meshScene("other/DamagedHelmet-mjurczyk/damaged_helmet.glb",
                                         R"({"position": [0.3, 0.4, 2.6], "target": [0, 0, 0]})")},
   };
-  for (auto& c : cases) {
-    FrameOutputs out = render(parse(c.json), 128, 96);
-    std::string golden = sourcePath(std::string("tests/render/golden/") + c.name + ".png");
-    if (std::getenv("HYBRID_UPDATE_GOLDENS")) {
-      ASSERT_FALSE(writePng(golden, out.color));
-      continue;
-    }
-    auto expected = readImage(golden);
-    ASSERT_TRUE(expected) << expected.error().message();
-    size_t far = 0, pixels = size_t(out.color.width) * out.color.height;
-    double sum = 0;
-    for (size_t p = 0; p < pixels; ++p) {
-      int worst = 0;
-      for (int ch = 0; ch < 3; ++ch) {
-        int d = std::abs(int(out.color.pixels[4 * p + ch]) - int(expected->pixels[4 * p + ch]));
-        worst = std::max(worst, d), sum += d;
-      }
-      if (worst > 10) ++far;
-    }
-    EXPECT_LE(far, pixels / 100) << c.name;
-    EXPECT_LE(sum / (3.0 * pixels), 1.5) << c.name;
-  }
+  for (auto& c : cases) expectGolden(c.name, render(parse(c.json), 128, 96).color);
 }
 }  // namespace hybrid::test
