@@ -60,13 +60,17 @@ VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const st
   return createComputePipeline(ctx, layout, spirv.data(), spirv.size() * 4);
 }
 
-VkPipeline createFullscreenPipeline(Context& ctx, const FullscreenPipelineDesc& d) {
+VkPipeline createGraphicsPipeline(Context& ctx, const GraphicsPipelineDesc& d) {
   VkShaderModule vs = createShaderModule(ctx, d.vertex, d.vertexBytes);
-  VkShaderModule fs = createShaderModule(ctx, d.fragment->data(), d.fragment->size() * 4);
+  VkShaderModule fs = createShaderModule(ctx, d.fragment, d.fragmentBytes);
   VkPipelineShaderStageCreateInfo stages[2] = {
       {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vs, "main"},
       {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, fs, "main"}};
   VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  vertexInput.vertexBindingDescriptionCount = uint32_t(d.bindings.size());
+  vertexInput.pVertexBindingDescriptions = d.bindings.data();
+  vertexInput.vertexAttributeDescriptionCount = uint32_t(d.attributes.size());
+  vertexInput.pVertexAttributeDescriptions = d.attributes.data();
   VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
   assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
   VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
@@ -74,21 +78,32 @@ VkPipeline createFullscreenPipeline(Context& ctx, const FullscreenPipelineDesc& 
   viewport.scissorCount = 1;
   VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
   raster.cullMode = VK_CULL_MODE_NONE;
+  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;  // glTF winding; the projection's y flip keeps it
   raster.lineWidth = 1;
   VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
   ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
   VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
   depth.depthTestEnable = d.depthFormat != VK_FORMAT_UNDEFINED;
-  depth.depthWriteEnable = depth.depthTestEnable;
+  depth.depthWriteEnable = depth.depthTestEnable && d.depthWrite;
   depth.depthCompareOp = d.depthCompare;
   std::vector<VkPipelineColorBlendAttachmentState> blends(d.colorFormats.size());
-  for (auto& b : blends) b.colorWriteMask = 0xf;
+  for (auto& b : blends) {
+    b.colorWriteMask = 0xf;
+    if (!d.premultipliedBlend) continue;
+    b.blendEnable = VK_TRUE;
+    b.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
+    b.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+    b.colorBlendOp = VK_BLEND_OP_ADD;
+    b.srcAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
+    b.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    b.alphaBlendOp = VK_BLEND_OP_ADD;
+  }
   VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
   blend.attachmentCount = uint32_t(blends.size());
   blend.pAttachments = blends.data();
-  VkDynamicState dyn[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  VkDynamicState dyn[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR, VK_DYNAMIC_STATE_CULL_MODE};
   VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-  dynamic.dynamicStateCount = 2;
+  dynamic.dynamicStateCount = d.dynamicCull ? 3 : 2;
   dynamic.pDynamicStates = dyn;
   VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
   rendering.colorAttachmentCount = uint32_t(d.colorFormats.size());
@@ -112,6 +127,13 @@ VkPipeline createFullscreenPipeline(Context& ctx, const FullscreenPipelineDesc& 
   vkDestroyShaderModule(ctx.device, vs, nullptr);
   vkDestroyShaderModule(ctx.device, fs, nullptr);
   return p;
+}
+
+void setViewport(VkCommandBuffer cmd, VkExtent2D e) {
+  VkViewport vp{0, 0, float(e.width), float(e.height), 0, 1};
+  VkRect2D sc{{0, 0}, e};
+  vkCmdSetViewport(cmd, 0, 1, &vp);
+  vkCmdSetScissor(cmd, 0, 1, &sc);
 }
 
 VkDescriptorPool createDescriptorPool(Context& ctx, const std::vector<Binding>& bindings, uint32_t sets) {

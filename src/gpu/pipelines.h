@@ -33,16 +33,26 @@ void destroyPipelineLayout(Context& ctx, PipelineLayout& layout);
 VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const std::vector<uint32_t>& spirv);
 VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const uint32_t* spirv, size_t bytes);
 
-struct FullscreenPipelineDesc {
+// A graphics pipeline for dynamic rendering: triangle lists, viewport and scissor dynamic (and
+// the cull mode, when `dynamicCull`), one blend state for every colour attachment.
+struct GraphicsPipelineDesc {
   VkPipelineLayout layout;
   const uint32_t* vertex;
   size_t vertexBytes;
-  const std::vector<uint32_t>* fragment;
+  const uint32_t* fragment;
+  size_t fragmentBytes;
+  std::vector<VkVertexInputBindingDescription> bindings;      // none: the fullscreen triangle
+  std::vector<VkVertexInputAttributeDescription> attributes;
   std::vector<VkFormat> colorFormats;
   VkFormat depthFormat = VK_FORMAT_UNDEFINED;
+  bool depthWrite = true;
   VkCompareOp depthCompare = VK_COMPARE_OP_GREATER_OR_EQUAL;  // reversed Z
+  bool dynamicCull = false;
+  bool premultipliedBlend = false;  // src ONE, dst ONE_MINUS_SRC_ALPHA, destination alpha kept
 };
-VkPipeline createFullscreenPipeline(Context& ctx, const FullscreenPipelineDesc& desc);
+VkPipeline createGraphicsPipeline(Context& ctx, const GraphicsPipelineDesc& desc);
+
+void setViewport(VkCommandBuffer cmd, VkExtent2D extent);  // and the scissor, to the whole extent
 
 // A descriptor pool sized for `sets` sets of the given layout.
 VkDescriptorPool createDescriptorPool(Context& ctx, const std::vector<Binding>& bindings, uint32_t sets);

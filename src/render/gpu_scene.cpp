@@ -116,10 +116,10 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   auto p = std::make_unique<ScenePipelines>();
   p->structureKey = sources.key();
   StaticSpirv vs = staticSpirv(StaticShader::fullscreen_vert);
-  FullscreenPipelineDesc desc{layouts.sdf.layout, vs.code, vs.bytes, &frag->spirv,
-                              std::vector<VkFormat>(std::begin(kGBufferFormats), std::end(kGBufferFormats)),
-                              VK_FORMAT_D32_SFLOAT};
-  p->sdf = createFullscreenPipeline(ctx, desc);
+  GraphicsPipelineDesc desc{layouts.sdf.layout, vs.code, vs.bytes, frag->spirv.data(), frag->spirv.size() * 4};
+  desc.colorFormats.assign(std::begin(kGBufferFormats), std::end(kGBufferFormats));
+  desc.depthFormat = VK_FORMAT_D32_SFLOAT;
+  p->sdf = createGraphicsPipeline(ctx, desc);
   p->lighting = createComputePipeline(ctx, layouts.lighting.layout, light->spirv);
   p->compileMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return p;

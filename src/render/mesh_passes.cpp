@@ -11,94 +11,27 @@ namespace {
 enum class MeshPass { depth, gbuffer, forward };
 
 VkPipeline createMeshPipeline(Context& ctx, VkPipelineLayout layout, StaticSpirv vs, StaticSpirv fs, MeshPass pass) {
-  bool gbuffer = pass != MeshPass::depth;  // the vertex stage and attributes of the G-buffer pass
-  VkShaderModule v = createShaderModule(ctx, vs.code, vs.bytes), f = createShaderModule(ctx, fs.code, fs.bytes);
-  VkPipelineShaderStageCreateInfo stages[2] = {
-      {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, v, "main"},
-      {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, f, "main"}};
-  VkVertexInputBindingDescription binding{0, sizeof(MeshVertex), VK_VERTEX_INPUT_RATE_VERTEX};
-  VkVertexInputAttributeDescription attributes[] = {
+  GraphicsPipelineDesc d{layout, vs.code, vs.bytes, fs.code, fs.bytes};
+  d.bindings = {{0, sizeof(MeshVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+  const VkVertexInputAttributeDescription attributes[] = {
       {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, position)},
       {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, normal)},
       {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(MeshVertex, tangent)},
       {3, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(MeshVertex, uv0)},
       {4, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(MeshVertex, uv1)},
       {5, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(MeshVertex, color)}};
-  VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-  vertexInput.vertexBindingDescriptionCount = 1;
-  vertexInput.pVertexBindingDescriptions = &binding;
-  // The prepass reads positions and UVs (alpha mask); the G-buffer pass everything.
-  static const uint32_t depthAttributes[] = {0, 3, 4};
-  std::vector<VkVertexInputAttributeDescription> used;
-  if (gbuffer) used.assign(std::begin(attributes), std::end(attributes));
-  else for (uint32_t a : depthAttributes) used.push_back(attributes[a]);
-  vertexInput.vertexAttributeDescriptionCount = uint32_t(used.size());
-  vertexInput.pVertexAttributeDescriptions = used.data();
-  VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-  assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-  VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-  viewport.viewportCount = 1;
-  viewport.scissorCount = 1;
-  VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;  // glTF winding; the projection's y flip keeps it
-  raster.lineWidth = 1;
-  VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-  ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-  VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-  depth.depthTestEnable = VK_TRUE;
-  depth.depthWriteEnable = pass == MeshPass::depth;
-  depth.depthCompareOp = pass == MeshPass::gbuffer ? VK_COMPARE_OP_EQUAL : VK_COMPARE_OP_GREATER_OR_EQUAL;
-  std::vector<VkFormat> colors;
+  // The prepass reads positions and UVs (alpha mask); the G-buffer and forward passes everything.
+  if (pass == MeshPass::depth) d.attributes = {attributes[0], attributes[3], attributes[4]};
+  else d.attributes.assign(std::begin(attributes), std::end(attributes));
   if (pass == MeshPass::gbuffer)
-    colors = {kGBufferFormats[0], kGBufferFormats[1], kGBufferFormats[2], kGBufferFormats[3], kRasterDepthFormat};
-  if (pass == MeshPass::forward) colors = {VK_FORMAT_R16G16B16A16_SFLOAT};
-  std::vector<VkPipelineColorBlendAttachmentState> blends(colors.size());
-  for (auto& b : blends) b.colorWriteMask = 0xf;
-  if (pass == MeshPass::forward) {  // premultiplied alpha over the lit image
-    blends[0].blendEnable = VK_TRUE;
-    blends[0].srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
-    blends[0].dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-    blends[0].colorBlendOp = VK_BLEND_OP_ADD;
-    blends[0].srcAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
-    blends[0].dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-    blends[0].alphaBlendOp = VK_BLEND_OP_ADD;
-  }
-  VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-  blend.attachmentCount = uint32_t(blends.size());
-  blend.pAttachments = blends.data();
-  VkDynamicState dyn[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR, VK_DYNAMIC_STATE_CULL_MODE};
-  VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-  dynamic.dynamicStateCount = 3;
-  dynamic.pDynamicStates = dyn;
-  VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-  rendering.colorAttachmentCount = uint32_t(colors.size());
-  rendering.pColorAttachmentFormats = colors.data();
-  rendering.depthAttachmentFormat = VK_FORMAT_D32_SFLOAT;
-  VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-  ci.pNext = &rendering;
-  ci.stageCount = 2;
-  ci.pStages = stages;
-  ci.pVertexInputState = &vertexInput;
-  ci.pInputAssemblyState = &assembly;
-  ci.pViewportState = &viewport;
-  ci.pRasterizationState = &raster;
-  ci.pMultisampleState = &ms;
-  ci.pDepthStencilState = &depth;
-  ci.pColorBlendState = &blend;
-  ci.pDynamicState = &dynamic;
-  ci.layout = layout;
-  VkPipeline p;
-  VK_CHECK(vkCreateGraphicsPipelines(ctx.device, VK_NULL_HANDLE, 1, &ci, nullptr, &p));
-  vkDestroyShaderModule(ctx.device, v, nullptr);
-  vkDestroyShaderModule(ctx.device, f, nullptr);
-  return p;
-}
-
-void setViewport(VkCommandBuffer cmd, VkExtent2D e) {
-  VkViewport vp{0, 0, float(e.width), float(e.height), 0, 1};
-  VkRect2D sc{{0, 0}, e};
-  vkCmdSetViewport(cmd, 0, 1, &vp);
-  vkCmdSetScissor(cmd, 0, 1, &sc);
+    d.colorFormats = {kGBufferFormats[0], kGBufferFormats[1], kGBufferFormats[2], kGBufferFormats[3], kRasterDepthFormat};
+  if (pass == MeshPass::forward) d.colorFormats = {VK_FORMAT_R16G16B16A16_SFLOAT};
+  d.depthFormat = VK_FORMAT_D32_SFLOAT;
+  d.depthWrite = pass == MeshPass::depth;
+  d.depthCompare = pass == MeshPass::gbuffer ? VK_COMPARE_OP_EQUAL : VK_COMPARE_OP_GREATER_OR_EQUAL;
+  d.dynamicCull = true;  // per draw: double-sided materials draw both faces
+  d.premultipliedBlend = pass == MeshPass::forward;  // over the lit image
+  return createGraphicsPipeline(ctx, d);
 }
 
 void drawAll(VkCommandBuffer cmd, const MeshPipelines& p, const GpuMeshes* meshes, const Scene& scene, bool blended) {

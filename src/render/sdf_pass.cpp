@@ -17,10 +17,7 @@ void recordSdfPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& 
   ri.pColorAttachments = color;
   ri.pDepthAttachment = &depth;
   vkCmdBeginRendering(cmd, &ri);
-  VkViewport vp{0, 0, float(t.extent.width), float(t.extent.height), 0, 1};
-  VkRect2D sc{{0, 0}, t.extent};
-  vkCmdSetViewport(cmd, 0, 1, &vp);
-  vkCmdSetScissor(cmd, 0, 1, &sc);
+  setViewport(cmd, t.extent);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, scene.sdf);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.sceneLayouts.sdf.layout, 0, 1, &r.sdfSet, 0, nullptr);
   vkCmdDraw(cmd, 3, 1, 0, 0);
