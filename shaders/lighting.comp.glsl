@@ -99,7 +99,7 @@ void main() {
   vec3 r = reflect(dir, n);
   vec3 reflected = skyColor(r);
 #ifdef REFLECTIONS
-  Hit h = march(origin, r, 0.0, frame.march.z, int(frame.shadow.z), frame.march.y * frame.march.w, 1e-5);
+  Hit h = march(origin, r, 0.0, frame.march.z, int(frame.shadow.z), frame.tracer.x, max(frame.tracer.y, 1e-5), frame.tracer.z);
   if (h.hit) {
     vec3 q = origin + r * h.t;
     vec3 qn = sdfNormal(q, max(frame.march.w * h.t, 1e-4));

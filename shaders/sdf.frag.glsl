@@ -23,8 +23,8 @@ void main() {
   // The mesh depth bounds the march: nothing behind it can show (and the depth test composites).
   float raster = texelFetch(rasterDepth, ivec2(pixel), 0).r;
   if (raster > 0.0 && frame.options.x > 0.5) tFar = min(tFar, linearDepth(raster) * rayLength);
-  float epsPerMetre = frame.march.y * frame.march.w;
-  Hit h = march(origin, dir, tNear, tFar, int(frame.march.x), epsPerMetre, 1e-6);
+  float epsPerMetre = frame.march.y * frame.march.w;  // the pixel footprint's (normals)
+  Hit h = march(origin, dir, tNear, tFar, int(frame.march.x), frame.tracer.x, frame.tracer.y, frame.tracer.z);
 
   // Through the same projection as the meshes (a hit at the far plane rounds to depth 0: a miss).
   vec4 clip = frame.viewProjRel * vec4(dir * h.t, 1.0);

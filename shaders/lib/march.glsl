@@ -1,4 +1,5 @@
-// Sphere tracing (Hart 1996) with a pixel-footprint hit epsilon, plus the secondary rays.
+// Sphere tracing of the primary and reflection rays (two methods, sdf.method), plus the shadow and
+// AO rays.
 // Needs map() from the generated scene code.
 #ifndef HYBRID_MARCH_GLSL
 #define HYBRID_MARCH_GLSL
@@ -12,25 +13,57 @@ struct Hit {
   int steps;
 };
 
-// March from tStart to tEnd; a hit when the distance drops below epsPerMetre * t (the cone of the
-// pixel's footprint), so far surfaces stop no sooner than a pixel can resolve; out of steps
-// (grazing rays crawl along a surface) within four footprints counts as a hit too. The stop lies
-// up to an epsilon off the surface, along the ray epsilon / cos, far more than depth precision
-// needs: secant steps on the distance along the ray close the gap (exact for a plane in one), and
-// the iterate nearest the surface is kept (a rough field such as a fractal may not converge).
+#ifdef MARCH_PLAIN
+// The baseline (sdf.method = plain): sphere tracing as Hart (1996) gives it, unit steps and a fixed
+// epsilon (the caller passes epsPerMetre 0), no refinement; out of steps is a miss.
+Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float epsPerMetre, float epsMin, float omega) {
+  Hit h = Hit(false, tStart, tStart, 0);
+  float t = tStart;
+  for (int i = 0; i < maxSteps && t <= tEnd; ++i) {
+    float d = map(origin + dir * t);
+    h.steps = i + 1;
+    if (d < max(epsPerMetre * t, epsMin)) {
+      h.hit = true;
+      break;
+    }
+    t += d;
+  }
+  h.t = t;
+  h.tStop = t;
+  return h;
+}
+#else
+// Enhanced sphere tracing (Keinert et al. 2014): steps over-relaxed by omega while the unbounding
+// spheres of successive points overlap; when they do not (or the point is inside), the relaxed
+// step may have passed a surface, so it is taken back to the plain step and relaxation stops.
+// A hit when the distance drops below epsPerMetre * t (the cone of the pixel's footprint), so far
+// surfaces stop no sooner than a pixel can resolve; out of steps (grazing rays crawl along a
+// surface) within four footprints counts as a hit too. The stop lies up to an epsilon off the
+// surface, along the ray epsilon / cos, far more than depth precision needs: secant steps on the
+// distance along the ray close the gap (exact for a plane in one), and the iterate nearest the
+// surface is kept (a rough field such as a fractal may not converge).
 // One loop holds every map() call: the scene's code is inlined once, not at each call site.
-Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float epsPerMetre, float epsMin) {
+Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float epsPerMetre, float epsMin, float omega) {
   Hit h = Hit(false, tStart, tStart, 0);
   float t = tStart;
   int refine = -1;  // -1 while marching, then the secant steps taken
   float t0 = 0.0, d0 = 0.0, lo = 0.0, hi = 0.0, best = 0.0, bestD = 1e30, stopD = 0.0;
+  float prevD = 0.0, step = 0.0;  // the last point's distance and the step taken from it
+  float relax = omega;
   for (int i = 0; i < maxSteps + HIT_REFINE_STEPS + 2; ++i) {
-    if (refine < 0 && t > tEnd) break;
+    // Past the end: done, unless a relaxed step (rounded) got there, which must be checked first.
+    if (refine < 0 && t > tEnd && step <= prevD) break;
     float d = map(origin + dir * t);
     if (refine < 0) {
       h.steps = min(i + 1, maxSteps);
-      float eps = max(epsPerMetre * t, epsMin);
       bool last = i >= maxSteps;  // after the last step, only the test
+      if (relax > 1.0 && d + prevD < step && !last) {  // (d < 0 included)
+        t += prevD - step;  // back to the unrelaxed step, which is safe
+        step = prevD;
+        relax = 1.0;
+        continue;
+      }
+      float eps = max(epsPerMetre * t, epsMin);
       if (d < eps || (last && d < 4.0 * eps)) {
         h.hit = true;
         h.tStop = t;
@@ -41,7 +74,11 @@ Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float e
         continue;
       }
       if (last) break;
-      t += d;
+      if (d > prevD) relax = omega;  // moving away from what stopped it: relax again
+      prevD = d;
+      step = d * relax;
+      if (t + step > tEnd) step = max(d, tEnd - t);  // a relaxed step ends at tEnd, to be checked there
+      t += step;
       continue;
     }
     if (abs(d) < bestD) best = t, bestD = abs(d);
@@ -64,6 +101,7 @@ Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float e
   }
   return h;
 }
+#endif
 
 // Normal from the tetrahedral difference (four map() calls instead of six).
 vec3 sdfNormal(vec3 p, float h) {

@@ -64,6 +64,7 @@ struct FrameUniforms {
   vec4 skyHorizon;      // rgb; w: intensity
   vec4 skyGround;       // rgb; w: light count
   vec4 options;         // x: 1 when the SDF march stops at the raster depth
+  vec4 tracer;          // hit epsilon per metre of distance, minimum epsilon (m), over-relaxation omega
   GpuLight lights[MAX_LIGHTS];
 };
 
@@ -88,7 +89,7 @@ struct MeshPush {
 static_assert(sizeof(GpuMaterial) == 15 * 16);
 static_assert(sizeof(MeshPush) == 128);
 static_assert(sizeof(GpuLight) == 32);
-static_assert(sizeof(FrameUniforms) == 64 + 12 * 16 + MAX_LIGHTS * 32);
+static_assert(sizeof(FrameUniforms) == 64 + 13 * 16 + MAX_LIGHTS * 32);
 }  // namespace hybrid::gpu
 #endif
 #endif

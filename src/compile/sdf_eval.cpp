@@ -148,18 +148,38 @@ SdfEvaluator::DM SdfEvaluator::node(int index, glm::dvec3 p) const {
 }
 
 TraceResult sphereTrace(const SdfEvaluator& eval, glm::dvec3 origin, glm::dvec3 dir, const TraceParams& params) {
-  // The same loop as march.glsl, step for step.
+  // The same loops as march.glsl, step for step.
   TraceResult r;
   double t = params.tMin;
+  if (params.plain) {
+    for (int i = 0; i < params.maxSteps && t <= params.tMax; ++i) {
+      double d = eval.distance(origin + dir * t);
+      r.steps = i + 1;
+      if (d < std::max(params.epsilonPerMetre * t, params.epsilonMin)) {
+        r.hit = true;
+        break;
+      }
+      t += d;
+    }
+    r.t = t;
+    return r;
+  }
   int refine = -1;
   double t0 = 0, d0 = 0, lo = 0, hi = 0, best = 0, bestD = 1e30, stopD = 0, tStop = 0;
+  double omega = params.relaxation, relax = omega, prevD = 0, step = 0;
   for (int i = 0; i < params.maxSteps + params.refineSteps + 2; ++i) {
-    if (refine < 0 && t > params.tMax) break;
+    if (refine < 0 && t > params.tMax && step <= prevD) break;
     double d = eval.distance(origin + dir * t);
     if (refine < 0) {
       r.steps = std::min(i + 1, params.maxSteps);
-      double eps = std::max(params.epsilonPerMetre * t, params.epsilonMin);
       bool last = i >= params.maxSteps;
+      if (relax > 1 && d + prevD < step && !last) {
+        t += prevD - step;
+        step = prevD;
+        relax = 1;
+        continue;
+      }
+      double eps = std::max(params.epsilonPerMetre * t, params.epsilonMin);
       if (d < eps || (last && d < 4.0 * eps)) {
         r.hit = true;
         t0 = t, d0 = d, best = t, bestD = std::abs(d), stopD = d, tStop = t;
@@ -169,7 +189,11 @@ TraceResult sphereTrace(const SdfEvaluator& eval, glm::dvec3 origin, glm::dvec3 
         continue;
       }
       if (last) break;
-      t += d;
+      if (d > prevD) relax = omega;
+      prevD = d;
+      step = d * relax;
+      if (t + step > params.tMax) step = std::max(d, params.tMax - t);
+      t += step;
       continue;
     }
     if (std::abs(d) < bestD) best = t, bestD = std::abs(d);

@@ -26,7 +26,7 @@ class SdfEvaluator {
   const SdfProgram& prog_;
 };
 
-// Sphere tracing in double precision with the engine's hit rule (hit when d < epsilon(t)).
+// Sphere tracing in double precision, step for step the GPU's march (march.glsl).
 struct TraceResult {
   bool hit = false;
   double t = 0;  // distance along the (unit) ray
@@ -38,6 +38,8 @@ struct TraceParams {
   double epsilonPerMetre = 1e-3;  // hit epsilon = max(epsilonPerMetre * t, epsilonMin)
   double epsilonMin = 1e-5;
   int refineSteps = 3;  // steps taken after the hit test, as the GPU march does
+  double relaxation = 1;  // over-relaxation omega (Keinert et al. 2014), with its fallback
+  bool plain = false;     // Hart's baseline: unit steps, no refinement, out of steps is a miss
 };
 TraceResult sphereTrace(const SdfEvaluator& eval, glm::dvec3 origin, glm::dvec3 dir, const TraceParams& params);
 

@@ -24,6 +24,7 @@ std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgr
   const RenderSettings& s = scene.settings;
   std::ostringstream out;
   out << "#version 460\n";
+  if (s.sdfMethod == "plain") out << "#define MARCH_PLAIN\n";
   if (s.lighting == "phong") out << "#define LIGHTING_PHONG\n";
   if (s.shadows) out << "#define SHADOWS\n";
   if (s.reflections) out << "#define REFLECTIONS\n";
@@ -150,6 +151,14 @@ gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
   int count = std::min<int>(int(scene.lights.size()), MAX_LIGHTS);
   u.skyGround = glm::vec4(scene.sky.ground, float(count));
   u.options = glm::vec4(s.sdfRasterBound ? 1.0f : 0.0f, 0, 0, 0);
+  // The plain baseline's fixed epsilon is the footprint at the camera's focus distance (its target).
+  double epsPerMetre = s.sdfEpsilonScale * double(pixelAngle);
+  if (s.sdfMethod == "plain") {
+    double focus = glm::length(glm::dvec3(scene.camera.target) - b.position);
+    u.tracer = glm::vec4(0.0f, float(epsPerMetre * focus), 1.0f, 0.0f);
+  } else {
+    u.tracer = glm::vec4(float(epsPerMetre), 1e-6f, s.sdfRelaxation, 0.0f);
+  }
   for (int i = 0; i < count; ++i) {
     const Light& l = scene.lights[i];
     bool point = l.type == Light::Type::point;

@@ -23,6 +23,10 @@ const std::vector<Entry>& entries() {
       // (splat joins the choices with the splat pass)
       {{"mode", "march", "primary visibility: sphere tracing"}, &R::mode, 0, 0},
       {{"sdf.max_steps", "int", "primary-ray step cap"}, &R::sdfMaxSteps, 1, 4096},
+      {{"sdf.method", "enhanced|plain",
+        "enhanced: over-relaxed with fallback, footprint epsilon, refined; plain: fixed epsilon, unit steps"},
+       &R::sdfMethod, 0, 0},
+      {{"sdf.relaxation", "float", "over-relaxation factor of the enhanced method (1 = none)"}, &R::sdfRelaxation, 1, 1.95},
       {{"sdf.epsilon_scale", "float", "hit epsilon in pixel footprints"}, &R::sdfEpsilonScale, 1e-4, 100},
       {{"sdf.far", "float", "march limit in metres (0 = camera far)"}, &R::sdfFar, 0, 1e7},
       {{"sdf.raster_bound", "bool", "the SDF march stops at the mesh depth"}, &R::sdfRasterBound, 0, 1},

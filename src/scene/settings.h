@@ -11,6 +11,8 @@ namespace hybrid {
 struct RenderSettings {
   std::string mode = "march";     // march (splat comes with the splat pass)
   int sdfMaxSteps = 128;          // sdf.max_steps: primary-ray step cap
+  std::string sdfMethod = "enhanced";  // sdf.method: enhanced (Keinert 2014) | plain (Hart 1996, the baseline)
+  float sdfRelaxation = 1.6f;     // sdf.relaxation: over-relaxation omega of the enhanced method
   float sdfEpsilonScale = 0.5f;   // sdf.epsilon_scale: hit epsilon in pixel footprints
   float sdfFar = 0;               // sdf.far: march limit in metres (0 = camera far)
   bool sdfRasterBound = true;     // sdf.raster_bound: the march stops at the mesh depth

@@ -41,6 +41,7 @@ TEST_P(CpuGpuAgreement, DepthMatchesCpuSphereTracing) {
       params.tMax = (scene.settings.sdfFar > 0 ? std::min<double>(scene.settings.sdfFar, cam.far) : cam.far) * len;
       params.epsilonPerMetre = epsPerMetre;
       params.epsilonMin = 1e-6;
+      params.relaxation = scene.settings.sdfRelaxation;
       TraceResult cpu = sphereTrace(eval, cam.position, ray / len, params);
       bool gpuHit = layer == 2.0f;
       ++compared;

@@ -118,3 +118,55 @@ TEST(SdfEval, RepeatBoundIsTightAwayFromTheArray) {
     EXPECT_GT(eval.distance({-0.2, 0, 6}), 6 - 0.7 - 0.5) << sdf;
   }
 }
+
+// Over-relaxed steps (Keinert et al. 2014) never pass a surface: the first hit along random rays
+// through a field of spheres is the analytic one, for every relaxation factor; and on grazing rays
+// over a plane they take fewer steps than unit steps do.
+TEST(SphereTrace, RelaxationFindsTheFirstSurfaceInFewerSteps) {
+  Scene s = sceneOf(R"([{"shape": "sphere", "radius": 0.4, "position": [0, 0, -3]},
+                        {"shape": "sphere", "radius": 0.2, "position": [0.5, 0.2, -1.5]},
+                        {"shape": "sphere", "radius": 1.0, "position": [-0.5, -0.3, -6]}])");
+  auto prog = buildSdfProgram(s);
+  SdfEvaluator eval(*prog);
+  struct Ball { glm::dvec3 c; double r; } balls[] = {{{0, 0, -3}, 0.4}, {{0.5, 0.2, -1.5}, 0.2}, {{-0.5, -0.3, -6}, 1.0}};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.25, 0.25);
+  for (double omega : {1.0, 1.3, 1.6, 1.95}) {
+    for (int k = 0; k < 2000; ++k) {
+      glm::dvec3 dir = glm::normalize(glm::dvec3(u(rng), u(rng), -1));
+      double exact = 1e30;
+      bool silhouette = false;  // within the hit epsilon's reach of a sphere's outline: either is right
+      for (const Ball& b : balls) {
+        double bq = glm::dot(dir, -b.c), c = glm::dot(b.c, b.c) - b.r * b.r, disc = bq * bq - c;
+        double axis = std::sqrt(std::max(glm::dot(b.c, b.c) - bq * bq, 0.0));
+        silhouette |= std::abs(axis - b.r) < 0.01;
+        if (disc >= 0) exact = std::min(exact, -bq - std::sqrt(disc));
+      }
+      if (silhouette) continue;
+      TraceParams p;
+      p.tMax = 20;
+      p.epsilonPerMetre = 1e-4;
+      p.relaxation = omega;
+      TraceResult r = sphereTrace(eval, {0, 0, 0}, dir, p);
+      if (exact > 1e29) {
+        EXPECT_FALSE(r.hit && r.t < 19) << "omega " << omega << " ray " << k;
+        continue;
+      }
+      ASSERT_TRUE(r.hit) << "omega " << omega << " ray " << k;
+      EXPECT_NEAR(r.t, exact, 1e-4 * exact) << "omega " << omega << " ray " << k;
+    }
+  }
+  Scene plane = sceneOf(R"([{"shape": "plane"}])");
+  auto planeProg = buildSdfProgram(plane);
+  SdfEvaluator planeEval(*planeProg);
+  TraceParams p;
+  p.maxSteps = 4096;
+  p.tMax = 1000;
+  glm::dvec3 grazing = glm::normalize(glm::dvec3(0, -0.02, -1));
+  TraceResult unit = sphereTrace(planeEval, {0, 1, 0}, grazing, p);
+  p.relaxation = 1.6;
+  TraceResult relaxed = sphereTrace(planeEval, {0, 1, 0}, grazing, p);
+  ASSERT_TRUE(unit.hit && relaxed.hit);
+  EXPECT_NEAR(relaxed.t, unit.t, 1e-6 * unit.t);
+  EXPECT_LT(relaxed.steps, 0.7 * unit.steps) << relaxed.steps << " relaxed, " << unit.steps << " unit steps";
+}
