@@ -121,6 +121,7 @@ add_executable(hybrid
   src/app/cmd_render.cpp
   src/app/cmd_inspect.cpp
   src/app/cmd_bench.cpp
+  src/app/bench_sweep.cpp
   src/app/cmd_demo.cpp
   src/app/demo_window.cpp
   src/app/demo_ui.cpp

@@ -14,6 +14,7 @@ packages=(
   libtinygltf-dev libimgui-dev nlohmann-json3-dev libstb-dev
   libgtest-dev xvfb xauth
   clang libclang-rt-14-dev
+  python3 python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

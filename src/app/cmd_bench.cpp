@@ -1,12 +1,15 @@
-// hybrid bench SCENE [--json] [--size WxH] [--frames N] [--set KEY=VALUE ...]: median GPU ms per pass.
+// hybrid bench SCENE [--json] [--size WxH] [--frames N] [--set KEY=VALUE ...] [--hitch]
+//              [--sweep PARAM=A:B:N[:log] [--methods M,M] [--csv FILE]]: median GPU ms per pass.
 #include <algorithm>
 #include <chrono>
 #include <optional>
 #include <cstdio>
 #include <map>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "app/app.h"
+#include "app/bench.h"
 #include "render/frame.h"
 
 namespace hybrid {
@@ -14,6 +17,33 @@ namespace hybrid {
 static double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+FrameTiming timeFrames(Frame& frame, int frames) {
+  frame.renderOnce();  // warm-up: first-use costs are not the frame's
+  std::map<std::string, std::vector<double>> passes;
+  std::vector<std::string> order;
+  std::vector<double> totals;
+  for (int f = 0; f < frames; ++f) {
+    frame.renderOnce();
+    double total = 0;
+    for (auto& [name, ms] : frame.passTimes()) {
+      if (!passes.count(name)) order.push_back(name);
+      passes[name].push_back(ms);
+      total += ms;
+    }
+    totals.push_back(total);
+  }
+  FrameTiming t;
+  for (const std::string& name : order) t.passes.push_back({name, median(passes[name])});
+  t.totalMs = median(totals);
+  return t;
+}
+
+double meanOf(const FloatImage& image) {
+  double sum = 0;
+  for (float v : image.pixels) sum += v;
+  return image.pixels.empty() ? 0 : sum / double(image.pixels.size());
 }
 
 // A structural change while drawing, as in the demo: live pipelines draw frames back to back; a
@@ -57,31 +87,53 @@ static std::optional<nlohmann::ordered_json> measureStructureChange(Frame& frame
 }
 
 int cmdBench(const std::vector<std::string>& args) {
-  std::string scenePath, size = "640x360";
+  std::string scenePath, size = "640x360", sweep, methods;
   std::vector<std::string> sets;
-  bool json = false, hitch = false;
+  bool json = false, hitch = false, framesGiven = false;
+  SweepOptions sweepOptions;
   int frames = 10;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--json") json = true;
     else if (a == "--hitch") hitch = true;
-    else if (a == "--size" || a == "--frames" || a == "--set" || a == "--sweep") {
+    else if (a == "--size" || a == "--frames" || a == "--set" || a == "--sweep" || a == "--csv" || a == "--methods") {
       if (i + 1 >= args.size()) return usageError(a + " needs a value");
       const std::string& v = args[++i];
       if (a == "--size") size = v;
       else if (a == "--set") sets.push_back(v);
-      else if (a == "--sweep") return usageError("--sweep is not implemented yet (issue: speed against error)");
+      else if (a == "--sweep") sweep = v;
+      else if (a == "--csv") sweepOptions.csvPath = v;
+      else if (a == "--methods") methods = v;
       else {
         char* end;
         long n = std::strtol(v.c_str(), &end, 10);
         if (*end || n < 1 || n > 10000) return usageError("--frames must be an integer in [1, 10000]");
         frames = int(n);
+        framesGiven = true;
       }
     } else if (!a.empty() && a[0] == '-') return usageError("unknown option " + a);
     else if (scenePath.empty()) scenePath = a;
     else return usageError("unexpected argument " + a);
   }
   if (scenePath.empty()) return usageError("bench needs a SCENE file");
+  if (sweep.empty() && (!sweepOptions.csvPath.empty() || !methods.empty()))
+    return usageError("--csv and --methods go with --sweep");
+  if (!sweep.empty()) {
+    auto spec = parseSweep(sweep);
+    if (!spec) return usageError(spec.error().where + ": " + spec.error().what);
+    sweepOptions.spec = *spec;
+    sweepOptions.frames = framesGiven ? frames : 5;
+    if (!methods.empty()) {
+      sweepOptions.methods.clear();
+      std::stringstream ss(methods);
+      for (std::string m; std::getline(ss, m, ',');) {
+        RenderSettings probe;
+        if (setSetting(probe, "sdf.method", m)) return usageError("--methods: unknown method " + m + " (enhanced, plain)");
+        sweepOptions.methods.push_back(m);
+      }
+      if (sweepOptions.methods.empty()) return usageError("--methods needs at least one method");
+    }
+  }
   auto wh = parseSize(size);
   if (!wh) return reportError(wh.error());
   auto scene = loadSceneWithOverrides(scenePath, sets);
@@ -92,24 +144,8 @@ int cmdBench(const std::vector<std::string>& args) {
   if (!frame) return reportError(frame.error(), kExitFailure);
   if (Status e = (*frame)->setScene(*scene)) return reportError(*e);
 
-  (*frame)->renderOnce();  // warm-up: first-use costs are not the frame's
-  std::map<std::string, std::vector<double>> passes;
-  std::vector<std::string> order;
-  std::vector<double> totals;
-  for (int f = 0; f < frames; ++f) {
-    (*frame)->renderOnce();
-    double total = 0;
-    for (auto& [name, ms] : (*frame)->passTimes()) {
-      if (!passes.count(name)) order.push_back(name);
-      passes[name].push_back(ms);
-      total += ms;
-    }
-    totals.push_back(total);
-  }
-  FrameOutputs out = (*frame)->readback();
-  double steps = 0;
-  for (float s : out.steps.pixels) steps += s;
-  steps /= double(out.steps.pixels.size());
+  FrameTiming timing = timeFrames(**frame, frames);
+  double steps = meanOf((*frame)->readback().steps);
 
   nlohmann::ordered_json j;
   j["device"] = (*ctx)->deviceName;
@@ -117,22 +153,29 @@ int cmdBench(const std::vector<std::string>& args) {
   j["height"] = wh->second;
   j["frames"] = frames;
   j["passes"] = nlohmann::ordered_json::object();
-  for (const std::string& name : order) j["passes"][name] = median(passes[name]);
-  j["total_ms"] = median(totals);
+  for (auto& [name, ms] : timing.passes) j["passes"][name] = ms;
+  j["total_ms"] = timing.totalMs;
   j["steps_per_pixel"] = steps;
   j["pipeline_compile_ms"] = (*frame)->lastCompileMs();
   if (hitch) {
     if (auto h = measureStructureChange(**frame, *scene)) j["structure_change"] = *h;
     else return reportError(Error{scenePath, "", "the structural change did not compile"}, kExitFailure);
   }
+  if (!sweep.empty()) {
+    sweepOptions.progress = !json;
+    auto s = runSweep(**frame, *scene, sweepOptions);
+    if (!s) return reportError(s.error(), s.error().file == sweepOptions.csvPath ? kExitFailure : kExitBadInput);
+    j["sweep"] = *s;
+  }
   if (json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
     std::printf("%s on %s, %dx%d, median of %d frames\n", scenePath.c_str(), (*ctx)->deviceName.c_str(), wh->first,
                 wh->second, frames);
-    for (const std::string& name : order) std::printf("  %-10s %8.2f ms\n", name.c_str(), median(passes[name]));
-    std::printf("  %-10s %8.2f ms\n  steps/pixel %.2f\n", "total", median(totals), steps);
+    for (auto& [name, ms] : timing.passes) std::printf("  %-10s %8.2f ms\n", name.c_str(), ms);
+    std::printf("  %-10s %8.2f ms\n  steps/pixel %.2f\n", "total", timing.totalMs, steps);
     if (j.contains("structure_change")) std::printf("  structural change: %s\n", j["structure_change"].dump().c_str());
+    if (j.contains("sweep")) std::printf("  sweep at equal error: %s\n", j["sweep"]["at_equal_error"].dump().c_str());
   }
   return Context::validationMessages > 0 ? kExitFailure : kExitOk;
 }

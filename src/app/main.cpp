@@ -72,6 +72,7 @@ static const char* kUsage =
     "  hybrid render SCENE --size WxH --out FILE.png [--aov NAME=FILE.pfm ...] [--set KEY=VALUE ...]\n"
     "  hybrid inspect FILE [--json]                 what a scene file holds, or why it is invalid\n"
     "  hybrid bench  SCENE [--json] [--size WxH] [--frames N] [--hitch] [--set KEY=VALUE ...]\n"
+    "                [--sweep PARAM=A:B:N[:log] [--methods enhanced,plain] [--csv FILE]]\n"
     "AOVs: depth, layer, normal, steps. Settings: hybrid inspect --settings\n";
 
 int main(int argc, char** argv) {

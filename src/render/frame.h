@@ -18,6 +18,7 @@ namespace hybrid {
 
 struct FrameOutputs {
   Rgba8Image color;
+  FloatImage linear;  // 3 channels: the lit linear colour before tonemapping (error measures)
   FloatImage depth;   // linear view depth along -Z, +inf where nothing was hit
   FloatImage layer;   // 0 sky, 1 mesh, 2 SDF, 3 splat
   FloatImage normal;  // 3 channels, world space

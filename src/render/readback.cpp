@@ -48,6 +48,8 @@ FrameOutputs Frame::readback() {
   std::vector<uint8_t> depthBytes = download(ctx, targets_.depth, ro, 4);
   std::vector<uint8_t> auxBytes = download(ctx, targets_.aux, ro, 8);
   std::vector<uint8_t> normalBytes = download(ctx, targets_.normal, ro, 8);
+  std::vector<uint8_t> linearBytes = download(ctx, targets_.resolved, VK_IMAGE_LAYOUT_GENERAL, 8);
+  const uint16_t* linear = reinterpret_cast<const uint16_t*>(linearBytes.data());
   const float* depth = reinterpret_cast<const float*>(depthBytes.data());
   const float* aux = reinterpret_cast<const float*>(auxBytes.data());
   const uint16_t* normal = reinterpret_cast<const uint16_t*>(normalBytes.data());
@@ -56,6 +58,7 @@ FrameOutputs Frame::readback() {
   out.layer = floatImage(e, 1);
   out.steps = floatImage(e, 1);
   out.normal = floatImage(e, 3);
+  out.linear = floatImage(e, 3);
   double nearZ = scene_.camera.near, farZ = scene_.camera.far;
   for (size_t i = 0; i < n; ++i) {
     out.layer.pixels[i] = aux[2 * i];
@@ -64,7 +67,10 @@ FrameOutputs Frame::readback() {
     double d = depth[i];
     out.depth.pixels[i] = d <= 0 ? std::numeric_limits<float>::infinity()
                                  : float(nearZ * farZ / (d * (farZ - nearZ) + nearZ));
-    for (int c = 0; c < 3; ++c) out.normal.pixels[3 * i + c] = glm::unpackHalf1x16(normal[4 * i + c]);
+    for (int c = 0; c < 3; ++c) {
+      out.normal.pixels[3 * i + c] = glm::unpackHalf1x16(normal[4 * i + c]);
+      out.linear.pixels[3 * i + c] = glm::unpackHalf1x16(linear[4 * i + c]);
+    }
   }
   return out;
 }

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "core/image_io.h"
 
 namespace {
@@ -70,6 +72,14 @@ TEST(Cli, BadArgumentsExitTwo) {
       {"render /no/such/scene.json --out x.png", "error: /no/such/scene.json: No such file or directory\n"},
       {"render " + std::string(HYBRID_SOURCE_DIR) + " --out x.png", "error: " + std::string(HYBRID_SOURCE_DIR) + ": is a directory, not a file\n"},
       {"bench " + scene + " --frames 0", "error: --frames must be an integer in [1, 10000] (see `hybrid --help`)\n"},
+      {"bench " + scene + " --sweep sdf.max_steps=1:8", "error: --sweep sdf.max_steps=1:8: expected PARAM=A:B:N or PARAM=A:B:N:log (N values from A to B) (see `hybrid --help`)\n"},
+      {"bench " + scene + " --sweep nosuch=1:8:2", "error: --sweep nosuch=1:8:2: unknown setting nosuch (see hybrid inspect --settings) (see `hybrid --help`)\n"},
+      {"bench " + scene + " --sweep sdf.method=1:2:2", "error: --sweep sdf.method=1:2:2: sdf.method is not a numeric setting (see `hybrid --help`)\n"},
+      {"bench " + scene + " --sweep sdf.max_steps=0:8:100", "error: --sweep sdf.max_steps=0:8:100: N must be an integer in [1, 64] (see `hybrid --help`)\n"},
+      {"bench " + scene + " --sweep sdf.epsilon_scale=0:1:3:log", "error: --sweep sdf.epsilon_scale=0:1:3:log: a log sweep needs A and B above 0 (see `hybrid --help`)\n"},
+      {"bench " + scene + " --size 8x8 --sweep sdf.max_steps=0:8:2", "error: " + scene + ": --sweep sdf.max_steps=0: must be in [1.000000, 4096.000000]\n"},
+      {"bench " + scene + " --sweep sdf.max_steps=1:8:2 --methods enhanced,fast", "error: --methods: unknown method fast (enhanced, plain) (see `hybrid --help`)\n"},
+      {"bench " + scene + " --csv x.csv", "error: --csv and --methods go with --sweep (see `hybrid --help`)\n"},
       {"frobnicate", "error: unknown command \"frobnicate\" (see `hybrid --help`)\n"},
   };
   for (const Case& c : cases) {
@@ -104,6 +114,32 @@ TEST(Cli, RenderWritesPngAndAovs) {
   auto n = hybrid::readPfm(normal);
   ASSERT_TRUE(n);
   EXPECT_NEAR(n->at(24, 31, 1), 1.0f, 1e-2f) << "the floor faces up";
+}
+
+// The sweep's error measures move the way they must: one step per ray finds almost nothing the
+// reference finds, 64 steps nearly everything, and more allowed steps are more steps taken.
+TEST(Cli, BenchSweepMeasuresErrorAgainstTheReference) {
+  std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/default.json", csv = tmp("sweep.csv");
+  std::filesystem::remove(csv);
+  Result r = run("bench " + scene + " --size 64x48 --frames 1 --json --sweep sdf.max_steps=1:64:2 --csv " + csv);
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto j = nlohmann::json::parse(r.output);
+  const auto& points = j["sweep"]["points"];
+  ASSERT_EQ(points.size(), 4u);  // two values, two methods
+  for (const auto& p : points) {
+    bool one = p["value"] == 1.0;
+    if (one) EXPECT_GT(p["hit_mismatch"].get<double>(), 0.3) << p.dump();
+    else EXPECT_LT(p["hit_mismatch"].get<double>(), 0.01) << p.dump();
+    if (one) EXPECT_EQ(p["steps_per_pixel"].get<double>(), 1.0) << p.dump();
+    EXPECT_GT(p["total_ms"].get<double>(), 0.0);
+  }
+  EXPECT_LT(points[0]["steps_per_pixel"].get<double>(), points[1]["steps_per_pixel"].get<double>());
+  EXPECT_TRUE(j["sweep"]["at_equal_error"]["methods"].contains("plain")) << j["sweep"]["at_equal_error"].dump();
+  std::ifstream in(csv);
+  std::string line;
+  int lines = 0;
+  while (std::getline(in, line)) ++lines;
+  EXPECT_EQ(lines, 5) << "a header and one line per point";
 }
 
 TEST(Cli, InspectDescribesAScene) {

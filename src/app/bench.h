@@ -1,0 +1,38 @@
+#pragma once
+// Pieces of `hybrid bench`: timing frames, and the speed-against-error sweep (bench_sweep.cpp).
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "render/frame.h"
+
+namespace hybrid {
+
+struct FrameTiming {
+  std::vector<std::pair<std::string, double>> passes;  // median GPU ms per pass, in frame order
+  double totalMs = 0;                                  // median of the per-frame sums
+};
+// One warm-up frame (first-use costs are not the frame's), then the medians of `frames` frames.
+FrameTiming timeFrames(Frame& frame, int frames);
+double meanOf(const FloatImage& image);
+
+// `--sweep PARAM=A:B:N[:log]`: N values of one numeric setting, evenly (or geometrically) spaced.
+struct SweepSpec {
+  std::string param;
+  std::vector<std::string> values;
+};
+Expected<SweepSpec> parseSweep(const std::string& text);
+
+struct SweepOptions {
+  SweepSpec spec;
+  std::vector<std::string> methods = {"enhanced", "plain"};  // values of sdf.method, each swept
+  int frames = 5;
+  std::string csvPath;  // written (atomically) when not empty
+  bool progress = true;  // a line per point on stderr
+};
+// Renders a reference at reference quality, then every value with every method; returns the
+// JSON of DESIGN.md's "sweep" object (plus the comparison at equal error).
+Expected<nlohmann::ordered_json> runSweep(Frame& frame, const Scene& scene, const SweepOptions& options);
+
+}  // namespace hybrid
