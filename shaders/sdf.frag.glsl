@@ -33,7 +33,7 @@ void main() {
     outAlbedo = vec4(0.0);
     outNormal = vec4(0.0);
     outEmissive = vec4(0.0);
-    outAux = vec4(LAYER_SKY, float(h.steps), 0.0, 0.0);
+    outAux = vec4(LAYER_SKY, float(h.steps), float(sdfEvals), 0.0);
     gl_FragDepth = 0.0;  // reversed Z: the far plane
     return;
   }
@@ -45,6 +45,6 @@ void main() {
   outAlbedo = colorMetallic;
   outNormal = vec4(n, emissiveRoughness.w);
   outEmissive = vec4(emissiveRoughness.rgb, 1.0 - float(h.steps) / frame.march.x);
-  outAux = vec4(LAYER_SDF, float(h.steps), 0.0, 0.0);
+  outAux = vec4(LAYER_SDF, float(h.steps), float(sdfEvals), 0.0);
   gl_FragDepth = depth;
 }

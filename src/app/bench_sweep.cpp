@@ -94,7 +94,7 @@ Status setOrFail(Scene& scene, const std::string& key, const std::string& value)
 struct Point {
   std::string method, value;
   FrameTiming timing;
-  double steps = 0;
+  double steps = 0, evals = 0;
   Errors errors;
 };
 
@@ -107,13 +107,13 @@ double passMs(const FrameTiming& t, const char* name) {
 std::string csv(const std::vector<Point>& points, const std::string& param) {
   std::ostringstream out;
   out << "method,param,value,total_ms,sdf_ms,lighting_ms,rmse,depth_err_mean,depth_err_max,depth_rel_err_max,"
-         "hit_mismatch,steps_per_pixel\n";
+         "hit_mismatch,steps_per_pixel,evals_per_pixel\n";
   for (const Point& p : points) {
     char line[512];
-    std::snprintf(line, sizeof line, "%s,%s,%s,%.4f,%.4f,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.4f\n", p.method.c_str(),
+    std::snprintf(line, sizeof line, "%s,%s,%s,%.4f,%.4f,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.4f,%.2f\n", p.method.c_str(),
                   param.c_str(), p.value.c_str(), p.timing.totalMs, passMs(p.timing, "sdf"), passMs(p.timing, "lighting"),
                   p.errors.rmse, p.errors.depthMean, p.errors.depthMax, p.errors.depthRelMax, p.errors.hitMismatch,
-                  p.steps);
+                  p.steps, p.evals);
     out << line;
   }
   return out.str();
@@ -222,10 +222,11 @@ Expected<nlohmann::ordered_json> runSweep(Frame& frame, const Scene& scene, cons
       Scene s = scene;
       if (Status e = setOrFail(s, "sdf.method", method)) return *e;
       if (Status e = setOrFail(s, options.spec.param, value)) return *e;
-      Point p{method, value, {}, 0, {}};
+      Point p{method, value, {}, 0, 0, {}};
       if (Status e = render(s, p)) return *e;
       FrameOutputs out = frame.readback();
       p.steps = meanOf(out.steps);
+      p.evals = meanOf(out.evals);
       p.errors = compare(reference, out);
       points.push_back(p);
       if (options.progress)
@@ -253,6 +254,7 @@ Expected<nlohmann::ordered_json> runSweep(Frame& frame, const Scene& scene, cons
     pj["depth_rel_err_max"] = p.errors.depthRelMax;
     pj["hit_mismatch"] = p.errors.hitMismatch;
     pj["steps_per_pixel"] = p.steps;
+    pj["evals_per_pixel"] = p.evals;
     j["points"].push_back(pj);
   }
   j["at_equal_error"] = atEqualError(points, options.methods);

@@ -145,7 +145,8 @@ int cmdBench(const std::vector<std::string>& args) {
   if (Status e = (*frame)->setScene(*scene)) return reportError(*e);
 
   FrameTiming timing = timeFrames(**frame, frames);
-  double steps = meanOf((*frame)->readback().steps);
+  FrameOutputs out = (*frame)->readback();
+  double steps = meanOf(out.steps), evals = meanOf(out.evals);
 
   nlohmann::ordered_json j;
   j["device"] = (*ctx)->deviceName;
@@ -156,6 +157,7 @@ int cmdBench(const std::vector<std::string>& args) {
   for (auto& [name, ms] : timing.passes) j["passes"][name] = ms;
   j["total_ms"] = timing.totalMs;
   j["steps_per_pixel"] = steps;
+  j["evals_per_pixel"] = evals;
   j["pipeline_compile_ms"] = (*frame)->lastCompileMs();
   if (hitch) {
     if (auto h = measureStructureChange(**frame, *scene)) j["structure_change"] = *h;
@@ -173,7 +175,8 @@ int cmdBench(const std::vector<std::string>& args) {
     std::printf("%s on %s, %dx%d, median of %d frames\n", scenePath.c_str(), (*ctx)->deviceName.c_str(), wh->first,
                 wh->second, frames);
     for (auto& [name, ms] : timing.passes) std::printf("  %-10s %8.2f ms\n", name.c_str(), ms);
-    std::printf("  %-10s %8.2f ms\n  steps/pixel %.2f\n", "total", timing.totalMs, steps);
+    std::printf("  %-10s %8.2f ms\n  steps/pixel %.2f\n  primitive evaluations/pixel %.1f\n", "total",
+                timing.totalMs, steps, evals);
     if (j.contains("structure_change")) std::printf("  structural change: %s\n", j["structure_change"].dump().c_str());
     if (j.contains("sweep")) std::printf("  sweep at equal error: %s\n", j["sweep"]["at_equal_error"].dump().c_str());
   }

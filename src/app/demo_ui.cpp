@@ -53,7 +53,7 @@ bool editMaterial(Material& m) {
 
 // Positive parameters stay positive; the loader's rules, enforced by the widgets' ranges.
 bool editNode(Scene& scene, SdfNode& n) {
-  bool c = ImGui::DragFloat3("position", &n.position.x, 0.01f);
+  bool c = ImGui::DragScalarN("position", ImGuiDataType_Double, &n.position.x, 3, 0.01f, nullptr, nullptr, "%.3f");
   c |= ImGui::DragFloat3("rotation", &n.rotationDeg.x, 0.5f);
   c |= ImGui::DragFloat("scale", &n.scale, 0.01f, 0.01f, 1000.0f);
   const char* current = n.material >= 0 ? (scene.materials[n.material].name.empty() ? "(inline)" : scene.materials[n.material].name.c_str()) : "(inherit)";
@@ -123,7 +123,7 @@ DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoSta
       Light& l = scene.lights[i];
       ImGui::PushID(int(i));
       if (ImGui::TreeNode(l.type == Light::Type::point ? "point light" : "directional light")) {
-        if (l.type == Light::Type::point) act.edited |= ImGui::DragFloat3("position", &l.position.x, 0.01f);
+        if (l.type == Light::Type::point) act.edited |= ImGui::DragScalarN("position", ImGuiDataType_Double, &l.position.x, 3, 0.01f, nullptr, nullptr, "%.3f");
         else if (ImGui::DragFloat3("direction", &l.direction.x, 0.01f) && glm::length(l.direction) > 1e-3f)
           l.direction = glm::normalize(l.direction), act.edited = true;
         act.edited |= ImGui::ColorEdit3("colour", &l.color.x);
@@ -171,7 +171,7 @@ DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoSta
       SdfNode s;
       s.kind = NodeKind::sphere;
       s.a.x = 0.4f;
-      s.position = scene.camera.position + glm::normalize(scene.camera.target - scene.camera.position) * 3.0f;
+      s.position = scene.camera.position + glm::normalize(scene.camera.target - scene.camera.position) * 3.0;
       s.path = "/sdf/" + std::to_string(scene.sdf.size());
       scene.sdf.push_back(s);
       act.edited = true;

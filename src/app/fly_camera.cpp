@@ -6,10 +6,10 @@
 namespace hybrid {
 
 FlyCamera::FlyCamera(const Camera& camera) : camera_(camera) {
-  glm::vec3 f = glm::normalize(camera.target - camera.position);
+  glm::dvec3 f = glm::normalize(camera.target - camera.position);
   yaw_ = std::atan2(f.x, -f.z);
-  pitch_ = std::asin(std::clamp(f.y, -1.0f, 1.0f));
-  speed_ = std::max(1.0f, glm::length(camera.target - camera.position));
+  pitch_ = std::asin(std::clamp(f.y, -1.0, 1.0));
+  speed_ = std::max(1.0, glm::length(camera.target - camera.position));
   camera_.up = {0, 1, 0};
 }
 
@@ -25,9 +25,9 @@ bool FlyCamera::update(GLFWwindow* window, double dt, bool keyboard, bool mouse)
   }
   looking_ = right;
   lastX_ = x, lastY_ = y;
-  glm::vec3 forward(std::sin(yaw_) * std::cos(pitch_), std::sin(pitch_), -std::cos(yaw_) * std::cos(pitch_));
-  glm::vec3 rightDir = glm::normalize(glm::cross(forward, glm::vec3(0, 1, 0)));
-  glm::vec3 move(0);
+  glm::dvec3 forward(std::sin(yaw_) * std::cos(pitch_), std::sin(pitch_), -std::cos(yaw_) * std::cos(pitch_));
+  glm::dvec3 rightDir = glm::normalize(glm::cross(forward, glm::dvec3(0, 1, 0)));
+  glm::dvec3 move(0);
   if (keyboard) {
     auto down = [&](int key) { return glfwGetKey(window, key) == GLFW_PRESS; };
     if (down(GLFW_KEY_W)) move += forward;
@@ -36,10 +36,10 @@ bool FlyCamera::update(GLFWwindow* window, double dt, bool keyboard, bool mouse)
     if (down(GLFW_KEY_A)) move -= rightDir;
     if (down(GLFW_KEY_E)) move.y += 1;
     if (down(GLFW_KEY_Q)) move.y -= 1;
-    if (down(GLFW_KEY_LEFT_SHIFT)) move *= 4.0f;
+    if (down(GLFW_KEY_LEFT_SHIFT)) move *= 4.0;
   }
   if (glm::length(move) > 0) {
-    camera_.position += move * float(speed_ * 0.5 * dt);
+    camera_.position += move * (speed_ * 0.5 * dt);
     moved = true;
   }
   camera_.target = camera_.position + forward;

@@ -18,7 +18,7 @@ class FlyCamera {
   double yaw_ = 0, pitch_ = 0;  // radians; yaw 0 looks down -Z
   double lastX_ = 0, lastY_ = 0;
   bool looking_ = false;
-  float speed_;
+  double speed_;
 };
 
 }  // namespace hybrid

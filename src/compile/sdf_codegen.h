@@ -15,6 +15,7 @@ struct GeneratedMap {
   static constexpr int kCustomSourceBase = 1000;  // custom function k is compiled as source string 1000+k
 };
 
+// Every shape's code runs SDF_COUNT_EVAL, which a shader may define to count primitive evaluations.
 GeneratedMap generateMap(const SdfProgram& program);
 
 }  // namespace hybrid

@@ -61,8 +61,9 @@ struct Builder {
     if (!error) error = Error{scene.path, n.path, what};
   }
 
-  // Returns the node's index; computes its bound in its parent's space.
-  int add(const SdfNode& n, int inheritedMaterial) {
+  // Returns the node's index; computes its bound in its parent's space. `origin`: what the parent
+  // space's coordinates are relative to (the render origin for top-level nodes).
+  int add(const SdfNode& n, int inheritedMaterial, glm::dvec3 origin = glm::dvec3(0)) {
     int index = int(prog.nodes.size());
     prog.nodes.push_back({});
     prog.bounds.push_back({});
@@ -81,7 +82,8 @@ struct Builder {
     // Parent-from-local is T R S; the shader needs local-from-parent: S^-1 R^T (p - t).
     glm::mat3 rot = rotationFromDegrees(n.rotationDeg);
     glm::mat3 inv = glm::transpose(rot) / n.scale;
-    glm::vec3 t = -(inv * n.position);
+    glm::vec3 position(n.position - origin);
+    glm::vec3 t = -(inv * position);
     glm::vec4* P = prog.params.data();
     for (int r = 0; r < 3; ++r) P[fn.slots.base + r] = glm::vec4(inv[0][r], inv[1][r], inv[2][r], t[r]);
     float invLipschitz = 1, axisRadius = 0;
@@ -91,7 +93,7 @@ struct Builder {
     Bound local = localBound(n, fn, invLipschitz, axisRadius);
     if (fn.slots.c >= 0) P[fn.slots.c] = glm::vec4(local.centre, local.radius);  // repeat: replaced below
     P[fn.slots.base + 3] = glm::vec4(n.scale, invLipschitz, float(fn.material), axisRadius);
-    if (local.finite()) local = {n.position + rot * (local.centre * n.scale), local.radius * n.scale};
+    if (local.finite()) local = {position + rot * (local.centre * n.scale), local.radius * n.scale};
     prog.nodes[index] = std::move(fn);
     prog.bounds[index] = local;
     return index;
@@ -179,10 +181,10 @@ struct Builder {
 
 }  // namespace
 
-Expected<SdfProgram> buildSdfProgram(const Scene& scene) {
+Expected<SdfProgram> buildSdfProgram(const Scene& scene, glm::dvec3 origin) {
   SdfProgram prog;
   Builder b{scene, prog, std::nullopt};
-  for (const SdfNode& n : scene.sdf) prog.roots.push_back(b.add(n, 0));
+  for (const SdfNode& n : scene.sdf) prog.roots.push_back(b.add(n, 0, origin));
   if (b.error) return *b.error;
   // Repeat's C slot holds the child's bound (radius >= 0) for the shader's neighbour term.
   for (const FlatNode& fn : prog.nodes)

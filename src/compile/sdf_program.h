@@ -55,7 +55,9 @@ struct SdfProgram {
 
 // Flattens the scene's SDF tree and computes parameters, bounds and Lipschitz factors. Errors name
 // the node (a twist of an unbounded child, a repeat whose child overlaps beyond its neighbours...).
-Expected<SdfProgram> buildSdfProgram(const Scene& scene);
+// Top-level positions are taken relative to `origin` (in double precision, before they become
+// floats): the GPU's programs use renderOrigin(camera), the CPU evaluator the world origin.
+Expected<SdfProgram> buildSdfProgram(const Scene& scene, glm::dvec3 origin = glm::dvec3(0));
 
 // Building is cheap (microseconds for hundreds of nodes): callers rebuild on every edit and compare
 // the generated code to decide whether a new shader is needed.

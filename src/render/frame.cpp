@@ -5,6 +5,7 @@
 #include "compile/sdf_program.h"
 #include "core/log.h"
 #include "render/static_shaders.h"
+#include "scene/camera.h"
 
 namespace hybrid {
 
@@ -89,21 +90,25 @@ Status Frame::prepareMeshes(const Scene& scene) {
 }
 
 Status Frame::uploadValues(const Scene& scene) {
-  auto program = buildSdfProgram(scene);
+  auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
   if (!program) return program.error();
   if (Status e = prepareSky(scene)) return e;
   if (Status e = prepareMeshes(scene)) return e;
   size_t bytes = std::max<size_t>(1, program->params.size()) * sizeof(glm::vec4);
-  if (bytes > ctx_.properties.limits.maxUniformBufferRange)
-    return Error{scene.path, "/sdf", "the scene needs " + std::to_string(bytes) + " bytes of parameters; this device allows " +
-                                         std::to_string(ctx_.properties.limits.maxUniformBufferRange)};
+  // Baked shaders hold the values as constants: only the live variant reads the uniform buffer.
+  if (bytes > ctx_.properties.limits.maxUniformBufferRange) {
+    if (bakedFresh_) bytes = sizeof(glm::vec4);
+    else
+      return Error{scene.path, "/sdf", "the scene needs " + std::to_string(bytes) + " bytes of parameters to edit live; this device allows " +
+                                           std::to_string(ctx_.properties.limits.maxUniformBufferRange)};
+  }
   if (sceneParams_.size < bytes) {
     vkDeviceWaitIdle(ctx_.device);
     destroyBuffer(ctx_, sceneParams_);
     sceneParams_ = createBuffer(ctx_, bytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
     writeDescriptors();
   }
-  std::memcpy(sceneParams_.mapped, program->params.data(), program->params.size() * sizeof(glm::vec4));
+  std::memcpy(sceneParams_.mapped, program->params.data(), std::min(bytes, program->params.size() * sizeof(glm::vec4)));
   gpu::FrameUniforms u = frameUniforms(scene, targets_.extent);
   std::memcpy(frameUniforms_.mapped, &u, sizeof u);
   scene_ = scene;
@@ -129,7 +134,7 @@ void Frame::waitPending() {
 
 Status Frame::setScene(const Scene& scene, bool bake) {
   waitPending();
-  auto program = buildSdfProgram(scene);
+  auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
   if (!program) return program.error();
   if (Status e = prepareSky(scene)) return e;
   auto sources = generateSceneShaders(scene, *program, bake);
@@ -160,7 +165,7 @@ void Frame::startBuild(const Scene& scene, SceneShaderSources sources, bool bake
 }
 
 Status Frame::requestScene(const Scene& scene) {
-  auto program = buildSdfProgram(scene);
+  auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
   if (!program) return program.error();
   if (skyKey(scene.sky) != sky_.key) {  // a new cubemap: check it loads before anything compiles
     auto sky = loadSkyTexture(ctx_, scene);
@@ -186,7 +191,7 @@ Status Frame::requestScene(const Scene& scene) {
 
 void Frame::settle() {
   if (bakedFresh_ || pending_ || !live_) return;
-  auto program = buildSdfProgram(scene_);
+  auto program = buildSdfProgram(scene_, renderOrigin(scene_.camera));
   if (!program) return;
   auto sources = generateSceneShaders(scene_, *program, true);
   if (!sources) return;
@@ -264,6 +269,12 @@ void Frame::resize(VkExtent2D extent) {
 }
 
 void Frame::setCamera(const Camera& camera) {
+  if (renderOrigin(camera) != renderOrigin(scene_.camera) && live_) {
+    // Moved into another render-origin cell: the values are relative to the new one.
+    Scene moved = scene_;
+    moved.camera = camera;
+    if (Status e = requestScene(moved)) HYBRID_WARN("%s", e->message().c_str());
+  }
   scene_.camera = camera;
   gpu::FrameUniforms u = frameUniforms(scene_, targets_.extent);
   std::memcpy(frameUniforms_.mapped, &u, sizeof u);

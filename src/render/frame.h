@@ -23,6 +23,7 @@ struct FrameOutputs {
   FloatImage layer;   // 0 sky, 1 mesh, 2 SDF, 3 splat
   FloatImage normal;  // 3 channels, world space
   FloatImage steps;   // primary-ray march steps
+  FloatImage evals;   // primitive (shape) evaluations of the SDF pass: march, normal, material
 };
 
 class Frame {

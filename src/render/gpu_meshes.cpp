@@ -233,11 +233,10 @@ GpuMeshes::~GpuMeshes() {
 
 gpu::MeshPush meshPush(const Scene& scene, const MeshDraw& draw) {
   const MeshInstance& mi = scene.meshes[draw.sceneInstance];
-  glm::mat4 instance = glm::translate(glm::mat4(1), mi.position) * glm::mat4(rotationFromDegrees(mi.rotationDeg)) *
-                       glm::scale(glm::mat4(1), glm::vec3(mi.scale));
+  glm::mat4 instance = glm::mat4(rotationFromDegrees(mi.rotationDeg)) * glm::scale(glm::mat4(1), glm::vec3(mi.scale));
   // Camera-relative in double: large world coordinates lose no precision before the subtraction.
   glm::dmat4 world = glm::dmat4(instance) * glm::dmat4(draw.modelWorld);
-  world[3] -= glm::dvec4(glm::dvec3(scene.camera.position), 0.0);
+  world[3] += glm::dvec4(mi.position - scene.camera.position, 0.0);
   gpu::MeshPush push;
   push.world = glm::mat4(world);
   push.normalMatrix = glm::mat4(glm::transpose(glm::inverse(glm::mat3(world))));

@@ -20,10 +20,11 @@ std::string entrySource(const char* path) {
 }
 
 // Structural settings become #defines: variants are generated code, not branches on uniforms.
-std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgram& program, bool bake) {
+std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgram& program, bool bake,
+                     const char* pass) {
   const RenderSettings& s = scene.settings;
   std::ostringstream out;
-  out << "#version 460\n";
+  out << "#version 460\n" << pass;
   if (s.sdfMethod == "plain") out << "#define MARCH_PLAIN\n";
   if (s.lighting == "phong") out << "#define LIGHTING_PHONG\n";
   if (s.shadows) out << "#define SHADOWS\n";
@@ -72,10 +73,11 @@ Error describe(const Scene& scene, const SdfProgram& program, const GeneratedMap
 Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake) {
   SceneShaderSources out;
   out.map = generateMap(program);
-  std::string head = preamble(scene, out.map, program, bake);
-  auto frag = expandIncludes(head + entrySource("sdf.frag.glsl"));
+  // The SDF pass counts primitive evaluations (the evals AOV); the lighting pass does not.
+  const char* counting = "int sdfEvals = 0;\n#define SDF_COUNT_EVAL ++sdfEvals\n";
+  auto frag = expandIncludes(preamble(scene, out.map, program, bake, counting) + entrySource("sdf.frag.glsl"));
   if (!frag) return frag.error();
-  auto light = expandIncludes(head + entrySource("lighting.comp.glsl"));
+  auto light = expandIncludes(preamble(scene, out.map, program, bake, "") + entrySource("lighting.comp.glsl"));
   if (!light) return light.error();
   out.sdfFragment = *frag;
   out.lighting = *light;
@@ -106,7 +108,7 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
                                                               const SceneShaderSources& sources,
                                                               const SceneLayouts& layouts) {
   auto start = std::chrono::steady_clock::now();
-  auto program = buildSdfProgram(scene);
+  auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
   if (!program) return program.error();
   std::vector<ShaderError> errors;
   auto frag = compileGlsl(ShaderStage::fragment, sources.sdfFragment, "sdf.frag", &errors);
@@ -135,7 +137,9 @@ gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
   gpu::FrameUniforms u{};
   CameraBasis b = cameraBasis(scene.camera, int(extent.width), int(extent.height));
   u.viewProjRel = glm::mat4(projectionReversedZ(b) * viewRotation(b));
-  u.cameraPosition = glm::vec4(glm::vec3(b.position), float(b.tanHalfFov));
+  // Positions the shaders see are relative to the render origin (camera.h): float keeps up.
+  glm::dvec3 origin = renderOrigin(scene.camera);
+  u.cameraPosition = glm::vec4(glm::vec3(b.position - origin), float(b.tanHalfFov));
   u.cameraRight = glm::vec4(glm::vec3(b.right), float(b.aspect));
   u.cameraUp = glm::vec4(glm::vec3(b.up), float(b.near));
   u.cameraForward = glm::vec4(glm::vec3(b.forward), float(b.far));
@@ -154,7 +158,7 @@ gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
   // The plain baseline's fixed epsilon is the footprint at the camera's focus distance (its target).
   double epsPerMetre = s.sdfEpsilonScale * double(pixelAngle);
   if (s.sdfMethod == "plain") {
-    double focus = glm::length(glm::dvec3(scene.camera.target) - b.position);
+    double focus = glm::length(scene.camera.target - b.position);
     u.tracer = glm::vec4(0.0f, float(epsPerMetre * focus), 1.0f, 0.0f);
   } else {
     u.tracer = glm::vec4(float(epsPerMetre), 1e-6f, s.sdfRelaxation, 0.0f);
@@ -162,7 +166,8 @@ gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
   for (int i = 0; i < count; ++i) {
     const Light& l = scene.lights[i];
     bool point = l.type == Light::Type::point;
-    u.lights[i].positionOrDirection = glm::vec4(point ? l.position : l.direction, point ? LIGHT_POINT : LIGHT_DIRECTIONAL);
+    glm::vec3 where = point ? glm::vec3(l.position - origin) : l.direction;
+    u.lights[i].positionOrDirection = glm::vec4(where, point ? LIGHT_POINT : LIGHT_DIRECTIONAL);
     u.lights[i].colorRadius = glm::vec4(l.color * l.intensity, l.radius);
   }
   return u;

@@ -46,7 +46,7 @@ FrameOutputs Frame::readback() {
 
   const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
   std::vector<uint8_t> depthBytes = download(ctx, targets_.depth, ro, 4);
-  std::vector<uint8_t> auxBytes = download(ctx, targets_.aux, ro, 8);
+  std::vector<uint8_t> auxBytes = download(ctx, targets_.aux, ro, 16);
   std::vector<uint8_t> normalBytes = download(ctx, targets_.normal, ro, 8);
   std::vector<uint8_t> linearBytes = download(ctx, targets_.resolved, VK_IMAGE_LAYOUT_GENERAL, 8);
   const uint16_t* linear = reinterpret_cast<const uint16_t*>(linearBytes.data());
@@ -57,12 +57,14 @@ FrameOutputs Frame::readback() {
   out.depth = floatImage(e, 1);
   out.layer = floatImage(e, 1);
   out.steps = floatImage(e, 1);
+  out.evals = floatImage(e, 1);
   out.normal = floatImage(e, 3);
   out.linear = floatImage(e, 3);
   double nearZ = scene_.camera.near, farZ = scene_.camera.far;
   for (size_t i = 0; i < n; ++i) {
-    out.layer.pixels[i] = aux[2 * i];
-    out.steps.pixels[i] = aux[2 * i + 1];
+    out.layer.pixels[i] = aux[4 * i];
+    out.steps.pixels[i] = aux[4 * i + 1];
+    out.evals.pixels[i] = aux[4 * i + 2];
     // Linear view depth from reversed Z in double precision: nf / (d (f - n) + n).
     double d = depth[i];
     out.depth.pixels[i] = d <= 0 ? std::numeric_limits<float>::infinity()

@@ -10,7 +10,7 @@ struct Targets {
   Image albedo;      // RGBA16F: rgb albedo, a metallic
   Image normal;      // RGBA16F: xyz normal, w roughness
   Image emissive;    // RGBA16F: rgb emissive, a fast-AO factor
-  Image aux;         // RG32F: layer, steps
+  Image aux;         // RGBA32F: layer, steps, primitive evaluations (SDF pass), unused
   Image rasterDepth; // R32F: the mesh depth, written by the G-buffer pass, sampled by the SDF pass
   Image hdr;         // RGBA16F: lit colour
   Image reflection;  // RGBA16F: reflected radiance
@@ -21,7 +21,7 @@ struct Targets {
 
 constexpr VkFormat kRasterDepthFormat = VK_FORMAT_R32_SFLOAT;
 constexpr VkFormat kGBufferFormats[] = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
-                                        VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32_SFLOAT};
+                                        VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT};
 
 Targets createTargets(Context& ctx, VkExtent2D extent);
 void destroyTargets(Context& ctx, Targets& t);

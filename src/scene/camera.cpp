@@ -17,6 +17,11 @@ CameraBasis cameraBasis(const Camera& c, int width, int height) {
   return b;
 }
 
+glm::dvec3 renderOrigin(const Camera& c) {
+  const double cell = 1024;
+  return glm::floor(c.position / cell + 0.5) * cell;
+}
+
 glm::dvec3 pixelRay(const CameraBasis& b, int i, int j, int width, int height) {
   double x = (2.0 * (i + 0.5) / width - 1.0) * b.aspect * b.tanHalfFov;
   double y = (1.0 - 2.0 * (j + 0.5) / height) * b.tanHalfFov;

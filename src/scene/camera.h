@@ -13,6 +13,10 @@ struct CameraBasis {
 };
 
 CameraBasis cameraBasis(const Camera& camera, int width, int height);
+// The origin the GPU's coordinates are relative to (positions reach it in double precision): the
+// camera's position snapped to a 1 km grid, so float coordinates near the camera keep ~0.1 mm
+// however far the scene is from the world origin, and the camera can move without re-uploading.
+glm::dvec3 renderOrigin(const Camera& camera);
 // Direction through pixel (i, j)'s centre with unit forward component (view depth = t along it).
 glm::dvec3 pixelRay(const CameraBasis& basis, int i, int j, int width, int height);
 // Reversed-Z projection for Vulkan (near -> 1, far -> 0, y down in NDC).

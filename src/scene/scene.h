@@ -10,8 +10,8 @@
 namespace hybrid {
 
 struct Camera {
-  glm::vec3 position{0, 1.5f, 6};
-  glm::vec3 target{0, 0.5f, 0};
+  glm::dvec3 position{0, 1.5, 6};  // double: positions far from the origin keep their precision
+  glm::dvec3 target{0, 0.5, 0};
   glm::vec3 up{0, 1, 0};
   float fovYDeg = 50;
   float near = 0.05f;
@@ -21,7 +21,7 @@ struct Camera {
 struct Light {
   enum class Type { directional, point } type = Type::directional;
   glm::vec3 direction{-0.4f, -1, -0.3f};  // directional: the way the light travels
-  glm::vec3 position{0, 4, 0};             // point
+  glm::dvec3 position{0, 4, 0};            // point
   glm::vec3 color{1};
   float intensity = 3;
   float radius = 0.1f;  // point: emitter size, sets the penumbra
@@ -46,13 +46,14 @@ struct Material {
 
 struct MeshInstance {
   std::string file;  // resolved path
-  glm::vec3 position{0}, rotationDeg{0};
+  glm::dvec3 position{0};
+  glm::vec3 rotationDeg{0};
   float scale = 1;
 };
 
 struct VolumeInstance {
   std::string file, grid = "density";
-  glm::vec3 position{0};
+  glm::dvec3 position{0};
   float scale = 1, density = 1;
 };
 

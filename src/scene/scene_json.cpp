@@ -78,6 +78,20 @@ glm::vec<N, float> positiveVec(const json& j, const std::string& path) {
   return v;
 }
 
+// Positions stay in double precision: a scene 100 km from the origin keeps its millimetres (the
+// GPU sees them relative to the camera).
+glm::dvec3 position(const json& j, const std::string& path) {
+  if (!j.is_array() || j.size() != 3) fail(path, "must be an array of 3 numbers");
+  glm::dvec3 v;
+  for (int i = 0; i < 3; ++i) {
+    const json& e = j[i];
+    if (!e.is_number()) fail(child(path, size_t(i)), "must be a number");
+    v[i] = e.get<double>();
+    if (!std::isfinite(v[i]) || std::fabs(v[i]) > 1e9) fail(child(path, size_t(i)), "must be a finite number within 1e9 m");
+  }
+  return v;
+}
+
 glm::vec3 color(const json& j, const std::string& path) {
   auto c = vec<3>(j, path);
   for (int i = 0; i < 3; ++i)
@@ -234,7 +248,7 @@ struct Loader {
     if (!nodeKindFromName(name, &n.kind) || (nodeClass(n.kind) == NodeClass::shape) != bool(shape))
       fail(child(p, kindKey), "unknown " + kindKey + " \"" + name + "\"");
 
-    n.position = optional(j, "position", p, n.position, vec<3>);
+    n.position = optional(j, "position", p, n.position, position);
     n.rotationDeg = optional(j, "rotation_deg", p, n.rotationDeg, vec<3>);
     n.scale = optional(j, "scale", p, n.scale, positive);
     if (const json* m = field(j, "material")) n.material = materialRef(*m, child(p, "material"));
@@ -276,8 +290,8 @@ struct Loader {
     requireObject(j, p);
     allowOnly(j, p, {"position", "target", "up", "fov_y_deg", "near", "far"});
     Camera& c = scene.camera;
-    c.position = optional(j, "position", p, c.position, vec<3>);
-    c.target = optional(j, "target", p, c.target, vec<3>);
+    c.position = optional(j, "position", p, c.position, position);
+    c.target = optional(j, "target", p, c.target, position);
     c.up = optional(j, "up", p, c.up, vec<3>);
     c.fovYDeg = optional(j, "fov_y_deg", p, c.fovYDeg, positive);
     c.near = optional(j, "near", p, c.near, positive);
@@ -303,7 +317,7 @@ struct Loader {
       l.radius = optional(j, "radius", p, 0.02f, nonNegative);  // angular radius in radians
     } else if (type == "point") {
       l.type = Light::Type::point;
-      l.position = required(j, "position", p, vec<3>);
+      l.position = required(j, "position", p, position);
       l.radius = optional(j, "radius", p, l.radius, nonNegative);
     } else {
       fail(child(p, "type"), "unknown light type \"" + type + "\" (directional or point)");
@@ -371,7 +385,7 @@ struct Loader {
         allowOnly(e, p, {"file", "position", "rotation_deg", "scale"});
         MeshInstance mi;
         mi.file = resolve(required(e, "file", p, string));
-        mi.position = optional(e, "position", p, mi.position, vec<3>);
+        mi.position = optional(e, "position", p, mi.position, position);
         mi.rotationDeg = optional(e, "rotation_deg", p, mi.rotationDeg, vec<3>);
         mi.scale = optional(e, "scale", p, mi.scale, positive);
         scene.meshes.push_back(mi);
@@ -387,7 +401,7 @@ struct Loader {
         VolumeInstance vi;
         vi.file = resolve(required(e, "file", p, string));
         vi.grid = optional(e, "grid", p, vi.grid, string);
-        vi.position = optional(e, "position", p, vi.position, vec<3>);
+        vi.position = optional(e, "position", p, vi.position, position);
         vi.scale = optional(e, "scale", p, vi.scale, positive);
         vi.density = optional(e, "density", p, vi.density, nonNegative);
         scene.volumes.push_back(vi);
@@ -449,6 +463,7 @@ double shortest(float v) {
   return std::strtod(std::string(buf, end).c_str(), nullptr);
 }
 json toJson(glm::vec3 v) { return json::array({shortest(v.x), shortest(v.y), shortest(v.z)}); }
+json toJson(glm::dvec3 v) { return json::array({v.x, v.y, v.z}); }
 json toJson(float v) { return shortest(v); }
 // Paths are written relative to the scene file, as they are read.
 std::string relativePath(const Scene& scene, const std::string& file) {
@@ -461,7 +476,7 @@ std::string relativePath(const Scene& scene, const std::string& file) {
 json nodeToJson(const Scene& scene, const SdfNode& n) {
   json j;
   j[nodeClass(n.kind) == NodeClass::shape ? "shape" : "op"] = std::string(nodeKindName(n.kind));
-  if (n.position != glm::vec3(0)) j["position"] = toJson(n.position);
+  if (n.position != glm::dvec3(0)) j["position"] = toJson(n.position);
   if (n.rotationDeg != glm::vec3(0)) j["rotation_deg"] = toJson(n.rotationDeg);
   if (n.scale != 1) j["scale"] = toJson(n.scale);
   if (n.material >= 0) {

@@ -37,7 +37,7 @@ glm::mat3 rotationFromDegrees(glm::vec3 deg) {
 
 glm::mat4 nodeLocalToParent(const SdfNode& node) {
   glm::mat4 m(rotationFromDegrees(node.rotationDeg) * node.scale);
-  m[3] = glm::vec4(node.position, 1.0f);
+  m[3] = glm::vec4(glm::vec3(node.position), 1.0f);
   return m;
 }
 

@@ -36,7 +36,7 @@ bool nodeKindFromName(std::string_view name, NodeKind* out);
 // Iteration counts are structural (baked into the generated code), so they live apart.
 struct SdfNode {
   NodeKind kind = NodeKind::sphere;
-  glm::vec3 position{0.0f};
+  glm::dvec3 position{0.0};     // double: see Camera
   glm::vec3 rotationDeg{0.0f};  // R = Rz * Ry * Rx
   float scale = 1.0f;
   int material = -1;  // index into Scene::materials; -1 = inherit from the parent

@@ -176,7 +176,10 @@ TEST_F(RenderTest, CoincidentMeshAndSdfSurfacesAgree) {
       ++compared;
     }
   EXPECT_GT(compared, 2000);
-  EXPECT_LT(worst, 1e-6) << "a few float ulp";
+  // Reversed-Z depth near 0.02 has a float ulp of 8.5e-8 relative; lavapipe's interpolated raster
+  // depth over a face spanning the view is off by up to ~15 of them (measured 1.46e-6 against the
+  // analytic depth, where the SDF layer is within 6e-8), so the bar is 2e-6.
+  EXPECT_LT(worst, 2e-6) << "a few depth ulp";
 }
 
 }  // namespace hybrid::test
