@@ -1,0 +1,200 @@
+// The hard numerical cases of sphere tracing, each rendered on the GPU and held against a ground
+// truth that does not trust the distance bound: a CPU march in double precision with a small
+// fixed step h (widened to a quarter of the distance far from any surface, where the bound would
+// have to be four times wrong to skip a crossing), then bisection at the sign change.
+// Each asserts: no NaN or infinite colour, hit/miss agreeing on all but 0.1 % of the pixels away
+// from silhouettes, and depth within the hit epsilon.
+#include <cmath>
+
+#include "compile/sdf_eval.h"
+#include "render/render_fixture.h"
+#include "scene/camera.h"
+
+namespace hybrid::test {
+
+namespace {
+
+struct Truth {
+  bool hit = false;
+  double t = 0;
+  glm::dvec3 normal{0};
+};
+
+Truth groundTruth(const SdfEvaluator& eval, glm::dvec3 o, glm::dvec3 dir, double tMin, double tMax, double h) {
+  double t = tMin, d = eval.distance(o + dir * t);
+  if (d < 0) return {true, tMin};  // inside a solid: the near plane is its surface
+  while (t < tMax) {
+    double step = std::max(h, 0.25 * std::abs(d));
+    double t1 = std::min(t + step, tMax), d1 = eval.distance(o + dir * t1);
+    if (d1 <= 0) {
+      double lo = t, hi = t1;
+      for (int k = 0; k < 60; ++k) {
+        double mid = 0.5 * (lo + hi);
+        (eval.distance(o + dir * mid) > 0 ? lo : hi) = mid;
+      }
+      return {true, hi};
+    }
+    t = t1, d = d1;
+  }
+  return {};
+}
+
+struct HardCase {
+  const char* name;
+  const char* json;
+  double step;  // the ground truth's h (below the thinnest feature)
+};
+
+const HardCase kCases[] = {
+    {"grazing_plane_and_box_face",
+     R"({"camera": {"position": [0, 0.04, 4], "target": [0, 0.0, -30], "near": 0.01, "far": 60},
+         "sdf": [{"shape": "plane"}, {"shape": "box", "half_size": [1, 0.3, 4], "position": [1.02, 0.3, -6]}]})",
+     0.01},
+    {"thin_shell_onion_0.001",
+     R"({"camera": {"position": [1.2, 0.9, 2.4], "target": [0, 0, 0], "near": 0.05, "far": 20},
+         "sdf": [{"op": "subtract", "children": [
+           {"op": "onion", "thickness": 0.001, "children": [{"shape": "sphere", "radius": 1}]},
+           {"shape": "box", "half_size": [1.2, 1.2, 0.6], "position": [0.4, 0.3, 1.1]}]}]})",
+     0.0005},
+    {"camera_inside_a_solid",
+     R"({"camera": {"position": [0.2, 0.1, 0.3], "target": [0, 0, -1], "near": 0.05, "far": 50},
+         "sdf": [{"shape": "sphere", "radius": 2}, {"shape": "box", "half_size": [0.5, 0.5, 0.5], "position": [0, 0, -6]}]})",
+     0.01},
+    {"stretched_space",
+     R"({"camera": {"position": [0, 1.6, 5], "target": [0, 0.5, 0], "near": 0.05, "far": 40},
+         "sdf": [{"shape": "plane"},
+                 {"op": "twist", "rate": 1.5, "position": [-1.6, 0.8, 0], "children": [{"shape": "box", "half_size": [0.3, 0.8, 0.3]}]},
+                 {"op": "bend", "rate": 0.8, "position": [0, 0.5, 0], "children": [{"shape": "box", "half_size": [0.8, 0.15, 0.2]}]},
+                 {"op": "repeat", "period": [0.6, 0, 0.6], "count": [5, 0, 3], "position": [0, 0.15, -2.5],
+                  "children": [{"shape": "sphere", "radius": 0.15}]},
+                 {"op": "smooth_union", "radius": 0.4, "position": [1.6, 0.5, 0], "children": [
+                   {"shape": "sphere", "radius": 0.4}, {"shape": "box", "half_size": [0.3, 0.3, 0.3], "position": [0.4, 0.2, 0]}]}]})",
+     0.005},
+    {"extreme_near_and_far_planes",
+     R"({"camera": {"position": [0, 1, 3], "target": [0, 0.5, 0], "near": 0.0001, "far": 1000000},
+         "sdf": [{"shape": "plane"}, {"shape": "sphere", "radius": 0.5, "position": [0, 0.5, 0]},
+                 {"shape": "sphere", "radius": 2000, "position": [0, 0, -50000]}]})",
+     0.01},
+};
+
+class HardCases : public RenderTest, public ::testing::WithParamInterface<int> {};
+
+// What the GPU rendered against the ground truth, pixel by pixel.
+void expectMatchesGroundTruth(const Scene& scene, const FrameOutputs& out, double step, const std::string& name) {
+  const int W = out.depth.width, H = out.depth.height;
+  for (float v : out.linear.pixels) ASSERT_TRUE(std::isfinite(v)) << name << ": a NaN or infinite colour";
+  auto program = buildSdfProgram(scene);
+  ASSERT_TRUE(program);
+  SdfEvaluator eval(*program);
+  CameraBasis cam = cameraBasis(scene.camera, W, H);
+  double epsPerMetre = scene.settings.sdfEpsilonScale * 2.0 * cam.tanHalfFov / H;
+  double marchFar = scene.settings.sdfFar > 0 ? std::min<double>(scene.settings.sdfFar, cam.far) : cam.far;
+  std::vector<Truth> truth(size_t(W) * H);
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      glm::dvec3 ray = pixelRay(cam, i, j, W, H);
+      double len = glm::length(ray);
+      // A hit beyond the march's reach is a miss for the engine too; so is one farther than any
+      // hard case needs (the ground truth stops at 200 m: the far plane may be 1000 km away).
+      Truth t = groundTruth(eval, cam.position, ray / len, cam.near * len, std::min(marchFar * len, 2e5), step);
+      if (t.hit) t.normal = eval.normal(cam.position + ray / len * t.t, 1e-4 * t.t), t.t /= len;  // view depth
+      truth[size_t(j) * W + i] = t;
+    }
+  int compared = 0, mismatched = 0, badDepth = 0;
+  double worst = 0;
+  for (int j = 1; j < H - 1; ++j)
+    for (int i = 1; i < W - 1; ++i) {
+      const Truth& c = truth[size_t(j) * W + i];
+      // A silhouette or crease within one pixel: the hit changes, the depth jumps by more than 5 %,
+      // or the normal turns by more than 25 degrees (a sphere's outline against the floor behind).
+      bool edge = false;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const Truth& n = truth[size_t(j + dj) * W + i + di];
+          edge |= n.hit != c.hit || (c.hit && (std::abs(n.t - c.t) > 0.05 * c.t || glm::dot(n.normal, c.normal) < 0.9));
+        }
+      if (edge) continue;
+      ++compared;
+      bool gpuHit = out.layer.at(i, j) == 2.0f;
+      if (gpuHit != c.hit) {
+        ++mismatched;
+        continue;
+      }
+      if (!c.hit) continue;
+      double err = std::abs(double(out.depth.at(i, j)) - c.t);
+      double eps = std::max(epsPerMetre * c.t, 1e-6) + 2e-6 * c.t;  // the hit epsilon, plus float rounding
+      worst = std::max(worst, err / eps);
+      if (err > eps) ++badDepth;
+    }
+  ASSERT_GT(compared, W * H / 3) << name;
+  EXPECT_LE(mismatched, 0.001 * compared) << name << ": " << mismatched << " of " << compared << " pixels differ in hit/miss";
+  EXPECT_EQ(badDepth, 0) << name << ": worst depth error " << worst << " hit epsilons";
+}
+
+}  // namespace
+
+TEST_P(HardCases, MatchGroundTruth) {
+  const HardCase& c = kCases[GetParam()];
+  Scene scene = parse(c.json);
+  FrameOutputs out = render(scene, 96, 72);
+  ASSERT_EQ(out.depth.width, 96);
+  expectMatchesGroundTruth(scene, out, c.step, c.name);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, HardCases, ::testing::Range(0, int(std::size(kCases))),
+                         [](const auto& info) {
+                           std::string s = kCases[info.param].name;
+                           for (char& ch : s)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return s;
+                         });
+
+// The same scene placed 10 km and 100 km from the origin renders as it does at the origin: the
+// GPU works relative to the camera (render origin), so float precision is the camera's, not the
+// world's. Depths within the hit epsilon of the scene at the origin, colours alike.
+TEST_F(RenderTest, FarFromTheOriginRendersAsAtTheOrigin) {
+  auto at = [&](double x, double z) {
+    char buf[1400];
+    std::snprintf(buf, sizeof buf, R"({"camera": {"position": [%.3f, 1.5, %.3f], "target": [%.3f, 0.5, %.3f], "near": 0.05, "far": 100},
+      "lights": [{"type": "point", "position": [%.3f, 3, %.3f], "intensity": 20, "radius": 0.1}],
+      "sdf": [{"shape": "plane"},
+              {"shape": "sphere", "radius": 0.5, "position": [%.3f, 0.5, %.3f]},
+              {"shape": "box", "half_size": [0.3, 0.3, 0.3], "position": [%.3f, 0.3, %.3f], "rotation_deg": [0, 30, 0]},
+              {"op": "repeat", "period": [0.5, 0, 0], "count": [5, 0, 0], "position": [%.3f, 0.1, %.3f],
+               "children": [{"shape": "sphere", "radius": 0.1}]}]})",
+                  x + 0.3, z + 4.0, x, z, x + 1, z + 1, x, z, x + 1.2, z - 0.4, x - 0.2, z + 1.3);
+    return parse(buf);
+  };
+  const int W = 128, H = 96;
+  Scene origin = at(0, 0);
+  FrameOutputs ref = render(origin, W, H);
+  expectMatchesGroundTruth(origin, ref, 0.005, "at the origin");
+  for (double offset : {1e4, 1e5}) {
+    FrameOutputs far = render(at(offset, -offset), W, H);
+    int layerDiffers = 0, depthDiffers = 0, colourDiffers = 0;
+    for (int j = 0; j < H; ++j)
+      for (int i = 0; i < W; ++i) {
+        if (far.layer.at(i, j) != ref.layer.at(i, j)) ++layerDiffers;
+        double z = ref.depth.at(i, j);
+        // Far tighter than the hit epsilon: float rounding of origin-relative coordinates (a float
+        // scene 100 km out would be off by its 8 mm spacing).
+        bool edge = i == 0 || j == 0 || i == W - 1 || j == H - 1;
+        for (int dj = -1; dj <= 1 && !edge; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            float n = ref.depth.at(i + di, j + dj);
+            edge |= ref.layer.at(i + di, j + dj) != ref.layer.at(i, j) || (std::isfinite(z) && std::abs(n - z) > 0.05 * z);
+          }
+        if (!edge && std::isfinite(z) && std::abs(far.depth.at(i, j) - z) > 1e-4 + 1e-5 * z) ++depthDiffers;
+        for (int c = 0; c < 3; ++c)
+          if (std::abs(far.linear.at(i, j, c) - ref.linear.at(i, j, c)) > 0.02f * (1.0f + ref.linear.at(i, j, c))) {
+            ++colourDiffers;
+            break;
+          }
+      }
+    EXPECT_LE(layerDiffers, W * H / 1000) << offset << " m away";
+    EXPECT_LE(depthDiffers, W * H / 1000) << offset << " m away";
+    EXPECT_LE(colourDiffers, W * H / 200) << offset << " m away";
+  }
+}
+
+}  // namespace hybrid::test
