@@ -51,9 +51,14 @@ bool editMaterial(Material& m) {
   return c;
 }
 
+// Positions are doubles (scene.h).
+bool dragPosition(glm::dvec3& p) {
+  return ImGui::DragScalarN("position", ImGuiDataType_Double, &p.x, 3, 0.01f, nullptr, nullptr, "%.3f");
+}
+
 // Positive parameters stay positive; the loader's rules, enforced by the widgets' ranges.
 bool editNode(Scene& scene, SdfNode& n) {
-  bool c = ImGui::DragScalarN("position", ImGuiDataType_Double, &n.position.x, 3, 0.01f, nullptr, nullptr, "%.3f");
+  bool c = dragPosition(n.position);
   c |= ImGui::DragFloat3("rotation", &n.rotationDeg.x, 0.5f);
   c |= ImGui::DragFloat("scale", &n.scale, 0.01f, 0.01f, 1000.0f);
   const char* current = n.material >= 0 ? (scene.materials[n.material].name.empty() ? "(inline)" : scene.materials[n.material].name.c_str()) : "(inherit)";
@@ -123,7 +128,7 @@ DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoSta
       Light& l = scene.lights[i];
       ImGui::PushID(int(i));
       if (ImGui::TreeNode(l.type == Light::Type::point ? "point light" : "directional light")) {
-        if (l.type == Light::Type::point) act.edited |= ImGui::DragScalarN("position", ImGuiDataType_Double, &l.position.x, 3, 0.01f, nullptr, nullptr, "%.3f");
+        if (l.type == Light::Type::point) act.edited |= dragPosition(l.position);
         else if (ImGui::DragFloat3("direction", &l.direction.x, 0.01f) && glm::length(l.direction) > 1e-3f)
           l.direction = glm::normalize(l.direction), act.edited = true;
         act.edited |= ImGui::ColorEdit3("colour", &l.color.x);
