@@ -62,8 +62,9 @@ hybrid_embed_sources(hybrid_shader_sources
   shaders/lib/march.glsl
   shaders/lib/brdf.glsl
   shaders/lib/sky.glsl
+  shaders/lib/cull_grid.glsl
   shaders/sdf.frag.glsl
-  shaders/lighting.comp.glsl)
+  shaders/lighting.frag.glsl)
 
 add_library(hybrid_core STATIC
   src/core/log.cpp
@@ -83,6 +84,7 @@ target_link_libraries(hybrid_scene PUBLIC hybrid_core nlohmann_json::nlohmann_js
 add_library(hybrid_compile STATIC
   src/compile/sdf_program.cpp
   src/compile/sdf_codegen.cpp
+  src/compile/sdf_cull.cpp
   src/compile/sdf_eval.cpp)
 target_link_libraries(hybrid_compile PUBLIC hybrid_scene)
 

@@ -40,8 +40,8 @@ void main() {
   vec3 p = origin + dir * h.t;
   vec3 n = sdfNormal(origin + dir * h.tStop, max(0.5 * epsPerMetre * h.t, 1e-5));
   int m = int(mapMaterial(p).y);
-  vec4 colorMetallic = P[MATERIAL_BASE + 2 * m];
-  vec4 emissiveRoughness = P[MATERIAL_BASE + 2 * m + 1];
+  vec4 colorMetallic = MATERIAL(2 * m);
+  vec4 emissiveRoughness = MATERIAL(2 * m + 1);
   outAlbedo = colorMetallic;
   outNormal = vec4(n, emissiveRoughness.w);
   outEmissive = vec4(emissiveRoughness.rgb, 1.0 - float(h.steps) / frame.march.x);

@@ -4,6 +4,7 @@ add_executable(unit_tests
   unit/settings_test.cpp
   unit/scene_json_test.cpp
   unit/sdf_eval_test.cpp
+  unit/sdf_cull_test.cpp
   unit/gltf_import_test.cpp)
 target_link_libraries(unit_tests PRIVATE hybrid_compile hybrid_assets GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE HYBRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -16,7 +17,8 @@ add_executable(render_tests
   render/lighting_test.cpp
   render/depth_contract_test.cpp
   render/soak_test.cpp
-  render/hard_cases_test.cpp)
+  render/hard_cases_test.cpp
+  render/culling_test.cpp)
 target_link_libraries(render_tests PRIVATE hybrid_render GTest::gtest_main)
 target_compile_definitions(render_tests PRIVATE HYBRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Writes a scene of N SDF primitives (mixed shapes, some smooth blends and subtractions) scattered
-over a floor, for benches and tests of culling. Deterministic for a given N and seed.
+over a floor, for benches and tests of culling. Deterministic for a given N and seed. Eight shapes
+alone and four two-shape prefabs: twelve distinct structures at most.
 
 Usage: tools/make_many_scene.py N --out SCENE.json [--seed S]
 """
@@ -49,14 +50,23 @@ def main():
         pos = [rng.uniform(-side / 2, side / 2), radius, rng.uniform(-side, 0)]
         rot = [0, rng.uniform(0, 180), 0]
         kind = rng.random()
+        # Compounds come from a few prefabs, as a level's props do: the GPU runs one function per
+        # distinct structure (compile/sdf_codegen.h), not per instance.
         if kind < 0.15 and args.n - count >= 2:  # a smooth blend of two
-            a, b = shape(rng, radius * 0.8), shape(rng, radius * 0.8)
-            b["position"] = [radius * 0.6, radius * 0.3, 0]
+            first = rng.choice(["sphere", "round_box"])
+            a = shape(rng, radius * 0.8)
+            while a["shape"] != first:
+                a = shape(rng, radius * 0.8)
+            b = {"shape": "capsule", "a": [0, -radius * 0.4, 0], "b": [0, radius * 0.4, 0], "radius": radius * 0.3,
+                 "position": [radius * 0.6, radius * 0.3, 0]}
             nodes.append({"op": "smooth_union", "radius": 0.15, "position": pos, "rotation_deg": rot,
                           "material": rng.choice(["red", "green", "blue", "white"]), "children": [a, b]})
             count += 2
-        elif kind < 0.25 and args.n - count >= 2:  # a shape with a sphere cut out of it
+        elif kind < 0.25 and args.n - count >= 2:  # a box or cylinder with a sphere cut out of it
+            base = rng.choice(["box", "cylinder"])
             a = shape(rng, radius)
+            while a["shape"] != base:
+                a = shape(rng, radius)
             b = {"shape": "sphere", "radius": radius * 0.5, "position": [radius * 0.5, radius * 0.3, 0]}
             nodes.append({"op": "subtract", "position": pos, "rotation_deg": rot,
                           "material": rng.choice(["red", "green", "blue", "white"]), "children": [a, b]})

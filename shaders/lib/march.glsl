@@ -103,11 +103,15 @@ Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float e
 }
 #endif
 
-// Normal from the tetrahedral difference (four map() calls instead of six).
+// Normal from the tetrahedral difference (four map() calls instead of six), in a loop: each call
+// site of map() inlines the whole scene, and compile time grows faster than the code.
 vec3 sdfNormal(vec3 p, float h) {
-  const vec2 k = vec2(1.0, -1.0);
-  return normalize(k.xyy * map(p + k.xyy * h) + k.yyx * map(p + k.yyx * h) + k.yxy * map(p + k.yxy * h) +
-                   k.xxx * map(p + k.xxx * h));
+  vec3 n = vec3(0.0);
+  for (int i = 0; i < 4; ++i) {  // the corners (+--), (--+), (-+-), (+++)
+    vec3 k = vec3(i == 0 || i == 3 ? 1.0 : -1.0, i >= 2 ? 1.0 : -1.0, i == 1 || i == 3 ? 1.0 : -1.0);
+    n += k * map(p + k * h);
+  }
+  return normalize(n);
 }
 
 // Soft shadow with Quilez's improved penumbra (2018): estimates the closest approach between
@@ -120,20 +124,25 @@ float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float 
   float t = tMin;
   float prev = 1e20;
   float nl = dot(n, dir);
-  for (int i = 0; i < maxSteps && t < tMax; ++i) {
-    float d = map(origin + dir * t);
+  // The light itself: where the march ends varies from pixel to pixel with its step pattern, so the
+  // penumbra of what lies near the light is taken at the light, not at the last sample (the
+  // loop's last iteration, so that map() has one call site).
+  for (int i = 0;; ++i) {
+    bool atLight = t >= tMax;
+    if (atLight ? tMax >= 1e6 : i >= maxSteps) break;
+    float d = map(origin + dir * (atLight ? tMax : t));
+    if (atLight) {
+      if (d < 0.9 * (offset + tMax * nl)) res = min(res, k * d / tMax);
+      break;
+    }
     if (d < 1e-5 * max(1.0, t)) return 0.0;
-    float y = d * d / (2.0 * prev);
+    // (A distance that more than doubles in one step breaks the spheres' geometry: a field that is
+    // a bound only, as the culling grid's is across cells. The plain estimate then.)
+    float y = d < 2.0 * prev ? d * d / (2.0 * prev) : 0.0;
     float dd = sqrt(max(d * d - y * y, 0.0));
     if (d < 0.9 * (offset + t * nl)) res = min(res, k * dd / max(t - y, 1e-6));
     prev = d;
     t += d;
-  }
-  // The light itself: where the march ends varies from pixel to pixel with its step pattern, so the
-  // penumbra of what lies near the light is taken at the light, not at the last sample.
-  if (t >= tMax && tMax < 1e6) {
-    float d = map(origin + dir * tMax);
-    if (d < 0.9 * (offset + tMax * nl)) res = min(res, k * d / tMax);
   }
   res = clamp(res, 0.0, 1.0);
   return res * res * (3.0 - 2.0 * res);

@@ -32,6 +32,8 @@ using mat4 = glm::mat4;
 #define BINDING_OUTPUT 9       // final colour (storage)
 #define BINDING_SKY 10         // sky cubemap
 #define BINDING_RASTER_DEPTH 11  // R32F copy of the mesh depth (the SDF march's bound)
+#define BINDING_CULL_PARAMS 12   // texel buffer: grid header, then every scene parameter (culled roots read it)
+#define BINDING_CULL_LISTS 13    // texel buffer: the culling grid's lists (compile/sdf_cull.h)
 
 // Mesh passes (their own set layout): the frame, one material, its five textures.
 #define MESH_BINDING_FRAME 0

@@ -17,6 +17,10 @@ struct FrameTiming {
 FrameTiming timeFrames(Frame& frame, int frames);
 double meanOf(const FloatImage& image);
 
+// Colour RMSE (linear), depth errors and hit mismatch of `out` against `reference`, off the
+// silhouettes of either (the sweep's measures, as JSON).
+nlohmann::ordered_json imageErrors(const FrameOutputs& reference, const FrameOutputs& out);
+
 // `--sweep PARAM=A:B:N[:log]`: N values of one numeric setting, evenly (or geometrically) spaced.
 struct SweepSpec {
   std::string param;

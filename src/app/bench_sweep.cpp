@@ -24,6 +24,7 @@ constexpr double kMaxHitMismatch = 1e-3;
 
 struct Errors {
   double rmse = 0;             // linear colour, over every pixel and channel
+  double rmseOffSilhouettes = 0;  // the same over the pixels off silhouettes
   double depthMean = 0, depthMax = 0;  // metres of view depth, pixels both hit, off silhouettes
   double depthRelMax = 0;      // the same, relative to the depth
   double hitMismatch = 0;      // fraction of the pixels off silhouettes whose hit or miss differs
@@ -54,12 +55,15 @@ Errors compare(const FrameOutputs& ref, const FrameOutputs& out) {
   markSilhouettes(ref, edge);
   markSilhouettes(out, edge);
   Errors e;
-  double sq = 0;
+  double sq = 0, sqOff = 0;
+  size_t offValues = 0;
   for (size_t i = 0; i < ref.linear.pixels.size(); ++i) {
     double d = double(out.linear.pixels[i]) - ref.linear.pixels[i];
     sq += d * d;
+    if (!edge[i / 3]) sqOff += d * d, ++offValues;
   }
   e.rmse = std::sqrt(sq / std::max<size_t>(1, ref.linear.pixels.size()));
+  e.rmseOffSilhouettes = std::sqrt(sqOff / std::max<size_t>(1, offValues));
   size_t off = 0, both = 0, mismatched = 0;
   double sum = 0;
   for (size_t i = 0; i < edge.size(); ++i) {
@@ -84,6 +88,15 @@ Errors compare(const FrameOutputs& ref, const FrameOutputs& out) {
   e.depthMean = both ? sum / double(both) : 0;
   e.hitMismatch = off ? double(mismatched) / double(off) : 0;
   return e;
+}
+
+nlohmann::ordered_json errorsJson(const Errors& e) {
+  return {{"rmse", e.rmse},
+          {"rmse_off_silhouettes", e.rmseOffSilhouettes},
+          {"depth_err_mean", e.depthMean},
+          {"depth_err_max", e.depthMax},
+          {"depth_rel_err_max", e.depthRelMax},
+          {"hit_mismatch", e.hitMismatch}};
 }
 
 Status setOrFail(Scene& scene, const std::string& key, const std::string& value) {
@@ -157,6 +170,10 @@ nlohmann::ordered_json atEqualError(const std::vector<Point>& points, const std:
 }
 
 }  // namespace
+
+nlohmann::ordered_json imageErrors(const FrameOutputs& reference, const FrameOutputs& out) {
+  return errorsJson(compare(reference, out));
+}
 
 Expected<SweepSpec> parseSweep(const std::string& text) {
   Error bad{"", "--sweep " + text, "expected PARAM=A:B:N or PARAM=A:B:N:log (N values from A to B)"};
@@ -248,11 +265,7 @@ Expected<nlohmann::ordered_json> runSweep(Frame& frame, const Scene& scene, cons
     pj["total_ms"] = p.timing.totalMs;
     pj["passes"] = nlohmann::ordered_json::object();
     for (auto& [name, ms] : p.timing.passes) pj["passes"][name] = ms;
-    pj["rmse"] = p.errors.rmse;
-    pj["depth_err_mean"] = p.errors.depthMean;
-    pj["depth_err_max"] = p.errors.depthMax;
-    pj["depth_rel_err_max"] = p.errors.depthRelMax;
-    pj["hit_mismatch"] = p.errors.hitMismatch;
+    pj.update(errorsJson(p.errors));
     pj["steps_per_pixel"] = p.steps;
     pj["evals_per_pixel"] = p.evals;
     j["points"].push_back(pj);

@@ -1,5 +1,6 @@
 // hybrid bench SCENE [--json] [--size WxH] [--frames N] [--set KEY=VALUE ...] [--hitch]
-//              [--sweep PARAM=A:B:N[:log] [--methods M,M] [--csv FILE]]: median GPU ms per pass.
+//              [--sweep PARAM=A:B:N[:log] [--methods M,M] [--csv FILE]] [--compare KEY=VALUE ...]:
+//              median GPU ms per pass.
 #include <algorithm>
 #include <chrono>
 #include <optional>
@@ -86,9 +87,46 @@ static std::optional<nlohmann::ordered_json> measureStructureChange(Frame& frame
   return h;
 }
 
+// `--compare KEY=VALUE ...`: the same scene with those settings (a baseline), timed in the same
+// process; the ratios baseline / this, and this image's errors against the baseline's.
+static Expected<nlohmann::ordered_json> compareWithBaseline(Frame& frame, const Scene& scene,
+                                                            const std::vector<std::string>& sets, int frames,
+                                                            const FrameTiming& timing, const FrameOutputs& out) {
+  Scene baseline = scene;
+  for (const std::string& kv : sets) {
+    size_t eq = kv.find('=');
+    if (eq == std::string::npos) return Error{"", "--compare " + kv, "expected KEY=VALUE"};
+    if (Status e = setSetting(baseline.settings, kv.substr(0, eq), kv.substr(eq + 1)))
+      return Error{"", "--compare " + kv, e->what};
+  }
+  if (Status e = frame.setScene(baseline)) return *e;
+  FrameTiming t = timeFrames(frame, frames);
+  FrameOutputs base = frame.readback();
+  nlohmann::ordered_json j, b;
+  j["set"] = sets;
+  b["passes"] = nlohmann::ordered_json::object();
+  for (auto& [name, ms] : t.passes) b["passes"][name] = ms;
+  b["total_ms"] = t.totalMs;
+  b["steps_per_pixel"] = meanOf(base.steps);
+  b["evals_per_pixel"] = meanOf(base.evals);
+  b["pipeline_compile_ms"] = frame.lastCompileMs();
+  j["baseline"] = b;
+  auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+  nlohmann::ordered_json r;
+  r["total_ms"] = ratio(t.totalMs, timing.totalMs);
+  for (auto& [name, ms] : t.passes)
+    for (auto& [mine, myMs] : timing.passes)
+      if (name == mine && (name == "sdf" || name == "lighting")) r[name + "_ms"] = ratio(ms, myMs);
+  r["evals_per_pixel"] = ratio(meanOf(base.evals), meanOf(out.evals));
+  j["ratios"] = r;
+  j["errors"] = imageErrors(base, out);
+  if (Status e = frame.setScene(scene)) return *e;  // back to the scene as given
+  return j;
+}
+
 int cmdBench(const std::vector<std::string>& args) {
   std::string scenePath, size = "640x360", sweep, methods;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, baselineSets;
   bool json = false, hitch = false, framesGiven = false;
   SweepOptions sweepOptions;
   int frames = 10;
@@ -96,7 +134,8 @@ int cmdBench(const std::vector<std::string>& args) {
     const std::string& a = args[i];
     if (a == "--json") json = true;
     else if (a == "--hitch") hitch = true;
-    else if (a == "--size" || a == "--frames" || a == "--set" || a == "--sweep" || a == "--csv" || a == "--methods") {
+    else if (a == "--size" || a == "--frames" || a == "--set" || a == "--sweep" || a == "--csv" || a == "--methods" ||
+               a == "--compare") {
       if (i + 1 >= args.size()) return usageError(a + " needs a value");
       const std::string& v = args[++i];
       if (a == "--size") size = v;
@@ -104,6 +143,7 @@ int cmdBench(const std::vector<std::string>& args) {
       else if (a == "--sweep") sweep = v;
       else if (a == "--csv") sweepOptions.csvPath = v;
       else if (a == "--methods") methods = v;
+      else if (a == "--compare") baselineSets.push_back(v);
       else {
         char* end;
         long n = std::strtol(v.c_str(), &end, 10);
@@ -134,6 +174,13 @@ int cmdBench(const std::vector<std::string>& args) {
       if (sweepOptions.methods.empty()) return usageError("--methods needs at least one method");
     }
   }
+  for (const std::string& kv : baselineSets) {
+    RenderSettings probe;
+    size_t eq = kv.find('=');
+    if (eq == std::string::npos) return usageError("--compare " + kv + ": expected KEY=VALUE");
+    if (Status e = setSetting(probe, kv.substr(0, eq), kv.substr(eq + 1)))
+      return usageError("--compare " + kv + ": " + e->what);
+  }
   auto wh = parseSize(size);
   if (!wh) return reportError(wh.error());
   auto scene = loadSceneWithOverrides(scenePath, sets);
@@ -159,6 +206,11 @@ int cmdBench(const std::vector<std::string>& args) {
   j["steps_per_pixel"] = steps;
   j["evals_per_pixel"] = evals;
   j["pipeline_compile_ms"] = (*frame)->lastCompileMs();
+  if (!baselineSets.empty()) {
+    auto c = compareWithBaseline(**frame, *scene, baselineSets, frames, timing, out);
+    if (!c) return reportError(c.error());
+    j["compare"] = *c;
+  }
   if (hitch) {
     if (auto h = measureStructureChange(**frame, *scene)) j["structure_change"] = *h;
     else return reportError(Error{scenePath, "", "the structural change did not compile"}, kExitFailure);
@@ -179,6 +231,15 @@ int cmdBench(const std::vector<std::string>& args) {
                 timing.totalMs, steps, evals);
     if (j.contains("structure_change")) std::printf("  structural change: %s\n", j["structure_change"].dump().c_str());
     if (j.contains("sweep")) std::printf("  sweep at equal error: %s\n", j["sweep"]["at_equal_error"].dump().c_str());
+    if (j.contains("compare")) {
+      const auto& c = j["compare"];
+      std::printf("  baseline (%s): total %.2f ms, sdf %.2f ms, %.1f evaluations/pixel, %.2f steps/pixel\n",
+                  c["set"].dump().c_str(), c["baseline"]["total_ms"].get<double>(),
+                  c["baseline"]["passes"].value("sdf", 0.0), c["baseline"]["evals_per_pixel"].get<double>(),
+                  c["baseline"]["steps_per_pixel"].get<double>());
+      std::printf("  baseline / this: %s\n  this against the baseline: %s\n", c["ratios"].dump().c_str(),
+                  c["errors"].dump().c_str());
+    }
   }
   return Context::validationMessages > 0 ? kExitFailure : kExitOk;
 }

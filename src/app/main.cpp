@@ -73,6 +73,7 @@ static const char* kUsage =
     "  hybrid inspect FILE [--json]                 what a scene file holds, or why it is invalid\n"
     "  hybrid bench  SCENE [--json] [--size WxH] [--frames N] [--hitch] [--set KEY=VALUE ...]\n"
     "                [--sweep PARAM=A:B:N[:log] [--methods enhanced,plain] [--csv FILE]]\n"
+    "                [--compare KEY=VALUE ...]   the same scene with those settings as a baseline\n"
     "AOVs: depth, layer, normal, steps. Settings: hybrid inspect --settings\n";
 
 int main(int argc, char** argv) {

@@ -1,14 +1,17 @@
 #include "compile/sdf_codegen.h"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace hybrid {
 
 namespace {
 
-std::string P(int slot) { return "P[" + std::to_string(slot) + "]"; }
-std::string fn(char prefix, int node) { return std::string(1, prefix) + std::to_string(node); }
+std::string fn(char prefix, int node) {
+  std::string name(1, prefix);
+  return name += std::to_string(node);
+}
 std::string num(float v) {
   std::ostringstream s;
   s.precision(9);
@@ -18,10 +21,38 @@ std::string num(float v) {
   return t;
 }
 
+// A culled root's code is a *structure*: one function per node taking the root's parameter base
+// `b`, reading CP() (the parameter texel buffer); every root whose code reads alike shares it.
+struct StructureContext {
+  bool active = false;
+  int root = 0, base = 0;  // the root's node index and first parameter slot
+};
+
 struct Generator {
   const SdfProgram& prog;
+  bool cull;
   std::ostringstream out;
   GeneratedMap result;
+  StructureContext structure;
+
+  std::string P(int slot) const {
+    if (!structure.active) return "P[" + std::to_string(slot) + "]";
+    return "CP(b + " + std::to_string(slot - structure.base) + ")";
+  }
+  // Structure functions are named with '@' for the structure's number until their text is compared.
+  std::string name(char prefix, int node) const {
+    if (!structure.active) return fn(prefix, node);
+    std::string s(1, prefix);
+    return s += "s@_" + std::to_string(node - structure.root);
+  }
+  std::string params() const { return structure.active ? "(vec3 p, int b)" : "(vec3 p)"; }
+  std::string call(char prefix, int node, const std::string& arg) const {
+    return name(prefix, node) + "(" + arg + (structure.active ? ", b)" : ")");
+  }
+  std::string transform(int slot) const {
+    if (!structure.active) return "XF(" + std::to_string(slot) + ", p)";
+    return "XFC(b + " + std::to_string(slot - structure.base) + ", p)";
+  }
 
   std::string shapeCall(const FlatNode& n, int index) {
     std::string a = n.slots.a >= 0 ? P(n.slots.a) : "";
@@ -55,18 +86,18 @@ struct Generator {
     int o = n.slots.base;
     const char* type = material ? "vec2" : "float";
     char self = material ? 'm' : 'n';
-    auto kid = [&](size_t i, const std::string& arg) { return fn(self, n.children[i]) + "(" + arg + ")"; };
+    auto kid = [&](size_t i, const std::string& arg) { return call(self, n.children[i], arg); };
     std::string S = P(o + 3);
     // The transform's class is structure (sdf_program.h); its values stay in P[].
     std::string sc = n.xform == XformClass::general ? " * " + S + ".x" : "";
     if (n.xform == XformClass::translate)
-      out << type << " " << fn(self, index) << "(vec3 p) {\n  vec3 q = p + vec3(" << P(o) << ".w, " << P(o + 1) << ".w, "
-          << P(o + 2) << ".w);\n";
+      out << type << " " << name(self, index) << params() << " {\n  vec3 q = p + vec3(" << P(o) << ".w, " << P(o + 1)
+          << ".w, " << P(o + 2) << ".w);\n";
     else
-      out << type << " " << fn(self, index) << "(vec3 p) {\n  vec3 q = XF(" << o << ", p);\n";
+      out << type << " " << name(self, index) << params() << " {\n  vec3 q = " << transform(o) << ";\n";
 
     if (material && nodeClass(n.kind) == NodeClass::shape) {
-      out << "  return vec2(n" << index << "(p), " << S << ".z);\n}\n";
+      out << "  return vec2(" << call('n', index, "p") << ", " << S << ".z);\n}\n";
       return;
     }
     switch (n.kind) {
@@ -174,10 +205,11 @@ struct Generator {
         if (neighbours) out << "  g." << ax[i] << " = min(g." << ax[i] << ", repeatNeighbour" << args << "1.0));\n";
       }
     out << "  float others = repeatBound(o, g, " << C << ".w);\n";
-    std::string child = fn(material ? 'm' : 'n', n.children[0]);
+    char self = material ? 'm' : 'n';
+    auto child = [&](const std::string& arg) { return call(self, n.children[0], arg); };
     if (!neighbours) {
-      if (material) out << "  vec2 d = " << child << "(r);\n  d.x = min(d.x, others);\n";
-      else out << "  float d = min(" << child << "(r), others);\n";
+      if (material) out << "  vec2 d = " << child("r") << ";\n  d.x = min(d.x, others);\n";
+      else out << "  float d = min(" << child("r") << ", others);\n";
     } else {
       out << (material ? "  vec2 d = vec2(others, " + S + ".z);\n" : "  float d = others;\n");
       for (int i = 0; i < 3; ++i)
@@ -185,10 +217,54 @@ struct Generator {
             << (period[i] > 0 ? "1" : "0") << "; ++k" << ax[i] << ")\n";
       out << "  {\n    vec3 kk = vec3(kx, ky, kz);\n"
           << "    if (!repeatHas(id.x + kk.x, cnt.x) || !repeatHas(id.y + kk.y, cnt.y) || !repeatHas(id.z + kk.z, cnt.z)) continue;\n";
-      if (material) out << "    vec2 e = " << child << "(r - per * kk);\n    if (e.x < d.x) d = e;\n  }\n";
-      else out << "    d = min(d, " << child << "(r - per * kk));\n  }\n";
+      if (material) out << "    vec2 e = " << child("r - per * kk") << ";\n    if (e.x < d.x) d = e;\n  }\n";
+      else out << "    d = min(d, " << child("r - per * kk") << ");\n  }\n";
     }
     out << (material ? "  return vec2(d.x" + sc + ", d.y);\n}\n" : "  return d" + sc + ";\n}\n");
+  }
+
+  // The node functions of a subtree, parents last (children have larger indices).
+  void subtree(int first, int end) {
+    for (int i = end - 1; i >= first; --i) node(i, false);
+    for (int i = end - 1; i >= first; --i) node(i, true);
+  }
+
+  // Every bounded root goes into the culling grid once there are enough of them to pay for its
+  // loops; roots that read alike share one structure (their code, numbered by first use).
+  void structures(const std::vector<int>& culled, const std::vector<int>& ends) {
+    std::map<std::string, int> ids;
+    for (size_t k = 0; k < culled.size(); ++k) {
+      int r = prog.roots[culled[k]];
+      structure = {true, r, prog.nodes[r].slots.base};
+      std::ostringstream text;
+      std::swap(out, text);
+      subtree(r, ends[culled[k]]);
+      std::swap(out, text);
+      structure = {};
+      auto [it, fresh] = ids.emplace(text.str(), int(ids.size()));
+      result.culled.push_back({r, it->second});
+      if (!fresh) continue;
+      std::string code = text.str(), id = std::to_string(it->second);
+      for (size_t at = code.find('@'); at != std::string::npos; at = code.find('@', at)) code.replace(at, 1, id);
+      out << code;
+    }
+    result.structureCount = int(ids.size());
+  }
+
+  // The culled roots' union: candidates of the point's cell, structure by structure, and a bound on
+  // every root not listed (cull_grid.glsl). Loops, not branches: llvmpipe runs both sides of an if.
+  void culledMap(bool material) {
+    int k = result.structureCount;
+    out << (material ? "vec2 mapMaterialCulled(vec3 p) {\n" : "float mapCulled(vec3 p) {\n")
+        << "  CullCell c = cullCell(p, " << k + 1 << ");\n"
+        << (material ? "  vec2 d = vec2(c.bound, 0.0);\n" : "  float d = c.bound;\n");
+    for (int s = 0; s < k; ++s) {
+      std::string f = std::string(material ? "ms" : "ns") + std::to_string(s) + "_0(p, CL(i))";
+      out << "  for (int i = CL(c.offsets + " << s << "); i < CL(c.offsets + " << s + 1 << "); ++i)";
+      if (material) out << " { vec2 e = " << f << "; if (e.x < d.x) d = e; }\n";
+      else out << " d = min(d, " << f << ");\n";
+    }
+    out << "  return d;\n}\n";
   }
 
   void generate() {
@@ -205,14 +281,30 @@ struct Generator {
         out << "float c" << i << "(vec3 p) {\n#line 1 " << GeneratedMap::kCustomSourceBase + k << "\n"
             << prog.nodes[i].source->source << "\n#line 10000 0\n}\n";
       }
-    // Children have larger indices than their parents: define them first.
-    for (int i = count - 1; i >= 0; --i) node(i, false);
-    for (int i = count - 1; i >= 0; --i) node(i, true);
+    // A root's subtree is the nodes up to the next root (parents before children, sdf_program.h).
+    std::vector<int> ends(prog.roots.size(), count), culled;
+    for (size_t k = 0; k + 1 < prog.roots.size(); ++k) ends[k] = prog.roots[k + 1];
+    for (size_t k = 0; k < prog.roots.size(); ++k)
+      if (prog.bounds[prog.roots[k]].finite()) culled.push_back(int(k));
+    if (!cull || int(culled.size()) < GeneratedMap::kMinCulledRoots) culled.clear();
+    std::vector<bool> isCulled(prog.roots.size(), false);
+    for (int k : culled) isCulled[k] = true;
+    for (size_t k = 0; k < prog.roots.size(); ++k)
+      if (!isCulled[k]) subtree(prog.roots[k], ends[k]);
+    if (!culled.empty()) {
+      structures(culled, ends);
+      culledMap(false);
+      culledMap(true);
+    }
     out << "float map(vec3 p) {\n  float d = 1e30;\n";
-    for (int r : prog.roots) out << "  d = min(d, n" << r << "(p));\n";
+    for (size_t k = 0; k < prog.roots.size(); ++k)
+      if (!isCulled[k]) out << "  d = min(d, n" << prog.roots[k] << "(p));\n";
+    if (!culled.empty()) out << "  d = min(d, mapCulled(p));\n";
     out << "  return d;\n}\n";
     out << "vec2 mapMaterial(vec3 p) {\n  vec2 d = vec2(1e30, 0.0);\n";
-    for (int r : prog.roots) out << "  { vec2 e = m" << r << "(p); if (e.x < d.x) d = e; }\n";
+    for (size_t k = 0; k < prog.roots.size(); ++k)
+      if (!isCulled[k]) out << "  { vec2 e = m" << prog.roots[k] << "(p); if (e.x < d.x) d = e; }\n";
+    if (!culled.empty()) out << "  { vec2 e = mapMaterialCulled(p); if (e.x < d.x) d = e; }\n";
     out << "  return d;\n}\n";
     result.glsl = out.str();
   }
@@ -220,8 +312,8 @@ struct Generator {
 
 }  // namespace
 
-GeneratedMap generateMap(const SdfProgram& program) {
-  Generator g{program, {}, {}};
+GeneratedMap generateMap(const SdfProgram& program, bool cull) {
+  Generator g{program, cull, {}, {}, {}};
   g.generate();
   return std::move(g.result);
 }

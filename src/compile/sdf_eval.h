@@ -16,6 +16,8 @@ class SdfEvaluator {
   double distance(glm::dvec3 p) const;
   int material(glm::dvec3 p) const;
   glm::dvec3 normal(glm::dvec3 p, double h = 1e-5) const;
+  // One node's distance at p in its parent's space (a root: the world), as the GPU's n<index>().
+  double nodeDistance(int index, glm::dvec3 p) const { return node(index, p).d; }
 
  private:
   struct DM {

@@ -157,8 +157,18 @@ Expected<Context*> Context::create(const ContextOptions& options) {
   f13.maintenance4 = VK_TRUE;  // glslang emits LocalSizeId for Vulkan 1.3 targets
   std::vector<const char*> deviceExtensions;
   if (options.window) deviceExtensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+  // The lighting pass stores to images from a fragment shader (render/gpu_scene.cpp says why).
+  VkPhysicalDeviceFeatures supported;
+  vkGetPhysicalDeviceFeatures(ctx->physical, &supported);
+  if (!supported.fragmentStoresAndAtomics) {
+    delete ctx;
+    return Error{"", "", "the Vulkan device cannot store to images from fragment shaders (fragmentStoresAndAtomics)"};
+  }
+  VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+  features.features.fragmentStoresAndAtomics = VK_TRUE;
+  features.pNext = &f13;
   VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
-  dci.pNext = &f13;
+  dci.pNext = &features;
   dci.queueCreateInfoCount = 1;
   dci.pQueueCreateInfos = &qci;
   dci.enabledExtensionCount = uint32_t(deviceExtensions.size());

@@ -165,6 +165,11 @@ DescriptorWrites& DescriptorWrites::buffer(uint32_t binding, VkBuffer b, VkDevic
   pending_.push_back({binding, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, int(buffers.size() - 1)});
   return *this;
 }
+DescriptorWrites& DescriptorWrites::texelBuffer(uint32_t binding, VkBufferView view) {
+  texelViews.push_back(view);
+  pending_.push_back({binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, int(texelViews.size() - 1)});
+  return *this;
+}
 DescriptorWrites& DescriptorWrites::sampled(uint32_t binding, VkImageView view, VkSampler sampler, VkImageLayout layout) {
   images.push_back({sampler, view, layout});
   pending_.push_back({binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, int(images.size() - 1)});
@@ -184,6 +189,7 @@ void DescriptorWrites::apply(Context& ctx, VkDescriptorSet set) {
     w.descriptorCount = 1;
     w.descriptorType = p.type;
     if (p.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER) w.pBufferInfo = &buffers[p.index];
+    else if (p.type == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER) w.pTexelBufferView = &texelViews[p.index];
     else w.pImageInfo = &images[p.index];
     writes.push_back(w);
   }

@@ -62,8 +62,10 @@ VkDescriptorSet allocateSet(Context& ctx, VkDescriptorPool pool, VkDescriptorSet
 struct DescriptorWrites {
   std::vector<VkWriteDescriptorSet> writes;
   std::vector<VkDescriptorBufferInfo> buffers;
+  std::vector<VkBufferView> texelViews;
   std::vector<VkDescriptorImageInfo> images;
-  DescriptorWrites& buffer(uint32_t binding, VkBuffer buffer, VkDeviceSize size);
+  DescriptorWrites& buffer(uint32_t binding, VkBuffer buffer, VkDeviceSize size);  // uniform
+  DescriptorWrites& texelBuffer(uint32_t binding, VkBufferView view);  // uniform texel buffer
   DescriptorWrites& sampled(uint32_t binding, VkImageView view, VkSampler sampler, VkImageLayout layout);
   DescriptorWrites& storage(uint32_t binding, VkImageView view);
   void apply(Context& ctx, VkDescriptorSet set);

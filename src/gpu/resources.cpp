@@ -28,7 +28,18 @@ Buffer createBuffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, b
   return b;
 }
 
+Buffer createTexelBuffer(Context& ctx, VkDeviceSize size, VkFormat format) {
+  Buffer b = createBuffer(ctx, size, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, true);
+  VkBufferViewCreateInfo vi{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+  vi.buffer = b.buffer;
+  vi.format = format;
+  vi.range = VK_WHOLE_SIZE;
+  VK_CHECK(vkCreateBufferView(ctx.device, &vi, nullptr, &b.view));
+  return b;
+}
+
 void destroyBuffer(Context& ctx, Buffer& b) {
+  if (b.view) vkDestroyBufferView(ctx.device, b.view, nullptr);
   if (b.memory) --g_live;
   if (b.buffer) vkDestroyBuffer(ctx.device, b.buffer, nullptr);
   if (b.memory) vkFreeMemory(ctx.device, b.memory, nullptr);

@@ -11,9 +11,13 @@ struct Buffer {
   VkDeviceMemory memory = VK_NULL_HANDLE;
   VkDeviceSize size = 0;
   void* mapped = nullptr;  // host-visible buffers stay mapped
+  VkBufferView view = VK_NULL_HANDLE;  // texel buffers: a view of the whole buffer
 };
 
 Buffer createBuffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible);
+// A host-visible uniform texel buffer of `format` texels, with its view. Shaders fetch texels with a
+// per-pixel index as a gather (llvmpipe reads storage buffers lane by lane).
+Buffer createTexelBuffer(Context& ctx, VkDeviceSize size, VkFormat format);
 void destroyBuffer(Context& ctx, Buffer& buffer);
 
 struct Image {

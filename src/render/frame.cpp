@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "compile/sdf_cull.h"
 #include "compile/sdf_program.h"
 #include "core/log.h"
 #include "render/static_shaders.h"
@@ -48,6 +49,8 @@ Frame::~Frame() {
   timestamps_.destroy(ctx_);
   destroyBuffer(ctx_, frameUniforms_);
   destroyBuffer(ctx_, sceneParams_);
+  destroyBuffer(ctx_, cullParams_);
+  destroyBuffer(ctx_, cullLists_);
   destroySkyTexture(ctx_, sky_);
   meshes_.reset();
   destroyMeshPipelines(ctx_, meshPipelines_);
@@ -106,13 +109,34 @@ Status Frame::uploadValues(const Scene& scene) {
     vkDeviceWaitIdle(ctx_.device);
     destroyBuffer(ctx_, sceneParams_);
     sceneParams_ = createBuffer(ctx_, bytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
-    writeDescriptors();
+    if (cullParams_.buffer) writeDescriptors();
   }
   std::memcpy(sceneParams_.mapped, program->params.data(), std::min(bytes, program->params.size() * sizeof(glm::vec4)));
+  // The culling grid follows the values (a moved root changes cells); its code, the structure.
+  const std::string& culling = scene.settings.sdfCulling;
+  GeneratedMap map = generateMap(*program, culling != "off");
+  CullGrid grid = buildCullGrid(*program, map, culling == "all");
+  std::vector<glm::vec4> params = cullParamTexels(grid, program->params);
+  bool grown = upload(cullParams_, params.data(), params.size() * sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT);
+  grown = upload(cullLists_, grid.lists.data(), grid.lists.size() * sizeof(uint32_t), VK_FORMAT_R32_UINT) || grown;
+  if (grown) writeDescriptors();
   gpu::FrameUniforms u = frameUniforms(scene, targets_.extent);
   std::memcpy(frameUniforms_.mapped, &u, sizeof u);
   scene_ = scene;
   return std::nullopt;
+}
+
+// Copies into a host-visible texel buffer, replacing it when too small; true when replaced (the
+// descriptors must be written again).
+bool Frame::upload(Buffer& buffer, const void* data, size_t bytes, VkFormat format) {
+  bool grown = buffer.size < std::max<size_t>(bytes, 16);
+  if (grown) {
+    vkDeviceWaitIdle(ctx_.device);
+    destroyBuffer(ctx_, buffer);
+    buffer = createTexelBuffer(ctx_, std::max<size_t>(bytes, 16), format);
+  }
+  if (bytes) std::memcpy(buffer.mapped, data, bytes);
+  return grown;
 }
 
 const ScenePipelines* Frame::active() const { return bakedFresh_ && baked_ ? baked_.get() : live_ ? live_.get() : baked_.get(); }
@@ -229,11 +253,15 @@ void Frame::writeDescriptors() {
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
       .buffer(BINDING_SCENE, sceneParams_.buffer, sceneParams_.size)
+      .texelBuffer(BINDING_CULL_PARAMS, cullParams_.view)
+      .texelBuffer(BINDING_CULL_LISTS, cullLists_.view)
       .sampled(BINDING_RASTER_DEPTH, t.rasterDepth.view, t.nearest, ro)
       .apply(ctx_, passes_.sdfSet);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
       .buffer(BINDING_SCENE, sceneParams_.buffer, sceneParams_.size)
+      .texelBuffer(BINDING_CULL_PARAMS, cullParams_.view)
+      .texelBuffer(BINDING_CULL_LISTS, cullLists_.view)
       .sampled(BINDING_DEPTH, t.depth.view, t.nearest, ro)
       .sampled(BINDING_GALBEDO, t.albedo.view, t.nearest, ro)
       .sampled(BINDING_GNORMAL, t.normal.view, t.nearest, ro)

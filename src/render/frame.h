@@ -75,12 +75,14 @@ class Frame {
   void waitPending();
   void replace(std::unique_ptr<ScenePipelines>& slot, std::unique_ptr<ScenePipelines> pipelines);
   void writeDescriptors();
+  bool upload(Buffer& buffer, const void* data, size_t bytes, VkFormat format);
   const ScenePipelines* active() const;
 
   Context& ctx_;
   Targets targets_;
   PassResources passes_;
   Buffer frameUniforms_, sceneParams_;
+  Buffer cullParams_, cullLists_;  // texel buffers: grid header + the parameters, and the grid's lists
   SkyTexture sky_;
   MeshPipelines meshPipelines_;
   std::unique_ptr<GpuMeshes> meshes_;

@@ -2,8 +2,11 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
+#include "core/file_io.h"
+#include "core/log.h"
 #include "gpu/shader_compiler.h"
 #include "gpu/shader_sources.h"
 #include "render/static_shaders.h"
@@ -45,11 +48,23 @@ std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgr
       out << buf;
     }
     out << ");\n";
+    // Materials are looked up by a computed index: from an array of their own, since a dynamic
+    // index into P[] would make the compiler keep all of it in memory (minutes to compile, slow).
+    out << "const vec4 MATERIALS[" << std::max(1, 2 * program.materialCount) << "] = vec4[](\n";
+    for (int i = 0; i < std::max(1, 2 * program.materialCount); ++i) {
+      glm::vec4 v = i < 2 * program.materialCount ? program.params[program.materialBase + i] : glm::vec4(0);
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s  vec4(%.9g, %.9g, %.9g, %.9g)", i ? ",\n" : "", v.x, v.y, v.z, v.w);
+      out << buf;
+    }
+    out << ");\n#define MATERIAL(i) MATERIALS[i]\n";
   } else {
-    out << "layout(set = 0, binding = BINDING_SCENE, std140) uniform SceneBlock { vec4 P[" << map.paramCount << "]; };\n";
+    out << "layout(set = 0, binding = BINDING_SCENE, std140) uniform SceneBlock { vec4 P[" << map.paramCount << "]; };\n"
+        << "#define MATERIAL(i) P[MATERIAL_BASE + (i)]\n";
   }
-  out << "#include \"shared/sdf_shapes.h\"\n"
-      << map.glsl;
+  out << "#include \"shared/sdf_shapes.h\"\n";
+  if (!map.culled.empty()) out << "#include \"lib/cull_grid.glsl\"\n";
+  out << map.glsl;
   return out.str();
 }
 
@@ -72,12 +87,12 @@ Error describe(const Scene& scene, const SdfProgram& program, const GeneratedMap
 
 Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake) {
   SceneShaderSources out;
-  out.map = generateMap(program);
+  out.map = generateMap(program, scene.settings.sdfCulling != "off");
   // The SDF pass counts primitive evaluations (the evals AOV); the lighting pass does not.
   const char* counting = "int sdfEvals = 0;\n#define SDF_COUNT_EVAL ++sdfEvals\n";
   auto frag = expandIncludes(preamble(scene, out.map, program, bake, counting) + entrySource("sdf.frag.glsl"));
   if (!frag) return frag.error();
-  auto light = expandIncludes(preamble(scene, out.map, program, bake, "") + entrySource("lighting.comp.glsl"));
+  auto light = expandIncludes(preamble(scene, out.map, program, bake, "") + entrySource("lighting.frag.glsl"));
   if (!light) return light.error();
   out.sdfFragment = *frag;
   out.lighting = *light;
@@ -86,16 +101,19 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
 
 SceneLayouts createSceneLayouts(Context& ctx) {
   const VkDescriptorType ubo = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, tex = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                         img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+                         img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, texel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
   SceneLayouts l;
-  l.sdf = createPipelineLayout(ctx, {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_RASTER_DEPTH, tex}},
+  l.sdf = createPipelineLayout(ctx,
+                               {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_RASTER_DEPTH, tex},
+                                {BINDING_CULL_PARAMS, texel}, {BINDING_CULL_LISTS, texel}},
                                VK_SHADER_STAGE_FRAGMENT_BIT);
   l.lighting = createPipelineLayout(ctx,
-                                    {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_DEPTH, tex},
+                                    {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_CULL_PARAMS, texel},
+                                     {BINDING_CULL_LISTS, texel}, {BINDING_DEPTH, tex},
                                      {BINDING_GALBEDO, tex}, {BINDING_GNORMAL, tex}, {BINDING_GEMISSIVE, tex},
                                      {BINDING_GAUX, tex}, {BINDING_HDR, img}, {BINDING_REFLECTION, img},
                                      {BINDING_SKY, tex}},
-                                    VK_SHADER_STAGE_COMPUTE_BIT);
+                                    VK_SHADER_STAGE_FRAGMENT_BIT);
   return l;
 }
 
@@ -110,10 +128,16 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   auto start = std::chrono::steady_clock::now();
   auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
   if (!program) return program.error();
+  // A developer's look at what the scene compiled to (HYBRID_DUMP_SHADERS=DIR).
+  if (const char* dir = std::getenv("HYBRID_DUMP_SHADERS")) {
+    for (auto [name, text] : {std::pair{"/sdf.frag", &sources.sdfFragment}, {"/lighting.frag", &sources.lighting}})
+      if (Status e = writeFileAtomic(dir + std::string(name), text->data(), text->size()))
+        HYBRID_WARN("%s", e->message().c_str());
+  }
   std::vector<ShaderError> errors;
   auto frag = compileGlsl(ShaderStage::fragment, sources.sdfFragment, "sdf.frag", &errors);
   if (!frag) return describe(scene, *program, sources.map, frag.error(), errors);
-  auto light = compileGlsl(ShaderStage::compute, sources.lighting, "lighting.comp", &errors);
+  auto light = compileGlsl(ShaderStage::fragment, sources.lighting, "lighting.frag", &errors);
   if (!light) return describe(scene, *program, sources.map, light.error(), errors);
 
   auto p = std::make_unique<ScenePipelines>();
@@ -123,7 +147,11 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   desc.colorFormats.assign(std::begin(kGBufferFormats), std::end(kGBufferFormats));
   desc.depthFormat = VK_FORMAT_D32_SFLOAT;
   p->sdf = createGraphicsPipeline(ctx, desc);
-  p->lighting = createComputePipeline(ctx, layouts.lighting.layout, light->spirv);
+  // A fragment shader with no attachments that stores to images: a compute shader would do, but
+  // llvmpipe builds compute shaders as coroutines, and LLVM's coroutine frame takes minutes for
+  // a scene of a few dozen shapes with reflections (seconds as a fragment shader).
+  GraphicsPipelineDesc lit{layouts.lighting.layout, vs.code, vs.bytes, light->spirv.data(), light->spirv.size() * 4};
+  p->lighting = createGraphicsPipeline(ctx, lit);
   p->compileMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return p;
 }

@@ -1,11 +1,10 @@
-// Lighting pass, the same for every surface: direct light with soft shadows, ambient occlusion and
+// Lighting pass (a fragment shader over the whole target, storing to images), the same for every surface: direct light with soft shadows, ambient occlusion and
 // a mirror reflection ray, all marched against the scene's distance. The scene header is prepended.
 #include "lib/camera.glsl"
 #include "lib/march.glsl"
 #include "lib/brdf.glsl"
 #include "lib/sky.glsl"
 
-layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
 layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
 layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D gAlbedo;
 layout(set = 0, binding = BINDING_GNORMAL) uniform sampler2D gNormal;
@@ -54,8 +53,7 @@ vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo,
 }
 
 void main() {
-  ivec2 px = ivec2(gl_GlobalInvocationID.xy);
-  if (px.x >= int(frame.resolution.x) || px.y >= int(frame.resolution.y)) return;
+  ivec2 px = ivec2(gl_FragCoord.xy);
   vec3 ray = pixelRay(vec2(px));
   vec3 dir = normalize(ray);
   vec4 aux = texelFetch(gAux, px, 0);
@@ -104,8 +102,8 @@ void main() {
     vec3 q = origin + r * h.t;
     vec3 qn = sdfNormal(q, max(frame.march.w * h.t, 1e-4));
     int m = int(mapMaterial(q).y);
-    vec4 cm = P[MATERIAL_BASE + 2 * m];
-    vec4 er = P[MATERIAL_BASE + 2 * m + 1];
+    vec4 cm = MATERIAL(2 * m);
+    vec4 er = MATERIAL(2 * m + 1);
     // One bounce: the reflected surface lit directly without shadows, plus its sky light, diffuse
     // and (so a metal seen in a mirror is not black) specular from the sky in its mirror direction.
     vec3 f0 = mix(vec3(0.04), cm.rgb, cm.a);
