@@ -1,5 +1,6 @@
 #include "compile/sdf_codegen.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -30,7 +31,7 @@ struct StructureContext {
 
 struct Generator {
   const SdfProgram& prog;
-  bool cull;
+  int minCulled;
   std::ostringstream out;
   GeneratedMap result;
   StructureContext structure;
@@ -229,12 +230,51 @@ struct Generator {
     for (int i = end - 1; i >= first; --i) node(i, true);
   }
 
+  static bool plainShape(NodeKind k) {
+    return nodeClass(k) == NodeClass::shape && !isFractal(k) && k != NodeKind::custom && k != NodeKind::mesh &&
+           k != NodeKind::plane;
+  }
+
+  // The structure of lone plain shapes: the shape's formula picked by the list entry's tag (a
+  // select among the kinds present, no branch), its transform and scale read like any node's.
+  void loneShapes(const std::vector<NodeKind>& kinds) {
+    FlatNode probe;
+    probe.slots = {0, 4, 5, -1};
+    out << "float ns0_0(vec3 p, int entry) {\n  int b = entry & " << ((1 << GeneratedMap::kTagShift) - 1)
+        << ", kind = entry >> " << GeneratedMap::kTagShift << ";\n  vec3 q = XFC(b, p);\n  float d = 1e30;\n"
+        << "  SDF_COUNT_EVAL;\n";
+    structure = {true, 0, 0};
+    for (size_t i = 0; i < kinds.size(); ++i) {
+      probe.kind = kinds[i];
+      out << "  d = kind == " << i << " ? " << shapeCall(probe, 0) << " : d;\n";
+    }
+    structure = {};
+    out << "  return d * CP(b + 3).x;\n}\n"
+        << "vec2 ms0_0(vec3 p, int entry) {\n  return vec2(ns0_0(p, entry), CP((entry & "
+        << ((1 << GeneratedMap::kTagShift) - 1) << ") + 3).z);\n}\n";
+  }
+
   // Every bounded root goes into the culling grid once there are enough of them to pay for its
   // loops; roots that read alike share one structure (their code, numbered by first use).
   void structures(const std::vector<int>& culled, const std::vector<int>& ends) {
     std::map<std::string, int> ids;
+    std::vector<NodeKind> kinds;
+    for (int k : culled) {
+      const FlatNode& n = prog.nodes[prog.roots[k]];
+      if (plainShape(n.kind) && std::find(kinds.begin(), kinds.end(), n.kind) == kinds.end()) kinds.push_back(n.kind);
+    }
+    bool lone = kinds.size() > 1;  // one kind alone is a structure like any other
+    if (lone) {
+      ids.emplace("lone shapes", 0);
+      loneShapes(kinds);
+    }
     for (size_t k = 0; k < culled.size(); ++k) {
       int r = prog.roots[culled[k]];
+      if (lone && plainShape(prog.nodes[r].kind)) {
+        int tag = int(std::find(kinds.begin(), kinds.end(), prog.nodes[r].kind) - kinds.begin());
+        result.culled.push_back({r, 0, tag});
+        continue;
+      }
       structure = {true, r, prog.nodes[r].slots.base};
       std::ostringstream text;
       std::swap(out, text);
@@ -242,7 +282,7 @@ struct Generator {
       std::swap(out, text);
       structure = {};
       auto [it, fresh] = ids.emplace(text.str(), int(ids.size()));
-      result.culled.push_back({r, it->second});
+      result.culled.push_back({r, it->second, 0});
       if (!fresh) continue;
       std::string code = text.str(), id = std::to_string(it->second);
       for (size_t at = code.find('@'); at != std::string::npos; at = code.find('@', at)) code.replace(at, 1, id);
@@ -286,7 +326,8 @@ struct Generator {
     for (size_t k = 0; k + 1 < prog.roots.size(); ++k) ends[k] = prog.roots[k + 1];
     for (size_t k = 0; k < prog.roots.size(); ++k)
       if (prog.bounds[prog.roots[k]].finite()) culled.push_back(int(k));
-    if (!cull || int(culled.size()) < GeneratedMap::kMinCulledRoots) culled.clear();
+    bool fits = prog.params.size() < (size_t(1) << GeneratedMap::kTagShift);  // bases below the tag
+    if (minCulled <= 0 || !fits || int(culled.size()) < minCulled) culled.clear();
     std::vector<bool> isCulled(prog.roots.size(), false);
     for (int k : culled) isCulled[k] = true;
     for (size_t k = 0; k < prog.roots.size(); ++k)
@@ -312,8 +353,13 @@ struct Generator {
 
 }  // namespace
 
-GeneratedMap generateMap(const SdfProgram& program, bool cull) {
-  Generator g{program, cull, {}, {}, {}};
+int minCulledRoots(const std::string& culling) {
+  if (culling == "off") return 0;
+  return culling == "auto" ? GeneratedMap::kAutoCulledRoots : 1;
+}
+
+GeneratedMap generateMap(const SdfProgram& program, int minCulled) {
+  Generator g{program, minCulled, {}, {}, {}};
   g.generate();
   return std::move(g.result);
 }

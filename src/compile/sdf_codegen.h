@@ -13,6 +13,7 @@ namespace hybrid {
 struct CulledRoot {
   int node = 0;
   int structure = 0;
+  int tag = 0;  // the list entry's top byte: which shape, for the structure of lone shapes
 };
 
 struct GeneratedMap {
@@ -22,14 +23,23 @@ struct GeneratedMap {
   static constexpr int kCustomSourceBase = 1000;  // custom function k is compiled as source string 1000+k
   // With culling: the bounded roots, evaluated from the grid's candidate lists, one loop per
   // structure (several roots of equal code share one). Empty when the scene has fewer bounded
-  // roots than kMinCulledRoots: inlined constants beat loads for a handful.
+  // roots than asked for.
+  // Roots that are one plain shape share a single structure whatever their kind (the entry's tag
+  // picks the formula): every loop runs its body at least once on llvmpipe, so fewer loops with a
+  // little more arithmetic beat a loop per kind.
   std::vector<CulledRoot> culled;
   int structureCount = 0;
-  static constexpr int kMinCulledRoots = 16;
+  static constexpr uint32_t kTagShift = 24;  // list entry = parameter base | tag << kTagShift
+  // sdf.culling = auto culls from this many bounded roots: below it, roots inlined as constants are
+  // faster on llvmpipe (100 roots: the grid takes 1.6x the time; 500: 0.36x; docs/culling.md).
+  static constexpr int kAutoCulledRoots = 200;
 };
 
 // Every shape's code runs SDF_COUNT_EVAL, which a shader may define to count primitive evaluations.
-// `cull`: put the bounded roots into the culling grid (sdf.culling = grid).
-GeneratedMap generateMap(const SdfProgram& program, bool cull = false);
+// `minCulled`: put the bounded roots into the culling grid when there are at least that many (0:
+// never, as sdf.culling = off).
+GeneratedMap generateMap(const SdfProgram& program, int minCulled = 0);
+// What sdf.culling asks generateMap for.
+int minCulledRoots(const std::string& culling);
 
 }  // namespace hybrid

@@ -9,7 +9,8 @@ namespace {
 
 constexpr int kMaxCellsPerAxis = 256;
 constexpr size_t kMaxCells = size_t(1) << 18;
-constexpr double kCandidatesPerCell = 2.0;  // the density the cell size aims at (before the margin)
+constexpr size_t kMaxEntries = size_t(1) << 22;
+constexpr double kCandidatesPerCell = 0.5;  // the density the cell size aims at (before the margin)
 
 float boxDistance(glm::vec3 p, glm::vec3 lo, glm::vec3 hi) {
   return glm::length(glm::max(glm::max(lo - p, p - hi), glm::vec3(0)));
@@ -38,10 +39,17 @@ CullGrid buildCullGrid(const SdfProgram& program, const GeneratedMap& map, bool 
   // a root (else every root spans many cells), and few enough cells.
   double cell = std::cbrt(double(extent.x) * extent.y * extent.z * kCandidatesPerCell / n);
   cell = std::max(cell, meanRadius);
+  // At most as many entries as a few thousand roots each in a few cells: large roots among small
+  // ones (a bound spanning the whole grid) coarsen the grid rather than fill memory.
+  auto entriesAt = [&](double c) {
+    double sum = 0;
+    for (const CulledRoot& r : map.culled) sum += std::pow(std::ceil(2 * (program.bounds[r.node].radius + 0.5 * c) / c) + 1, 3);
+    return sum;
+  };
   for (;;) {
     glm::dvec3 dims = glm::ceil(glm::dvec3(extent) / cell);
     if (dims.x <= kMaxCellsPerAxis && dims.y <= kMaxCellsPerAxis && dims.z <= kMaxCellsPerAxis &&
-        dims.x * dims.y * dims.z <= double(kMaxCells))
+        dims.x * dims.y * dims.z <= double(kMaxCells) && entriesAt(cell) <= double(kMaxEntries))
       break;
     cell *= 1.25;
   }
@@ -67,7 +75,7 @@ CullGrid buildCullGrid(const SdfProgram& program, const GeneratedMap& map, bool 
     float reach = b.radius + g.margin;
     glm::ivec3 a = glm::clamp(glm::ivec3(glm::floor((b.centre - reach - g.min) / g.cell)), glm::ivec3(0), g.dims - 1);
     glm::ivec3 z = glm::clamp(glm::ivec3(glm::floor((b.centre + reach - g.min) / g.cell)), glm::ivec3(0), g.dims - 1);
-    uint32_t base = uint32_t(program.nodes[r.node].slots.base);
+    uint32_t base = uint32_t(program.nodes[r.node].slots.base) | uint32_t(r.tag) << GeneratedMap::kTagShift;
     for (int cz = a.z; cz <= z.z; ++cz)
       for (int cy = a.y; cy <= z.y; ++cy)
         for (int cx = a.x; cx <= z.x; ++cx) {
@@ -95,6 +103,8 @@ CullGrid buildCullGrid(const SdfProgram& program, const GeneratedMap& map, bool 
 std::vector<glm::vec4> cullParamTexels(const CullGrid& g, const std::vector<glm::vec4>& params) {
   std::vector<glm::vec4> texels = {glm::vec4(g.min, g.cell), glm::vec4(glm::vec3(g.dims), g.margin)};
   texels.insert(texels.end(), params.begin(), params.end());
+  // The lone-shape structure reads a capsule's second slot for every kind: keep that in range.
+  texels.resize(texels.size() + 2, glm::vec4(0));
   return texels;
 }
 

@@ -114,7 +114,7 @@ Status Frame::uploadValues(const Scene& scene) {
   std::memcpy(sceneParams_.mapped, program->params.data(), std::min(bytes, program->params.size() * sizeof(glm::vec4)));
   // The culling grid follows the values (a moved root changes cells); its code, the structure.
   const std::string& culling = scene.settings.sdfCulling;
-  GeneratedMap map = generateMap(*program, culling != "off");
+  GeneratedMap map = generateMap(*program, minCulledRoots(culling));
   CullGrid grid = buildCullGrid(*program, map, culling == "all");
   std::vector<glm::vec4> params = cullParamTexels(grid, program->params);
   bool grown = upload(cullParams_, params.data(), params.size() * sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT);

@@ -87,7 +87,7 @@ Error describe(const Scene& scene, const SdfProgram& program, const GeneratedMap
 
 Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake) {
   SceneShaderSources out;
-  out.map = generateMap(program, scene.settings.sdfCulling != "off");
+  out.map = generateMap(program, minCulledRoots(scene.settings.sdfCulling));
   // The SDF pass counts primitive evaluations (the evals AOV); the lighting pass does not.
   const char* counting = "int sdfEvals = 0;\n#define SDF_COUNT_EVAL ++sdfEvals\n";
   auto frag = expandIncludes(preamble(scene, out.map, program, bake, counting) + entrySource("sdf.frag.glsl"));

@@ -30,9 +30,10 @@ const std::vector<Entry>& entries() {
       {{"sdf.epsilon_scale", "float", "hit epsilon in pixel footprints"}, &R::sdfEpsilonScale, 1e-4, 100},
       {{"sdf.far", "float", "march limit in metres (0 = camera far)"}, &R::sdfFar, 0, 1e7},
       {{"sdf.raster_bound", "bool", "the SDF march stops at the mesh depth"}, &R::sdfRasterBound, 0, 1},
-      {{"sdf.culling", "grid|all|off",
-        "grid: with 16+ bounded roots, each step evaluates its cell's candidates; all: the same code, every "
-        "root at every step (the baseline); off: every root inlined as constants"},
+      {{"sdf.culling", "auto|grid|all|off",
+        "grid: each step evaluates the candidates of its cell of a grid over the bounded roots; all: the same "
+        "code, every root at every step (the baseline); off: every root inlined as constants; auto: grid from "
+        "200 bounded roots, else off"},
        &R::sdfCulling, 0, 0},
       {{"lighting.model", "ggx|phong", "surface model"}, &R::lighting, 0, 0},
       {{"lighting.ambient", "float", "sky light scale"}, &R::ambient, 0, 100},

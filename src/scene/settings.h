@@ -16,7 +16,7 @@ struct RenderSettings {
   float sdfEpsilonScale = 0.5f;   // sdf.epsilon_scale: hit epsilon in pixel footprints
   float sdfFar = 0;               // sdf.far: march limit in metres (0 = camera far)
   bool sdfRasterBound = true;     // sdf.raster_bound: the march stops at the mesh depth
-  std::string sdfCulling = "grid";  // sdf.culling: grid (per-cell candidates) | all (baseline) | off (inlined)
+  std::string sdfCulling = "auto";  // sdf.culling: auto | grid (per-cell candidates) | all (baseline) | off (inlined)
   std::string lighting = "ggx";   // lighting.model: ggx | phong
   float ambient = 0.25f;          // lighting.ambient: sky light scale
   bool shadows = true;            // shadow.enabled

@@ -1,11 +1,12 @@
 // libFuzzer target: the scene parser, then what the renderer does with a scene before the GPU
-// (flattening, bounds, code generation, CPU evaluation). Nothing may crash, hang or read out of
+// (flattening, bounds, code generation, the culling grid, CPU evaluation). Nothing may crash, hang or read out of
 // bounds, whatever the bytes.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "compile/sdf_codegen.h"
+#include "compile/sdf_cull.h"
 #include "compile/sdf_eval.h"
 #include "scene/scene_json.h"
 
@@ -15,6 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   auto program = hybrid::buildSdfProgram(*scene);
   if (!program) return 0;
   hybrid::generateMap(*program);
+  hybrid::GeneratedMap culled = hybrid::generateMap(*program, 1);  // the culling grid, as sdf.culling=grid
+  hybrid::buildCullGrid(*program, culled);
   hybrid::SdfEvaluator eval(*program);
   if (eval.supported()) {
     eval.distance({0.1, 0.2, 0.3});

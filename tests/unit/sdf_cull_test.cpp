@@ -16,7 +16,8 @@ using namespace hybrid;
 
 namespace {
 
-// A field of n shapes of three kinds on a line of rows, and a floor (unbounded: never culled).
+// A field of n shapes of three kinds, every fifth a smooth blend of two (one prefab), and a floor
+// (unbounded: never culled).
 Scene field(int n) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> x(-20, 20), z(-20, 0), r(0.2, 0.6);
@@ -27,6 +28,12 @@ Scene field(int n) {
   for (int i = 0; i < n; ++i) {
     std::string k = kinds[i % 3];
     for (size_t at = k.find("%R"); at != std::string::npos; at = k.find("%R")) k.replace(at, 2, std::to_string(r(rng)));
+    if (i % 5 == 4) {
+      sdf << R"(, {"op": "smooth_union", "radius": 0.1, "children": [{"shape": "sphere", "radius": 0.3},
+               {"shape": "box", "half_size": [0.2, 0.2, 0.2], "position": [0.3, 0, 0]}], "position": [)"
+          << x(rng) << ", 0.3, " << z(rng) << "]}";
+      continue;
+    }
     sdf << ", {" << k << R"(, "position": [)" << x(rng) << ", " << r(rng) << ", " << z(rng) << "]}";
   }
   sdf << "]}";
@@ -60,7 +67,7 @@ Culled culledDistance(const SdfEvaluator& eval, const SdfProgram& prog, const Ge
   size_t cell = size_t(c.x + dims.x * (c.y + dims.y * c.z)) * (k + 1);
   for (int s = 0; s < k; ++s)
     for (uint32_t i = g.lists[cell + s]; i < g.lists[cell + s + 1]; ++i) {
-      int base = int(g.lists[i]), node = -1;
+      int base = int(g.lists[i] & ((1u << GeneratedMap::kTagShift) - 1)), node = -1;
       for (const CulledRoot& root : map.culled)
         if (prog.nodes[root.node].slots.base == base) node = root.node;
       EXPECT_GE(node, 0) << "a candidate that is no culled root";
@@ -77,24 +84,36 @@ TEST(SdfCull, RootsOfEqualCodeShareOneStructure) {
   Scene s = field(60);
   auto prog = buildSdfProgram(s);
   ASSERT_TRUE(prog);
-  GeneratedMap map = generateMap(*prog, true);
+  GeneratedMap map = generateMap(*prog, 1);
   EXPECT_EQ(map.culled.size(), 60u);  // every bounded root; the plane stays inline
-  EXPECT_EQ(map.structureCount, 3);   // sphere, box, torus
+  // Lone spheres, boxes and tori share one structure (tagged by kind); the blends, another.
+  EXPECT_EQ(map.structureCount, 2);
+  int blends = 0;
+  for (const CulledRoot& r : map.culled) {
+    if (prog->nodes[r.node].kind == NodeKind::smooth_union) {
+      EXPECT_EQ(r.structure, 1);
+      ++blends;
+    } else {
+      EXPECT_EQ(r.structure, 0);
+      EXPECT_EQ(r.tag, int(prog->nodes[r.node].kind == NodeKind::box) + 2 * int(prog->nodes[r.node].kind == NodeKind::torus));
+    }
+  }
+  EXPECT_EQ(blends, 12);
   size_t loops = 0;
   for (size_t at = map.glsl.find("for (int i = CL("); at != std::string::npos; at = map.glsl.find("for (int i = CL(", at + 1))
     ++loops;
-  EXPECT_EQ(loops, 6u);  // one per structure, in mapCulled and mapMaterialCulled
+  EXPECT_EQ(loops, 4u);  // one per structure, in mapCulled and mapMaterialCulled
   // Below the threshold, or with culling off, everything is inlined as before.
-  EXPECT_TRUE(generateMap(*prog, false).culled.empty());
-  auto few = buildSdfProgram(field(GeneratedMap::kMinCulledRoots - 1));
-  EXPECT_TRUE(generateMap(*few, true).culled.empty());
+  EXPECT_TRUE(generateMap(*prog, 0).culled.empty());
+  EXPECT_TRUE(generateMap(*prog, minCulledRoots("auto")).culled.empty());  // 60 < 200
+  EXPECT_EQ(generateMap(*prog, minCulledRoots("grid")).culled.size(), 60u);
 }
 
 TEST(SdfCull, GridDistanceIsABoundAndExactNearSurfaces) {
   Scene s = field(200);
   auto prog = buildSdfProgram(s);
   ASSERT_TRUE(prog);
-  GeneratedMap map = generateMap(*prog, true);
+  GeneratedMap map = generateMap(*prog, 1);
   CullGrid grid = buildCullGrid(*prog, map);
   ASSERT_GT(grid.dims.x * grid.dims.y * grid.dims.z, 16);
   SdfEvaluator eval(*prog);
@@ -105,6 +124,12 @@ TEST(SdfCull, GridDistanceIsABoundAndExactNearSurfaces) {
   const int kPoints = 4000;
   for (int i = 0; i < kPoints; ++i) {
     glm::dvec3 p(x(rng), y(rng), z(rng));
+    if (i % 2) {  // every other point near a root, where the distance must be exact
+      const Bound& b = prog->bounds[map.culled[rng() % map.culled.size()].node];
+      std::uniform_real_distribution<double> near(-1, 1);
+      double reach = b.radius + grid.margin;
+      p = glm::dvec3(b.centre) + reach * glm::dvec3(near(rng), near(rng), near(rng));
+    }
     double truth = 1e30;
     for (const CulledRoot& r : map.culled) truth = std::min(truth, eval.nodeDistance(r.node, p));
     Culled c = culledDistance(eval, *prog, map, grid, p);
@@ -117,7 +142,7 @@ TEST(SdfCull, GridDistanceIsABoundAndExactNearSurfaces) {
     }
     EXPECT_GE(c.bound, grid.margin);  // so a march's step near a cell face is never tiny
   }
-  EXPECT_GT(exactChecks, kPoints / 10);
+  EXPECT_GT(exactChecks, kPoints / 4);
   // The point of it: a step evaluates a few candidates, not the 200 roots.
   EXPECT_LT(candidates / kPoints, 200.0 / 8);
 }
@@ -125,7 +150,7 @@ TEST(SdfCull, GridDistanceIsABoundAndExactNearSurfaces) {
 TEST(SdfCull, OneCellListsEveryRoot) {
   Scene s = field(40);
   auto prog = buildSdfProgram(s);
-  GeneratedMap map = generateMap(*prog, true);
+  GeneratedMap map = generateMap(*prog, 1);
   CullGrid all = buildCullGrid(*prog, map, true);
   EXPECT_EQ(all.dims, glm::ivec3(1));
   EXPECT_EQ(all.candidates, 40u);
