@@ -3,7 +3,8 @@
 // fixed step h (widened to a quarter of the distance far from any surface, where the bound would
 // have to be four times wrong to skip a crossing), then bisection at the sign change.
 // Each asserts: no NaN or infinite colour, hit/miss agreeing on all but 0.1 % of the pixels away
-// from silhouettes, and depth within the hit epsilon.
+// from silhouettes, and depth within the hit epsilon. Fractals (a rough field: a thread thinner
+// than a pixel is there at every scale) are held to the pixel's cone rather than its centre ray.
 #include <cmath>
 
 #include "compile/sdf_eval.h"
@@ -18,14 +19,41 @@ struct Truth {
   bool hit = false;
   double t = 0;
   glm::dvec3 normal{0};
+  double tFar = 0;  // cone hits: where the ray then crosses the surface (t when it does not), as the
+                    // refinement may take the hit there
 };
 
-Truth groundTruth(const SdfEvaluator& eval, glm::dvec3 o, glm::dvec3 dir, double tMin, double tMax, double h) {
+// `cone` (epsilon per metre, for fractals): the pixel's cone, not its centre ray, is what hits: a
+// filament thinner than a pixel that the cone touches is a hit at the first fixed step where the
+// distance falls below the footprint, as the engine's hit test has it. The fixed step still never
+// trusts the bound to step by.
+Truth groundTruth(const SdfEvaluator& eval, glm::dvec3 o, glm::dvec3 dir, double tMin, double tMax, double h,
+                  double cone = 0) {
   double t = tMin, d = eval.distance(o + dir * t);
   if (d < 0) return {true, tMin};  // inside a solid: the near plane is its surface
   while (t < tMax) {
     double step = std::max(h, 0.25 * std::abs(d));
     double t1 = std::min(t + step, tMax), d1 = eval.distance(o + dir * t1);
+    if (cone > 0 && d1 > 0 && d1 < cone * t1) {
+      double lo = t, hi = t1;  // the first point below the footprint
+      for (int k = 0; k < 60; ++k) {
+        double mid = 0.5 * (lo + hi);
+        (eval.distance(o + dir * mid) >= cone * mid ? lo : hi) = mid;
+      }
+      Truth hit{true, hi, {}, hi};
+      // The crossing behind it, within the engine's refinement window (1024 footprints).
+      for (double u = hi, end = hi + 1024 * cone * hi; u < end; u += h)
+        if (eval.distance(o + dir * u) <= 0) {
+          double a = u - h, b = u;
+          for (int k = 0; k < 60; ++k) {
+            double mid = 0.5 * (a + b);
+            (eval.distance(o + dir * mid) > 0 ? a : b) = mid;
+          }
+          hit.tFar = b;
+          break;
+        }
+      return hit;
+    }
     if (d1 <= 0) {
       double lo = t, hi = t1;
       for (int k = 0; k < 60; ++k) {
@@ -43,6 +71,7 @@ struct HardCase {
   const char* name;
   const char* json;
   double step;  // the ground truth's h (below the thinnest feature)
+  bool cone = false;  // the ground truth hits where the distance falls below the pixel footprint
 };
 
 const HardCase kCases[] = {
@@ -70,6 +99,11 @@ const HardCase kCases[] = {
                  {"op": "smooth_union", "radius": 0.4, "position": [1.6, 0.5, 0], "children": [
                    {"shape": "sphere", "radius": 0.4}, {"shape": "box", "half_size": [0.3, 0.3, 0.3], "position": [0.4, 0.2, 0]}]}]})",
      0.005},
+    {"fractals_at_high_iterations",  // mandelbulb 16 iterations, quaternion Julia 24
+     R"({"camera": {"position": [0, 0.4, 4.2], "target": [0, 0, 0], "near": 0.05, "far": 40},
+         "sdf": [{"shape": "mandelbulb", "power": 8, "iterations": 16, "position": [-1.2, 0, 0]},
+                 {"shape": "julia", "c": [-0.2, 0.6, 0.2, 0.2], "iterations": 24, "position": [1.3, 0, 0]}]})",
+     0.002, true},
     {"extreme_near_and_far_planes",
      R"({"camera": {"position": [0, 1, 3], "target": [0, 0.5, 0], "near": 0.0001, "far": 1000000},
          "sdf": [{"shape": "plane"}, {"shape": "sphere", "radius": 0.5, "position": [0, 0.5, 0]},
@@ -80,7 +114,8 @@ const HardCase kCases[] = {
 class HardCases : public RenderTest, public ::testing::WithParamInterface<int> {};
 
 // What the GPU rendered against the ground truth, pixel by pixel.
-void expectMatchesGroundTruth(const Scene& scene, const FrameOutputs& out, double step, const std::string& name) {
+void expectMatchesGroundTruth(const Scene& scene, const FrameOutputs& out, double step, const std::string& name,
+                              bool cone = false) {
   const int W = out.depth.width, H = out.depth.height;
   for (float v : out.linear.pixels) ASSERT_TRUE(std::isfinite(v)) << name << ": a NaN or infinite colour";
   auto program = buildSdfProgram(scene);
@@ -96,8 +131,9 @@ void expectMatchesGroundTruth(const Scene& scene, const FrameOutputs& out, doubl
       double len = glm::length(ray);
       // A hit beyond the march's reach is a miss for the engine too; so is one farther than any
       // hard case needs (the ground truth stops at 200 m: the far plane may be 1000 km away).
-      Truth t = groundTruth(eval, cam.position, ray / len, cam.near * len, std::min(marchFar * len, 2e5), step);
-      if (t.hit) t.normal = eval.normal(cam.position + ray / len * t.t, 1e-4 * t.t), t.t /= len;  // view depth
+      Truth t = groundTruth(eval, cam.position, ray / len, cam.near * len, std::min(marchFar * len, 2e5), step,
+                            cone ? epsPerMetre : 0);
+      if (t.hit) t.normal = eval.normal(cam.position + ray / len * t.t, 1e-4 * t.t), t.t /= len, t.tFar /= len;
       truth[size_t(j) * W + i] = t;
     }
   int compared = 0, mismatched = 0, badDepth = 0;
@@ -121,7 +157,18 @@ void expectMatchesGroundTruth(const Scene& scene, const FrameOutputs& out, doubl
         continue;
       }
       if (!c.hit) continue;
-      double err = std::abs(double(out.depth.at(i, j)) - c.t);
+      double z = out.depth.at(i, j);
+      double far = std::max(c.t, c.tFar);
+      double err = z < c.t ? c.t - z : z > far ? z - far : 0.0;  // a cone hit: anywhere up to the crossing
+      if (cone && z > far) {
+        // Past it, the refinement kept the iterate nearest the surface within its window (a rough
+        // field need not cross there): right if that point is on the surface at the pixel's scale.
+        glm::dvec3 ray = pixelRay(cam, i, j, W, H);
+        double along = z * glm::length(ray);
+        bool inWindow = z - c.t <= 1024 * epsPerMetre * c.t;
+        if (inWindow && std::abs(eval.distance(cam.position + ray / glm::length(ray) * along)) <= 2 * epsPerMetre * along)
+          err = 0;
+      }
       double eps = std::max(epsPerMetre * c.t, 1e-6) + 2e-6 * c.t;  // the hit epsilon, plus float rounding
       worst = std::max(worst, err / eps);
       if (err > eps) ++badDepth;
@@ -138,7 +185,7 @@ TEST_P(HardCases, MatchGroundTruth) {
   Scene scene = parse(c.json);
   FrameOutputs out = render(scene, 96, 72);
   ASSERT_EQ(out.depth.width, 96);
-  expectMatchesGroundTruth(scene, out, c.step, c.name);
+  expectMatchesGroundTruth(scene, out, c.step, c.name, c.cone);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, HardCases, ::testing::Range(0, int(std::size(kCases))),
