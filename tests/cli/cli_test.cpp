@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -94,6 +95,33 @@ TEST(Cli, UnwritableOutputIsAFailureWithoutPartialFiles) {
   Result r = run("render " + scene + " --size 16x16 --out /no/such/dir/x.png");
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(r.output.rfind("error: /no/such/dir/x.png: cannot write: ", 0), 0u) << r.output;
+}
+
+// A full disk, as a write sees it: the file-size limit (RLIMIT_FSIZE, SIGXFSZ ignored) makes the
+// write fail partway with EFBIG, as ENOSPC would. One line, exit 1, and neither the file nor its
+// temporary left behind.
+TEST(Cli, AFullDiskLeavesNoPartialFile) {
+  std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/default.json";
+  std::string out = tmp("full-disk.png"), aov = tmp("full-disk.pfm");
+  std::filesystem::remove(out);
+  std::filesystem::remove(aov);
+  std::string limited = "bash -c 'trap \"\" XFSZ; ulimit -f 2; MESA_SHADER_CACHE_DISABLE=true exec " +
+                        std::string(HYBRID_BINARY) + " render " + scene + " --size 128x72 --out " + out +
+                        " --aov depth=" + aov + "' 2>&1";
+  FILE* p = popen(limited.c_str(), "r");
+  std::string text;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) text.append(buf, n);
+  int status = pclose(p);
+  ASSERT_TRUE(WIFEXITED(status)) << text;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << text;
+  EXPECT_EQ(text.rfind("error: ", 0), 0u) << text;
+  EXPECT_NE(text.find("write failed: File too large"), std::string::npos) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(aov));
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
+    EXPECT_EQ(e.path().filename().string().find("hybrid-cli-full-disk"), std::string::npos) << e.path();
 }
 
 TEST(Cli, RenderWritesPngAndAovs) {
