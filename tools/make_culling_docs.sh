@@ -54,6 +54,10 @@ for n in [10, 100, 500, 1000]:
               f"{e['hit_mismatch']:.4f} | {j['pipeline_compile_ms']:.0f} |")
 print(f"\nDevice: {device}. The default, `sdf.culling = auto`, uses the grid from 200 bounded roots up, "
       "where it starts to pay on this device.\n")
+print("Inside the grid the distance is exactly every root's minimum (each cell's candidates reach past "
+      "the empty space around it: `cellMargins` in src/compile/sdf_cull.cpp), so depths and hits match; "
+      "what differs is where shadow rays leave the grid, whose box holds the roots, two cells around them "
+      "and the camera.\n")
 print("## The noise floor of the image error\n")
 print("Any change of the step pattern moves which rays graze past or hit a silhouette (most of them near the "
       "horizon, where the shapes are below a pixel). Two changes that cull nothing, on the N = 500 scene:\n")

@@ -296,7 +296,7 @@ struct Generator {
   void culledMap(bool material) {
     int k = result.structureCount;
     out << (material ? "vec2 mapMaterialCulled(vec3 p) {\n" : "float mapCulled(vec3 p) {\n")
-        << "  CullCell c = cullCell(p, " << k + 1 << ");\n"
+        << "  CullCell c = cullCell(p, " << k + 2 << ");\n"
         << (material ? "  vec2 d = vec2(c.bound, 0.0);\n" : "  float d = c.bound;\n");
     for (int s = 0; s < k; ++s) {
       std::string f = std::string(material ? "ms" : "ns") + std::to_string(s) + "_0(p, CL(i))";

@@ -115,7 +115,8 @@ Status Frame::uploadValues(const Scene& scene) {
   // The culling grid follows the values (a moved root changes cells); its code, the structure.
   const std::string& culling = scene.settings.sdfCulling;
   GeneratedMap map = generateMap(*program, minCulledRoots(culling));
-  CullGrid grid = buildCullGrid(*program, map, culling == "all");
+  glm::vec3 eye(scene.camera.position - renderOrigin(scene.camera));
+  CullGrid grid = buildCullGrid(*program, map, culling == "all", &eye);
   std::vector<glm::vec4> params = cullParamTexels(grid, program->params);
   bool grown = upload(cullParams_, params.data(), params.size() * sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT);
   grown = upload(cullLists_, grid.lists.data(), grid.lists.size() * sizeof(uint32_t), VK_FORMAT_R32_UINT) || grown;

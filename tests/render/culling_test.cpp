@@ -1,6 +1,7 @@
 // Culling (sdf.culling = grid) renders the image that evaluating every root at every step renders
-// (sdf.culling = all: the same generated code, one cell listing every root), with far fewer
-// primitive evaluations per pixel.
+// (sdf.culling = all: the same generated code, one cell listing every root) to a linear-colour
+// RMSE below 1e-3, with far fewer primitive evaluations per pixel.
+#include <cmath>
 #include <random>
 #include <sstream>
 
@@ -87,6 +88,14 @@ TEST_F(RenderTest, GridCullingRendersWhatEvaluatingEveryRootRenders) {
   // behind it, under 5 % deeper).
   EXPECT_LE(depthOff, off / 1000) << "pixels whose depth differs by more than 0.6 %";
   EXPECT_LT(sumDepth / hits, 1e-4);
+  // The same image: where a listed root is nearer than the bound on the rest, the distance is
+  // exactly every root's minimum, and the margin makes that so almost everywhere.
+  double sq = 0;
+  for (size_t i = 0; i < grid.linear.pixels.size(); ++i) {
+    double d = double(grid.linear.pixels[i]) - all.linear.pixels[i];
+    sq += d * d;
+  }
+  EXPECT_LT(std::sqrt(sq / double(grid.linear.pixels.size())), 1e-3) << "linear colour RMSE";
   // What culling is for: every step of `all` evaluates the 90 shapes, `grid` a cell's candidates.
   double evalsGrid = mean(grid.evals), evalsAll = mean(all.evals);
   EXPECT_GT(evalsAll, 8 * evalsGrid) << "evaluations per pixel: all " << evalsAll << ", grid " << evalsGrid;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <random>
 #include <sstream>
 
@@ -46,6 +47,8 @@ struct Culled {
   double distance;
   double bound;
   int candidates;
+  double margin;  // the cell's
+  bool inGrid;
 };
 
 // cull_grid.glsl's cullCell and the generated mapCulled, in double precision.
@@ -55,16 +58,18 @@ Culled culledDistance(const SdfEvaluator& eval, const SdfProgram& prog, const Ge
   glm::dvec3 q = glm::clamp(p, lo, lo + dims * size);
   glm::dvec3 c = glm::clamp(glm::floor((q - lo) / size), glm::dvec3(0), dims - 1.0);
   glm::dvec3 cellLo = lo + c * size;
+  int k = map.structureCount;
+  size_t cell = size_t(c.x + dims.x * (c.y + dims.y * c.z)) * (k + 2);
+  float margin;
+  std::memcpy(&margin, &g.lists[cell + k + 1], sizeof margin);
   double inside = 1e18;
   for (int i = 0; i < 3; ++i) {
     if (c[i] > 0.5) inside = std::min(inside, q[i] - cellLo[i]);
     if (c[i] < dims[i] - 1.5) inside = std::min(inside, cellLo[i] + size[i] - q[i]);
   }
-  inside += g.margin;
-  Culled r{0, std::sqrt(glm::dot(p - q, p - q) + inside * inside), 0};
+  inside += margin;
+  Culled r{0, std::sqrt(glm::dot(p - q, p - q) + inside * inside), 0, margin, p == q};
   r.distance = r.bound;
-  int k = map.structureCount;
-  size_t cell = size_t(c.x + dims.x * (c.y + dims.y * c.z)) * (k + 1);
   for (int s = 0; s < k; ++s)
     for (uint32_t i = g.lists[cell + s]; i < g.lists[cell + s + 1]; ++i) {
       int base = int(g.lists[i] & ((1u << GeneratedMap::kTagShift) - 1)), node = -1;
@@ -127,7 +132,7 @@ TEST(SdfCull, GridDistanceIsABoundAndExactNearSurfaces) {
     if (i % 2) {  // every other point near a root, where the distance must be exact
       const Bound& b = prog->bounds[map.culled[rng() % map.culled.size()].node];
       std::uniform_real_distribution<double> near(-1, 1);
-      double reach = b.radius + grid.margin;
+      double reach = b.radius + 2 * grid.cell;
       p = glm::dvec3(b.centre) + reach * glm::dvec3(near(rng), near(rng), near(rng));
     }
     double truth = 1e30;
@@ -140,7 +145,9 @@ TEST(SdfCull, GridDistanceIsABoundAndExactNearSurfaces) {
       ASSERT_NEAR(c.distance, truth, 1e-9) << "a root within the bound was not listed";
       ++exactChecks;
     }
-    EXPECT_GE(c.bound, grid.margin);  // so a march's step near a cell face is never tiny
+    // Inside the grid the margin reaches a root from anywhere in the cell: the distance is exact.
+    if (c.inGrid) ASSERT_NEAR(c.distance, truth, 1e-9) << "inside the grid at " << p.x << ", " << p.y << ", " << p.z;
+    EXPECT_GE(c.margin, 0.8 * grid.cell);  // so a march's step near a cell face is never tiny
   }
   EXPECT_GT(exactChecks, kPoints / 4);
   // The point of it: a step evaluates a few candidates, not the 200 roots.
