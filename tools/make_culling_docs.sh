@@ -58,6 +58,10 @@ print("Inside the grid the distance is exactly every root's minimum (each cell's
       "the empty space around it: `cellMargins` in src/compile/sdf_cull.cpp), so depths and hits match; "
       "what differs is where shadow rays leave the grid, whose box holds the roots, two cells around them "
       "and the camera.\n")
+print("At N = 1000 the `all` baseline is not to be trusted for its image: most likely because llvmpipe caps the loop iterations "
+      "of one shader invocation at 65535 in all (gallivm's loop limiter), and 1000 candidates a step for "
+      "128 steps pass it, so rays near the horizon stop early (a dark line `off` and `grid` do not show). "
+      "Its timing stands (if anything it is cut short).\n")
 print("## The noise floor of the image error\n")
 print("Any change of the step pattern moves which rays graze past or hit a silhouette (most of them near the "
       "horizon, where the shapes are below a pixel). Two changes that cull nothing, on the N = 500 scene:\n")

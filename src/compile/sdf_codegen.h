@@ -31,7 +31,8 @@ struct GeneratedMap {
   int structureCount = 0;
   static constexpr uint32_t kTagShift = 24;  // list entry = parameter base | tag << kTagShift
   // sdf.culling = auto culls from this many bounded roots: below it, roots inlined as constants are
-  // faster on llvmpipe (100 roots: the grid takes 1.6x the time; 500: 0.36x; docs/culling.md).
+  // faster on llvmpipe (100 roots: the grid takes 2.6x the time; 500: 0.6x; 1000: 0.3x;
+  // docs/culling.md).
   static constexpr int kAutoCulledRoots = 200;
 };
 
