@@ -15,6 +15,7 @@ constexpr size_t kMaxCells = size_t(1) << 18;
 constexpr size_t kMaxEntries = size_t(1) << 22;
 constexpr double kPadCells = 2;  // the grid reaches this many cells past the roots' bounds
 constexpr double kCandidatesPerCell = 0.5;  // the density the cell size aims at (before the margin)
+constexpr float kMaxMarginCells = 8;  // beyond, an empty region's cells stay conservative, not exact
 
 float boxDistance(glm::vec3 p, glm::vec3 lo, glm::vec3 hi) {
   return glm::length(glm::max(glm::max(lo - p, p - hi), glm::vec3(0)));
@@ -24,10 +25,11 @@ float boxDistance(glm::vec3 p, glm::vec3 lo, glm::vec3 hi) {
 // root's distance is at most the margin. Distances are 1-Lipschitz, so a root's distance anywhere
 // in the cell is at most its distance at the cell's centre plus half the cell's diagonal (for a
 // custom function, which the CPU cannot evaluate: the centre's distance to its bounding sphere's
-// far side). Then wherever the march samples inside the grid, a listed root is nearer than the
-// bound on the unlisted ones, and the distance is exactly every root's minimum: the culled image
-// is the unculled one. (Roots bucketed by centre; rings of cells searched outwards until no
-// farther ring can do better.)
+// far side). The root must be listed too: its value is at least its sphere's distance from the
+// centre. Then wherever the march samples inside the grid, a listed root is nearer than the bound
+// on the unlisted ones, and the distance is exactly every root's minimum: the culled image is the
+// unculled one. (Roots bucketed by centre; rings of cells searched outwards until no farther ring
+// can do better. Margins stop at kMaxMarginCells, which bounds the lists of empty regions.)
 std::vector<float> cellMargins(const SdfProgram& program, const GeneratedMap& map, const CullGrid& g) {
   size_t cells = size_t(g.dims.x) * g.dims.y * g.dims.z;
   auto cellOf = [&](glm::vec3 p) { return glm::clamp(glm::ivec3(glm::floor((p - g.min) / g.cell)), glm::ivec3(0), g.dims - 1); };
@@ -45,7 +47,7 @@ std::vector<float> cellMargins(const SdfProgram& program, const GeneratedMap& ma
       for (int x = 0; x < g.dims.x; ++x) {
         glm::ivec3 c(x, y, z);
         glm::vec3 lo = g.min + glm::vec3(c) * g.cell, centre = lo + 0.5f * g.cell;
-        float best = 1e30f;
+        float best = kMaxMarginCells * g.cell;
         for (int ring = 0; ring <= maxRing && float(ring - 1) * g.cell - maxRadius + halfDiagonal < best; ++ring)
           for (int dz = -ring; dz <= ring; ++dz)
             for (int dy = -ring; dy <= ring; ++dy)
@@ -57,7 +59,8 @@ std::vector<float> cellMargins(const SdfProgram& program, const GeneratedMap& ma
                   const Bound& b = program.bounds[map.culled[i].node];
                   float away = glm::length(b.centre - centre);
                   if (away - b.radius + halfDiagonal >= best) continue;  // no nearer than that
-                  double d = exact ? eval.nodeDistance(map.culled[i].node, glm::dvec3(centre)) : away + b.radius;
+                  double d = exact ? std::max(eval.nodeDistance(map.culled[i].node, glm::dvec3(centre)), double(away - b.radius))
+                                   : away + b.radius;
                   best = std::min(best, float(d) + halfDiagonal);
                 }
               }

@@ -2,9 +2,9 @@
 
 namespace hybrid {
 
-void computeBarrier(VkCommandBuffer cmd) {
+void storageWriteBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 writer) {
   VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  b.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  b.srcStageMask = writer;
   b.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
   b.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT;
   b.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT;
@@ -30,15 +30,7 @@ void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipeli
                           0, nullptr);
   vkCmdDraw(cmd, 3, 1, 0, 0);
   vkCmdEndRendering(cmd);
-  VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  b.srcStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
-  b.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-  b.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT;
-  b.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT;
-  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  di.memoryBarrierCount = 1;
-  di.pMemoryBarriers = &b;
-  vkCmdPipelineBarrier2(cmd, &di);
+  storageWriteBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
 }
 
 }  // namespace hybrid

@@ -23,8 +23,9 @@ void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipeli
 void recordResolvePass(VkCommandBuffer cmd, const Targets& t, const PassResources& r);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r);
 
-// Compute-to-compute hazard between passes that write and then read storage images.
-void computeBarrier(VkCommandBuffer cmd);
+// Storage-image writes by `writer` made visible to the compute and transfer work after them.
+void storageWriteBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 writer);
+inline void computeBarrier(VkCommandBuffer cmd) { storageWriteBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT); }
 inline void dispatchFullscreen(VkCommandBuffer cmd, VkExtent2D e) {
   vkCmdDispatch(cmd, (e.width + COMPUTE_GROUP_X - 1) / COMPUTE_GROUP_X, (e.height + COMPUTE_GROUP_Y - 1) / COMPUTE_GROUP_Y, 1);
 }
