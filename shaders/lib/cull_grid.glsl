@@ -25,7 +25,7 @@ struct CullCell {
 // |p - x|^2 >= |p - q|^2 + |q - x|^2. From q, an unlisted root lies beyond one of the cell's inner
 // faces (outer faces have nothing behind them) and then more than the margin away.
 CullCell cullCell(vec3 p, int stride) {
-  vec4 gridMin = texelFetch(cullParams, 0), gridDims = texelFetch(cullParams, 1);  // (dims.w unused)
+  vec4 gridMin = texelFetch(cullParams, 0), gridDims = texelFetch(cullParams, 1);  // (dims.w: 0)
   float size = gridMin.w;
   vec3 dims = gridDims.xyz;
   vec3 q = clamp(p, gridMin.xyz, gridMin.xyz + dims * size);

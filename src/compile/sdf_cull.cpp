@@ -108,11 +108,12 @@ CullGrid buildCullGrid(const SdfProgram& program, const GeneratedMap& map, bool 
   // rays then start inside the grid, where the distance is exact.
   if (!oneCell) lo -= float(kPadCells * cell), hi += float(kPadCells * cell);
   extent = glm::max(hi - lo, glm::vec3(1e-3f));
-  // At most as many entries as a few thousand roots each in a few cells: large roots among small
-  // ones (a bound spanning the whole grid) coarsen the grid rather than fill memory.
+  // Entries estimated with the margin of a dense region (about 1.5 cells, cellMargins): large
+  // roots among small ones (a bound spanning the whole grid) coarsen the grid rather than fill
+  // memory. (Empty regions' margins are capped at kMaxMarginCells.)
   auto entriesAt = [&](double c) {
     double sum = 0;
-    for (const CulledRoot& r : map.culled) sum += std::pow(std::ceil(2 * (program.bounds[r.node].radius + 0.5 * c) / c) + 1, 3);
+    for (const CulledRoot& r : map.culled) sum += std::pow(std::ceil(2 * (program.bounds[r.node].radius + 1.5 * c) / c) + 1, 3);
     return sum;
   };
   for (;;) {
@@ -126,7 +127,6 @@ CullGrid buildCullGrid(const SdfProgram& program, const GeneratedMap& map, bool 
   g.dims = glm::max(glm::ivec3(glm::ceil(glm::dvec3(extent) / cell)), glm::ivec3(1));
   // Centre the grid on the bounds; the steps a ray takes near a face are at least the margin.
   g.min = 0.5f * (lo + hi) - 0.5f * g.cell * glm::vec3(g.dims);
-  g.margin = 0;  // per cell below
   if (oneCell) {  // a cube around every bound: one cell with no inner faces lists them all
     g.cell = std::max({extent.x, extent.y, extent.z});
     g.dims = glm::ivec3(1);
@@ -173,7 +173,7 @@ CullGrid buildCullGrid(const SdfProgram& program, const GeneratedMap& map, bool 
 }
 
 std::vector<glm::vec4> cullParamTexels(const CullGrid& g, const std::vector<glm::vec4>& params) {
-  std::vector<glm::vec4> texels = {glm::vec4(g.min, g.cell), glm::vec4(glm::vec3(g.dims), g.margin)};
+  std::vector<glm::vec4> texels = {glm::vec4(g.min, g.cell), glm::vec4(glm::vec3(g.dims), 0.0f)};
   texels.insert(texels.end(), params.begin(), params.end());
   // The lone-shape structure reads a capsule's second slot for every kind: keep that in range.
   texels.resize(texels.size() + 2, glm::vec4(0));

@@ -16,7 +16,6 @@ struct CullGrid {
   glm::vec3 min{0};     // the grid's first corner (render-origin relative, like the bounds)
   float cell = 1;       // cell edge, metres
   glm::ivec3 dims{1};
-  float margin = 0;  // unused: each cell has its own (below)
   // The list buffer: per cell, structureCount + 1 offsets into this array (the candidates of
   // structure s are [offsets[s], offsets[s+1])) and the cell's margin (float bits: how far beyond
   // the cell a root still counts as a candidate); then the candidates' parameter bases.
@@ -32,7 +31,7 @@ struct CullGrid {
 CullGrid buildCullGrid(const SdfProgram& program, const GeneratedMap& map, bool oneCell = false,
                        const glm::vec3* viewpoint = nullptr);
 
-// The parameter buffer: the grid's header (min, cell; dims, margin), then every scene parameter.
+// The parameter buffer: the grid's header (min, cell; dims, 0), then every scene parameter.
 std::vector<glm::vec4> cullParamTexels(const CullGrid& grid, const std::vector<glm::vec4>& params);
 
 }  // namespace hybrid
