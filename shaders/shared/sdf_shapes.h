@@ -59,16 +59,21 @@ SDF_FN real sdCone(vec3 p, real r, real h) {
 SDF_FN real sdPlane(vec3 p, vec3 n, real offset) { return dot(p, n) - offset; }
 
 // Quilez's ellipsoid bound: exact on the surface, a lower bound off it (guarded at the centre).
+// Far off it can fall below the distance to the bounding sphere, itself a lower bound: taking the
+// larger keeps every root at least its sphere's distance away, which the culling grid relies on to
+// bound the roots a cell does not list, and gives longer steps.
 SDF_FN real sdEllipsoid(vec3 p, vec3 r) {
   real k0 = length(p / r);
   real k1 = length(p / (r * r));
-  return k1 > 1e-20 ? k0 * (k0 - 1.0) / k1 : -min(r.x, min(r.y, r.z));
+  real d = k1 > 1e-20 ? k0 * (k0 - 1.0) / k1 : -min(r.x, min(r.y, r.z));
+  return max(d, length(p) - max(r.x, max(r.y, r.z)));
 }
 
-// Octahedron |x|+|y|+|z| = r: exact on the faces, a lower bound near edges.
+// Octahedron |x|+|y|+|z| = r: exact on the faces, a lower bound near edges; no less than the
+// bounding sphere's distance (as the ellipsoid, for the culling grid).
 SDF_FN real sdOctahedron(vec3 p, real r) {
   vec3 q = abs(p);
-  return (q.x + q.y + q.z - r) * 0.57735026919;
+  return max((q.x + q.y + q.z - r) * 0.57735026919, length(p) - r);
 }
 
 // Mandelbulb distance estimator (White/Nylander power-n bulb, Hart-style DE 0.5 r log r / dr).

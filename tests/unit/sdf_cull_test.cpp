@@ -17,19 +17,21 @@ using namespace hybrid;
 
 namespace {
 
-// A field of n shapes of three kinds, every fifth a smooth blend of two (one prefab), and a floor
-// (unbounded: never culled).
+// A field of n shapes of five kinds (two of them, the ellipsoid and the octahedron, only bounds of
+// their distance), every seventh a smooth blend of two (one prefab), and a floor (unbounded: never
+// culled).
 Scene field(int n) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> x(-20, 20), z(-20, 0), r(0.2, 0.6);
   std::ostringstream sdf;
   sdf << R"({"sdf": [{"shape": "plane"})";
   const char* kinds[] = {R"("shape": "sphere", "radius": %R)", R"("shape": "box", "half_size": [%R, %R, %R])",
-                         R"("shape": "torus", "major_radius": %R, "minor_radius": 0.1)"};
+                         R"("shape": "torus", "major_radius": %R, "minor_radius": 0.1)",
+                         R"("shape": "ellipsoid", "radii": [%R, 0.1, %R])", R"("shape": "octahedron", "radius": %R)"};
   for (int i = 0; i < n; ++i) {
-    std::string k = kinds[i % 3];
+    std::string k = kinds[i % 5];
     for (size_t at = k.find("%R"); at != std::string::npos; at = k.find("%R")) k.replace(at, 2, std::to_string(r(rng)));
-    if (i % 5 == 4) {
+    if (i % 7 == 6) {
       sdf << R"(, {"op": "smooth_union", "radius": 0.1, "children": [{"shape": "sphere", "radius": 0.3},
                {"shape": "box", "half_size": [0.2, 0.2, 0.2], "position": [0.3, 0, 0]}], "position": [)"
           << x(rng) << ", 0.3, " << z(rng) << "]}";
@@ -91,7 +93,7 @@ TEST(SdfCull, RootsOfEqualCodeShareOneStructure) {
   ASSERT_TRUE(prog);
   GeneratedMap map = generateMap(*prog, 1);
   EXPECT_EQ(map.culled.size(), 60u);  // every bounded root; the plane stays inline
-  // Lone spheres, boxes and tori share one structure (tagged by kind); the blends, another.
+  // Lone shapes of every kind share one structure (tagged by kind); the blends, another.
   EXPECT_EQ(map.structureCount, 2);
   int blends = 0;
   for (const CulledRoot& r : map.culled) {
@@ -100,10 +102,11 @@ TEST(SdfCull, RootsOfEqualCodeShareOneStructure) {
       ++blends;
     } else {
       EXPECT_EQ(r.structure, 0);
-      EXPECT_EQ(r.tag, int(prog->nodes[r.node].kind == NodeKind::box) + 2 * int(prog->nodes[r.node].kind == NodeKind::torus));
+      const NodeKind order[] = {NodeKind::sphere, NodeKind::box, NodeKind::torus, NodeKind::ellipsoid, NodeKind::octahedron};
+      EXPECT_EQ(r.tag, std::find(std::begin(order), std::end(order), prog->nodes[r.node].kind) - std::begin(order));
     }
   }
-  EXPECT_EQ(blends, 12);
+  EXPECT_EQ(blends, 8);
   size_t loops = 0;
   for (size_t at = map.glsl.find("for (int i = CL("); at != std::string::npos; at = map.glsl.find("for (int i = CL(", at + 1))
     ++loops;
@@ -146,7 +149,9 @@ TEST(SdfCull, GridDistanceIsABoundAndExactNearSurfaces) {
       ++exactChecks;
     }
     // Inside the grid the margin reaches a root from anywhere in the cell: the distance is exact.
-    if (c.inGrid) ASSERT_NEAR(c.distance, truth, 1e-9) << "inside the grid at " << p.x << ", " << p.y << ", " << p.z;
+    if (c.inGrid) {
+      ASSERT_NEAR(c.distance, truth, 1e-9) << "inside the grid at " << p.x << ", " << p.y << ", " << p.z;
+    }
     EXPECT_GE(c.margin, 0.8 * grid.cell);  // so a march's step near a cell face is never tiny
   }
   EXPECT_GT(exactChecks, kPoints / 4);
