@@ -69,6 +69,7 @@ hybrid_embed_sources(hybrid_shader_sources
 add_library(hybrid_core STATIC
   src/core/log.cpp
   src/core/file_io.cpp
+  src/core/isolated_call.cpp
   src/core/image_io.cpp
   src/core/hash.cpp)
 target_include_directories(hybrid_core PUBLIC src ${CMAKE_CURRENT_SOURCE_DIR})
@@ -90,8 +91,14 @@ target_link_libraries(hybrid_compile PUBLIC hybrid_scene)
 
 add_library(hybrid_assets STATIC
   src/assets/gltf_import.cpp
-  src/assets/mesh_processing.cpp)
+  src/assets/mesh_processing.cpp
+  src/assets/vdb_import.cpp)
 target_link_libraries(hybrid_assets PUBLIC hybrid_core nlohmann_json::nlohmann_json)
+# OpenVDB: Debian ships no CMake config for it; its headers need Boost and Imath, its library TBB.
+find_library(OPENVDB_LIBRARY openvdb REQUIRED)
+find_library(IMATH_LIBRARY NAMES Imath-3_1 Imath REQUIRED)
+find_package(TBB REQUIRED)
+target_link_libraries(hybrid_assets PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb)
 
 add_library(hybrid_gpu STATIC
   src/gpu/context.cpp

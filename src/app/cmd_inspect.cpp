@@ -10,6 +10,7 @@
 
 #include "app/app.h"
 #include "assets/gltf_import.h"
+#include "assets/vdb_import.h"
 #include "compile/sdf_codegen.h"
 #include "scene/scene_json.h"
 
@@ -56,6 +57,46 @@ static int inspectGltf(const std::string& path, bool json) {
   return kExitOk;
 }
 
+// The grids of a .vdb file, and the first float grid loaded: its bricks and value range.
+static int inspectVdb(const std::string& path, bool json) {
+  auto start = std::chrono::steady_clock::now();
+  auto vdb = readVdb(path, "");
+  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (!vdb) return reportError(vdb.error());
+  nlohmann::ordered_json j;
+  j["file"] = path;
+  j["grids"] = nlohmann::ordered_json::array();
+  for (const VdbGridInfo& g : vdb->grids) {
+    nlohmann::ordered_json gj;
+    gj["name"] = g.name;
+    gj["value_type"] = g.valueType;
+    gj["class"] = g.gridClass;
+    gj["voxel_size"] = {g.voxelSize.x, g.voxelSize.y, g.voxelSize.z};
+    gj["linear_transform"] = g.linear;
+    gj["active_voxels"] = g.activeVoxels;
+    gj["index_bounds"] = {{"min", {g.indexMin.x, g.indexMin.y, g.indexMin.z}}, {"max", {g.indexMax.x, g.indexMax.y, g.indexMax.z}}};
+    j["grids"].push_back(gj);
+  }
+  if (vdb->loaded) {
+    const VdbGrid& g = *vdb->loaded;
+    j["loaded"] = {{"name", g.info.name}, {"bricks", g.leaves.size()}, {"background", g.background},
+                   {"min", g.minValue}, {"max", g.maxValue}};
+  }
+  j["read_ms"] = ms;
+  if (json) {
+    std::printf("%s\n", j.dump(2).c_str());
+    return kExitOk;
+  }
+  std::printf("%s: VDB with %zu grids (read in %.1f ms)\n", path.c_str(), vdb->grids.size(), ms);
+  for (const VdbGridInfo& g : vdb->grids)
+    std::printf("  '%s': %s, %s, voxel size %g, %llu active voxels\n", g.name.c_str(), g.valueType.c_str(),
+                g.gridClass.c_str(), g.voxelSize.x, (unsigned long long)g.activeVoxels);
+  if (vdb->loaded)
+    std::printf("  loaded '%s': %zu bricks of 8^3, values %g to %g, background %g\n", vdb->loaded->info.name.c_str(),
+                vdb->loaded->leaves.size(), vdb->loaded->minValue, vdb->loaded->maxValue, vdb->loaded->background);
+  return kExitOk;
+}
+
 int cmdInspect(const std::vector<std::string>& args) {
   bool json = false;
   std::string path;
@@ -72,7 +113,7 @@ int cmdInspect(const std::vector<std::string>& args) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = char(std::tolower(c));
   if (ext == ".gltf" || ext == ".glb") return inspectGltf(path, json);
-  if (ext == ".vdb") return reportError(Error{path, "", "inspecting .vdb files needs the VDB importer, not built yet"});
+  if (ext == ".vdb") return inspectVdb(path, json);
 
   auto scene = loadScene(path);
   if (!scene) return reportError(scene.error());

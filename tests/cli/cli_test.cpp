@@ -156,9 +156,12 @@ TEST(Cli, BenchSweepMeasuresErrorAgainstTheReference) {
   ASSERT_EQ(points.size(), 4u);  // two values, two methods
   for (const auto& p : points) {
     bool one = p["value"] == 1.0;
-    if (one) EXPECT_GT(p["hit_mismatch"].get<double>(), 0.3) << p.dump();
-    else EXPECT_LT(p["hit_mismatch"].get<double>(), 0.01) << p.dump();
-    if (one) EXPECT_EQ(p["steps_per_pixel"].get<double>(), 1.0) << p.dump();
+    if (one) {
+      EXPECT_GT(p["hit_mismatch"].get<double>(), 0.3) << p.dump();
+      EXPECT_EQ(p["steps_per_pixel"].get<double>(), 1.0) << p.dump();
+    } else {
+      EXPECT_LT(p["hit_mismatch"].get<double>(), 0.01) << p.dump();
+    }
     EXPECT_GT(p["total_ms"].get<double>(), 0.0);
   }
   EXPECT_LT(points[0]["steps_per_pixel"].get<double>(), points[1]["steps_per_pixel"].get<double>());
@@ -190,5 +193,31 @@ TEST(Cli, InspectGltfJson) {
   Result bad = run("inspect " + assets + "assimp-glTF2/RecursiveNodes/RecursiveNodes.gltf");
   EXPECT_EQ(bad.code, 2);
   EXPECT_EQ(bad.output, "error: " + assets + "assimp-glTF2/RecursiveNodes/RecursiveNodes.gltf: /nodes/0: is part of a cycle in the node hierarchy\n");
+}
+
+TEST(Cli, InspectVdb) {
+  std::string assets = std::string(HYBRID_SOURCE_DIR) + "/../shared/assets/vdb/";
+  if (!std::filesystem::exists(assets)) GTEST_SKIP() << "no ../shared/assets";
+  Result r = run("inspect " + assets + "openvdb-org-samples/smoke.vdb --json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* key : {"\"name\": \"density\"", "\"value_type\": \"float\"", "\"class\": \"fog volume\"",
+                          "\"active_voxels\": 1049275", "\"bricks\": 3117", "\"max\": 5.71484"})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
+  // A file OpenVDB asks gigabytes for, one it loops on for ever, and one it only half reads.
+  std::string regressions = std::string(HYBRID_SOURCE_DIR) + "/tests/fuzz/regressions/vdb/";
+  Result oom = run("inspect " + regressions + "oom-string.vdb");
+  EXPECT_EQ(oom.code, 2);
+  // (How the reader's child ends differs under the sanitizers, which cannot cap its address space.)
+  EXPECT_EQ(oom.output.rfind("error: " + regressions + "oom-string.vdb: OpenVDB", 0), 0u) << oom.output;
+  EXPECT_EQ(std::count(oom.output.begin(), oom.output.end(), '\n'), 1) << oom.output;
+#ifndef HYBRID_SANITIZE
+  EXPECT_EQ(oom.output, "error: " + regressions + "oom-string.vdb: OpenVDB ran out of memory reading it (a corrupt size in the file?)\n");
+#endif
+  Result hang = run("inspect " + regressions + "inprocess-hang.vdb");
+  EXPECT_EQ(hang.code, 2);
+  EXPECT_EQ(hang.output, "error: " + regressions + "inprocess-hang.vdb: OpenVDB's reader did not finish in 10 s (stopped)\n");
+  Result points = run("inspect " + assets + "arnold-usd/pointgrid.vdb");
+  EXPECT_EQ(points.code, 0) << points.output;
+  EXPECT_NE(points.output.find("'points': ptdataidx32"), std::string::npos) << points.output;
 }
 }  // namespace
