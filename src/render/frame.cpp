@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "assets/vdb_import.h"
 #include "compile/sdf_cull.h"
 #include "compile/sdf_program.h"
 #include "core/log.h"
@@ -92,11 +93,31 @@ Status Frame::prepareMeshes(const Scene& scene) {
   return std::nullopt;
 }
 
+// Reads the scene's volumes when they change, so that a missing or corrupt .vdb file, or a grid it
+// lacks, is the scene's error. (No pass draws them yet: the clouds pass is still to come.)
+Status Frame::prepareVolumes(const Scene& scene) {
+  std::string key;
+  for (const VolumeInstance& v : scene.volumes) key += v.file + "\n" + v.grid + "\n";
+  if (key == volumeKey_) return std::nullopt;
+  size_t bricks = 0;
+  for (size_t i = 0; i < scene.volumes.size(); ++i) {
+    auto vdb = readVdb(scene.volumes[i].file, scene.volumes[i].grid);
+    if (!vdb) return Error{scene.path, "/volumes/" + std::to_string(i) + "/file", vdb.error().message()};
+    bricks += vdb->loaded->leaves.size();
+  }
+  if (!scene.volumes.empty())
+    HYBRID_WARN("%s: %zu volumes read (%zu bricks of 8^3) but not drawn: the clouds pass is not built yet",
+                scene.path.c_str(), scene.volumes.size(), bricks);
+  volumeKey_ = key;
+  return std::nullopt;
+}
+
 Status Frame::uploadValues(const Scene& scene) {
   auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
   if (!program) return program.error();
   if (Status e = prepareSky(scene)) return e;
   if (Status e = prepareMeshes(scene)) return e;
+  if (Status e = prepareVolumes(scene)) return e;
   size_t bytes = std::max<size_t>(1, program->params.size()) * sizeof(glm::vec4);
   // Baked shaders hold the values as constants: only the live variant reads the uniform buffer.
   if (bytes > ctx_.properties.limits.maxUniformBufferRange) {

@@ -71,6 +71,7 @@ class Frame {
   Status uploadValues(const Scene& scene);
   Status prepareSky(const Scene& scene);
   Status prepareMeshes(const Scene& scene);
+  Status prepareVolumes(const Scene& scene);
   void startBuild(const Scene& scene, SceneShaderSources sources, bool baked);
   void waitPending();
   void replace(std::unique_ptr<ScenePipelines>& slot, std::unique_ptr<ScenePipelines> pipelines);
@@ -87,6 +88,7 @@ class Frame {
   MeshPipelines meshPipelines_;
   std::unique_ptr<GpuMeshes> meshes_;
   std::string meshKey_ = "\x01";  // none loaded yet
+  std::string volumeKey_;         // the volumes last read (files and grids)
   std::unique_ptr<ScenePipelines> live_, baked_;
   bool bakedFresh_ = false;  // baked_ holds the current values: draw with it
   std::optional<Pending> pending_;

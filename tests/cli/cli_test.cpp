@@ -51,6 +51,8 @@ TEST(Cli, BadSceneFilesGiveOneLineAndExitTwo) {
     std::string expected = line.substr(tab + 1);
     size_t dir = expected.find("{dir}");  // the folder of the bad files, wherever the checkout is
     if (dir != std::string::npos) expected.replace(dir, 5, data("bad_scenes"));
+    size_t root = expected.find("{root}");  // the checkout's
+    if (root != std::string::npos) expected.replace(root, 6, HYBRID_SOURCE_DIR);
     EXPECT_EQ(r.output, "error: " + file + ": " + expected + "\n");
     EXPECT_FALSE(std::filesystem::exists(out)) << "a failed render must not leave " << out;
     ++cases;

@@ -64,7 +64,9 @@ TEST_F(RenderTest, CustomFunctionRendersLikeTheBuiltIn) {
       "glsl": "float r = 1.0;\nreturn length(p) - r;"}]})"), 64, 64);
   ASSERT_EQ(builtin.depth.pixels.size(), custom.depth.pixels.size());
   for (size_t i = 0; i < builtin.depth.pixels.size(); ++i)
-    if (std::isfinite(builtin.depth.pixels[i])) EXPECT_NEAR(custom.depth.pixels[i], builtin.depth.pixels[i], 1e-5);
+    if (std::isfinite(builtin.depth.pixels[i])) {
+      EXPECT_NEAR(custom.depth.pixels[i], builtin.depth.pixels[i], 1e-5);
+    }
 }
 
 TEST_F(RenderTest, CustomFunctionErrorNamesNodeAndLine) {
