@@ -86,14 +86,16 @@ add_library(hybrid_compile STATIC
   src/compile/sdf_program.cpp
   src/compile/sdf_codegen.cpp
   src/compile/sdf_cull.cpp
-  src/compile/sdf_eval.cpp)
+  src/compile/sdf_eval.cpp
+  src/compile/brick_volume.cpp)
 target_link_libraries(hybrid_compile PUBLIC hybrid_scene)
 
 add_library(hybrid_assets STATIC
   src/assets/gltf_import.cpp
   src/assets/mesh_processing.cpp
-  src/assets/vdb_import.cpp)
-target_link_libraries(hybrid_assets PUBLIC hybrid_core nlohmann_json::nlohmann_json)
+  src/assets/vdb_import.cpp
+  src/assets/mesh_bake.cpp)
+target_link_libraries(hybrid_assets PUBLIC hybrid_core hybrid_compile nlohmann_json::nlohmann_json)
 # OpenVDB: Debian ships no CMake config for it; its headers need Boost and Imath, its library TBB.
 find_library(OPENVDB_LIBRARY openvdb REQUIRED)
 find_library(IMATH_LIBRARY NAMES Imath-3_1 Imath REQUIRED)
