@@ -63,6 +63,7 @@ hybrid_embed_sources(hybrid_shader_sources
   shaders/lib/brdf.glsl
   shaders/lib/sky.glsl
   shaders/lib/cull_grid.glsl
+  shaders/lib/mesh_field.glsl
   shaders/sdf.frag.glsl
   shaders/lighting.frag.glsl)
 
@@ -124,7 +125,8 @@ add_library(hybrid_render STATIC
   src/render/readback.cpp
   src/render/sky_texture.cpp
   src/render/gpu_meshes.cpp
-  src/render/mesh_passes.cpp)
+  src/render/mesh_passes.cpp
+  src/render/mesh_fields.cpp)
 target_link_libraries(hybrid_render PUBLIC hybrid_gpu hybrid_compile hybrid_assets)
 
 add_executable(hybrid

@@ -21,8 +21,9 @@ vec3 surface(vec3 n, vec3 v, vec3 l, vec3 albedo, float metallic, float roughnes
 #endif
 }
 
-// Direct light from every light at p; shadowed when `shadows`.
-vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo, float metallic, float roughness, bool shadows) {
+// Direct light from every light at p; shadowed when `shadows`, the shadow rays starting at shadowStart.
+vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo, float metallic, float roughness, bool shadows,
+                 float shadowStart) {
   vec3 sum = vec3(0.0);
   int count = int(frame.skyGround.w);
   for (int i = 0; i < count; ++i) {
@@ -45,7 +46,7 @@ vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo,
     if (dot(n, l) <= 0.0) continue;
     float s = 1.0;
 #ifdef SHADOWS
-    if (shadows) s = softShadow(origin, n, offset, l, 0.0, dist, k, int(frame.shadow.x));
+    if (shadows) s = softShadow(origin, n, offset, l, shadowStart, dist, k, int(frame.shadow.x));
 #endif
     sum += surface(n, v, l, albedo, metallic, roughness) * radiance * s;
   }
@@ -81,9 +82,15 @@ void main() {
   float clearance = map(origin);
   if (clearance < 0.5 * offset) origin += n * (offset - clearance);
 
-  vec3 color = directLight(p, origin, offset, n, v, albedo, metallic, roughness, true);
-
   bool mesh = aux.x == LAYER_MESH;
+  // A mesh's own distance field is up to half a voxel off its surface: its rays start clear of it.
+#ifdef MESH_FIELDS
+  float rayStart = mesh ? meshFieldSurfaceOffset() : 0.0;
+#else
+  float rayStart = 0.0;
+#endif
+  vec3 color = directLight(p, origin, offset, n, v, albedo, metallic, roughness, true, rayStart);
+
   float ao = mesh ? emissiveAO.a : 1.0;  // a mesh's occlusion texture
 #if defined(AO_NORMAL)
   ao *= normalAO(origin, n, int(frame.ambientOcclusion.x), frame.ambientOcclusion.y);
@@ -97,18 +104,29 @@ void main() {
   vec3 r = reflect(dir, n);
   vec3 reflected = skyColor(r);
 #ifdef REFLECTIONS
-  Hit h = march(origin, r, 0.0, frame.march.z, int(frame.shadow.z), frame.tracer.x, max(frame.tracer.y, 1e-5), frame.tracer.z);
+  Hit h = march(origin, r, rayStart, frame.march.z, int(frame.shadow.z), frame.tracer.x, max(frame.tracer.y, 1e-5), frame.tracer.z);
   if (h.hit) {
     vec3 q = origin + r * h.t;
-    vec3 qn = sdfNormal(q, max(frame.march.w * h.t, 1e-4));
+    float normalStep = max(frame.march.w * h.t, 1e-4);
     int m = int(mapMaterial(q).y);
     vec4 cm = MATERIAL(2 * m);
     vec4 er = MATERIAL(2 * m + 1);
+#ifdef MESH_FIELDS
+    vec3 nearestMesh = meshFieldNearest(q);  // a mesh hit: its flat material (the field keeps no texture)
+    if (nearestMesh.y >= 0.0 && nearestMesh.x < map(q)) {
+      int b = 1 + MESH_RECORD_TEXELS * int(nearestMesh.y);
+      cm = texelFetch(meshInstances, b + 6);
+      vec4 extra = texelFetch(meshInstances, b + 7);
+      er = vec4(0.0, 0.0, 0.0, extra.x);
+      normalStep = max(normalStep, 0.5 * extra.y);  // across half a voxel: the field's gradient, not its noise
+    }
+#endif
+    vec3 qn = sdfNormal(q, normalStep);
     // One bounce: the reflected surface lit directly without shadows, plus its sky light, diffuse
     // and (so a metal seen in a mirror is not black) specular from the sky in its mirror direction.
     vec3 f0 = mix(vec3(0.04), cm.rgb, cm.a);
     vec3 rr = reflect(r, qn);
-    reflected = directLight(q, q + qn * 1e-3, 1e-3, qn, -r, cm.rgb, cm.a, er.w, false) +
+    reflected = directLight(q, q + qn * 1e-3, 1e-3, qn, -r, cm.rgb, cm.a, er.w, false, 0.0) +
                 cm.rgb * (1.0 - cm.a) * skyColor(qn) * frame.ambientOcclusion.z +
                 fresnelSchlick(f0, max(dot(qn, -r), 0.0)) * skyColor(rr) + er.rgb;
   }

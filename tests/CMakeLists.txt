@@ -25,10 +25,13 @@ add_executable(render_tests
 target_link_libraries(render_tests PRIVATE hybrid_render GTest::gtest_main)
 target_compile_definitions(render_tests PRIVATE HYBRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HYBRID_VALIDATION=1" TIMEOUT 300)
+# Mesh distance fields are cached in the build folder, not the user's cache.
+gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES
+                     ENVIRONMENT "HYBRID_VALIDATION=1;HYBRID_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 300)
 
 add_executable(cli_tests cli/cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE hybrid_core nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE HYBRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HYBRID_BINARY="$<TARGET_FILE:hybrid>")
 add_dependencies(cli_tests hybrid)
-gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HYBRID_VALIDATION=1" TIMEOUT 300)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES
+                     ENVIRONMENT "HYBRID_VALIDATION=1;HYBRID_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 300)

@@ -1,8 +1,14 @@
 // Sphere tracing of the primary and reflection rays (two methods, sdf.method), plus the shadow and
 // AO rays.
-// Needs map() from the generated scene code.
+// Needs map() from the generated scene code; the rays march SCENE_DISTANCE, which the lighting
+// pass defines as the map and the mesh fields together (lib/mesh_field.glsl) when there are meshes.
 #ifndef HYBRID_MARCH_GLSL
 #define HYBRID_MARCH_GLSL
+#ifndef SCENE_DISTANCE
+#define SCENE_DISTANCE map
+vec2 mapTwice(vec3 p) { return vec2(map(p)); }
+#define SCENE_SHADOW_DISTANCE mapTwice
+#endif
 
 const int HIT_REFINE_STEPS = 3;
 
@@ -20,7 +26,7 @@ Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float e
   Hit h = Hit(false, tStart, tStart, 0);
   float t = tStart;
   for (int i = 0; i < maxSteps && t <= tEnd; ++i) {
-    float d = map(origin + dir * t);
+    float d = SCENE_DISTANCE(origin + dir * t);
     h.steps = i + 1;
     if (d < max(epsPerMetre * t, epsMin)) {
       h.hit = true;
@@ -53,7 +59,7 @@ Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float e
   for (int i = 0; i < maxSteps + HIT_REFINE_STEPS + 2; ++i) {
     // Past the end: done, unless a relaxed step (rounded) got there, which must be checked first.
     if (refine < 0 && t > tEnd && step <= prevD) break;
-    float d = map(origin + dir * t);
+    float d = SCENE_DISTANCE(origin + dir * t);
     if (refine < 0) {
       h.steps = min(i + 1, maxSteps);
       bool last = i >= maxSteps;  // after the last step, only the test
@@ -109,7 +115,7 @@ vec3 sdfNormal(vec3 p, float h) {
   vec3 n = vec3(0.0);
   for (int i = 0; i < 4; ++i) {  // the corners (+--), (--+), (-+-), (+++)
     vec3 k = vec3(i == 0 || i == 3 ? 1.0 : -1.0, i >= 2 ? 1.0 : -1.0, i == 1 || i == 3 ? 1.0 : -1.0);
-    n += k * map(p + k * h);
+    n += k * SCENE_DISTANCE(p + k * h);
   }
   return normalize(n);
 }
@@ -130,18 +136,21 @@ float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float 
   for (int i = 0;; ++i) {
     bool atLight = t >= tMax;
     if (atLight ? tMax >= 1e6 : i >= maxSteps) break;
-    float d = map(origin + dir * (atLight ? tMax : t));
+    // The step's distance (a bound) and the penumbra's (an estimate: a mesh field's bound far from
+    // its narrow band is not one).
+    vec2 both = SCENE_SHADOW_DISTANCE(origin + dir * (atLight ? tMax : t));
+    float d = both.x, e = both.y;
     if (atLight) {
-      if (d < 0.9 * (offset + tMax * nl)) res = min(res, k * d / tMax);
+      if (e < 0.9 * (offset + tMax * nl)) res = min(res, k * e / tMax);
       break;
     }
     if (d < 1e-5 * max(1.0, t)) return 0.0;
     // (A distance that more than doubles in one step breaks the spheres' geometry: a field that is
     // a bound only, as the culling grid's is across cells. The plain estimate then.)
-    float y = d < 2.0 * prev ? d * d / (2.0 * prev) : 0.0;
-    float dd = sqrt(max(d * d - y * y, 0.0));
-    if (d < 0.9 * (offset + t * nl)) res = min(res, k * dd / max(t - y, 1e-6));
-    prev = d;
+    float y = e < 2.0 * prev ? e * e / (2.0 * prev) : 0.0;
+    float dd = sqrt(max(e * e - y * y, 0.0));
+    if (e < 0.9 * (offset + t * nl)) res = min(res, k * dd / max(t - y, 1e-6));
+    prev = e;
     t += d;
   }
   res = clamp(res, 0.0, 1.0);
@@ -156,7 +165,7 @@ float normalAO(vec3 p, vec3 n, int samples, float reach) {
   float total = 0.0;
   for (int i = 1; i <= samples; ++i) {
     float h = reach * float(i) / float(samples);
-    float d = map(p + n * h);
+    float d = SCENE_DISTANCE(p + n * h);
     occlusion += weight * clamp(h - d, 0.0, h) / h;
     total += weight;
     weight *= 0.7;

@@ -34,6 +34,11 @@ using mat4 = glm::mat4;
 #define BINDING_RASTER_DEPTH 11  // R32F copy of the mesh depth (the SDF march's bound)
 #define BINDING_CULL_PARAMS 12   // texel buffer: grid header, then every scene parameter (culled roots read it)
 #define BINDING_CULL_LISTS 13    // texel buffer: the culling grid's lists (compile/sdf_cull.h)
+#define BINDING_MESH_INSTANCES 14  // texel buffer: mesh-field header, then a record per instance (render/mesh_fields.h)
+#define BINDING_MESH_CELLS 15      // texel buffer: every mesh field's cells (brick slot, distance)
+#define BINDING_MESH_ATLAS 16      // 3D R16F: every mesh field's bricks, in voxel units
+#define MESH_RECORD_TEXELS 8       // texels per mesh instance record
+#define MESH_BRICK_STORED 10       // values per axis of a stored brick (8 and its apron)
 
 // Mesh passes (their own set layout): the frame, one material, its five textures.
 #define MESH_BINDING_FRAME 0

@@ -86,10 +86,15 @@ float sampleBrickVolume(const BrickVolume& v, glm::vec3 local) {
   size_t i = cellIndex(v, c);
   float d;
   int32_t brick = v.cellBrick[i];
+  glm::vec3 inCell = u - glm::vec3(v.cellOrigin + c * kB);  // voxels from the cell's first voxel centre
   if (brick < 0) {
-    d = v.cellDistance[i];
+    // Any path to the surface leaves the cell first: its bound (which holds on the cell's faces)
+    // plus the way to the nearest face.
+    glm::vec3 toFaces = glm::min(inCell + 0.5f, 7.5f - inCell) * v.voxelSize;
+    float leave = std::max(glm::min(toFaces.x, glm::min(toFaces.y, toFaces.z)), 0.0f);
+    d = v.cellDistance[i] + (v.cellDistance[i] < 0 ? -leave : leave);
   } else {
-    glm::vec3 f = u - glm::vec3(v.cellOrigin + c * kB) + 1.0f;  // in [0.5, 8.5): stored index space
+    glm::vec3 f = inCell + 1.0f;  // in [0.5, 8.5): stored index space
     f = glm::clamp(f, glm::vec3(0), glm::vec3(kS - 1.001f));
     glm::ivec3 i0 = glm::ivec3(glm::floor(f));
     glm::vec3 t = f - glm::vec3(i0);

@@ -44,8 +44,9 @@ BrickVolume packBricks(const std::vector<glm::ivec3>& leafOrigins, const VoxelSa
                        float background);
 
 // What the GPU's lookup returns at a local point (shaders/lib/mesh_field.glsl mirrors it):
-// trilinear in a brick, the cell's bound in an empty one, and from outside the cells' box the
-// bound at its nearest point, combined with the way there (Pythagoras: the surface is inside).
+// trilinear in a brick; in an empty one the cell's bound plus the distance to the cell's nearest
+// face; and from outside the cells' box the bound at its nearest point, combined with the way
+// there (Pythagoras: the surface is inside).
 float sampleBrickVolume(const BrickVolume& v, glm::vec3 local);
 
 // For the disk cache: a versioned binary form, and its checked reading.

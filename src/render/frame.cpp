@@ -38,6 +38,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.tonemapSet = allocateSet(ctx, p.pool, p.tonemapLayout.setLayout);
   f->frameUniforms_ = createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
   f->meshPipelines_ = createMeshPipelines(ctx);
+  f->noMeshFields_ = createEmptyMeshFields(ctx);
   f->timestamps_.create(ctx, 12);
   return f;
 }
@@ -54,6 +55,7 @@ Frame::~Frame() {
   destroyBuffer(ctx_, cullLists_);
   destroySkyTexture(ctx_, sky_);
   meshes_.reset();
+  destroyEmptyMeshFields(ctx_, noMeshFields_);
   destroyMeshPipelines(ctx_, meshPipelines_);
   vkDestroyDescriptorPool(ctx_.device, passes_.pool, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolve, nullptr);
@@ -90,6 +92,7 @@ Status Frame::prepareMeshes(const Scene& scene) {
     meshes_ = std::move(*meshes);
   }
   meshKey_ = key;
+  if (sceneParams_.buffer) writeDescriptors();  // the lighting pass's mesh fields changed
   return std::nullopt;
 }
 
@@ -142,6 +145,7 @@ Status Frame::uploadValues(const Scene& scene) {
   bool grown = upload(cullParams_, params.data(), params.size() * sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT);
   grown = upload(cullLists_, grid.lists.data(), grid.lists.size() * sizeof(uint32_t), VK_FORMAT_R32_UINT) || grown;
   if (grown) writeDescriptors();
+  if (meshes_ && meshes_->fields()) meshes_->fields()->writeInstances(scene);
   gpu::FrameUniforms u = frameUniforms(scene, targets_.extent);
   std::memcpy(frameUniforms_.mapped, &u, sizeof u);
   scene_ = scene;
@@ -271,6 +275,7 @@ std::optional<Error> Frame::poll() {
 
 void Frame::writeDescriptors() {
   const Targets& t = targets_;
+  const MeshFields* fields = meshes_ ? meshes_->fields() : nullptr;
   VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
@@ -292,6 +297,10 @@ void Frame::writeDescriptors() {
       .storage(BINDING_HDR, t.hdr.view)
       .storage(BINDING_REFLECTION, t.reflection.view)
       .sampled(BINDING_SKY, sky_.image.view, sky_.sampler, ro)
+      .texelBuffer(BINDING_MESH_INSTANCES, fields ? fields->instancesView() : noMeshFields_.instances.view)
+      .texelBuffer(BINDING_MESH_CELLS, fields ? fields->cellsView() : noMeshFields_.cells.view)
+      .sampled(BINDING_MESH_ATLAS, fields ? fields->atlasView() : noMeshFields_.atlas.view,
+               fields ? fields->sampler() : noMeshFields_.sampler, ro)
       .apply(ctx_, passes_.lightingSet);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)

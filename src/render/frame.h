@@ -87,6 +87,7 @@ class Frame {
   SkyTexture sky_;
   MeshPipelines meshPipelines_;
   std::unique_ptr<GpuMeshes> meshes_;
+  EmptyMeshFields noMeshFields_;  // bound when the scene has no mesh fields
   std::string meshKey_ = "\x01";  // none loaded yet
   std::string volumeKey_;         // the volumes last read (files and grids)
   std::unique_ptr<ScenePipelines> live_, baked_;

@@ -99,6 +99,7 @@ void packTransform(glm::vec4* rows, int k, const glm::mat3& m) {
 std::string GpuMeshes::key(const Scene& scene) {
   std::string k;
   for (const MeshInstance& m : scene.meshes) k += m.file + "\n";
+  if (scene.settings.meshFields) k += "fields " + std::to_string(scene.settings.meshFieldResolution);
   return k;
 }
 
@@ -217,11 +218,19 @@ Expected<std::unique_ptr<GpuMeshes>> GpuMeshes::create(Context& ctx, const Scene
   }
   // Buffers are shared between draws; keep one owner list.
   for (auto& [k, b] : uploaded) g->ownedBuffers_.push_back(b.first), g->ownedBuffers_.push_back(b.second);
+  if (scene.settings.meshFields) {
+    std::vector<std::string> files(byFile.size());
+    for (auto& [file, index] : byFile) files[index] = file;
+    auto fields = MeshFields::create(ctx, scene, models, files);
+    if (!fields) return fields.error();
+    if ((*fields)->instanceCount() > 0) g->fields_ = std::move(*fields);
+  }
   return g;
 }
 
 GpuMeshes::~GpuMeshes() {
   vkDeviceWaitIdle(ctx_.device);
+  fields_.reset();
   for (Buffer& b : ownedBuffers_) destroyBuffer(ctx_, b);
   for (GpuMaterialSet& m : materials_) destroyBuffer(ctx_, m.uniforms);
   for (Image& i : images_) destroyImage(ctx_, i);

@@ -10,6 +10,7 @@
 #include "assets/model.h"
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
+#include "render/mesh_fields.h"
 #include "scene/scene.h"
 #include "shaders/shared/bindings.h"
 
@@ -51,6 +52,8 @@ class GpuMeshes {
   const std::vector<MeshDraw>& draws() const { return draws_; }
   const std::vector<GpuMaterialSet>& materials() const { return materials_; }
   size_t triangles() const { return triangles_; }
+  // The meshes' distance fields (null when mesh.distance_fields is off or nothing has triangles).
+  MeshFields* fields() const { return fields_.get(); }
   double importMs() const { return importMs_; }
 
  private:
@@ -67,6 +70,7 @@ class GpuMeshes {
   Image white_, flatNormal_;
   size_t triangles_ = 0;
   double importMs_ = 0;
+  std::unique_ptr<MeshFields> fields_;
 };
 
 // The per-draw push constants: camera-relative world and normal matrices.

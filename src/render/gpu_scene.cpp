@@ -92,7 +92,10 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
   const char* counting = "int sdfEvals = 0;\n#define SDF_COUNT_EVAL ++sdfEvals\n";
   auto frag = expandIncludes(preamble(scene, out.map, program, bake, counting) + entrySource("sdf.frag.glsl"));
   if (!frag) return frag.error();
-  auto light = expandIncludes(preamble(scene, out.map, program, bake, "") + entrySource("lighting.frag.glsl"));
+  // The lighting pass's rays see the meshes too, through their distance fields (render/mesh_fields.h).
+  bool meshFields = !scene.meshes.empty() && scene.settings.meshFields;
+  std::string fields = meshFields ? "#define MESH_FIELDS\n#include \"lib/mesh_field.glsl\"\n" : "";
+  auto light = expandIncludes(preamble(scene, out.map, program, bake, "") + fields + entrySource("lighting.frag.glsl"));
   if (!light) return light.error();
   out.sdfFragment = *frag;
   out.lighting = *light;
@@ -112,7 +115,8 @@ SceneLayouts createSceneLayouts(Context& ctx) {
                                      {BINDING_CULL_LISTS, texel}, {BINDING_DEPTH, tex},
                                      {BINDING_GALBEDO, tex}, {BINDING_GNORMAL, tex}, {BINDING_GEMISSIVE, tex},
                                      {BINDING_GAUX, tex}, {BINDING_HDR, img}, {BINDING_REFLECTION, img},
-                                     {BINDING_SKY, tex}},
+                                     {BINDING_SKY, tex}, {BINDING_MESH_INSTANCES, texel}, {BINDING_MESH_CELLS, texel},
+                                     {BINDING_MESH_ATLAS, tex}},
                                     VK_SHADER_STAGE_FRAGMENT_BIT);
   return l;
 }

@@ -47,6 +47,11 @@ const std::vector<Entry>& entries() {
       {{"reflection.max_steps", "int", "reflection-ray step cap"}, &R::reflectionMaxSteps, 1, 4096},
       {{"reflection.blur", "float", "blur radius in pixels at roughness 1"}, &R::reflectionBlur, 0, 64},
       {{"tonemap.exposure", "float", "exposure multiplier"}, &R::exposure, 1e-4, 1e4},
+      {{"mesh.distance_fields", "bool",
+        "bake each glTF mesh's distance field (cached on disk) so that shadow, AO and reflection rays see meshes"},
+       &R::meshFields, 0, 1},
+      {{"mesh.field_resolution", "int", "distance-field voxels along a mesh's longest side"},
+       &R::meshFieldResolution, 8, 1024},
   };
   return table;
 }

@@ -29,6 +29,8 @@ struct RenderSettings {
   int reflectionMaxSteps = 64;    // reflection.max_steps
   float reflectionBlur = 6;       // reflection.blur: blur radius in pixels at roughness 1
   float exposure = 1;             // tonemap.exposure
+  bool meshFields = true;         // mesh.distance_fields: shadow, AO and reflection rays see the meshes
+  int meshFieldResolution = 64;   // mesh.field_resolution: voxels along a mesh's longest side
 };
 
 struct SettingInfo {

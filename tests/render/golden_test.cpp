@@ -98,3 +98,88 @@ TEST_F(RenderTest, MeshGoldens) {
   for (auto& c : cases) expectGolden(c.name, render(parse(c.json), 128, 96).color);
 }
 }  // namespace hybrid::test
+
+namespace hybrid::test {
+// Mesh distance fields (render/mesh_fields.h): shadow and reflection rays see meshes and SDFs
+// alike. Each case is a golden, and against the same scene without the thing that should show
+// (mesh.distance_fields off, or without the SDF shape), pixels of the layer that should change
+// must change that way.
+namespace {
+std::string fieldScene(const std::string& sdf, const std::string& meshes, const std::string& camera) {
+  return R"({"camera": )" + camera + R"(, "lights": [{"type": "directional", "direction": [0.35, -1, -0.25], "intensity": 3, "radius": 0.02}],
+    "sky": {"zenith": [0.3, 0.45, 0.8], "horizon": [0.85, 0.9, 1.0]},
+    "sdf": [)" + sdf + R"(], "meshes": [)" + meshes + "]}";
+}
+std::string gltf(const std::string& sharedOrData, glm::vec3 at, float scale) {
+  char place[128];
+  std::snprintf(place, sizeof place, R"(, "position": [%g, %g, %g], "scale": %g})", at.x, at.y, at.z, scale);
+  return R"({"file": ")" + sharedOrData + "\"" + place;
+}
+const std::string kBox = std::string(HYBRID_SOURCE_DIR) + "/../shared/assets/gltf/khronos-sample-models/Box/glTF-Embedded/Box.gltf";
+const std::string kPlane = R"({"shape": "plane", "offset": 0, "material": {"color": [0.7, 0.7, 0.7], "roughness": 0.9}})";
+const std::string kLooking = R"({"position": [0, 2.6, 3.4], "target": [0, 0.4, 0], "fov_y_deg": 45})";
+
+// Pixels of `layer` in both images where `changed` is darker (or, with brighter, lighter) by more
+// than 30/255, and where it moved the other way by more than 10/255.
+struct Change {
+  int wanted = 0, against = 0;
+};
+Change compare(const FrameOutputs& changed, const FrameOutputs& base, float layer, bool brighter) {
+  Change c;
+  for (int y = 0; y < base.color.height; ++y)
+    for (int x = 0; x < base.color.width; ++x) {
+      if (changed.layer.at(x, y) != layer || base.layer.at(x, y) != layer) continue;
+      size_t i = (size_t(y) * base.color.width + x) * 4;
+      int d = 0;
+      for (int ch = 0; ch < 3; ++ch) d += int(changed.color.pixels[i + ch]) - int(base.color.pixels[i + ch]);
+      d = (brighter ? d : -d) / 3;
+      c.wanted += d > 30;
+      c.against += d < -10;
+    }
+  return c;
+}
+}  // namespace
+
+TEST_F(RenderTest, MeshFieldGoldens) {
+  if (!std::filesystem::exists(kBox)) GTEST_SKIP() << "no assets";
+  auto setting = [](Scene s, const char* key, const char* value) {
+    EXPECT_FALSE(setSetting(s.settings, key, value));
+    return s;
+  };
+  {  // A glTF box casts a soft shadow on the SDF floor.
+    Scene s = parse(fieldScene(kPlane, gltf(kBox, {0, 0.9f, 0}, 0.8f), kLooking));
+    FrameOutputs on = render(s, 128, 96), off = render(setting(s, "mesh.distance_fields", "false"), 128, 96);
+    expectGolden("mesh_field_shadow_on_sdf", on.color);
+    Change c = compare(on, off, LAYER_SDF, false);
+    EXPECT_GT(c.wanted, 150) << "the box's shadow on the floor";
+    EXPECT_LT(c.against, 10) << "a mesh's field only occludes";
+  }
+  {  // An SDF sphere casts one on a glTF floor.
+    std::string floor = gltf(sourcePath("tests/data/gltf/floor_quad.gltf"), {0, 0, 0}, 8);
+    Scene with = parse(fieldScene(R"({"shape": "sphere", "radius": 0.5, "position": [0, 0.9, 0]})", floor, kLooking));
+    Scene without = parse(fieldScene(R"({"shape": "sphere", "radius": 0.5, "position": [0, 30, -80]})", floor, kLooking));
+    FrameOutputs on = render(with, 128, 96), base = render(without, 128, 96);
+    expectGolden("mesh_field_sdf_shadow_on_mesh", on.color);
+    EXPECT_GT(compare(on, base, LAYER_MESH, false).wanted, 100) << "the sphere's shadow on the glTF floor";
+  }
+  {  // A mirror SDF sphere reflects a mesh.
+    std::string chrome = R"({"shape": "sphere", "radius": 0.6, "position": [-0.5, 0.6, 0], "material": {"color": [0.95, 0.95, 0.95], "metallic": 1, "roughness": 0}})";
+    Scene s = parse(fieldScene(kPlane + ", " + chrome, gltf(kBox, {0.9f, 0.5f, 0.4f}, 0.9f),
+                               R"({"position": [0, 1.2, 3.2], "target": [0, 0.5, 0], "fov_y_deg": 40})"));
+    FrameOutputs on = render(s, 128, 96), off = render(setting(s, "mesh.distance_fields", "false"), 128, 96);
+    expectGolden("mesh_field_mirror_sphere", on.color);
+    Change darker = compare(on, off, LAYER_SDF, false), lighter = compare(on, off, LAYER_SDF, true);
+    EXPECT_GT(darker.wanted + lighter.wanted, 40) << "the box in the sphere, where sky and floor were";
+  }
+  {  // A metal glTF floor reflects an SDF sphere.
+    std::string mirror = gltf(sourcePath("tests/data/gltf/mirror_quad.gltf"), {0, 0, 0}, 8);
+    std::string red = R"({"shape": "sphere", "radius": 0.5, "position": [0, 0.7, 0], "material": {"color": [0.9, 0.1, 0.1]}})";
+    std::string away = R"({"shape": "sphere", "radius": 0.5, "position": [0, 30, -80], "material": {"color": [0.9, 0.1, 0.1]}})";
+    FrameOutputs on = render(parse(fieldScene(red, mirror, kLooking)), 128, 96);
+    FrameOutputs base = render(parse(fieldScene(away, mirror, kLooking)), 128, 96);
+    expectGolden("mesh_field_metal_mesh", on.color);
+    Change c = compare(on, base, LAYER_MESH, false), l = compare(on, base, LAYER_MESH, true);
+    EXPECT_GT(c.wanted + l.wanted, 60) << "the red sphere in the metal floor";
+  }
+}
+}  // namespace hybrid::test

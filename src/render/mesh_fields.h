@@ -1,0 +1,69 @@
+#pragma once
+// The meshes' distance fields on the GPU, which the lighting pass's shadow, AO and reflection rays
+// march with the SDF map: every mesh's bricks in one 3D atlas (R16F, voxel units), every mesh's
+// cells in one texel buffer, and a record per drawn instance (world-to-local, the field's box and
+// cells, a conservative scale to world units, and a flat material for what reflections see),
+// rewritten when transforms change. Layout: shaders/lib/mesh_field.glsl.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "assets/mesh_bake.h"
+#include "assets/model.h"
+#include "gpu/resources.h"
+#include "scene/scene.h"
+
+namespace hybrid {
+
+class MeshFields {
+ public:
+  // Bakes (or reads from the cache) the field of every mesh the scene's instances draw.
+  static Expected<std::unique_ptr<MeshFields>> create(Context& ctx, const Scene& scene, const std::vector<Model>& models,
+                                                      const std::vector<std::string>& files);
+  ~MeshFields();
+  // The instance records for the scene's current transforms.
+  void writeInstances(const Scene& scene);
+
+  VkBufferView instancesView() const { return instances_.view; }
+  VkBufferView cellsView() const { return cells_.view; }
+  VkImageView atlasView() const { return atlas_.view; }
+  VkSampler sampler() const { return sampler_; }
+  size_t instanceCount() const { return instances.size(); }
+  size_t bytes() const { return bytes_; }
+  double bakeMs() const { return bakeMs_; }
+
+  struct Field {
+    BrickVolume volume;
+    int cellBase = 0, brickBase = 0;
+    glm::vec4 albedoMetallic{0.8f, 0.8f, 0.8f, 0};  // linear; the mesh's first material, textures averaged
+    float roughness = 0.5f;
+  };
+  struct Instance {
+    int sceneInstance;
+    int field;
+    glm::mat4 modelWorld;  // the node's world matrix in its file
+  };
+  std::vector<Field> fields;
+  std::vector<Instance> instances;
+
+ private:
+  explicit MeshFields(Context& ctx) : ctx_(ctx) {}
+  Context& ctx_;
+  Buffer instances_, cells_;
+  Image atlas_;
+  VkSampler sampler_ = VK_NULL_HANDLE;
+  glm::ivec2 slotsPerRow_{1};  // atlas slots along x and y
+  size_t bytes_ = 0;
+  double bakeMs_ = 0;
+};
+
+// Resources for a scene without mesh fields (one empty cell, a 1^3 atlas), so every binding is valid.
+struct EmptyMeshFields {
+  Buffer instances, cells;
+  Image atlas;
+  VkSampler sampler = VK_NULL_HANDLE;
+};
+EmptyMeshFields createEmptyMeshFields(Context& ctx);
+void destroyEmptyMeshFields(Context& ctx, EmptyMeshFields& e);
+
+}  // namespace hybrid
