@@ -135,6 +135,7 @@ add_executable(hybrid
   src/app/cmd_inspect.cpp
   src/app/cmd_bench.cpp
   src/app/bench_sweep.cpp
+  src/app/bench_bake.cpp
   src/app/cmd_demo.cpp
   src/app/demo_window.cpp
   src/app/demo_ui.cpp

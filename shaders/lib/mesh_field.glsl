@@ -1,14 +1,15 @@
 // The meshes' distance fields (render/mesh_fields.h), for the lighting pass's secondary rays.
-// Texel 0 of meshInstances: (instance count, largest voxel in world units, atlas slots along x, y);
+// Texel 0 of meshInstances: (instance count, largest voxel in world units, 0, 0);
 // then MESH_RECORD_TEXELS per instance: world-to-local rows (3), (box min, voxel size), (cells,
 // first cell), (first voxel of cell 0, local-to-world scale), (albedo, metallic), (roughness,
 // world voxel, 0, 0). compile/brick_volume.cpp's sampleBrickVolume is the CPU mirror.
 #ifndef HYBRID_MESH_FIELD_GLSL
 #define HYBRID_MESH_FIELD_GLSL
 
+// (A texel buffer: a uniform buffer read at the instance loop's index was slower on llvmpipe.)
 layout(set = 0, binding = BINDING_MESH_INSTANCES) uniform samplerBuffer meshInstances;
 layout(set = 0, binding = BINDING_MESH_CELLS) uniform samplerBuffer meshCells;
-layout(set = 0, binding = BINDING_MESH_ATLAS) uniform sampler3D meshAtlas;
+layout(set = 0, binding = BINDING_MESH_BRICKS) uniform samplerBuffer meshBricks;
 
 int meshFieldCount() { return int(texelFetch(meshInstances, 0).x); }
 // Secondary rays from a mesh's own surface start this far out: its field is half a voxel off.
@@ -32,14 +33,19 @@ vec2 meshInstanceDistance(int i, vec3 p) {
   vec3 c = clamp(floor((u + 0.5 - first.xyz) / 8.0), vec3(0.0), cells.xyz - 1.0);
   ivec3 ci = ivec3(c), dims = ivec3(cells.xyz);
   vec2 entry = texelFetch(meshCells, int(cells.w) + ci.x + dims.x * (ci.y + dims.y * ci.z)).xy;
-  // The brick's sample is taken either way (llvmpipe runs both sides of a branch). Integer slot
-  // arithmetic: a float quotient a hair under an integer would pick the wrong brick.
-  ivec2 perRow = ivec2(texelFetch(meshInstances, 0).zw);
-  int slot = max(int(entry.x), 0);
-  vec3 at = vec3(ivec3(slot % perRow.x, (slot / perRow.x) % perRow.y, slot / (perRow.x * perRow.y)));
+  // The brick's sample is taken either way (llvmpipe runs both sides of a branch): trilinear by
+  // hand from eight texel-buffer fetches, several times cheaper there than a 3D texture's filter.
   vec3 inCell = u - (first.xyz + c * 8.0);  // voxels from the cell's first voxel centre
   vec3 f = clamp(inCell + 1.0, vec3(0.0), vec3(float(MESH_BRICK_STORED) - 1.001));
-  float sampled = texture(meshAtlas, (at * float(MESH_BRICK_STORED) + f + 0.5) / vec3(textureSize(meshAtlas, 0))).r * voxel;
+  ivec3 i0 = ivec3(f);
+  vec3 t = f - vec3(i0);
+  const int S = MESH_BRICK_STORED;
+  int at = max(int(entry.x), 0) * S * S * S + (i0.z * S + i0.y) * S + i0.x;
+  float c00 = mix(texelFetch(meshBricks, at).r, texelFetch(meshBricks, at + 1).r, t.x);
+  float c10 = mix(texelFetch(meshBricks, at + S).r, texelFetch(meshBricks, at + S + 1).r, t.x);
+  float c01 = mix(texelFetch(meshBricks, at + S * S).r, texelFetch(meshBricks, at + S * S + 1).r, t.x);
+  float c11 = mix(texelFetch(meshBricks, at + S * S + S).r, texelFetch(meshBricks, at + S * S + S + 1).r, t.x);
+  float sampled = mix(mix(c00, c10, t.y), mix(c01, c11, t.y), t.z) * voxel;
   // An empty cell: its bound plus the way out of the cell, where any path to a brick leaves it.
   vec3 toFaces = min(inCell + 0.5, 7.5 - inCell) * voxel;
   float leave = max(min(toFaces.x, min(toFaces.y, toFaces.z)), 0.0);

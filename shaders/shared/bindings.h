@@ -36,7 +36,7 @@ using mat4 = glm::mat4;
 #define BINDING_CULL_LISTS 13    // texel buffer: the culling grid's lists (compile/sdf_cull.h)
 #define BINDING_MESH_INSTANCES 14  // texel buffer: mesh-field header, then a record per instance (render/mesh_fields.h)
 #define BINDING_MESH_CELLS 15      // texel buffer: every mesh field's cells (brick slot, distance)
-#define BINDING_MESH_ATLAS 16      // 3D R16F: every mesh field's bricks, in voxel units
+#define BINDING_MESH_BRICKS 16     // texel buffer (R16F): every mesh field's bricks, in voxel units
 #define MESH_RECORD_TEXELS 8       // texels per mesh instance record
 #define MESH_BRICK_STORED 10       // values per axis of a stored brick (8 and its apron)
 

@@ -39,4 +39,8 @@ struct SweepOptions {
 // JSON of DESIGN.md's "sweep" object (plus the comparison at equal error).
 Expected<nlohmann::ordered_json> runSweep(Frame& frame, const Scene& scene, const SweepOptions& options);
 
+// `--bake`: every mesh of the scene's glTF files baked afresh (no cache) at the scene's
+// mesh.field_resolution: triangles, bake ms (and per 100k triangles), bricks, MiB, closed or not.
+Expected<nlohmann::ordered_json> benchBakes(const Scene& scene);
+
 }  // namespace hybrid

@@ -12,10 +12,12 @@ namespace hybrid {
 
 namespace {
 
-// What the reference changes: tiny hit epsilon, unrelaxed steps, step caps far above need.
+// What the reference changes: tiny hit epsilon, unrelaxed steps, step caps far above need, and
+// meshes' distance fields baked at a fine voxel size.
 const std::pair<const char*, const char*> kReferenceQuality[] = {
     {"sdf.method", "enhanced"},     {"sdf.relaxation", "1"},       {"sdf.epsilon_scale", "0.01"},
     {"sdf.max_steps", "4096"},      {"shadow.max_steps", "1024"},  {"reflection.max_steps", "1024"},
+    {"mesh.field_resolution", "256"},
 };
 
 // A point counts at an error level only with (almost) every pixel's hit or miss right: the

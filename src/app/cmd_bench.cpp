@@ -127,13 +127,14 @@ static Expected<nlohmann::ordered_json> compareWithBaseline(Frame& frame, const 
 int cmdBench(const std::vector<std::string>& args) {
   std::string scenePath, size = "640x360", sweep, methods;
   std::vector<std::string> sets, baselineSets;
-  bool json = false, hitch = false, framesGiven = false;
+  bool json = false, hitch = false, framesGiven = false, bake = false;
   SweepOptions sweepOptions;
   int frames = 10;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--json") json = true;
     else if (a == "--hitch") hitch = true;
+    else if (a == "--bake") bake = true;
     else if (a == "--size" || a == "--frames" || a == "--set" || a == "--sweep" || a == "--csv" || a == "--methods" ||
                a == "--compare") {
       if (i + 1 >= args.size()) return usageError(a + " needs a value");
@@ -211,6 +212,11 @@ int cmdBench(const std::vector<std::string>& args) {
     if (!c) return reportError(c.error());
     j["compare"] = *c;
   }
+  if (bake) {
+    auto b = benchBakes(*scene);
+    if (!b) return reportError(b.error());
+    j["bakes"] = *b;
+  }
   if (hitch) {
     if (auto h = measureStructureChange(**frame, *scene)) j["structure_change"] = *h;
     else return reportError(Error{scenePath, "", "the structural change did not compile"}, kExitFailure);
@@ -230,6 +236,12 @@ int cmdBench(const std::vector<std::string>& args) {
     std::printf("  %-10s %8.2f ms\n  steps/pixel %.2f\n  primitive evaluations/pixel %.1f\n", "total",
                 timing.totalMs, steps, evals);
     if (j.contains("structure_change")) std::printf("  structural change: %s\n", j["structure_change"].dump().c_str());
+    if (j.contains("bakes"))
+      for (const auto& b : j["bakes"])
+        std::printf("  bake %s mesh %d: %d triangles at %d: %.0f ms (%.0f ms per 100k triangles), %d bricks, %.1f MiB%s\n",
+                    b["file"].get<std::string>().c_str(), b["mesh"].get<int>(), b["triangles"].get<int>(),
+                    b["resolution"].get<int>(), b["bake_ms"].get<double>(), b["bake_ms_per_100k_triangles"].get<double>(),
+                    b["bricks"].get<int>(), b["mib"].get<double>(), b["closed"].get<bool>() ? "" : " (open: a shell)");
     if (j.contains("sweep")) std::printf("  sweep at equal error: %s\n", j["sweep"]["at_equal_error"].dump().c_str());
     if (j.contains("compare")) {
       const auto& c = j["compare"];

@@ -74,6 +74,7 @@ static const char* kUsage =
     "  hybrid bench  SCENE [--json] [--size WxH] [--frames N] [--hitch] [--set KEY=VALUE ...]\n"
     "                [--sweep PARAM=A:B:N[:log] [--methods enhanced,plain] [--csv FILE]]\n"
     "                [--compare KEY=VALUE ...]   the same scene with those settings as a baseline\n"
+    "                [--bake]                    bake the meshes' distance fields afresh and time it\n"
     "AOVs: depth, layer, normal, steps. Settings: hybrid inspect --settings\n";
 
 int main(int argc, char** argv) {

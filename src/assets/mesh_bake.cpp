@@ -145,6 +145,15 @@ Expected<MeshSdf> bakeMeshSdfCached(const std::vector<glm::vec3>& positions, con
   return baked;
 }
 
+void solidTriangles(const Model& model, int mesh, std::vector<glm::vec3>& positions, std::vector<uint32_t>& indices) {
+  for (const Primitive& p : model.meshes[mesh].primitives) {
+    if (p.material >= 0 && model.materials[p.material].alpha != ModelMaterial::Alpha::opaque) continue;
+    uint32_t base = uint32_t(positions.size());
+    positions.insert(positions.end(), p.positions.begin(), p.positions.end());
+    for (uint32_t k : p.indices) indices.push_back(base + k);
+  }
+}
+
 std::string defaultCacheDir() {
   if (const char* d = std::getenv("HYBRID_CACHE_DIR")) return d;
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/hybrid";

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "assets/model.h"
 #include "compile/brick_volume.h"
 #include "core/error.h"
 
@@ -36,6 +37,10 @@ Expected<MeshSdf> bakeMeshSdf(const std::vector<glm::vec3>& positions, const std
 Expected<MeshSdf> bakeMeshSdfCached(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices,
                                     const MeshSdfSettings& settings, const std::string& cacheDir,
                                     const std::function<void(float)>& progress = {});
+
+// The triangles of a model's mesh that occlude, merged: every primitive's, but those of blended
+// and alpha-tested materials (see-through in places: a field of them would shadow through holes).
+void solidTriangles(const Model& model, int mesh, std::vector<glm::vec3>& positions, std::vector<uint32_t>& indices);
 
 // $HYBRID_CACHE_DIR, else $XDG_CACHE_HOME/hybrid, else ~/.cache/hybrid.
 std::string defaultCacheDir();

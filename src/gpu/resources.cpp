@@ -83,38 +83,6 @@ Image createImage(Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsage
   return img;
 }
 
-Image createImage3D(Context& ctx, VkExtent3D extent, VkFormat format, VkImageUsageFlags usage) {
-  Image img;
-  img.format = format;
-  img.extent = {extent.width, extent.height};
-  VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-  ii.imageType = VK_IMAGE_TYPE_3D;
-  ii.format = format;
-  ii.extent = extent;
-  ii.mipLevels = 1;
-  ii.arrayLayers = 1;
-  ii.samples = VK_SAMPLE_COUNT_1_BIT;
-  ii.tiling = VK_IMAGE_TILING_OPTIMAL;
-  ii.usage = usage;
-  ii.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  VK_CHECK(vkCreateImage(ctx.device, &ii, nullptr, &img.image));
-  VkMemoryRequirements req;
-  vkGetImageMemoryRequirements(ctx.device, img.image, &req);
-  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VK_CHECK(vkAllocateMemory(ctx.device, &ai, nullptr, &img.memory));
-  VK_CHECK(vkBindImageMemory(ctx.device, img.image, img.memory, 0));
-  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-  vi.image = img.image;
-  vi.viewType = VK_IMAGE_VIEW_TYPE_3D;
-  vi.format = format;
-  vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  VK_CHECK(vkCreateImageView(ctx.device, &vi, nullptr, &img.view));
-  ++g_live;
-  return img;
-}
-
 void destroyImage(Context& ctx, Image& img) {
   if (img.memory) --g_live;
   if (img.view) vkDestroyImageView(ctx.device, img.view, nullptr);

@@ -32,8 +32,6 @@ struct Image {
 // A 2D image (or, with `cube`, a cube of six layers) with `mipLevels` levels and a view of all.
 Image createImage(Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage, uint32_t mipLevels = 1,
                   bool cube = false);
-// A 3D image (one level) and its view.
-Image createImage3D(Context& ctx, VkExtent3D extent, VkFormat format, VkImageUsageFlags usage);
 void destroyImage(Context& ctx, Image& image);
 
 // Buffers and images alive now (created, not yet destroyed): the soak test's device-memory check.

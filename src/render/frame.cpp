@@ -299,8 +299,7 @@ void Frame::writeDescriptors() {
       .sampled(BINDING_SKY, sky_.image.view, sky_.sampler, ro)
       .texelBuffer(BINDING_MESH_INSTANCES, fields ? fields->instancesView() : noMeshFields_.instances.view)
       .texelBuffer(BINDING_MESH_CELLS, fields ? fields->cellsView() : noMeshFields_.cells.view)
-      .sampled(BINDING_MESH_ATLAS, fields ? fields->atlasView() : noMeshFields_.atlas.view,
-               fields ? fields->sampler() : noMeshFields_.sampler, ro)
+      .texelBuffer(BINDING_MESH_BRICKS, fields ? fields->bricksView() : noMeshFields_.bricks.view)
       .apply(ctx_, passes_.lightingSet);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)

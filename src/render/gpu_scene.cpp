@@ -116,7 +116,7 @@ SceneLayouts createSceneLayouts(Context& ctx) {
                                      {BINDING_GALBEDO, tex}, {BINDING_GNORMAL, tex}, {BINDING_GEMISSIVE, tex},
                                      {BINDING_GAUX, tex}, {BINDING_HDR, img}, {BINDING_REFLECTION, img},
                                      {BINDING_SKY, tex}, {BINDING_MESH_INSTANCES, texel}, {BINDING_MESH_CELLS, texel},
-                                     {BINDING_MESH_ATLAS, tex}},
+                                     {BINDING_MESH_BRICKS, texel}},
                                     VK_SHADER_STAGE_FRAGMENT_BIT);
   return l;
 }

@@ -10,7 +10,6 @@
 #include <map>
 
 #include "core/log.h"
-#include "gpu/vk_check.h"
 #include "scene/camera.h"
 #include "scene/sdf_node.h"
 #include "shaders/shared/bindings.h"
@@ -96,14 +95,7 @@ Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Sce
       if (!fieldOf.count(key)) {
         std::vector<glm::vec3> positions;
         std::vector<uint32_t> indices;
-        for (const Primitive& p : model.meshes[inst.mesh].primitives) {
-          // Blended and alpha-tested surfaces are not solid where they are see-through: only opaque
-          // ones occlude (a field of their triangles would shadow through the holes).
-          if (p.material >= 0 && model.materials[p.material].alpha != ModelMaterial::Alpha::opaque) continue;
-          uint32_t base = uint32_t(positions.size());
-          positions.insert(positions.end(), p.positions.begin(), p.positions.end());
-          for (uint32_t k : p.indices) indices.push_back(base + k);
-        }
+        solidTriangles(model, inst.mesh, positions, indices);
         if (indices.empty()) {
           fieldOf[key] = -1;  // points, lines or see-through surfaces only: nothing to bake
           continue;
@@ -125,7 +117,7 @@ Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Sce
   }
   g->bakeMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
-  // Cells of every field in one buffer; bricks in one atlas of kStored^3 slots.
+  // Cells of every field in one buffer; bricks (kStored^3 values each) in another.
   std::vector<glm::vec2> cells;
   size_t bricks = 0;
   for (Field& f : g->fields) {
@@ -138,54 +130,21 @@ Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Sce
     bricks += f.volume.brickCount();
   }
   if (cells.empty()) cells.emplace_back(-1.0f, 1e30f);
-  uint32_t maxSlots = ctx.properties.limits.maxImageDimension3D / kStored;
-  uint32_t side = std::max(1u, uint32_t(std::ceil(std::cbrt(double(std::max<size_t>(bricks, 1))))));
-  side = std::min(side, maxSlots);
-  uint32_t depth = uint32_t((std::max<size_t>(bricks, 1) + side * side - 1) / (side * side));
-  if (depth > maxSlots)
+  size_t values = std::max<size_t>(bricks, 1) * kStored * kStored * kStored;
+  if (values > ctx.properties.limits.maxTexelBufferElements)
     return Error{scene.path, "/meshes", "the meshes' distance fields need " + std::to_string(bricks) +
-                                            " bricks, more than this device's 3D images hold (lower mesh.field_resolution)"};
-  g->slotsPerRow_ = glm::ivec2(side, side);
-  VkExtent3D extent{side * kStored, side * kStored, depth * kStored};
-  size_t texels = size_t(extent.width) * extent.height * extent.depth;
-  Buffer staging = createBuffer(ctx, texels * 2, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
-  uint16_t* out = static_cast<uint16_t*>(staging.mapped);
-  std::memset(out, 0, texels * 2);
+                                            " bricks, more than this device's texel buffers hold (lower mesh.field_resolution)"};
+  g->bricks_ = createTexelBuffer(ctx, values * 2, VK_FORMAT_R16_SFLOAT);
+  uint16_t* out = static_cast<uint16_t*>(g->bricks_.mapped);
+  std::memset(out, 0, values * 2);
   for (const Field& f : g->fields)
-    for (size_t b = 0; b < f.volume.brickCount(); ++b) {
-      size_t slot = f.brickBase + b;
-      glm::uvec3 at(slot % side, (slot / side) % side, slot / (side * side));
-      at *= kStored;
-      const float* v = &f.volume.values[b * kStored * kStored * kStored];
-      for (int z = 0; z < kStored; ++z)
-        for (int y = 0; y < kStored; ++y)
-          for (int x = 0; x < kStored; ++x)
-            out[(size_t(at.z + z) * extent.height + (at.y + y)) * extent.width + (at.x + x)] =
-                glm::packHalf1x16(*v++ / f.volume.voxelSize);
-    }
-  g->atlas_ = createImage3D(ctx, extent, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-  Image& atlas = g->atlas_;
-  ctx.submitNow([&](VkCommandBuffer cmd) {
-    imageBarrier(cmd, atlas, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
-                 VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-    VkBufferImageCopy region{};
-    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.imageExtent = extent;
-    vkCmdCopyBufferToImage(cmd, staging.buffer, atlas.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-    imageBarrier(cmd, atlas, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                 VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-  });
-  destroyBuffer(ctx, staging);
+    for (size_t k = 0; k < f.volume.values.size(); ++k)
+      out[size_t(f.brickBase) * kStored * kStored * kStored + k] = glm::packHalf1x16(f.volume.values[k] / f.volume.voxelSize);
   g->cells_ = createTexelBuffer(ctx, cells.size() * sizeof(glm::vec2), VK_FORMAT_R32G32_SFLOAT);
   std::memcpy(g->cells_.mapped, cells.data(), cells.size() * sizeof(glm::vec2));
   g->instances_ = createTexelBuffer(ctx, (1 + MESH_RECORD_TEXELS * std::max<size_t>(g->instances.size(), 1)) * 16,
                                     VK_FORMAT_R32G32B32A32_SFLOAT);
-  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-  si.magFilter = si.minFilter = VK_FILTER_LINEAR;  // trilinear within a brick (its apron holds the neighbours)
-  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &g->sampler_));
-  g->bytes_ = texels * 2 + cells.size() * sizeof(glm::vec2);
+  g->bytes_ = values * 2 + cells.size() * sizeof(glm::vec2);
   g->writeInstances(scene);
   return g;
 }
@@ -215,7 +174,7 @@ void MeshFields::writeInstances(const Scene& scene) {
     r[7] = glm::vec4(f.roughness, v.voxelSize * float(scale), 0, 0);
     maxVoxel = std::max(maxVoxel, v.voxelSize * float(scale));
   }
-  t[0] = glm::vec4(float(instances.size()), maxVoxel, float(slotsPerRow_.x), float(slotsPerRow_.y));
+  t[0] = glm::vec4(float(instances.size()), maxVoxel, 0, 0);
   std::memcpy(instances_.mapped, t.data(), t.size() * sizeof(glm::vec4));
 }
 
@@ -223,8 +182,7 @@ MeshFields::~MeshFields() {
   vkDeviceWaitIdle(ctx_.device);
   destroyBuffer(ctx_, instances_);
   destroyBuffer(ctx_, cells_);
-  destroyImage(ctx_, atlas_);
-  if (sampler_) vkDestroySampler(ctx_.device, sampler_, nullptr);
+  destroyBuffer(ctx_, bricks_);
 }
 
 EmptyMeshFields createEmptyMeshFields(Context& ctx) {
@@ -234,30 +192,15 @@ EmptyMeshFields createEmptyMeshFields(Context& ctx) {
   e.cells = createTexelBuffer(ctx, sizeof(glm::vec2), VK_FORMAT_R32G32_SFLOAT);
   glm::vec2 none(-1.0f, 1e30f);
   std::memcpy(e.cells.mapped, &none, sizeof none);
-  e.atlas = createImage3D(ctx, {1, 1, 1}, VK_FORMAT_R16_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-  Image& atlas = e.atlas;
-  ctx.submitNow([&](VkCommandBuffer cmd) {
-    imageBarrier(cmd, atlas, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
-                 VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-    VkClearColorValue zero{};
-    VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    vkCmdClearColorImage(cmd, atlas.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
-    imageBarrier(cmd, atlas, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                 VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-  });
-  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-  si.magFilter = si.minFilter = VK_FILTER_NEAREST;
-  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &e.sampler));
+  e.bricks = createTexelBuffer(ctx, 2, VK_FORMAT_R16_SFLOAT);
+  std::memset(e.bricks.mapped, 0, 2);
   return e;
 }
 
 void destroyEmptyMeshFields(Context& ctx, EmptyMeshFields& e) {
   destroyBuffer(ctx, e.instances);
   destroyBuffer(ctx, e.cells);
-  destroyImage(ctx, e.atlas);
-  if (e.sampler) vkDestroySampler(ctx.device, e.sampler, nullptr);
+  destroyBuffer(ctx, e.bricks);
   e = {};
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The meshes' distance fields on the GPU, which the lighting pass's shadow, AO and reflection rays
-// march with the SDF map: every mesh's bricks in one 3D atlas (R16F, voxel units), every mesh's
-// cells in one texel buffer, and a record per drawn instance (world-to-local, the field's box and
+// march with the SDF map: every mesh's bricks in one texel buffer (R16F, voxel units), every mesh's
+// cells in another, and a record per drawn instance (world-to-local, the field's box and
 // cells, a conservative scale to world units, and a flat material for what reflections see),
 // rewritten when transforms change. Layout: shaders/lib/mesh_field.glsl.
 #include <memory>
@@ -26,8 +26,7 @@ class MeshFields {
 
   VkBufferView instancesView() const { return instances_.view; }
   VkBufferView cellsView() const { return cells_.view; }
-  VkImageView atlasView() const { return atlas_.view; }
-  VkSampler sampler() const { return sampler_; }
+  VkBufferView bricksView() const { return bricks_.view; }
   size_t instanceCount() const { return instances.size(); }
   size_t bytes() const { return bytes_; }
   double bakeMs() const { return bakeMs_; }
@@ -49,19 +48,15 @@ class MeshFields {
  private:
   explicit MeshFields(Context& ctx) : ctx_(ctx) {}
   Context& ctx_;
-  Buffer instances_, cells_;
-  Image atlas_;
-  VkSampler sampler_ = VK_NULL_HANDLE;
-  glm::ivec2 slotsPerRow_{1};  // atlas slots along x and y
+  Buffer instances_, cells_, bricks_;
   size_t bytes_ = 0;
   double bakeMs_ = 0;
 };
 
-// Resources for a scene without mesh fields (one empty cell, a 1^3 atlas), so every binding is valid.
+// Resources for a scene without mesh fields (no instance, one empty cell, one value), so every
+// binding is valid.
 struct EmptyMeshFields {
-  Buffer instances, cells;
-  Image atlas;
-  VkSampler sampler = VK_NULL_HANDLE;
+  Buffer instances, cells, bricks;
 };
 EmptyMeshFields createEmptyMeshFields(Context& ctx);
 void destroyEmptyMeshFields(Context& ctx, EmptyMeshFields& e);
