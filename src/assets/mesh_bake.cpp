@@ -18,7 +18,7 @@
 namespace hybrid {
 namespace {
 
-constexpr uint64_t kBakeVersion = 1;  // bump when the bake's output changes
+constexpr uint64_t kBakeVersion = 2;  // bump when the bake's output changes
 
 // Reports OpenVDB's progress checks as a fraction (it asks now and then, from its worker threads,
 // with no percentage: the fraction only creeps towards 1).
@@ -74,21 +74,27 @@ Expected<MeshSdf> bakeMeshSdf(const std::vector<glm::vec3>& positions, const std
   out.closed = isClosed(positions, indices);
   float voxel = extent / float(settings.resolution);
   openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(voxel);
+  // The adapter takes index-space points (voxel centres at integers).
   std::vector<openvdb::Vec3s> points(positions.size());
-  for (size_t i = 0; i < positions.size(); ++i) points[i] = openvdb::Vec3s(positions[i].x, positions[i].y, positions[i].z);
+  for (size_t i = 0; i < positions.size(); ++i)
+    points[i] = openvdb::Vec3s(positions[i].x / voxel, positions[i].y / voxel, positions[i].z / voxel);
   std::vector<openvdb::Vec3I> triangles(out.triangles);
   for (size_t t = 0; t < out.triangles; ++t) triangles[t] = openvdb::Vec3I(indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]);
+  openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> mesh(points, triangles);
+  float inner = settings.bandVoxels;
+  float outer = std::max(settings.bandVoxels, settings.outerBandFraction * float(settings.resolution));
   Progress interrupter;
   interrupter.report = &progress;
   openvdb::FloatGrid::Ptr grid;
   float shell = 0;
   try {
     if (out.closed) {
-      grid = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(interrupter, *xform, points, triangles, settings.bandVoxels);
+      grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(interrupter, mesh, *xform, outer, inner);
     } else {
-      grid = openvdb::tools::meshToUnsignedDistanceField<openvdb::FloatGrid>(interrupter, *xform, points, triangles, {},
-                                                                            settings.bandVoxels + 0.5f);
       shell = 0.5f * voxel;
+      grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(interrupter, mesh, *xform, outer + 0.5f, outer + 0.5f,
+                                                              openvdb::tools::UNSIGNED_DISTANCE_FIELD);
+      inner = outer;  // no inside
     }
   } catch (const std::exception& e) {
     return Error{"", "", std::string("OpenVDB could not bake it: ") + e.what()};
@@ -101,7 +107,7 @@ Expected<MeshSdf> bakeMeshSdf(const std::vector<glm::vec3>& positions, const std
   openvdb::FloatGrid::ConstAccessor access = grid->getConstAccessor();
   out.volume = packBricks(
       origins, [&](glm::ivec3 c) { return access.getValue(openvdb::Coord(c.x, c.y, c.z)) - shell; }, voxel,
-      grid->background() - shell);
+      outer * voxel, inner * voxel);
   if (progress) progress(1.0f);
   out.bakeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
@@ -114,7 +120,7 @@ Expected<MeshSdf> bakeMeshSdfCached(const std::vector<glm::vec3>& positions, con
   uint64_t key = hash64(std::string_view(reinterpret_cast<const char*>(positions.data()), positions.size() * sizeof(glm::vec3)));
   key = hash64(std::string_view(reinterpret_cast<const char*>(indices.data()), indices.size() * 4), key);
   std::string config = std::to_string(settings.resolution) + "/" + std::to_string(settings.bandVoxels) + "/" +
-                       std::to_string(kBakeVersion);
+                       std::to_string(settings.outerBandFraction) + "/" + std::to_string(kBakeVersion);
   key = hash64(config, key);
   char name[64];
   std::snprintf(name, sizeof name, "mesh-sdf-%016llx.bin", (unsigned long long)key);

@@ -16,8 +16,11 @@
 namespace hybrid {
 
 struct MeshSdfSettings {
-  int resolution = 64;     // voxels along the bounds' longest side
-  float bandVoxels = 3;    // narrow band half width
+  int resolution = 64;         // voxels along the bounds' longest side
+  float bandVoxels = 3;        // narrow band half width, at least (inside: exactly)
+  // Outside, the band reaches at least this fraction of the longest side: soft shadows take their
+  // penumbrae from the band's values only, so its width in metres must not follow the voxel size.
+  float outerBandFraction = 0.04f;
 };
 
 struct MeshSdf {

@@ -27,10 +27,10 @@ float cellGap(glm::ivec3 a, glm::ivec3 b) {
 }  // namespace
 
 BrickVolume packBricks(const std::vector<glm::ivec3>& leafOrigins, const VoxelSampler& valueAt, float voxelSize,
-                       float background) {
+                       float outerBand, float innerBand) {
   BrickVolume v;
   v.voxelSize = voxelSize;
-  v.background = background;
+  v.background = outerBand;
   if (leafOrigins.empty()) return v;
   glm::ivec3 lo(INT32_MAX), hi(INT32_MIN);
   for (glm::ivec3 o : leafOrigins) lo = glm::min(lo, o), hi = glm::max(hi, o);
@@ -67,11 +67,12 @@ BrickVolume packBricks(const std::vector<glm::ivec3>& leafOrigins, const VoxelSa
                 if (glm::any(glm::lessThan(n, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(n, v.cells))) continue;
                 if (v.cellBrick[cellIndex(v, n)] >= 0) best = std::min(best, cellGap(c, n));
               }
-        float sign = valueAt(lo + c * kB + kB / 2) < 0 ? -1.0f : 1.0f;
+        bool inside = valueAt(lo + c * kB + kB / 2) < 0;
         // The surface lies within the bricks, so its distance is at least the gap. And every voxel
         // within the narrow band is in a brick: this cell's voxel centres are at least the band
-        // (the background) away, and its points at least that less half a voxel's diagonal.
-        v.cellDistance[i] = sign * std::max(best * cellSize, background - 0.8660254f * voxelSize);
+        // away, and its points at least that less half a voxel's diagonal.
+        float band = (inside ? innerBand : outerBand) - 0.8660254f * voxelSize;
+        v.cellDistance[i] = (inside ? -1.0f : 1.0f) * std::max(best * cellSize, band);
       }
   return v;
 }

@@ -23,7 +23,7 @@ struct BrickVolume {
   std::vector<float> cellDistance;  // per cell: empty, a signed lower bound on the distance from any
                                     // of its points to the surface (< 0: inside); with a brick, 0
   std::vector<float> values;        // per brick kStored^3 distances, x fastest, voxel (-1, -1, -1) first
-  float background = 0;             // the field's value beyond the narrow band (its magnitude)
+  float background = 0;             // the field's value beyond the narrow band outside
 
   size_t brickCount() const { return values.size() / (kStored * kStored * kStored); }
   size_t bytes() const { return values.size() * sizeof(float) + cellBrick.size() * 8; }
@@ -38,10 +38,10 @@ using VoxelSampler = std::function<float(glm::ivec3)>;
 
 // Bricks for the given leaves (origins, multiples of 8, all of one volume), values and aprons read
 // through valueAt, and the empty cells' distances (box to nearest brick box, searched outwards, and
-// no less than the narrow band's half width, the background, less half a voxel's diagonal: every
-// voxel within the band must be in a leaf, as in a level set).
+// no less than the narrow band's half width on the cell's side, outside or inside, less half a
+// voxel's diagonal: every voxel within the band must be in a leaf, as in a level set).
 BrickVolume packBricks(const std::vector<glm::ivec3>& leafOrigins, const VoxelSampler& valueAt, float voxelSize,
-                       float background);
+                       float outerBand, float innerBand);
 
 // What the GPU's lookup returns at a local point (shaders/lib/mesh_field.glsl mirrors it):
 // trilinear in a brick; in an empty one the cell's bound plus the distance to the cell's nearest
