@@ -63,6 +63,7 @@ hybrid_embed_sources(hybrid_shader_sources
   shaders/lib/brdf.glsl
   shaders/lib/sky.glsl
   shaders/lib/cull_grid.glsl
+  shaders/lib/brick_field.glsl
   shaders/lib/mesh_field.glsl
   shaders/sdf.frag.glsl
   shaders/lighting.frag.glsl)
@@ -95,7 +96,8 @@ add_library(hybrid_assets STATIC
   src/assets/gltf_import.cpp
   src/assets/mesh_processing.cpp
   src/assets/vdb_import.cpp
-  src/assets/mesh_bake.cpp)
+  src/assets/mesh_bake.cpp
+  src/assets/mesh_operands.cpp)
 target_link_libraries(hybrid_assets PUBLIC hybrid_core hybrid_compile nlohmann_json::nlohmann_json)
 # OpenVDB: Debian ships no CMake config for it; its headers need Boost and Imath, its library TBB.
 find_library(OPENVDB_LIBRARY openvdb REQUIRED)

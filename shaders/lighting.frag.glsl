@@ -114,7 +114,7 @@ void main() {
 #ifdef MESH_FIELDS
     vec3 nearestMesh = meshFieldNearest(q);  // a mesh hit: its flat material (the field keeps no texture)
     if (nearestMesh.y >= 0.0 && nearestMesh.x < map(q)) {
-      int b = 1 + MESH_RECORD_TEXELS * int(nearestMesh.y);
+      int b = meshInstanceRecord(int(nearestMesh.y));
       cm = texelFetch(meshInstances, b + 6);
       vec4 extra = texelFetch(meshInstances, b + 7);
       er = vec4(0.0, 0.0, 0.0, extra.x);

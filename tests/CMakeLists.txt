@@ -11,7 +11,7 @@ add_executable(unit_tests
   unit/mesh_bake_test.cpp)
 target_link_libraries(unit_tests PRIVATE hybrid_compile hybrid_assets GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE HYBRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HYBRID_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache")
 
 add_executable(render_tests
   render/cpu_gpu_agreement_test.cpp

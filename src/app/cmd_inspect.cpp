@@ -10,6 +10,7 @@
 
 #include "app/app.h"
 #include "assets/gltf_import.h"
+#include "assets/mesh_operands.h"
 #include "assets/vdb_import.h"
 #include "compile/sdf_codegen.h"
 #include "scene/scene_json.h"
@@ -115,7 +116,10 @@ int cmdInspect(const std::vector<std::string>& args) {
   if (ext == ".gltf" || ext == ".glb") return inspectGltf(path, json);
   if (ext == ".vdb") return inspectVdb(path, json);
 
-  auto scene = loadScene(path);
+  auto loaded = loadScene(path);
+  if (!loaded) return reportError(loaded.error());
+  MeshOperandCache meshShapes;  // a mesh shape's bounds come from its baked field
+  auto scene = meshShapes.resolve(*loaded);
   if (!scene) return reportError(scene.error());
   auto program = buildSdfProgram(*scene);
   if (!program) return reportError(program.error());

@@ -73,6 +73,7 @@ struct Generator {
       case NodeKind::sierpinski: return "sdSierpinski(q, " + a + ".x, " + it + ")";
       case NodeKind::julia: return "sdJulia(q, " + a + ", " + it + ")";
       case NodeKind::custom: return fn('c', index) + "(q)";
+      case NodeKind::mesh: return "meshOperandDistance(q, " + it + ")";  // lib/brick_field.glsl
       default: return "1e30";
     }
   }

@@ -10,7 +10,7 @@ using namespace sdf;
 
 bool SdfEvaluator::supported() const {
   for (const FlatNode& n : prog_.nodes)
-    if (n.kind == NodeKind::custom || n.kind == NodeKind::mesh) return false;
+    if (n.kind == NodeKind::custom) return false;
   return true;
 }
 
@@ -142,7 +142,8 @@ SdfEvaluator::DM SdfEvaluator::node(int index, glm::dvec3 p) const {
     case NodeKind::mandelbulb: d = sdMandelbulb(q, a.x, n.iterations); break;
     case NodeKind::sierpinski: d = sdSierpinski(q, a.x, n.iterations); break;
     case NodeKind::julia: d = sdJulia(q, a, n.iterations); break;
-    default: break;  // custom, mesh: not evaluable here (supported() is false)
+    case NodeKind::mesh: d = sampleBrickVolume(*prog_.meshFields[n.iterations], glm::vec3(q)); break;
+    default: break;  // custom: not evaluable here (supported() is false)
   }
   return {d * S.x * S.y, S.z};
 }

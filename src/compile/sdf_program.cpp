@@ -42,7 +42,12 @@ Bound shapeBound(const SdfNode& n) {
     case NodeKind::sierpinski: return {{0, 0, 0}, std::sqrt(3.0f)};
     case NodeKind::julia: return {{0, 0, 0}, 2.0f};
     case NodeKind::custom: return n.b.w > 0 ? Bound{{0, 0, 0}, n.b.w} : Bound{};
-    default: return {};  // plane, mesh
+    case NodeKind::mesh: {  // the field's box (the surface is inside it)
+      if (!n.meshField || n.meshField->cellBrick.empty()) return {};
+      glm::vec3 lo = n.meshField->boxMin(), hi = n.meshField->boxMax();
+      return {0.5f * (lo + hi), 0.5f * glm::length(hi - lo)};
+    }
+    default: return {};  // plane
   }
 }
 
@@ -78,6 +83,11 @@ struct Builder {
     if (usesB(n.kind)) fn.slots.b = alloc(1);
     if (usesC(n.kind)) fn.slots.c = alloc(1);
     for (const SdfNode& c : n.children) fn.children.push_back(add(c, fn.material));
+    if (n.kind == NodeKind::mesh) {  // which of the program's mesh fields the generated code samples
+      if (!n.meshField) failAt(n, "the mesh's distance field was not baked (a program built without the renderer)");
+      fn.iterations = int(prog.meshFields.size());
+      prog.meshFields.push_back(n.meshField);
+    }
 
     // Parent-from-local is T R S; the shader needs local-from-parent: S^-1 R^T (p - t).
     glm::mat3 rot = rotationFromDegrees(n.rotationDeg);

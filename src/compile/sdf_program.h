@@ -3,9 +3,11 @@
 // fixed offset of one vec4 array (the scene-parameter uniform buffer), so a change of values is a
 // buffer update; only a change of structure (the generated code's text) needs a new shader.
 #include <glm/glm.hpp>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "compile/brick_volume.h"
 #include "core/error.h"
 #include "scene/scene.h"
 
@@ -51,6 +53,8 @@ struct SdfProgram {
   std::vector<Bound> bounds;      // per node, in its parent space
   int materialBase = 0;           // params[materialBase + 2*i ...]: material i (color+metallic, emissive+roughness)
   int materialCount = 0;
+  // The mesh operands' fields, in order of their nodes (FlatNode::iterations holds the index).
+  std::vector<std::shared_ptr<const BrickVolume>> meshFields;
 };
 
 // Flattens the scene's SDF tree and computes parameters, bounds and Lipschitz factors. Errors name

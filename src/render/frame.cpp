@@ -79,15 +79,16 @@ Status Frame::prepareSky(const Scene& scene) {
   return std::nullopt;
 }
 
-// Imports and uploads the scene's glTF files when they change (transforms are per frame).
-Status Frame::prepareMeshes(const Scene& scene) {
-  std::string key = GpuMeshes::key(scene);
+// Imports and uploads the scene's glTF files, and the mesh fields, when they change (transforms
+// are per frame).
+Status Frame::prepareMeshes(const Scene& scene, const SdfProgram& program) {
+  std::string key = GpuMeshes::key(scene, program);
   if (key == meshKey_) return std::nullopt;
   vkDeviceWaitIdle(ctx_.device);
   meshes_.reset();
   meshKey_ = "\x01";
-  if (!scene.meshes.empty()) {
-    auto meshes = GpuMeshes::create(ctx_, scene, frameUniforms_.buffer, meshPipelines_.setLayout);
+  if (!scene.meshes.empty() || !program.meshFields.empty()) {
+    auto meshes = GpuMeshes::create(ctx_, scene, program, frameUniforms_.buffer, meshPipelines_.setLayout);
     if (!meshes) return meshes.error();
     meshes_ = std::move(*meshes);
   }
@@ -119,7 +120,7 @@ Status Frame::uploadValues(const Scene& scene) {
   auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
   if (!program) return program.error();
   if (Status e = prepareSky(scene)) return e;
-  if (Status e = prepareMeshes(scene)) return e;
+  if (Status e = prepareMeshes(scene, *program)) return e;
   if (Status e = prepareVolumes(scene)) return e;
   size_t bytes = std::max<size_t>(1, program->params.size()) * sizeof(glm::vec4);
   // Baked shaders hold the values as constants: only the live variant reads the uniform buffer.
@@ -182,8 +183,11 @@ void Frame::waitPending() {
   pending_.reset();
 }
 
-Status Frame::setScene(const Scene& scene, bool bake) {
+Status Frame::setScene(const Scene& given, bool bake) {
   waitPending();
+  auto resolved = meshOperands_.resolve(given);  // mesh shapes get their fields
+  if (!resolved) return resolved.error();
+  const Scene& scene = *resolved;
   auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
   if (!program) return program.error();
   if (Status e = prepareSky(scene)) return e;
@@ -214,7 +218,10 @@ void Frame::startBuild(const Scene& scene, SceneShaderSources sources, bool bake
                      scene, baked, edit_, key};
 }
 
-Status Frame::requestScene(const Scene& scene) {
+Status Frame::requestScene(const Scene& given) {
+  auto resolved = meshOperands_.resolve(given);
+  if (!resolved) return resolved.error();
+  const Scene& scene = *resolved;
   auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
   if (!program) return program.error();
   if (skyKey(scene.sky) != sky_.key) {  // a new cubemap: check it loads before anything compiles
@@ -283,6 +290,9 @@ void Frame::writeDescriptors() {
       .texelBuffer(BINDING_CULL_PARAMS, cullParams_.view)
       .texelBuffer(BINDING_CULL_LISTS, cullLists_.view)
       .sampled(BINDING_RASTER_DEPTH, t.rasterDepth.view, t.nearest, ro)
+      .texelBuffer(BINDING_MESH_INSTANCES, fields ? fields->instancesView() : noMeshFields_.instances.view)
+      .texelBuffer(BINDING_MESH_CELLS, fields ? fields->cellsView() : noMeshFields_.cells.view)
+      .texelBuffer(BINDING_MESH_BRICKS, fields ? fields->bricksView() : noMeshFields_.bricks.view)
       .apply(ctx_, passes_.sdfSet);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)

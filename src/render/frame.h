@@ -8,6 +8,7 @@
 
 #include "core/image_io.h"
 #include "gpu/timestamps.h"
+#include "assets/mesh_operands.h"
 #include "render/gpu_meshes.h"
 #include "render/mesh_passes.h"
 #include "render/passes.h"
@@ -70,7 +71,7 @@ class Frame {
   };
   Status uploadValues(const Scene& scene);
   Status prepareSky(const Scene& scene);
-  Status prepareMeshes(const Scene& scene);
+  Status prepareMeshes(const Scene& scene, const SdfProgram& program);
   Status prepareVolumes(const Scene& scene);
   void startBuild(const Scene& scene, SceneShaderSources sources, bool baked);
   void waitPending();
@@ -88,6 +89,7 @@ class Frame {
   MeshPipelines meshPipelines_;
   std::unique_ptr<GpuMeshes> meshes_;
   EmptyMeshFields noMeshFields_;  // bound when the scene has no mesh fields
+  MeshOperandCache meshOperands_;  // the fields of the SDF tree's mesh shapes
   std::string meshKey_ = "\x01";  // none loaded yet
   std::string volumeKey_;         // the volumes last read (files and grids)
   std::unique_ptr<ScenePipelines> live_, baked_;

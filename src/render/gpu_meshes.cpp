@@ -96,10 +96,12 @@ void packTransform(glm::vec4* rows, int k, const glm::mat3& m) {
 
 }  // namespace
 
-std::string GpuMeshes::key(const Scene& scene) {
+std::string GpuMeshes::key(const Scene& scene, const SdfProgram& program) {
   std::string k;
   for (const MeshInstance& m : scene.meshes) k += m.file + "\n";
   if (scene.settings.meshFields) k += "fields " + std::to_string(scene.settings.meshFieldResolution);
+  char shape[32];
+  for (const auto& f : program.meshFields) k += (std::snprintf(shape, sizeof shape, " %p", (const void*)f.get()), shape);
   return k;
 }
 
@@ -111,8 +113,8 @@ Image& GpuMeshes::texture(const ModelImage& image, bool srgb) {
   return images_.back();
 }
 
-Expected<std::unique_ptr<GpuMeshes>> GpuMeshes::create(Context& ctx, const Scene& scene, VkBuffer frameUniforms,
-                                                       VkDescriptorSetLayout layout) {
+Expected<std::unique_ptr<GpuMeshes>> GpuMeshes::create(Context& ctx, const Scene& scene, const SdfProgram& program,
+                                                       VkBuffer frameUniforms, VkDescriptorSetLayout layout) {
   std::unique_ptr<GpuMeshes> g(new GpuMeshes(ctx));
   auto start = std::chrono::steady_clock::now();
   std::vector<Model> models;
@@ -218,12 +220,13 @@ Expected<std::unique_ptr<GpuMeshes>> GpuMeshes::create(Context& ctx, const Scene
   }
   // Buffers are shared between draws; keep one owner list.
   for (auto& [k, b] : uploaded) g->ownedBuffers_.push_back(b.first), g->ownedBuffers_.push_back(b.second);
-  if (scene.settings.meshFields) {
+  if (scene.settings.meshFields || !program.meshFields.empty()) {
     std::vector<std::string> files(byFile.size());
     for (auto& [file, index] : byFile) files[index] = file;
-    auto fields = MeshFields::create(ctx, scene, models, files);
+    auto fields = MeshFields::create(ctx, scene, scene.settings.meshFields ? models : std::vector<Model>{}, files,
+                                     program.meshFields);
     if (!fields) return fields.error();
-    if ((*fields)->instanceCount() > 0) g->fields_ = std::move(*fields);
+    if ((*fields)->instanceCount() > 0 || !program.meshFields.empty()) g->fields_ = std::move(*fields);
   }
   return g;
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "assets/model.h"
+#include "compile/sdf_program.h"
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "render/mesh_fields.h"
@@ -44,10 +45,11 @@ class GpuMeshes {
  public:
   // Loads every mesh file of the scene; errors name the scene file, "/meshes/i/file" and the
   // glTF's own problem. `frameUniforms` is bound in every material's set.
-  static Expected<std::unique_ptr<GpuMeshes>> create(Context& ctx, const Scene& scene, VkBuffer frameUniforms,
-                                                     VkDescriptorSetLayout layout);
+  // The program's mesh shapes share the mesh fields' buffers.
+  static Expected<std::unique_ptr<GpuMeshes>> create(Context& ctx, const Scene& scene, const SdfProgram& program,
+                                                     VkBuffer frameUniforms, VkDescriptorSetLayout layout);
   ~GpuMeshes();
-  static std::string key(const Scene& scene);  // which files it holds
+  static std::string key(const Scene& scene, const SdfProgram& program);  // which files and fields it holds
 
   const std::vector<MeshDraw>& draws() const { return draws_; }
   const std::vector<GpuMaterialSet>& materials() const { return materials_; }

@@ -24,7 +24,7 @@ std::string entrySource(const char* path) {
 
 // Structural settings become #defines: variants are generated code, not branches on uniforms.
 std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgram& program, bool bake,
-                     const char* pass) {
+                     const char* pass, bool brickFields) {
   const RenderSettings& s = scene.settings;
   std::ostringstream out;
   out << "#version 460\n" << pass;
@@ -64,6 +64,7 @@ std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgr
   }
   out << "#include \"shared/sdf_shapes.h\"\n";
   if (!map.culled.empty()) out << "#include \"lib/cull_grid.glsl\"\n";
+  if (brickFields) out << "#include \"lib/brick_field.glsl\"\n";  // mesh shapes, the lighting's mesh fields
   out << map.glsl;
   return out.str();
 }
@@ -90,12 +91,14 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
   out.map = generateMap(program, minCulledRoots(scene.settings.sdfCulling));
   // The SDF pass counts primitive evaluations (the evals AOV); the lighting pass does not.
   const char* counting = "int sdfEvals = 0;\n#define SDF_COUNT_EVAL ++sdfEvals\n";
-  auto frag = expandIncludes(preamble(scene, out.map, program, bake, counting) + entrySource("sdf.frag.glsl"));
+  bool meshShapes = !program.meshFields.empty();
+  auto frag = expandIncludes(preamble(scene, out.map, program, bake, counting, meshShapes) + entrySource("sdf.frag.glsl"));
   if (!frag) return frag.error();
   // The lighting pass's rays see the meshes too, through their distance fields (render/mesh_fields.h).
   bool meshFields = !scene.meshes.empty() && scene.settings.meshFields;
   std::string fields = meshFields ? "#define MESH_FIELDS\n#include \"lib/mesh_field.glsl\"\n" : "";
-  auto light = expandIncludes(preamble(scene, out.map, program, bake, "") + fields + entrySource("lighting.frag.glsl"));
+  auto light = expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes || meshFields) + fields +
+                              entrySource("lighting.frag.glsl"));
   if (!light) return light.error();
   out.sdfFragment = *frag;
   out.lighting = *light;
@@ -108,7 +111,8 @@ SceneLayouts createSceneLayouts(Context& ctx) {
   SceneLayouts l;
   l.sdf = createPipelineLayout(ctx,
                                {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_RASTER_DEPTH, tex},
-                                {BINDING_CULL_PARAMS, texel}, {BINDING_CULL_LISTS, texel}},
+                                {BINDING_CULL_PARAMS, texel}, {BINDING_CULL_LISTS, texel},
+                                {BINDING_MESH_INSTANCES, texel}, {BINDING_MESH_CELLS, texel}, {BINDING_MESH_BRICKS, texel}},
                                VK_SHADER_STAGE_FRAGMENT_BIT);
   l.lighting = createPipelineLayout(ctx,
                                     {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_CULL_PARAMS, texel},

@@ -80,14 +80,17 @@ struct BakeProgress {
 }  // namespace
 
 Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Scene& scene, const std::vector<Model>& models,
-                                                         const std::vector<std::string>& files) {
+                                                         const std::vector<std::string>& files,
+                                                         const std::vector<std::shared_ptr<const BrickVolume>>& shapes) {
   std::unique_ptr<MeshFields> g(new MeshFields(ctx));
+  for (const auto& shape : shapes) g->fields.push_back({shape});
+  g->shapeCount = shapes.size();
   auto start = std::chrono::steady_clock::now();
   std::map<std::pair<size_t, int>, int> fieldOf;  // (model, mesh) -> field
   MeshSdfSettings settings;
   settings.resolution = scene.settings.meshFieldResolution;
   std::string cache = defaultCacheDir();
-  for (size_t i = 0; i < scene.meshes.size(); ++i) {
+  for (size_t i = 0; i < scene.meshes.size() && !models.empty(); ++i) {
     size_t mi = size_t(std::find(files.begin(), files.end(), scene.meshes[i].file) - files.begin());
     const Model& model = models[mi];
     for (const ModelInstance& inst : model.instances) {
@@ -107,7 +110,7 @@ Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Sce
                                                                                     std::to_string(inst.mesh) + ": " + sdf.error().what};
         progress.done(*sdf);
         Field f;
-        f.volume = std::move(sdf->volume);
+        f.volume = std::make_shared<const BrickVolume>(std::move(sdf->volume));
         flatMaterial(model, model.meshes[inst.mesh], f);
         fieldOf[key] = int(g->fields.size());
         g->fields.push_back(std::move(f));
@@ -123,11 +126,11 @@ Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Sce
   for (Field& f : g->fields) {
     f.cellBase = int(cells.size());
     f.brickBase = int(bricks);
-    for (size_t c = 0; c < f.volume.cellBrick.size(); ++c) {
-      int32_t b = f.volume.cellBrick[c];
-      cells.emplace_back(b < 0 ? -1.0f : float(f.brickBase + b), f.volume.cellDistance[c]);
+    for (size_t c = 0; c < f.volume->cellBrick.size(); ++c) {
+      int32_t b = f.volume->cellBrick[c];
+      cells.emplace_back(b < 0 ? -1.0f : float(f.brickBase + b), f.volume->cellDistance[c]);
     }
-    bricks += f.volume.brickCount();
+    bricks += f.volume->brickCount();
   }
   if (cells.empty()) cells.emplace_back(-1.0f, 1e30f);
   size_t values = std::max<size_t>(bricks, 1) * kStored * kStored * kStored;
@@ -138,19 +141,33 @@ Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Sce
   uint16_t* out = static_cast<uint16_t*>(g->bricks_.mapped);
   std::memset(out, 0, values * 2);
   for (const Field& f : g->fields)
-    for (size_t k = 0; k < f.volume.values.size(); ++k)
-      out[size_t(f.brickBase) * kStored * kStored * kStored + k] = glm::packHalf1x16(f.volume.values[k] / f.volume.voxelSize);
+    for (size_t k = 0; k < f.volume->values.size(); ++k)
+      out[size_t(f.brickBase) * kStored * kStored * kStored + k] = glm::packHalf1x16(f.volume->values[k] / f.volume->voxelSize);
   g->cells_ = createTexelBuffer(ctx, cells.size() * sizeof(glm::vec2), VK_FORMAT_R32G32_SFLOAT);
   std::memcpy(g->cells_.mapped, cells.data(), cells.size() * sizeof(glm::vec2));
-  g->instances_ = createTexelBuffer(ctx, (1 + MESH_RECORD_TEXELS * std::max<size_t>(g->instances.size(), 1)) * 16,
+  g->instances_ = createTexelBuffer(ctx, (1 + MESH_RECORD_TEXELS * std::max<size_t>(g->shapeCount + g->instances.size(), 1)) * 16,
                                     VK_FORMAT_R32G32B32A32_SFLOAT);
   g->bytes_ = values * 2 + cells.size() * sizeof(glm::vec2);
   g->writeInstances(scene);
   return g;
 }
 
+// A record: local-from-world rows, the field's box and cells, its scale to world and material.
+static void writeRecord(glm::vec4* r, const glm::dmat4& world, const MeshFields::Field& f, float scale) {
+  glm::dmat4 toLocal = glm::inverse(world);
+  for (int row = 0; row < 3; ++row) r[row] = glm::vec4(toLocal[0][row], toLocal[1][row], toLocal[2][row], toLocal[3][row]);
+  const BrickVolume& v = *f.volume;
+  r[3] = glm::vec4(v.boxMin(), v.voxelSize);
+  r[4] = glm::vec4(glm::vec3(v.cells), float(f.cellBase));
+  r[5] = glm::vec4(glm::vec3(v.cellOrigin), scale);
+  r[6] = f.albedoMetallic;
+  r[7] = glm::vec4(f.roughness, v.voxelSize * scale, 0, 0);
+}
+
 void MeshFields::writeInstances(const Scene& scene) {
-  std::vector<glm::vec4> t(1 + MESH_RECORD_TEXELS * std::max<size_t>(instances.size(), 1), glm::vec4(0));
+  std::vector<glm::vec4> t(1 + MESH_RECORD_TEXELS * std::max<size_t>(shapeCount + instances.size(), 1), glm::vec4(0));
+  for (size_t k = 0; k < shapeCount; ++k)  // the SDF tree's nodes place them: identity here
+    writeRecord(&t[1 + MESH_RECORD_TEXELS * k], glm::dmat4(1), fields[k], 1.0f);
   glm::dvec3 origin = renderOrigin(scene.camera);
   float maxVoxel = 0;
   for (size_t i = 0; i < instances.size(); ++i) {
@@ -161,20 +178,11 @@ void MeshFields::writeInstances(const Scene& scene) {
     glm::dmat4 world = glm::dmat4(glm::mat4(rotationFromDegrees(mi.rotationDeg)) * glm::scale(glm::mat4(1), glm::vec3(mi.scale))) *
                        glm::dmat4(inst.modelWorld);
     world[3] += glm::dvec4(mi.position - origin, 0.0);
-    glm::dmat4 toLocal = glm::inverse(world);
-    double scale = smallestSingularValue(glm::dmat3(world));
-    glm::vec4* r = &t[1 + MESH_RECORD_TEXELS * i];
-    for (int row = 0; row < 3; ++row)
-      r[row] = glm::vec4(toLocal[0][row], toLocal[1][row], toLocal[2][row], toLocal[3][row]);
-    const BrickVolume& v = f.volume;
-    r[3] = glm::vec4(v.boxMin(), v.voxelSize);
-    r[4] = glm::vec4(glm::vec3(v.cells), float(f.cellBase));
-    r[5] = glm::vec4(glm::vec3(v.cellOrigin), float(scale));
-    r[6] = f.albedoMetallic;
-    r[7] = glm::vec4(f.roughness, v.voxelSize * float(scale), 0, 0);
-    maxVoxel = std::max(maxVoxel, v.voxelSize * float(scale));
+    float scale = float(smallestSingularValue(glm::dmat3(world)));
+    writeRecord(&t[1 + MESH_RECORD_TEXELS * (shapeCount + i)], world, f, scale);
+    maxVoxel = std::max(maxVoxel, f.volume->voxelSize * scale);
   }
-  t[0] = glm::vec4(float(instances.size()), maxVoxel, 0, 0);
+  t[0] = glm::vec4(float(instances.size()), maxVoxel, float(shapeCount), 0);
   std::memcpy(instances_.mapped, t.data(), t.size() * sizeof(glm::vec4));
 }
 

@@ -17,9 +17,11 @@ namespace hybrid {
 
 class MeshFields {
  public:
-  // Bakes (or reads from the cache) the field of every mesh the scene's instances draw.
+  // Bakes (or reads from the cache) the field of every mesh the scene's instances draw (models, as
+  // loaded from files; none when the lighting does not use them), after the SDF tree's mesh shapes'.
   static Expected<std::unique_ptr<MeshFields>> create(Context& ctx, const Scene& scene, const std::vector<Model>& models,
-                                                      const std::vector<std::string>& files);
+                                                      const std::vector<std::string>& files,
+                                                      const std::vector<std::shared_ptr<const BrickVolume>>& shapes);
   ~MeshFields();
   // The instance records for the scene's current transforms.
   void writeInstances(const Scene& scene);
@@ -32,7 +34,7 @@ class MeshFields {
   double bakeMs() const { return bakeMs_; }
 
   struct Field {
-    BrickVolume volume;
+    std::shared_ptr<const BrickVolume> volume;
     int cellBase = 0, brickBase = 0;
     glm::vec4 albedoMetallic{0.8f, 0.8f, 0.8f, 0};  // linear; the mesh's first material, textures averaged
     float roughness = 0.5f;
@@ -42,8 +44,9 @@ class MeshFields {
     int field;
     glm::mat4 modelWorld;  // the node's world matrix in its file
   };
-  std::vector<Field> fields;
+  std::vector<Field> fields;  // the mesh shapes' first (record k: shape k), then the instances'
   std::vector<Instance> instances;
+  size_t shapeCount = 0;
 
  private:
   explicit MeshFields(Context& ctx) : ctx_(ctx) {}

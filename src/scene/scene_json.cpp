@@ -194,9 +194,7 @@ struct Loader {
         n.source = required(j, "glsl", p, string);
         n.b.w = optional(j, "bound_radius", p, 0.0f, nonNegative);  // 0 = unbounded
         break;
-      case NodeKind::mesh:
-        n.file = resolve(required(j, "file", p, string));
-        fail(p, "shape \"mesh\" needs mesh distance fields, which this build does not have yet");
+      case NodeKind::mesh: n.file = resolve(required(j, "file", p, string)); break;
       default: break;
     }
   }

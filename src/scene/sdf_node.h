@@ -1,6 +1,7 @@
 #pragma once
 // The SDF tree: plain data, shared by the JSON loader, the CPU evaluator and the code generator.
 #include <glm/glm.hpp>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,6 +35,8 @@ bool nodeKindFromName(std::string_view name, NodeKind* out);
 //   mirror: a.xyz 1 where mirrored                               elongate: a.xyz h
 //   round: a.x radius             onion: a.x thickness
 // Iteration counts are structural (baked into the generated code), so they live apart.
+struct BrickVolume;  // compile/brick_volume.h
+
 struct SdfNode {
   NodeKind kind = NodeKind::sphere;
   glm::dvec3 position{0.0};     // double: see Camera
@@ -44,6 +47,9 @@ struct SdfNode {
   int iterations = 0;   // fractals
   std::string source;   // custom: GLSL body of `float f(vec3 p)`, p in the node's local space
   std::string file;     // mesh
+  // mesh: the file's baked distance field, filled in by the renderer before it builds the program
+  // (render/mesh_operands.h); not part of the scene file.
+  std::shared_ptr<const BrickVolume> meshField;
   std::string path;     // JSON pointer of the node, for error messages
   std::vector<SdfNode> children;
 };

@@ -183,3 +183,36 @@ TEST_F(RenderTest, MeshFieldGoldens) {
   }
 }
 }  // namespace hybrid::test
+
+namespace hybrid::test {
+// A glTF mesh as a shape of the SDF tree: smooth-unioned with a sphere, and on its own the same
+// surface as the SDF box it is (Box.gltf is the unit cube): hits agree, depths within two voxels.
+TEST_F(RenderTest, MeshShapeBlendsAndMatchesTheShapeItIs) {
+  if (!std::filesystem::exists(kBox)) GTEST_SKIP() << "no assets";
+  const std::string camera = R"({"position": [0.4, 1.6, 3.0], "target": [0, 0.5, 0], "fov_y_deg": 45})";
+  std::string blend = R"({"op": "smooth_union", "radius": 0.25, "position": [0, 0.6, 0], "material": {"color": [0.2, 0.5, 0.9]},
+      "children": [{"shape": "mesh", "file": ")" + kBox + R"("}, {"shape": "sphere", "radius": 0.4, "position": [0.5, 0.35, 0]}]})";
+  FrameOutputs blended = render(parse(fieldScene(kPlane + ", " + blend, "", camera)), 128, 96);
+  expectGolden("mesh_shape_smooth_union", blended.color);
+
+  auto alone = [&](const std::string& shape) {
+    return render(parse(fieldScene(kPlane + R"(, {"position": [0, 0.6, 0], "rotation_deg": [0, 25, 0], )" + shape + "}", "", camera)), 128, 96);
+  };
+  FrameOutputs mesh = alone(R"("shape": "mesh", "file": ")" + kBox + "\"");
+  FrameOutputs box = alone(R"("shape": "box", "half_size": [0.5, 0.5, 0.5])");
+  int both = 0, mismatch = 0, far = 0;
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 128; ++x) {
+      float a = mesh.depth.at(x, y), b = box.depth.at(x, y);
+      bool ha = a < 2.5f, hb = b < 2.5f;  // the box is nearer than the floor behind it
+      if (ha != hb) ++mismatch;
+      if (!(ha && hb)) continue;
+      ++both;
+      if (std::abs(a - b) > 2.0f / 64) ++far;  // two voxels at 64 across the unit cube
+    }
+  EXPECT_GT(both, 800);
+  EXPECT_LT(mismatch, 60) << "only at the silhouette";
+  EXPECT_LT(far, both / 100);
+}
+}  // namespace hybrid::test
+

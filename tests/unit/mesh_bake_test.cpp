@@ -183,3 +183,60 @@ TEST(MeshBake, TheCacheReturnsTheSameFieldAndSurvivesACorruptFile) {
   EXPECT_EQ(again->volume.values, other->volume.values);
   std::filesystem::remove_all(dir);
 }
+
+// A glTF mesh as a shape of the SDF tree (assets/mesh_operands.h): placed by its node, blended
+// like any shape, evaluated on the CPU from its brick field.
+#include "assets/mesh_operands.h"
+#include "compile/sdf_eval.h"
+#include "scene/scene_json.h"
+
+TEST(MeshShape, TheBoxMeshIsTheBoxItBoundsAndBlendsLikeAShape) {
+  std::string box = std::string(HYBRID_SOURCE_DIR) + "/../shared/assets/gltf/khronos-sample-models/Box/glTF-Embedded/Box.gltf";
+  if (!std::filesystem::exists(box)) GTEST_SKIP() << "no assets";
+  auto scene = parseScene(R"({"sdf": [{"shape": "mesh", "file": ")" + box + R"(", "position": [1, 2, 3], "scale": 2},
+      {"op": "smooth_union", "radius": 0.3, "position": [-5, 0, 0], "children": [
+        {"shape": "mesh", "file": ")" + box + R"("}, {"shape": "sphere", "radius": 0.4, "position": [0.6, 0, 0]}]}]})",
+                          "shape.json");
+  ASSERT_TRUE(scene) << scene.error().message();
+  EXPECT_FALSE(buildSdfProgram(*scene)) << "without its field a mesh shape cannot be built";
+  MeshOperandCache cache;
+  auto resolved = cache.resolve(*scene);
+  ASSERT_TRUE(resolved) << resolved.error().message();
+  auto prog = buildSdfProgram(*resolved);
+  ASSERT_TRUE(prog) << prog.error().message();
+  ASSERT_EQ(prog->meshFields.size(), 2u);
+  EXPECT_EQ(prog->meshFields[0], prog->meshFields[1]) << "one bake per file";
+  SdfEvaluator eval(*prog);
+  ASSERT_TRUE(eval.supported());
+  float voxel = prog->meshFields[0]->voxelSize;
+  // Box.gltf is the unit cube: placed at (1, 2, 3) twice its size, it is a box of half size 1 there.
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> near(-1.3, 1.3);
+  for (int i = 0; i < 400; ++i) {
+    glm::dvec3 local(near(rng), near(rng), near(rng));
+    glm::dvec3 q = glm::abs(local) - 1.0;
+    double exact = glm::length(glm::max(q, 0.0)) + std::min(std::max(q.x, std::max(q.y, q.z)), 0.0);
+    double d = eval.distance(glm::dvec3(1, 2, 3) + local), halfVoxel = 2 * 0.5 * voxel;  // (scaled by 2)
+    if (std::abs(exact) < 2 * 2 * voxel) {  // within the narrow band: the distance
+      ASSERT_NEAR(d, exact, halfVoxel + 1e-3) << i;
+    } else {  // beyond: a bound
+      ASSERT_LE(std::abs(d), std::abs(exact) + halfVoxel) << i;
+    }
+  }
+  // The blend: never above either operand, never more than radius / 4 below their minimum.
+  for (int i = 0; i < 200; ++i) {
+    glm::dvec3 p = glm::dvec3(-5, 0, 0) + glm::dvec3(near(rng), near(rng), near(rng));
+    double sphere = glm::length(p - glm::dvec3(-4.4, 0, 0)) - 0.4;
+    double boxD = sampleBrickVolume(*prog->meshFields[0], glm::vec3(p - glm::dvec3(-5, 0, 0)));
+    double d = eval.distance(p);
+    EXPECT_LE(d, std::min(sphere, boxD) + 1e-5);
+    EXPECT_GE(d, std::min(sphere, boxD) - 0.3 / 4 - 1e-5);
+  }
+  // Bad files are the scene's errors, naming the node's file field.
+  auto missing = parseScene(R"({"sdf": [{"op": "union", "children": [{"shape": "sphere", "radius": 1},
+      {"shape": "mesh", "file": "nothing-here.glb"}]}]})", "/tmp/bad.json");
+  ASSERT_TRUE(missing);
+  auto r = cache.resolve(*missing);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message(), "/tmp/bad.json: /sdf/0/children/1/file: /tmp/nothing-here.glb: No such file or directory");
+}
