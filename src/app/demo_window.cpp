@@ -7,12 +7,17 @@
 #include <backends/imgui_impl_vulkan.h>
 #include <imgui.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <future>
+#include <memory>
+#include <optional>
 
 #include "app/app.h"
 #include "app/demo_ui.h"
 #include "app/fly_camera.h"
+#include "assets/mesh_operands.h"
 #include "core/file_io.h"
 #include "gpu/swapchain.h"
 #include "render/frame.h"
@@ -127,7 +132,23 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
   auto frameResult = Frame::create(ctx, scaled(sc.extent, renderScale));
   if (!frameResult) return reportError(frameResult.error(), kExitFailure);
   std::unique_ptr<Frame> frame = std::move(*frameResult);
-  if (Status e = frame->setScene(scene, false)) return reportError(*e);  // live: edits need no new shader
+  // The first frames draw the scene's sky while its mesh distance fields bake on a worker (with a
+  // progress bar); then the scene itself is requested, its fields found in the cache.
+  Scene sky;
+  sky.path = scene.path, sky.camera = scene.camera, sky.sky = scene.sky, sky.settings = scene.settings;
+  if (Status e = frame->setScene(sky, false)) return reportError(*e);  // live: edits need no new shader
+  struct Bake {
+    std::future<Status> done;
+    std::shared_ptr<std::atomic<float>> progress;
+  };
+  std::optional<Bake> bake;
+  auto startBake = [&](const Scene& s) {
+    auto progress = std::make_shared<std::atomic<float>>(0.0f);
+    bake = Bake{std::async(std::launch::async,
+                           [s, progress] { return prebakeMeshFields(s, [progress](float f) { *progress = f; }); }),
+                progress};
+  };
+  startBake(scene);
 
   UiPass ui;
   ui.renderPass = createUiRenderPass(ctx, sc.format);
@@ -204,19 +225,31 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
     ImGuiIO& io = ImGui::GetIO();
     bool moved = camera.update(window, dt, !io.WantCaptureKeyboard, !io.WantCaptureMouse);
     DemoActions act = drawDemoUi(scene, scenePath, stats, error, renderScale);
+    if (bake) {
+      ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+      ImGui::Begin("Baking", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize);
+      ImGui::Text("Baking the meshes' distance fields");
+      ImGui::ProgressBar(bake->progress->load(), ImVec2(320, 0));
+      ImGui::End();
+    }
     ImGui::Render();
     if (moved) scene.camera = camera.camera();
     if (act.reload || (!io.WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_F5))) {
       auto loaded = loadScene(scenePath);
       if (!loaded) error = loaded.error().message();  // the last good scene keeps drawing
-      else scene = *loaded, camera = FlyCamera(scene.camera), act.edited = true;
+      else scene = *loaded, camera = FlyCamera(scene.camera), startBake(scene);
+    }
+    if (bake && bake->done.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+      bake->done.get();  // its errors are the scene's, which requesting it reports
+      bake.reset();
+      act.edited = true;
     }
     if (act.save) {
       std::string text = sceneToJson(scene);
       Status e = writeFileAtomic(scenePath, text.data(), text.size());
       error = e ? e->message() : "";
     }
-    if (act.edited) {
+    if (act.edited && !bake) {  // (edits while a bake runs are requested when it is done)
       bool wasCompiling = frame->compiling();
       if (Status e = frame->requestScene(scene)) error = e->message();
       else error.clear();

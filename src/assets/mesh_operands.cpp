@@ -1,10 +1,32 @@
 #include "assets/mesh_operands.h"
 
+#include <set>
+
 #include "assets/gltf_import.h"
 #include "assets/mesh_bake.h"
 #include "core/log.h"
 
 namespace hybrid {
+namespace {
+
+// A mesh shape's triangles: every instance's solid ones, in the file's space.
+void fileTriangles(const Model& model, std::vector<glm::vec3>& positions, std::vector<uint32_t>& indices) {
+  for (const ModelInstance& inst : model.instances) {
+    std::vector<glm::vec3> p;
+    std::vector<uint32_t> i;
+    solidTriangles(model, inst.mesh, p, i);
+    uint32_t base = uint32_t(positions.size());
+    for (const glm::vec3& v : p) positions.push_back(glm::vec3(inst.world * glm::vec4(v, 1)));
+    for (uint32_t k : i) indices.push_back(base + k);
+  }
+}
+
+void meshShapeFiles(const SdfNode& n, std::set<std::string>& files) {
+  if (n.kind == NodeKind::mesh) files.insert(n.file);
+  for (const SdfNode& c : n.children) meshShapeFiles(c, files);
+}
+
+}  // namespace
 
 Status MeshOperandCache::resolveNode(const Scene& scene, SdfNode& node) {
   for (SdfNode& c : node.children)
@@ -15,17 +37,9 @@ Status MeshOperandCache::resolveNode(const Scene& scene, SdfNode& node) {
   if (found == fields_.end()) {
     auto model = importGltf(node.file);
     if (!model) return Error{scene.path, node.path + "/file", model.error().message()};
-    // Every instance's solid triangles, in the file's space.
     std::vector<glm::vec3> positions;
     std::vector<uint32_t> indices;
-    for (const ModelInstance& inst : model->instances) {
-      std::vector<glm::vec3> p;
-      std::vector<uint32_t> i;
-      solidTriangles(*model, inst.mesh, p, i);
-      uint32_t base = uint32_t(positions.size());
-      for (const glm::vec3& v : p) positions.push_back(glm::vec3(inst.world * glm::vec4(v, 1)));
-      for (uint32_t k : i) indices.push_back(base + k);
-    }
+    fileTriangles(*model, positions, indices);
     if (indices.empty()) return Error{scene.path, node.path + "/file", node.file + ": has no opaque triangles to make a shape of"};
     MeshSdfSettings settings;
     settings.resolution = scene.settings.meshFieldResolution;
@@ -44,6 +58,46 @@ Expected<Scene> MeshOperandCache::resolve(const Scene& scene) {
   for (SdfNode& n : out.sdf)
     if (Status e = resolveNode(out, n)) return *e;
   return out;
+}
+
+Status prebakeMeshFields(const Scene& scene, const std::function<void(float)>& progress) {
+  struct Job {
+    std::vector<glm::vec3> positions;
+    std::vector<uint32_t> indices;
+  };
+  std::vector<Job> jobs;  // the same triangles render/mesh_fields.cpp and resolveNode bake
+  std::set<std::string> drawn, shapes;
+  if (scene.settings.meshFields)
+    for (const MeshInstance& m : scene.meshes) drawn.insert(m.file);
+  for (const SdfNode& n : scene.sdf) meshShapeFiles(n, shapes);
+  for (const std::string& file : drawn) {
+    auto model = importGltf(file);
+    if (!model) return model.error();
+    std::set<int> meshes;
+    for (const ModelInstance& inst : model->instances) meshes.insert(inst.mesh);
+    for (int m : meshes) {
+      Job j;
+      solidTriangles(*model, m, j.positions, j.indices);
+      if (!j.indices.empty()) jobs.push_back(std::move(j));
+    }
+  }
+  for (const std::string& file : shapes) {
+    auto model = importGltf(file);
+    if (!model) return model.error();
+    Job j;
+    fileTriangles(*model, j.positions, j.indices);
+    if (!j.indices.empty()) jobs.push_back(std::move(j));
+  }
+  MeshSdfSettings settings;
+  settings.resolution = scene.settings.meshFieldResolution;
+  std::string cache = defaultCacheDir();
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    auto part = [&](float f) { progress((float(k) + f) / float(jobs.size())); };
+    auto sdf = bakeMeshSdfCached(jobs[k].positions, jobs[k].indices, settings, cache, part);
+    if (!sdf) return sdf.error();
+  }
+  progress(1.0f);
+  return std::nullopt;
 }
 
 }  // namespace hybrid

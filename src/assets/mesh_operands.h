@@ -3,6 +3,7 @@
 // of the default scene, in the file's space) are baked into a distance field that the SDF tree
 // then uses like any shape. Fields are kept in memory by file and resolution, and on disk by the
 // bake's cache.
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -22,5 +23,10 @@ class MeshOperandCache {
   Status resolveNode(const Scene& scene, SdfNode& node);
   std::map<std::pair<std::string, int>, std::shared_ptr<const BrickVolume>> fields_;
 };
+
+// Bakes into the disk cache every distance field the scene will need (its glTF meshes', when
+// mesh.distance_fields is on, and its mesh shapes'), reporting progress over all of them: for a UI
+// that bakes on a worker and stays responsive; the renderer then finds them in the cache.
+Status prebakeMeshFields(const Scene& scene, const std::function<void(float)>& progress);
 
 }  // namespace hybrid
