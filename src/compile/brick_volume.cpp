@@ -110,6 +110,21 @@ float sampleBrickVolume(const BrickVolume& v, glm::vec3 local) {
   return std::sqrt(o2 + std::max(d, 0.0f) * std::max(d, 0.0f));  // outside the box is outside the surface
 }
 
+// Eigenvalues of the symmetric a^T a by the trigonometric method (Smith 1961).
+double smallestSingularValue(const glm::dmat3& a) {
+  glm::dmat3 m = glm::transpose(a) * a;  // symmetric; eigenvalues by the trigonometric method
+  double p1 = m[0][1] * m[0][1] + m[0][2] * m[0][2] + m[1][2] * m[1][2];
+  double q = (m[0][0] + m[1][1] + m[2][2]) / 3;
+  if (p1 < 1e-30 * q * q) return std::sqrt(std::max(0.0, std::min({m[0][0], m[1][1], m[2][2]})));
+  double p2 = (m[0][0] - q) * (m[0][0] - q) + (m[1][1] - q) * (m[1][1] - q) + (m[2][2] - q) * (m[2][2] - q) + 2 * p1;
+  double p = std::sqrt(p2 / 6);
+  glm::dmat3 b = (m - q * glm::dmat3(1)) * (1 / p);
+  double r = glm::clamp(glm::determinant(b) / 2, -1.0, 1.0);
+  double phi = std::acos(r) / 3;
+  double smallest = q + 2 * p * std::cos(phi + 2 * M_PI / 3);
+  return std::sqrt(std::max(0.0, smallest));
+}
+
 std::string serializeBrickVolume(const BrickVolume& v) {
   std::string s(kMagic, sizeof kMagic);
   auto put = [&](const void* p, size_t n) { s.append(static_cast<const char*>(p), n); };

@@ -49,6 +49,10 @@ BrickVolume packBricks(const std::vector<glm::ivec3>& leafOrigins, const VoxelSa
 // there (Pythagoras: the surface is inside).
 float sampleBrickVolume(const BrickVolume& v, glm::vec3 local);
 
+// The smallest singular value of a linear map: a field's local distances times it never exceed
+// the distances after the map (a non-uniform scale's conservative bound).
+double smallestSingularValue(const glm::dmat3& a);
+
 // For the disk cache: a versioned binary form, and its checked reading.
 std::string serializeBrickVolume(const BrickVolume& v);
 Expected<BrickVolume> deserializeBrickVolume(const std::string& bytes, const std::string& name);

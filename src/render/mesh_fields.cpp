@@ -42,21 +42,6 @@ void flatMaterial(const Model& model, const ModelMesh& mesh, MeshFields::Field& 
   }
 }
 
-// The smallest singular value of a: distances in local units times it never exceed world ones.
-double smallestSingularValue(const glm::dmat3& a) {
-  glm::dmat3 m = glm::transpose(a) * a;  // symmetric; eigenvalues by the trigonometric method
-  double p1 = m[0][1] * m[0][1] + m[0][2] * m[0][2] + m[1][2] * m[1][2];
-  double q = (m[0][0] + m[1][1] + m[2][2]) / 3;
-  if (p1 < 1e-30 * q * q) return std::sqrt(std::max(0.0, std::min({m[0][0], m[1][1], m[2][2]})));
-  double p2 = (m[0][0] - q) * (m[0][0] - q) + (m[1][1] - q) * (m[1][1] - q) + (m[2][2] - q) * (m[2][2] - q) + 2 * p1;
-  double p = std::sqrt(p2 / 6);
-  glm::dmat3 b = (m - q * glm::dmat3(1)) * (1 / p);
-  double r = glm::clamp(glm::determinant(b) / 2, -1.0, 1.0);
-  double phi = std::acos(r) / 3;
-  double smallest = q + 2 * p * std::cos(phi + 2 * M_PI / 3);
-  return std::sqrt(std::max(0.0, smallest));
-}
-
 // One line per bake, rewritten in place on a terminal.
 struct BakeProgress {
   std::string what;

@@ -240,3 +240,15 @@ TEST(MeshShape, TheBoxMeshIsTheBoxItBoundsAndBlendsLikeAShape) {
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().message(), "/tmp/bad.json: /sdf/0/children/1/file: /tmp/nothing-here.glb: No such file or directory");
 }
+
+TEST(MeshBake, NonUniformScalesAreBoundedByTheSmallestStretch) {
+  EXPECT_NEAR(smallestSingularValue(glm::dmat3(2.0)), 2.0, 1e-9);
+  glm::dmat3 stretch(1.0);
+  stretch[0][0] = 3, stretch[1][1] = 0.5, stretch[2][2] = 2;
+  glm::dmat3 turn = glm::dmat3(glm::mat3(rotationFromDegrees({30, 70, -20})));
+  EXPECT_NEAR(smallestSingularValue(turn * stretch * glm::transpose(turn)), 0.5, 1e-6);  // (a float rotation)
+  EXPECT_NEAR(smallestSingularValue(turn * stretch), 0.5, 1e-6);
+  glm::dmat3 shear(1.0);
+  shear[1][0] = 1;  // x += y: stretches 1.618 and 0.618
+  EXPECT_NEAR(smallestSingularValue(shear), (std::sqrt(5.0) - 1) / 2, 1e-9);
+}
