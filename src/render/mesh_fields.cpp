@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <glm/gtc/packing.hpp>
@@ -70,7 +69,6 @@ Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Sce
   std::unique_ptr<MeshFields> g(new MeshFields(ctx));
   for (const auto& shape : shapes) g->fields.push_back({shape});
   g->shapeCount = shapes.size();
-  auto start = std::chrono::steady_clock::now();
   std::map<std::pair<size_t, int>, int> fieldOf;  // (model, mesh) -> field
   MeshSdfSettings settings;
   settings.resolution = scene.settings.meshFieldResolution;
@@ -103,7 +101,6 @@ Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Sce
       if (fieldOf[key] >= 0) g->instances.push_back({int(i), fieldOf[key], inst.world});
     }
   }
-  g->bakeMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
   // Cells of every field in one buffer; bricks (kStored^3 values each) in another.
   std::vector<glm::vec2> cells;
@@ -132,7 +129,6 @@ Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Sce
   std::memcpy(g->cells_.mapped, cells.data(), cells.size() * sizeof(glm::vec2));
   g->instances_ = createTexelBuffer(ctx, (1 + MESH_RECORD_TEXELS * std::max<size_t>(g->shapeCount + g->instances.size(), 1)) * 16,
                                     VK_FORMAT_R32G32B32A32_SFLOAT);
-  g->bytes_ = values * 2 + cells.size() * sizeof(glm::vec2);
   g->writeInstances(scene);
   return g;
 }

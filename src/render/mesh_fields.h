@@ -30,8 +30,6 @@ class MeshFields {
   VkBufferView cellsView() const { return cells_.view; }
   VkBufferView bricksView() const { return bricks_.view; }
   size_t instanceCount() const { return instances.size(); }
-  size_t bytes() const { return bytes_; }
-  double bakeMs() const { return bakeMs_; }
 
   struct Field {
     std::shared_ptr<const BrickVolume> volume;
@@ -52,8 +50,6 @@ class MeshFields {
   explicit MeshFields(Context& ctx) : ctx_(ctx) {}
   Context& ctx_;
   Buffer instances_, cells_, bricks_;
-  size_t bytes_ = 0;
-  double bakeMs_ = 0;
 };
 
 // Resources for a scene without mesh fields (no instance, one empty cell, one value), so every
