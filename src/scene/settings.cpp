@@ -51,7 +51,7 @@ const std::vector<Entry>& entries() {
         "bake each glTF mesh's distance field (cached on disk) so that shadow, AO and reflection rays see meshes"},
        &R::meshFields, 0, 1},
       {{"mesh.field_resolution", "int", "distance-field voxels along a mesh's longest side"},
-       &R::meshFieldResolution, 8, 1024},
+       &R::meshFieldResolution, 8, 512},  // (512: about 8 s and 100-200 MiB a mesh; beyond, minutes)
   };
   return table;
 }
