@@ -18,7 +18,7 @@
 namespace hybrid {
 namespace {
 
-constexpr uint64_t kBakeVersion = 2;  // bump when the bake's output changes
+constexpr uint64_t kBakeVersion = 3;  // bump when the bake's output changes
 
 // Reports OpenVDB's progress checks as a fraction (it asks now and then, from its worker threads,
 // with no percentage: the fraction only creeps towards 1).

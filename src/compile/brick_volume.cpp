@@ -10,7 +10,7 @@ namespace {
 
 constexpr int kB = BrickVolume::kBrick, kS = BrickVolume::kStored;
 constexpr int kMaxSearchCells = 16;  // farther empty cells keep this bound (still a lower bound)
-constexpr char kMagic[8] = {'h', 'y', 'b', 'b', 'r', 'k', '0', '1'};
+constexpr char kMagic[8] = {'h', 'y', 'b', 'b', 'r', 'k', '0', '2'};
 
 size_t cellIndex(const BrickVolume& v, glm::ivec3 c) { return (size_t(c.z) * v.cells.y + c.y) * v.cells.x + c.x; }
 
@@ -30,7 +30,6 @@ BrickVolume packBricks(const std::vector<glm::ivec3>& leafOrigins, const VoxelSa
                        float outerBand, float innerBand) {
   BrickVolume v;
   v.voxelSize = voxelSize;
-  v.background = outerBand;
   if (leafOrigins.empty()) return v;
   glm::ivec3 lo(INT32_MAX), hi(INT32_MIN);
   for (glm::ivec3 o : leafOrigins) lo = glm::min(lo, o), hi = glm::max(hi, o);
@@ -129,7 +128,7 @@ std::string serializeBrickVolume(const BrickVolume& v) {
   std::string s(kMagic, sizeof kMagic);
   auto put = [&](const void* p, size_t n) { s.append(static_cast<const char*>(p), n); };
   uint64_t bricks = v.brickCount();
-  put(&v.voxelSize, 4), put(&v.background, 4), put(&v.cellOrigin, 12), put(&v.cells, 12), put(&bricks, 8);
+  put(&v.voxelSize, 4), put(&v.cellOrigin, 12), put(&v.cells, 12), put(&bricks, 8);
   put(v.cellBrick.data(), v.cellBrick.size() * 4);
   put(v.cellDistance.data(), v.cellDistance.size() * 4);
   put(v.values.data(), v.values.size() * 4);
@@ -149,7 +148,7 @@ Expected<BrickVolume> deserializeBrickVolume(const std::string& bytes, const std
   char magic[sizeof kMagic];
   uint64_t bricks = 0;
   if (!get(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof magic) != 0 || !get(&v.voxelSize, 4) ||
-      !get(&v.background, 4) || !get(&v.cellOrigin, 12) || !get(&v.cells, 12) || !get(&bricks, 8))
+      !get(&v.cellOrigin, 12) || !get(&v.cells, 12) || !get(&bricks, 8))
     return Error{name, "", "not a brick volume (or another version)"};
   uint64_t cells = uint64_t(std::max(v.cells.x, 0)) * uint64_t(std::max(v.cells.y, 0)) * uint64_t(std::max(v.cells.z, 0));
   uint64_t need = cells * 8 + bricks * kS * kS * kS * 4;

@@ -23,7 +23,6 @@ struct BrickVolume {
   std::vector<float> cellDistance;  // per cell: empty, a signed lower bound on the distance from any
                                     // of its points to the surface (< 0: inside); with a brick, 0
   std::vector<float> values;        // per brick kStored^3 distances, x fastest, voxel (-1, -1, -1) first
-  float background = 0;             // the field's value beyond the narrow band outside
 
   size_t brickCount() const { return values.size() / (kStored * kStored * kStored); }
   size_t bytes() const { return values.size() * sizeof(float) + cellBrick.size() * 8; }
