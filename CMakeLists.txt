@@ -49,6 +49,8 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/fullscreen.vert.glsl
   shaders/resolve.comp.glsl
   shaders/tonemap.comp.glsl
+  shaders/resolve_sampled.comp.glsl
+  shaders/temporal.comp.glsl
   shaders/mesh_depth.vert.glsl
   shaders/mesh_depth.frag.glsl
   shaders/mesh_gbuffer.vert.glsl
@@ -124,6 +126,7 @@ add_library(hybrid_render STATIC
   src/render/lighting_pass.cpp
   src/render/resolve_pass.cpp
   src/render/tonemap_pass.cpp
+  src/render/temporal_pass.cpp
   src/render/readback.cpp
   src/render/sky_texture.cpp
   src/render/gpu_meshes.cpp

@@ -54,8 +54,8 @@ vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo,
 }
 
 void main() {
-  ivec2 px = ivec2(gl_FragCoord.xy);
-  vec3 ray = pixelRay(vec2(px));
+  ivec2 px = ivec2(gl_FragCoord.xy);  // this pass's pixel; the ray is its output pixel's
+  vec3 ray = pixelRay(vec2(outputPixel(px)));
   vec3 dir = normalize(ray);
   vec4 aux = texelFetch(gAux, px, 0);
   if (aux.x == LAYER_SKY) {

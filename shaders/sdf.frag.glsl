@@ -5,6 +5,14 @@
 #include "lib/march.glsl"
 
 layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
+#ifdef SAMPLED_PIXELS
+// Below render scale 1 this pass writes a grid of its own, one output pixel per block: where the
+// mesh is nearer, the mesh G-buffer's values at that pixel (so the composite is the output's).
+layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D meshAlbedo;
+layout(set = 0, binding = BINDING_GNORMAL) uniform sampler2D meshNormal;
+layout(set = 0, binding = BINDING_GEMISSIVE) uniform sampler2D meshEmissive;
+layout(set = 0, binding = BINDING_GAUX) uniform sampler2D meshAux;
+#endif
 
 layout(location = 0) out vec4 outAlbedo;
 layout(location = 1) out vec4 outNormal;
@@ -12,7 +20,8 @@ layout(location = 2) out vec4 outEmissive;
 layout(location = 3) out vec4 outAux;
 
 void main() {
-  vec2 pixel = floor(gl_FragCoord.xy);
+  ivec2 px = outputPixel(ivec2(gl_FragCoord.xy));
+  vec2 pixel = vec2(px);
   vec3 ray = pixelRay(pixel);
   float rayLength = length(ray);
   vec3 dir = ray / rayLength;
@@ -21,7 +30,7 @@ void main() {
   float tNear = frame.cameraUp.w * rayLength;
   float tFar = frame.march.z * rayLength;
   // The mesh depth bounds the march: nothing behind it can show (and the depth test composites).
-  float raster = texelFetch(rasterDepth, ivec2(pixel), 0).r;
+  float raster = texelFetch(rasterDepth, min(px, ivec2(frame.resolution.xy) - 1), 0).r;
   if (raster > 0.0 && frame.options.x > 0.5) tFar = min(tFar, linearDepth(raster) * rayLength);
   float epsPerMetre = frame.march.y * frame.march.w;  // the pixel footprint's (normals)
   Hit h = march(origin, dir, tNear, tFar, int(frame.march.x), frame.tracer.x, frame.tracer.y, frame.tracer.z);
@@ -29,6 +38,17 @@ void main() {
   // Through the same projection as the meshes (a hit at the far plane rounds to depth 0: a miss).
   vec4 clip = frame.viewProjRel * vec4(dir * h.t, 1.0);
   float depth = clip.z / clip.w;
+#ifdef SAMPLED_PIXELS
+  if (px.x >= int(frame.resolution.x) || px.y >= int(frame.resolution.y)) h.hit = false;
+  if (raster > 0.0 && !(h.hit && depth >= raster)) {  // the depth test's answer: the mesh
+    outAlbedo = texelFetch(meshAlbedo, px, 0);
+    outNormal = texelFetch(meshNormal, px, 0);
+    outEmissive = texelFetch(meshEmissive, px, 0);
+    outAux = texelFetch(meshAux, px, 0);
+    gl_FragDepth = raster;
+    return;
+  }
+#endif
   if (!h.hit || !(depth > 0.0)) {  // depth 0 fails the test where a mesh is: the mesh's G-buffer stays
     outAlbedo = vec4(0.0);
     outNormal = vec4(0.0);

@@ -21,7 +21,8 @@ add_executable(render_tests
   render/depth_contract_test.cpp
   render/soak_test.cpp
   render/hard_cases_test.cpp
-  render/culling_test.cpp)
+  render/culling_test.cpp
+  render/temporal_test.cpp)
 target_link_libraries(render_tests PRIVATE hybrid_render GTest::gtest_main)
 target_compile_definitions(render_tests PRIVATE HYBRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

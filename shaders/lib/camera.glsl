@@ -10,6 +10,10 @@ vec3 pixelRay(vec2 pixel) {
          frame.cameraForward.xyz;
 }
 
+// The output pixel that pass pixel `p` shades: itself at render scale 1, else one of a
+// stride x stride block at this frame's phase.
+ivec2 outputPixel(ivec2 p) { return p * int(frame.sampling.x) + ivec2(frame.sampling.yz); }
+
 // Linear view depth (along -Z) from reversed-Z depth d: nf / (d (f - n) + n).
 float linearDepth(float d) {
   float n = frame.cameraUp.w, f = frame.cameraForward.w;

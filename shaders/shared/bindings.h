@@ -37,6 +37,14 @@ using mat4 = glm::mat4;
 #define BINDING_MESH_INSTANCES 14  // texel buffer: mesh-field header, then a record per instance (render/mesh_fields.h)
 #define BINDING_MESH_CELLS 15      // texel buffer: every mesh field's cells (brick slot, distance)
 #define BINDING_MESH_BRICKS 16     // texel buffer (R16F): every mesh field's bricks, in voxel units
+#define BINDING_SAMPLED_COLOR 17     // temporal pass: the samples, packed (lib/packing.glsl)
+#define BINDING_HISTORY_COLOR 18     // the last frame's colour, before blended meshes (linear filter)
+#define BINDING_HISTORY_GEOMETRY 19  // the last frame's geometry, packed (lib/packing.glsl)
+#define BINDING_GEOMETRY_OUT 20      // this frame's geometry (storage)
+#define HISTORY_NONE 0.0    // sampling.w: nothing to reuse (first frame, new structure, resize)
+#define HISTORY_REPROJECT 1.0  // the camera or the scene moved: reproject, reject, clamp
+#define HISTORY_STILL 2.0   // nothing moved since the last frame: its pixels stand where they were
+#define HISTORY_CONVERGED 3.0  // and every pixel has been shaded since: each is as it was, or its new sample
 #define MESH_RECORD_TEXELS 8       // texels per mesh instance record
 #define MESH_BRICK_STORED 10       // values per axis of a stored brick (8 and its apron)
 
@@ -72,6 +80,11 @@ struct FrameUniforms {
   vec4 skyGround;       // rgb; w: light count
   vec4 options;         // x: 1 when the SDF march stops at the raster depth
   vec4 tracer;          // hit epsilon per metre of distance, minimum epsilon (m), over-relaxation omega
+  // Reduced render scale: the SDF and lighting passes shade output pixel stride * p + phase for
+  // their pixel p (identity at scale 1).
+  vec4 sampling;        // x stride, yz phase, w history (HISTORY_*)
+  vec4 sampledSize;     // the sampled grid's W and H; z the epoch (frames since anything moved share it)
+  mat4 prevViewProjRel; // this frame's camera-relative position -> the last frame's clip space
   GpuLight lights[MAX_LIGHTS];
 };
 
@@ -96,7 +109,7 @@ struct MeshPush {
 static_assert(sizeof(GpuMaterial) == 15 * 16);
 static_assert(sizeof(MeshPush) == 128);
 static_assert(sizeof(GpuLight) == 32);
-static_assert(sizeof(FrameUniforms) == 64 + 13 * 16 + MAX_LIGHTS * 32);
+static_assert(sizeof(FrameUniforms) == 2 * 64 + 15 * 16 + MAX_LIGHTS * 32);
 }  // namespace hybrid::gpu
 #endif
 #endif

@@ -1,5 +1,6 @@
 #pragma once
 // Pieces of `hybrid bench`: timing frames, and the speed-against-error sweep (bench_sweep.cpp).
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -13,9 +14,29 @@ struct FrameTiming {
   std::vector<std::pair<std::string, double>> passes;  // median GPU ms per pass, in frame order
   double totalMs = 0;                                  // median of the per-frame sums
 };
-// One warm-up frame (first-use costs are not the frame's), then the medians of `frames` frames.
-FrameTiming timeFrames(Frame& frame, int frames);
+// Warm-up frames (first-use costs are not the frame's; below render scale 1, one per phase, so the
+// history is full), then the medians of `frames` frames. `before(f)` runs before timed frame f is
+// recorded (a camera path), `after(f)` once it is drawn (its image compared).
+FrameTiming timeFrames(Frame& frame, int frames, const std::function<void(int)>& before = {},
+                       const std::function<void(int)>& after = {});
 double meanOf(const FloatImage& image);
+
+// Display-referred error of an 8-bit image against a reference (RGB): RMSE in [0, 1] units and
+// PSNR in dB (infinite when equal).
+struct DisplayError {
+  double rmse = 0, psnrDb = 0;
+};
+DisplayError displayError(const Rgba8Image& reference, const Rgba8Image& image);
+
+// `--path`: the camera of timed frame f of n, from the scene's camera: orbit:DEGREES (about the
+// target, around the camera's up axis), fly:METRES (towards the target, target moving along).
+struct CameraPath {
+  enum class Kind { still, orbit, fly } kind = Kind::still;
+  double amount = 0;
+  std::string text;
+};
+Expected<CameraPath> parseCameraPath(const std::string& text);
+Camera cameraOnPath(const CameraPath& path, const Camera& start, int frame, int frames);
 
 // Colour RMSE (linear), depth errors and hit mismatch of `out` against `reference`, off the
 // silhouettes of either (the sweep's measures, as JSON).

@@ -3,6 +3,8 @@
 //              median GPU ms per pass.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
 #include <optional>
 #include <cstdio>
 #include <map>
@@ -20,13 +22,17 @@ static double median(std::vector<double> v) {
   return v.empty() ? 0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-FrameTiming timeFrames(Frame& frame, int frames) {
-  frame.renderOnce();  // warm-up: first-use costs are not the frame's
+FrameTiming timeFrames(Frame& frame, int frames, const std::function<void(int)>& before,
+                       const std::function<void(int)>& after) {
+  int stride = frame.sampling().stride;
+  for (int i = 0; i < std::max(1, stride * stride); ++i) frame.renderOnce();  // warm-up
   std::map<std::string, std::vector<double>> passes;
   std::vector<std::string> order;
   std::vector<double> totals;
   for (int f = 0; f < frames; ++f) {
+    if (before) before(f);
     frame.renderOnce();
+    if (after) after(f);
     double total = 0;
     for (auto& [name, ms] : frame.passTimes()) {
       if (!passes.count(name)) order.push_back(name);
@@ -39,6 +45,49 @@ FrameTiming timeFrames(Frame& frame, int frames) {
   for (const std::string& name : order) t.passes.push_back({name, median(passes[name])});
   t.totalMs = median(totals);
   return t;
+}
+
+DisplayError displayError(const Rgba8Image& reference, const Rgba8Image& image) {
+  double sum = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < reference.pixels.size() && i < image.pixels.size(); ++i) {
+    if (i % 4 == 3) continue;
+    double d = (double(image.pixels[i]) - reference.pixels[i]) / 255.0;
+    sum += d * d;
+    ++n;
+  }
+  DisplayError e;
+  e.rmse = n ? std::sqrt(sum / double(n)) : 0;
+  e.psnrDb = e.rmse > 0 ? -20.0 * std::log10(e.rmse) : INFINITY;
+  return e;
+}
+
+Expected<CameraPath> parseCameraPath(const std::string& text) {
+  CameraPath p;
+  p.text = text;
+  size_t colon = text.find(':');
+  std::string kind = text.substr(0, colon);
+  char* end = nullptr;
+  std::string amount = colon == std::string::npos ? "" : text.substr(colon + 1);
+  p.amount = std::strtod(amount.c_str(), &end);
+  if (amount.empty() || *end || !std::isfinite(p.amount) || std::abs(p.amount) > 1e6 || (kind != "orbit" && kind != "fly"))
+    return Error{"", "--path " + text, "expected orbit:DEGREES or fly:METRES"};
+  p.kind = kind == "orbit" ? CameraPath::Kind::orbit : CameraPath::Kind::fly;
+  return p;
+}
+
+Camera cameraOnPath(const CameraPath& path, const Camera& start, int frame, int frames) {
+  double f = double(frame + 1) / double(std::max(1, frames));  // the warm-up frames are at the start
+  Camera c = start;
+  if (path.kind == CameraPath::Kind::orbit) {
+    glm::dmat4 r = glm::rotate(glm::dmat4(1.0), glm::radians(path.amount * f), glm::normalize(glm::dvec3(start.up)));
+    c.position = start.target + glm::dvec3(r * glm::dvec4(start.position - start.target, 0.0));
+  } else if (path.kind == CameraPath::Kind::fly) {
+    glm::dvec3 forward = glm::normalize(start.target - start.position) * (path.amount * f);
+    c.position += forward;
+    c.target += forward;
+  }
+  return c;
 }
 
 double meanOf(const FloatImage& image) {
@@ -91,7 +140,8 @@ static std::optional<nlohmann::ordered_json> measureStructureChange(Frame& frame
 // process; the ratios baseline / this, and this image's errors against the baseline's.
 static Expected<nlohmann::ordered_json> compareWithBaseline(Frame& frame, const Scene& scene,
                                                             const std::vector<std::string>& sets, int frames,
-                                                            const FrameTiming& timing, const FrameOutputs& out) {
+                                                            const CameraPath& path, const FrameTiming& timing,
+                                                            const FrameOutputs& out) {
   Scene baseline = scene;
   for (const std::string& kv : sets) {
     size_t eq = kv.find('=');
@@ -100,7 +150,7 @@ static Expected<nlohmann::ordered_json> compareWithBaseline(Frame& frame, const 
       return Error{"", "--compare " + kv, e->what};
   }
   if (Status e = frame.setScene(baseline)) return *e;
-  FrameTiming t = timeFrames(frame, frames);
+  FrameTiming t = timeFrames(frame, frames, [&](int f) { frame.setCamera(cameraOnPath(path, scene.camera, f, frames)); });
   FrameOutputs base = frame.readback();
   nlohmann::ordered_json j, b;
   j["set"] = sets;
@@ -116,16 +166,17 @@ static Expected<nlohmann::ordered_json> compareWithBaseline(Frame& frame, const 
   r["total_ms"] = ratio(t.totalMs, timing.totalMs);
   for (auto& [name, ms] : t.passes)
     for (auto& [mine, myMs] : timing.passes)
-      if (name == mine && (name == "sdf" || name == "lighting")) r[name + "_ms"] = ratio(ms, myMs);
+      if (name == mine && (name == "sdf" || name == "lighting" || name == "resolve")) r[name + "_ms"] = ratio(ms, myMs);
   r["evals_per_pixel"] = ratio(meanOf(base.evals), meanOf(out.evals));
   j["ratios"] = r;
   j["errors"] = imageErrors(base, out);
+  frame.setCamera(scene.camera);
   if (Status e = frame.setScene(scene)) return *e;  // back to the scene as given
   return j;
 }
 
 int cmdBench(const std::vector<std::string>& args) {
-  std::string scenePath, size = "640x360", sweep, methods;
+  std::string scenePath, size = "640x360", sweep, methods, outPath, pathText;
   std::vector<std::string> sets, baselineSets;
   bool json = false, hitch = false, framesGiven = false, bake = false;
   SweepOptions sweepOptions;
@@ -136,7 +187,7 @@ int cmdBench(const std::vector<std::string>& args) {
     else if (a == "--hitch") hitch = true;
     else if (a == "--bake") bake = true;
     else if (a == "--size" || a == "--frames" || a == "--set" || a == "--sweep" || a == "--csv" || a == "--methods" ||
-               a == "--compare") {
+               a == "--compare" || a == "--out" || a == "--path") {
       if (i + 1 >= args.size()) return usageError(a + " needs a value");
       const std::string& v = args[++i];
       if (a == "--size") size = v;
@@ -145,6 +196,8 @@ int cmdBench(const std::vector<std::string>& args) {
       else if (a == "--csv") sweepOptions.csvPath = v;
       else if (a == "--methods") methods = v;
       else if (a == "--compare") baselineSets.push_back(v);
+      else if (a == "--out") outPath = v;
+      else if (a == "--path") pathText = v;
       else {
         char* end;
         long n = std::strtol(v.c_str(), &end, 10);
@@ -182,19 +235,53 @@ int cmdBench(const std::vector<std::string>& args) {
     if (Status e = setSetting(probe, kv.substr(0, eq), kv.substr(eq + 1)))
       return usageError("--compare " + kv + ": " + e->what);
   }
+  CameraPath path;
+  if (!pathText.empty()) {
+    auto p = parseCameraPath(pathText);
+    if (!p) return usageError(p.error().where + ": " + p.error().what);
+    path = *p;
+  }
   auto wh = parseSize(size);
   if (!wh) return reportError(wh.error());
   auto scene = loadSceneWithOverrides(scenePath, sets);
   if (!scene) return reportError(scene.error());
+  defaultQuality(scene->settings, "interactive");
   auto ctx = createContext();
   if (!ctx) return reportError(ctx.error(), kExitFailure);
   auto frame = Frame::create(**ctx, {uint32_t(wh->first), uint32_t(wh->second)});
   if (!frame) return reportError(frame.error(), kExitFailure);
   if (Status e = (*frame)->setScene(*scene)) return reportError(*e);
 
-  FrameTiming timing = timeFrames(**frame, frames);
+  // Against the reference configuration at every timed frame's camera (when this is not it).
+  Sampling sampling = (*frame)->sampling();
+  std::unique_ptr<Frame> referenceFrame;
+  if (!sampling.reference()) {
+    Scene reference = *scene;
+    reference.settings.quality = "reference";
+    reference.settings.renderScale = 1;
+    auto r = Frame::create(**ctx, {uint32_t(wh->first), uint32_t(wh->second)});
+    if (!r) return reportError(r.error(), kExitFailure);
+    referenceFrame = std::move(*r);
+    if (Status e = referenceFrame->setScene(reference)) return reportError(*e);
+  }
+  std::vector<DisplayError> errors;
+  Rgba8Image referenceImage;
+  auto cameraAt = [&](int f) { return cameraOnPath(path, scene->camera, f, frames); };
+  auto compareFrame = [&](int f) {
+    if (!referenceFrame) return;
+    if (referenceImage.pixels.empty() || path.kind != CameraPath::Kind::still) {
+      referenceFrame->setCamera(cameraAt(f));
+      referenceFrame->renderOnce();
+      referenceImage = referenceFrame->readback().color;
+    }
+    errors.push_back(displayError(referenceImage, (*frame)->readback().color));
+
+  };
+  FrameTiming timing = timeFrames(**frame, frames, [&](int f) { (*frame)->setCamera(cameraAt(f)); }, compareFrame);
   FrameOutputs out = (*frame)->readback();
   double steps = meanOf(out.steps), evals = meanOf(out.evals);
+  if (!outPath.empty())
+    if (Status e = writePng(outPath, out.color)) return reportError(*e, kExitFailure);
 
   nlohmann::ordered_json j;
   j["device"] = (*ctx)->deviceName;
@@ -207,8 +294,22 @@ int cmdBench(const std::vector<std::string>& args) {
   j["steps_per_pixel"] = steps;
   j["evals_per_pixel"] = evals;
   j["pipeline_compile_ms"] = (*frame)->lastCompileMs();
+  j["quality"] = {{"config", scene->settings.quality}, {"render_scale", 1.0 / sampling.stride}, {"temporal", sampling.temporal}};
+  j["path"] = path.kind == CameraPath::Kind::still ? "still" : path.text;
+  if (!errors.empty()) {
+    // Display-referred, against the reference render at each timed frame's camera.
+    double worstPsnr = INFINITY, worstRmse = 0, meanRmse = 0, meanPsnr = 0;
+    for (const DisplayError& e : errors) {
+      worstPsnr = std::min(worstPsnr, e.psnrDb), worstRmse = std::max(worstRmse, e.rmse);
+      meanRmse += e.rmse / double(errors.size());
+      meanPsnr += std::min(e.psnrDb, 99.0) / double(errors.size());
+    }
+    auto finite = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
+    j["psnr_db"] = {{"worst", finite(worstPsnr)}, {"mean", meanPsnr}};
+    j["rmse_srgb"] = {{"worst", worstRmse}, {"mean", meanRmse}};
+  }
   if (!baselineSets.empty()) {
-    auto c = compareWithBaseline(**frame, *scene, baselineSets, frames, timing, out);
+    auto c = compareWithBaseline(**frame, *scene, baselineSets, frames, path, timing, out);
     if (!c) return reportError(c.error());
     j["compare"] = *c;
   }
@@ -235,6 +336,12 @@ int cmdBench(const std::vector<std::string>& args) {
     for (auto& [name, ms] : timing.passes) std::printf("  %-10s %8.2f ms\n", name.c_str(), ms);
     std::printf("  %-10s %8.2f ms\n  steps/pixel %.2f\n  primitive evaluations/pixel %.1f\n", "total",
                 timing.totalMs, steps, evals);
+    std::printf("  configuration %s (render scale %g, temporal %s), camera %s\n", scene->settings.quality.c_str(),
+                1.0 / sampling.stride, sampling.temporal ? "on" : "off", j["path"].get<std::string>().c_str());
+    if (j.contains("psnr_db"))
+      std::printf("  against the reference: PSNR worst %.2f dB, mean %.2f dB; RMSE (sRGB) worst %.4f\n",
+                  j["psnr_db"]["worst"].is_null() ? INFINITY : j["psnr_db"]["worst"].get<double>(),
+                  j["psnr_db"]["mean"].get<double>(), j["rmse_srgb"]["worst"].get<double>());
     if (j.contains("structure_change")) std::printf("  structural change: %s\n", j["structure_change"].dump().c_str());
     if (j.contains("bakes"))
       for (const auto& b : j["bakes"])

@@ -32,6 +32,7 @@ int cmdDemo(const std::vector<std::string>& args) {
   if (scenePath.empty()) scenePath = defaultScenePath();
   auto scene = loadSceneWithOverrides(scenePath, {});
   if (!scene) return reportError(scene.error());
+  defaultQuality(scene->settings, "interactive");
 
   bool display = std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
   if (display && !headless) return runDemoWindow(scenePath, *scene);
@@ -41,7 +42,8 @@ int cmdDemo(const std::vector<std::string>& args) {
   auto frame = Frame::create(**ctx, {1280, 720});
   if (!frame) return reportError(frame.error(), kExitFailure);
   if (Status e = (*frame)->setScene(*scene)) return reportError(*e);
-  (*frame)->renderOnce();
+  int stride = (*frame)->sampling().stride;
+  for (int i = 0; i < stride * stride; ++i) (*frame)->renderOnce();  // (below render scale 1, every phase once)
   if (Status e = writePng(out, (*frame)->readback().color)) return reportError(*e, kExitFailure);
   std::printf("no display: rendered %s headless to %s\n", scenePath.c_str(),
               std::filesystem::absolute(out).lexically_normal().c_str());

@@ -25,17 +25,31 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
                                          VK_SHADER_STAGE_COMPUTE_BIT);
   p.tonemapLayout = createPipelineLayout(ctx, {{BINDING_FRAME, ubo}, {BINDING_HDR, img}, {BINDING_OUTPUT, img}},
                                          VK_SHADER_STAGE_COMPUTE_BIT);
-  StaticSpirv resolve = staticSpirv(StaticShader::resolve_comp), tonemap = staticSpirv(StaticShader::tonemap_comp);
+  p.temporalLayout = createPipelineLayout(
+      ctx,
+      {{BINDING_FRAME, ubo}, {BINDING_SAMPLED_COLOR, img}, {BINDING_RASTER_DEPTH, tex}, {BINDING_HISTORY_COLOR, tex},
+       {BINDING_HISTORY_GEOMETRY, tex}, {BINDING_OUTPUT, img}, {BINDING_GEOMETRY_OUT, img}},
+      VK_SHADER_STAGE_COMPUTE_BIT);
+  StaticSpirv resolve = staticSpirv(StaticShader::resolve_comp), tonemap = staticSpirv(StaticShader::tonemap_comp),
+              temporal = staticSpirv(StaticShader::temporal_comp),
+              resolveSampled = staticSpirv(StaticShader::resolve_sampled_comp);
   p.resolve = createComputePipeline(ctx, p.resolveLayout.layout, resolve.code, resolve.bytes);
+  p.resolveSampled = createComputePipeline(ctx, p.resolveLayout.layout, resolveSampled.code, resolveSampled.bytes);
   p.tonemap = createComputePipeline(ctx, p.tonemapLayout.layout, tonemap.code, tonemap.bytes);
+  p.temporal = createComputePipeline(ctx, p.temporalLayout.layout, temporal.code, temporal.bytes);
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
-  for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout})
+  for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout})
     all.insert(all.end(), l->bindings.begin(), l->bindings.end());
-  p.pool = createDescriptorPool(ctx, all, 4);
+  p.pool = createDescriptorPool(ctx, all, 8);
   p.sdfSet = allocateSet(ctx, p.pool, p.sceneLayouts.sdf.setLayout);
   p.lightingSet = allocateSet(ctx, p.pool, p.sceneLayouts.lighting.setLayout);
   p.resolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
   p.tonemapSet = allocateSet(ctx, p.pool, p.tonemapLayout.setLayout);
+  p.sampledLightingSet = allocateSet(ctx, p.pool, p.sceneLayouts.lighting.setLayout);
+  p.sampledResolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
+  for (VkDescriptorSet& set : p.temporalSets) set = allocateSet(ctx, p.pool, p.temporalLayout.setLayout);
+  f->sampled_ = createTargets(ctx, {1, 1}, true);  // (sized when a scene asks for a render scale below 1)
+  f->history_ = createHistory(ctx, {1, 1});
   f->frameUniforms_ = createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
   f->meshPipelines_ = createMeshPipelines(ctx);
   f->noMeshFields_ = createEmptyMeshFields(ctx);
@@ -60,10 +74,15 @@ Frame::~Frame() {
   vkDestroyDescriptorPool(ctx_.device, passes_.pool, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolve, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.tonemap, nullptr);
+  vkDestroyPipeline(ctx_.device, passes_.temporal, nullptr);
+  vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   destroyPipelineLayout(ctx_, passes_.resolveLayout);
   destroyPipelineLayout(ctx_, passes_.tonemapLayout);
+  destroyPipelineLayout(ctx_, passes_.temporalLayout);
   destroySceneLayouts(ctx_, passes_.sceneLayouts);
   destroyTargets(ctx_, targets_);
+  destroyTargets(ctx_, sampled_);
+  destroyHistory(ctx_, history_);
 }
 
 // Loads the cubemap when the scene names other faces than the loaded ones (I/O errors are the
@@ -147,10 +166,34 @@ Status Frame::uploadValues(const Scene& scene) {
   grown = upload(cullLists_, grid.lists.data(), grid.lists.size() * sizeof(uint32_t), VK_FORMAT_R32_UINT) || grown;
   if (grown) writeDescriptors();
   if (meshes_ && meshes_->fields()) meshes_->fields()->writeInstances(scene);
-  gpu::FrameUniforms u = frameUniforms(scene, targets_.extent);
-  std::memcpy(frameUniforms_.mapped, &u, sizeof u);
   scene_ = scene;
+  prepareSampling();
+  uniforms_ = frameUniforms(scene_, targets_.extent);
+  valuesChanged_ = true;  // what the history holds may have moved
   return std::nullopt;
+}
+
+// The sampled grid's targets and the history follow the render scale and the output size.
+void Frame::prepareSampling() {
+  Sampling sampling = samplingOf(scene_.settings);
+  VkExtent2D e = targets_.extent, grid = {1, 1}, history = {1, 1};
+  if (!sampling.reference()) {
+    uint32_t k = uint32_t(sampling.stride);
+    grid = {(e.width + k - 1) / k, (e.height + k - 1) / k};
+    history = e;
+  }
+  if (sampling.stride != sampling_.stride || sampling.temporal != sampling_.temporal) historyValid_ = false;
+  sampling_ = sampling;
+  if (grid.width == sampled_.extent.width && grid.height == sampled_.extent.height &&
+      history.width == history_.color[0].extent.width && history.height == history_.color[0].extent.height)
+    return;
+  vkDeviceWaitIdle(ctx_.device);
+  destroyTargets(ctx_, sampled_);
+  destroyHistory(ctx_, history_);
+  sampled_ = createTargets(ctx_, grid, true);
+  history_ = createHistory(ctx_, history);
+  historyValid_ = false;
+  if (sceneParams_.buffer) writeDescriptors();
 }
 
 // Copies into a host-visible texel buffer, replacing it when too small; true when replaced (the
@@ -290,37 +333,56 @@ void Frame::writeDescriptors() {
       .texelBuffer(BINDING_CULL_PARAMS, cullParams_.view)
       .texelBuffer(BINDING_CULL_LISTS, cullLists_.view)
       .sampled(BINDING_RASTER_DEPTH, t.rasterDepth.view, t.nearest, ro)
+      .sampled(BINDING_GALBEDO, t.albedo.view, t.nearest, ro)  // the mesh G-buffer, read below render scale 1
+      .sampled(BINDING_GNORMAL, t.normal.view, t.nearest, ro)
+      .sampled(BINDING_GEMISSIVE, t.emissive.view, t.nearest, ro)
+      .sampled(BINDING_GAUX, t.aux.view, t.nearest, ro)
       .texelBuffer(BINDING_MESH_INSTANCES, fields ? fields->instancesView() : noMeshFields_.instances.view)
       .texelBuffer(BINDING_MESH_CELLS, fields ? fields->cellsView() : noMeshFields_.cells.view)
       .texelBuffer(BINDING_MESH_BRICKS, fields ? fields->bricksView() : noMeshFields_.bricks.view)
       .apply(ctx_, passes_.sdfSet);
-  DescriptorWrites()
-      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
-      .buffer(BINDING_SCENE, sceneParams_.buffer, sceneParams_.size)
-      .texelBuffer(BINDING_CULL_PARAMS, cullParams_.view)
-      .texelBuffer(BINDING_CULL_LISTS, cullLists_.view)
-      .sampled(BINDING_DEPTH, t.depth.view, t.nearest, ro)
-      .sampled(BINDING_GALBEDO, t.albedo.view, t.nearest, ro)
-      .sampled(BINDING_GNORMAL, t.normal.view, t.nearest, ro)
-      .sampled(BINDING_GEMISSIVE, t.emissive.view, t.nearest, ro)
-      .sampled(BINDING_GAUX, t.aux.view, t.nearest, ro)
-      .storage(BINDING_HDR, t.hdr.view)
-      .storage(BINDING_REFLECTION, t.reflection.view)
-      .sampled(BINDING_SKY, sky_.image.view, sky_.sampler, ro)
-      .texelBuffer(BINDING_MESH_INSTANCES, fields ? fields->instancesView() : noMeshFields_.instances.view)
-      .texelBuffer(BINDING_MESH_CELLS, fields ? fields->cellsView() : noMeshFields_.cells.view)
-      .texelBuffer(BINDING_MESH_BRICKS, fields ? fields->bricksView() : noMeshFields_.bricks.view)
-      .apply(ctx_, passes_.lightingSet);
-  DescriptorWrites()
-      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
-      .sampled(BINDING_DEPTH, t.depth.view, t.nearest, ro)
-      .sampled(BINDING_GALBEDO, t.albedo.view, t.nearest, ro)
-      .sampled(BINDING_GNORMAL, t.normal.view, t.nearest, ro)
-      .sampled(BINDING_GAUX, t.aux.view, t.nearest, ro)
-      .storage(BINDING_HDR, t.hdr.view)
-      .storage(BINDING_REFLECTION, t.reflection.view)
-      .storage(BINDING_OUTPUT, t.resolved.view)
-      .apply(ctx_, passes_.resolveSet);
+  // The lighting and resolve passes, on the output's targets or the sampled grid's.
+  for (const Targets* g : {&targets_, &sampled_}) {
+    DescriptorWrites()
+        .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+        .buffer(BINDING_SCENE, sceneParams_.buffer, sceneParams_.size)
+        .texelBuffer(BINDING_CULL_PARAMS, cullParams_.view)
+        .texelBuffer(BINDING_CULL_LISTS, cullLists_.view)
+        .sampled(BINDING_DEPTH, g->depth.view, t.nearest, ro)
+        .sampled(BINDING_GALBEDO, g->albedo.view, t.nearest, ro)
+        .sampled(BINDING_GNORMAL, g->normal.view, t.nearest, ro)
+        .sampled(BINDING_GEMISSIVE, g->emissive.view, t.nearest, ro)
+        .sampled(BINDING_GAUX, g->aux.view, t.nearest, ro)
+        .storage(BINDING_HDR, g->hdr.view)
+        .storage(BINDING_REFLECTION, g->reflection.view)
+        .sampled(BINDING_SKY, sky_.image.view, sky_.sampler, ro)
+        .texelBuffer(BINDING_MESH_INSTANCES, fields ? fields->instancesView() : noMeshFields_.instances.view)
+        .texelBuffer(BINDING_MESH_CELLS, fields ? fields->cellsView() : noMeshFields_.cells.view)
+        .texelBuffer(BINDING_MESH_BRICKS, fields ? fields->bricksView() : noMeshFields_.bricks.view)
+        .apply(ctx_, g == &targets_ ? passes_.lightingSet : passes_.sampledLightingSet);
+    DescriptorWrites()
+        .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+        .sampled(BINDING_DEPTH, g->depth.view, t.nearest, ro)
+        .sampled(BINDING_GALBEDO, g->albedo.view, t.nearest, ro)
+        .sampled(BINDING_GNORMAL, g->normal.view, t.nearest, ro)
+        .sampled(BINDING_GAUX, g->aux.view, t.nearest, ro)
+        .storage(BINDING_HDR, g->hdr.view)
+        .storage(BINDING_REFLECTION, g->reflection.view)
+        .storage(BINDING_OUTPUT, g->resolved.view)
+        .apply(ctx_, g == &targets_ ? passes_.resolveSet : passes_.sampledResolveSet);
+  }
+  // Temporal set i writes history i and reads the other.
+  const VkImageLayout general = VK_IMAGE_LAYOUT_GENERAL;
+  for (int i = 0; i < 2; ++i)
+    DescriptorWrites()
+        .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+        .storage(BINDING_SAMPLED_COLOR, sampled_.resolved.view)
+        .sampled(BINDING_RASTER_DEPTH, t.rasterDepth.view, t.nearest, ro)
+        .sampled(BINDING_HISTORY_COLOR, history_.color[1 - i].view, history_.linear, general)
+        .sampled(BINDING_HISTORY_GEOMETRY, history_.geometry[1 - i].view, t.nearest, general)
+        .storage(BINDING_OUTPUT, history_.color[i].view)
+        .storage(BINDING_GEOMETRY_OUT, history_.geometry[i].view)
+        .apply(ctx_, passes_.temporalSets[i]);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
       .storage(BINDING_HDR, t.resolved.view)
@@ -332,6 +394,8 @@ void Frame::resize(VkExtent2D extent) {
   vkDeviceWaitIdle(ctx_.device);
   destroyTargets(ctx_, targets_);
   targets_ = createTargets(ctx_, extent);
+  historyValid_ = false;
+  prepareSampling();
   if (sceneParams_.buffer) writeDescriptors();
   setCamera(scene_.camera);
 }
@@ -344,13 +408,36 @@ void Frame::setCamera(const Camera& camera) {
     if (Status e = requestScene(moved)) HYBRID_WARN("%s", e->message().c_str());
   }
   scene_.camera = camera;
-  gpu::FrameUniforms u = frameUniforms(scene_, targets_.extent);
+  uniforms_ = frameUniforms(scene_, targets_.extent);
+}
+
+// The per-frame part of the uniforms: this frame's phase of the sampled grid, the last frame's
+// camera, and what the history may be used for.
+void Frame::updateSampling() {
+  int k = sampling_.stride;
+  gpu::FrameUniforms& u = uniforms_;
+  glm::ivec2 phase = sampling_.temporal ? samplePhase(int(frameIndex_ % uint64_t(k * k)), k) : glm::ivec2(0);
+  phase_ = phase;
+  VkExtent2D grid = sampled_.extent;
+  if (sampling_.reference()) grid = targets_.extent;
+  bool still = historyValid_ && sameCamera(prevCamera_, scene_.camera) && !valuesChanged_;
+  if (!still) epoch_ = epoch_ % (1u << 20) + 1, framesInEpoch_ = 0;  // (exact in a float; never 0, the reconstructed pixels' mark)
+  u.sampledSize = glm::vec4(float(grid.width), float(grid.height), float(epoch_), 0.0f);
+  float history = HISTORY_NONE;
+  if (sampling_.temporal && historyValid_)
+    history = !still ? HISTORY_REPROJECT : framesInEpoch_ >= k * k ? HISTORY_CONVERGED : HISTORY_STILL;
+  ++framesInEpoch_;
+  u.sampling = glm::vec4(float(k), float(phase.x), float(phase.y), history);
+  u.prevViewProjRel = historyValid_ ? glm::mat4(previousViewProjection(prevCamera_, scene_.camera, int(targets_.extent.width), int(targets_.extent.height)))
+                                    : glm::mat4(1.0f);
   std::memcpy(frameUniforms_.mapped, &u, sizeof u);
+  valuesChanged_ = false;
 }
 
 void Frame::record(VkCommandBuffer cmd) {
   const ScenePipelines* scene = active();
   HYBRID_CHECK(scene != nullptr, "Frame::record before a scene was set");
+  updateSampling();
   timestamps_.reset(cmd);
   // 1. Depth prepass: meshes into reversed-Z depth (clears it either way).
   timestamps_.begin(cmd, "prepass");
@@ -360,18 +447,29 @@ void Frame::record(VkCommandBuffer cmd) {
   timestamps_.begin(cmd, "gbuffer");
   recordMeshGBufferPass(cmd, targets_, meshPipelines_, meshes_.get(), scene_);
   timestamps_.end(cmd);
-  // 3. SDF pass: sphere-trace every pixel up to the raster depth, write G-buffer and depth.
+  bool sampled = !sampling_.reference();
+  const Targets& shaded = sampled ? sampled_ : targets_;  // where the SDF, lighting and resolve passes draw
+  // 3. SDF pass: sphere-trace every pixel (below render scale 1, one pixel per block) up to the
+  //    raster depth, write G-buffer and depth.
   timestamps_.begin(cmd, "sdf");
-  recordSdfPass(cmd, targets_, *scene, passes_);
+  if (sampled) recordSampledSdfPass(cmd, targets_, sampled_, *scene, passes_);
+  else recordSdfPass(cmd, targets_, *scene, passes_);
   timestamps_.end(cmd);
   // 4. Lighting: direct light, soft shadows, AO and reflection rays against the scene.
   timestamps_.begin(cmd, "lighting");
-  recordLightingPass(cmd, targets_, *scene, passes_);
+  recordLightingPass(cmd, shaded, *scene, passes_, sampled ? passes_.sampledLightingSet : passes_.lightingSet);
   timestamps_.end(cmd);
   // 5. Reflection resolve: blur by roughness, weight by the environment BRDF.
   timestamps_.begin(cmd, "resolve");
-  recordResolvePass(cmd, targets_, passes_);
+  if (sampled) recordResolvePass(cmd, shaded, passes_.resolveSampled, passes_, passes_.sampledResolveSet);
+  else recordResolvePass(cmd, shaded, passes_.resolve, passes_, passes_.resolveSet);
   timestamps_.end(cmd);
+  // 5a. Below render scale 1: every output pixel from this frame's samples and the history.
+  if (sampled) {
+    timestamps_.begin(cmd, "temporal");
+    recordTemporalPass(cmd, targets_, history_, historyIndex_, passes_);
+    timestamps_.end(cmd);
+  }
   // 5b. Alpha-blended mesh surfaces, lit forward, back to front.
   timestamps_.begin(cmd, "blend");
   recordForwardBlendPass(cmd, targets_, meshPipelines_, meshes_.get(), scene_);
@@ -380,10 +478,21 @@ void Frame::record(VkCommandBuffer cmd) {
   timestamps_.begin(cmd, "tonemap");
   recordTonemapPass(cmd, targets_, passes_);
   timestamps_.end(cmd);
+  finishFrame();
 }
 
 void Frame::renderOnce() {
   ctx_.submitNow([&](VkCommandBuffer cmd) { record(cmd); });
+}
+
+void Frame::finishFrame() {
+  lastWritten_ = historyIndex_;
+  lastPhase_ = phase_;
+  if (sampling_.reference()) return;
+  historyIndex_ = 1 - historyIndex_;
+  prevCamera_ = scene_.camera;
+  historyValid_ = true;
+  ++frameIndex_;
 }
 
 }  // namespace hybrid

@@ -57,6 +57,7 @@ class Frame {
   std::vector<std::pair<std::string, double>> passTimes() { return timestamps_.read(ctx_); }
   FrameOutputs readback();
   const Targets& targets() const { return targets_; }
+  const Sampling& sampling() const { return sampling_; }
   const Scene& scene() const { return scene_; }
   const GpuMeshes* meshes() const { return meshes_.get(); }
 
@@ -70,6 +71,10 @@ class Frame {
     std::string key;
   };
   Status uploadValues(const Scene& scene);
+  void prepareSampling();
+  void updateSampling();
+  void finishFrame();
+  void sampledOutputs(FrameOutputs& out);
   Status prepareSky(const Scene& scene);
   Status prepareMeshes(const Scene& scene, const SdfProgram& program);
   Status prepareVolumes(const Scene& scene);
@@ -82,6 +87,18 @@ class Frame {
 
   Context& ctx_;
   Targets targets_;
+  Targets sampled_;   // the sampled grid's, below render scale 1 (else 1x1, unused)
+  History history_;   // below render scale 1: the output's last frames (else 1x1, unused)
+  Sampling sampling_;
+  gpu::FrameUniforms uniforms_{};  // written to frameUniforms_ when a frame is recorded
+  Camera prevCamera_;              // the last recorded frame's
+  bool historyValid_ = false;      // the history holds the last frame of this scene's structure
+  bool valuesChanged_ = false;     // scene values changed since the last frame
+  uint32_t epoch_ = 0;             // frames since the camera or a value last changed share it
+  int framesInEpoch_ = 0;          // frames recorded in it: from stride^2 on, every pixel was shaded in it
+  uint64_t frameIndex_ = 0;        // sampled frames recorded: the phase
+  int historyIndex_ = 0, lastWritten_ = 0;  // the history image this frame writes, and the last written
+  glm::ivec2 phase_{0}, lastPhase_{0};     // this frame's phase of the sampled grid, and the last frame's  // the history image this frame writes, and the last written
   PassResources passes_;
   Buffer frameUniforms_, sceneParams_;
   Buffer cullParams_, cullLists_;  // texel buffers: grid header + the parameters, and the grid's lists

@@ -29,6 +29,7 @@ std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgr
   std::ostringstream out;
   out << "#version 460\n" << pass;
   if (s.sdfMethod == "plain") out << "#define MARCH_PLAIN\n";
+  if (!samplingOf(s).reference()) out << "#define SAMPLED_PIXELS\n";
   if (s.lighting == "phong") out << "#define LIGHTING_PHONG\n";
   if (s.shadows) out << "#define SHADOWS\n";
   if (s.reflections) out << "#define REFLECTIONS\n";
@@ -111,6 +112,7 @@ SceneLayouts createSceneLayouts(Context& ctx) {
   SceneLayouts l;
   l.sdf = createPipelineLayout(ctx,
                                {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_RASTER_DEPTH, tex},
+                                {BINDING_GALBEDO, tex}, {BINDING_GNORMAL, tex}, {BINDING_GEMISSIVE, tex}, {BINDING_GAUX, tex},
                                 {BINDING_CULL_PARAMS, texel}, {BINDING_CULL_LISTS, texel},
                                 {BINDING_MESH_INSTANCES, texel}, {BINDING_MESH_CELLS, texel}, {BINDING_MESH_BRICKS, texel}},
                                VK_SHADER_STAGE_FRAGMENT_BIT);

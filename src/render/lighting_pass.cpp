@@ -15,7 +15,8 @@ void storageWriteBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 writer) {
 }
 
 // A fullscreen triangle with no attachments: every pixel's fragment stores its light to the images.
-void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r) {
+void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r,
+                        VkDescriptorSet set) {
   for (const Image* i : {&t.hdr, &t.reflection, &t.resolved, &t.ldr})
     imageBarrier(cmd, *i, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -26,7 +27,7 @@ void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipeli
   vkCmdBeginRendering(cmd, &ri);
   setViewport(cmd, t.extent);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, scene.lighting);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.sceneLayouts.lighting.layout, 0, 1, &r.lightingSet,
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.sceneLayouts.lighting.layout, 0, 1, &set,
                           0, nullptr);
   vkCmdDraw(cmd, 3, 1, 0, 0);
   vkCmdEndRendering(cmd);

@@ -11,16 +11,32 @@ namespace hybrid {
 // Static pipelines (resolve, tonemap) with their descriptor sets; scene pipelines' sets beside them.
 struct PassResources {
   SceneLayouts sceneLayouts;
-  PipelineLayout resolveLayout, tonemapLayout;
-  VkPipeline resolve = VK_NULL_HANDLE, tonemap = VK_NULL_HANDLE;
+  PipelineLayout resolveLayout, tonemapLayout, temporalLayout;
+  VkPipeline resolve = VK_NULL_HANDLE, tonemap = VK_NULL_HANDLE, temporal = VK_NULL_HANDLE;
+  VkPipeline resolveSampled = VK_NULL_HANDLE;  // the resolve on the sampled grid, packing for the temporal pass
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDescriptorSet sdfSet = VK_NULL_HANDLE, lightingSet = VK_NULL_HANDLE, resolveSet = VK_NULL_HANDLE,
                   tonemapSet = VK_NULL_HANDLE;
+  // Below render scale 1: lighting and resolve on the sampled grid's targets, and the temporal
+  // pass, one set for each history image it writes.
+  VkDescriptorSet sampledLightingSet = VK_NULL_HANDLE, sampledResolveSet = VK_NULL_HANDLE,
+                  temporalSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
 };
 
+// Reference: the SDF layer over the mesh G-buffer, by the depth test. Sampled (render scale below
+// 1): one output pixel per block into the sampled grid's targets, the mesh's values where it wins.
 void recordSdfPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r);
-void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r);
-void recordResolvePass(VkCommandBuffer cmd, const Targets& t, const PassResources& r);
+void recordSampledSdfPass(VkCommandBuffer cmd, const Targets& output, const Targets& sampled,
+                          const ScenePipelines& scene, const PassResources& r);
+void gbufferToSampled(VkCommandBuffer cmd, const Targets& t);  // G-buffer and depth, from attachments to sampled
+void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r,
+                        VkDescriptorSet set);
+void recordResolvePass(VkCommandBuffer cmd, const Targets& t, VkPipeline pipeline, const PassResources& r,
+                       VkDescriptorSet set);
+// Every output pixel from this frame's samples and the history (writes history `write`, then
+// copies its colour to the output's resolved image for the blended meshes and the tonemap).
+void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const History& history, int write,
+                        const PassResources& r);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r);
 
 // Storage-image writes by `writer` made visible to the compute and transfer work after them.

@@ -1,4 +1,6 @@
 #include <glm/gtc/packing.hpp>
+#include <algorithm>
+#include <cstring>
 #include <limits>
 
 #include "render/frame.h"
@@ -54,6 +56,10 @@ FrameOutputs Frame::readback() {
   const float* aux = reinterpret_cast<const float*>(auxBytes.data());
   const uint16_t* normal = reinterpret_cast<const uint16_t*>(normalBytes.data());
 
+  if (!sampling_.reference()) {
+    sampledOutputs(out);
+    return out;
+  }
   out.depth = floatImage(e, 1);
   out.layer = floatImage(e, 1);
   out.steps = floatImage(e, 1);
@@ -75,6 +81,52 @@ FrameOutputs Frame::readback() {
     }
   }
   return out;
+}
+
+// Below render scale 1: the geometry the temporal pass wrote for every output pixel, and the
+// steps and evaluations of the sample of each pixel's block.
+void Frame::sampledOutputs(FrameOutputs& out) {
+  Context& ctx = ctx_;
+  VkExtent2D e = targets_.extent, g = sampled_.extent;
+  size_t n = size_t(e.width) * e.height;
+  std::vector<uint8_t> geometryBytes = download(ctx, history_.geometry[lastWritten_], VK_IMAGE_LAYOUT_GENERAL, 16);
+  std::vector<uint8_t> auxBytes = download(ctx, sampled_.aux, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, 16);
+  std::vector<uint8_t> linearBytes = download(ctx, targets_.resolved, VK_IMAGE_LAYOUT_GENERAL, 8);
+  const uint32_t* geometry = reinterpret_cast<const uint32_t*>(geometryBytes.data());
+  const float* aux = reinterpret_cast<const float*>(auxBytes.data());
+  const uint16_t* linear = reinterpret_cast<const uint16_t*>(linearBytes.data());
+  out.depth = floatImage(e, 1);
+  out.layer = floatImage(e, 1);
+  out.steps = floatImage(e, 1);
+  out.evals = floatImage(e, 1);
+  out.normal = floatImage(e, 3);
+  out.linear = floatImage(e, 3);
+  int k = sampling_.stride;
+  for (size_t i = 0; i < n; ++i) {
+    const uint32_t* t = &geometry[4 * i];
+    float depth;
+    std::memcpy(&depth, &t[0], 4);
+    out.depth.pixels[i] = depth;
+    out.layer.pixels[i] = float(t[1]);
+    glm::vec3 normal(0.0f);
+    if (t[1] != 0) {  // octahedral (shaders/lib/packing.glsl)
+      glm::vec2 oct = glm::unpackHalf2x16(t[2]);
+      normal = glm::vec3(oct, 1.0f - std::abs(oct.x) - std::abs(oct.y));
+      if (normal.z < 0)
+        normal = glm::vec3((1.0f - std::abs(oct.y)) * (oct.x >= 0 ? 1.0f : -1.0f),
+                           (1.0f - std::abs(oct.x)) * (oct.y >= 0 ? 1.0f : -1.0f), normal.z);
+      normal = glm::normalize(normal);
+    }
+    int x = int(i % e.width), y = int(i / e.width);
+    int sx = std::clamp((x - lastPhase_.x) / k, 0, int(g.width) - 1), sy = std::clamp((y - lastPhase_.y) / k, 0, int(g.height) - 1);
+    size_t s = size_t(sy) * g.width + sx;
+    out.steps.pixels[i] = aux[4 * s + 1];
+    out.evals.pixels[i] = aux[4 * s + 2];
+    for (int c = 0; c < 3; ++c) {
+      out.normal.pixels[3 * i + c] = normal[c];
+      out.linear.pixels[3 * i + c] = glm::unpackHalf1x16(linear[4 * i + c]);
+    }
+  }
 }
 
 }  // namespace hybrid

@@ -2,7 +2,7 @@
 
 namespace hybrid {
 
-Targets createTargets(Context& ctx, VkExtent2D e) {
+Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
   Targets t;
   t.extent = e;
   const VkImageUsageFlags gbuffer = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
@@ -17,7 +17,9 @@ Targets createTargets(Context& ctx, VkExtent2D e) {
   t.rasterDepth = createImage(ctx, e, kRasterDepthFormat, gbuffer);
   t.hdr = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage);
   t.reflection = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage);
-  t.resolved = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT);
+  t.resolved = packedResolved ? createImage(ctx, e, VK_FORMAT_R32G32B32A32_UINT, storage)
+                              : createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                            storage | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
   t.ldr = createImage(ctx, e, VK_FORMAT_R8G8B8A8_UNORM, storage);
   VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   si.magFilter = si.minFilter = VK_FILTER_NEAREST;
@@ -31,6 +33,33 @@ void destroyTargets(Context& ctx, Targets& t) {
     destroyImage(ctx, *i);
   if (t.nearest) vkDestroySampler(ctx.device, t.nearest, nullptr);
   t = {};
+}
+
+History createHistory(Context& ctx, VkExtent2D e) {
+  History h;
+  const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  for (int i = 0; i < 2; ++i) {
+    h.color[i] = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, usage);
+    h.geometry[i] = createImage(ctx, e, VK_FORMAT_R32G32B32A32_UINT, usage);
+  }
+  // Always GENERAL: written as storage, read as sampled, never in between.
+  ctx.submitNow([&](VkCommandBuffer cmd) {
+    for (Image* i : {&h.color[0], &h.color[1], &h.geometry[0], &h.geometry[1]})
+      imageBarrier(cmd, *i, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE, 0,
+                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                   VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+  });
+  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  si.magFilter = si.minFilter = VK_FILTER_LINEAR;
+  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &h.linear));
+  return h;
+}
+
+void destroyHistory(Context& ctx, History& h) {
+  for (Image* i : {&h.color[0], &h.color[1], &h.geometry[0], &h.geometry[1]}) destroyImage(ctx, *i);
+  if (h.linear) vkDestroySampler(ctx.device, h.linear, nullptr);
+  h = {};
 }
 
 }  // namespace hybrid

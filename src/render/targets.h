@@ -14,16 +14,27 @@ struct Targets {
   Image rasterDepth; // R32F: the mesh depth, written by the G-buffer pass, sampled by the SDF pass
   Image hdr;         // RGBA16F: lit colour
   Image reflection;  // RGBA16F: reflected radiance
-  Image resolved;    // RGBA16F: lit colour + resolved reflection
+  Image resolved;    // RGBA16F: lit colour + resolved reflection (the sampled grid's: RGBA32UI, packed)
   Image ldr;         // RGBA8: tonemapped, sRGB-encoded
   VkSampler nearest = VK_NULL_HANDLE;
 };
+
+// What the temporal pass keeps across frames, at the output size: colour before blended meshes
+// (RGBA16F) and geometry (RGBA32UI, shaders/lib/packing.glsl), twice: one is read
+// while the other is written.
+struct History {
+  Image color[2], geometry[2];
+  VkSampler linear = VK_NULL_HANDLE;  // reprojected colour is filtered
+};
+History createHistory(Context& ctx, VkExtent2D extent);
+void destroyHistory(Context& ctx, History& h);
 
 constexpr VkFormat kRasterDepthFormat = VK_FORMAT_R32_SFLOAT;
 constexpr VkFormat kGBufferFormats[] = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
                                         VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT};
 
-Targets createTargets(Context& ctx, VkExtent2D extent);
+// `packedResolved`: the sampled grid's, whose resolved pixels go packed to the temporal pass.
+Targets createTargets(Context& ctx, VkExtent2D extent, bool packedResolved = false);
 void destroyTargets(Context& ctx, Targets& t);
 
 }  // namespace hybrid

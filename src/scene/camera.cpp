@@ -53,4 +53,34 @@ double depthOfViewDistance(const CameraBasis& b, double z) {
   return (b.near * b.far / (b.far - b.near) - b.near / (b.far - b.near) * z) / z;
 }
 
+glm::dmat4 previousViewProjection(const Camera& previous, const Camera& current, int width, int height) {
+  CameraBasis b = cameraBasis(previous, width, height);
+  glm::dmat4 move(1.0);
+  move[3] = glm::dvec4(current.position - previous.position, 1.0);
+  return projectionReversedZ(b) * viewRotation(b) * move;
+}
+
+bool sameCamera(const Camera& a, const Camera& b) {
+  return a.position == b.position && a.target == b.target && a.up == b.up && a.fovYDeg == b.fovYDeg &&
+         a.near == b.near && a.far == b.far;
+}
+
+glm::ivec2 samplePhase(int i, int k) {
+  // The Bayer matrix's value at (x, y): M(2n) = [4M(n) 4M(n)+2; 4M(n)+3 4M(n)+1], so the
+  // outermost 2x2 block is the fastest-changing digit.
+  auto bayer = [](int x, int y, int k) {
+    int v = 0, digit = 1;
+    for (int size = k; size > 1; size /= 2, digit *= 4) {
+      int h = size / 2, bx = x / h % 2, by = y / h % 2;
+      v += digit * (bx == by ? (bx ? 1 : 0) : (bx ? 2 : 3));
+      x %= h, y %= h;
+    }
+    return v;
+  };
+  for (int y = 0; y < k; ++y)
+    for (int x = 0; x < k; ++x)
+      if (bayer(x, y, k) == i) return {x, y};
+  return {0, 0};
+}
+
 }  // namespace hybrid

@@ -26,4 +26,12 @@ glm::dmat4 viewRotation(const CameraBasis& basis);
 // Reversed-Z depth of a point at view depth z (> 0 in front of the camera).
 double depthOfViewDistance(const CameraBasis& basis, double z);
 
+// The last frame's camera seen from this frame's: positions relative to `current`'s camera go to
+// `previous`'s clip space (the reprojection of temporal reuse), composed in double precision.
+glm::dmat4 previousViewProjection(const Camera& previous, const Camera& current, int width, int height);
+bool sameCamera(const Camera& a, const Camera& b);
+// Phase `i` (0 <= i < k*k) of a k x k block, k a power of two: the ordered-dither (Bayer) order,
+// so that each frame's samples are spread as evenly as the frames before allow.
+glm::ivec2 samplePhase(int i, int k);
+
 }  // namespace hybrid

@@ -1,6 +1,8 @@
 #include "scene/settings.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <variant>
@@ -15,11 +17,23 @@ struct Entry {
   SettingInfo info;
   Member member;
   double min, max;  // numeric range
+  std::vector<double> only = {};  // when not empty: the values allowed
 };
 
 const std::vector<Entry>& entries() {
   using R = RenderSettings;
   static const std::vector<Entry> table = {
+      {{"quality", "reference|interactive",
+        "reference: every ray for every pixel at full resolution, nothing reused; interactive: render.scale 0.5 "
+        "with temporal reuse (unset: render uses reference, demo and bench interactive)"},
+       &R::quality, 0, 0},
+      {{"render.scale", "float",
+        "scale of the SDF march and lighting rays per axis: 1, 0.5 or 0.25 of the output's pixels each frame, "
+        "upsampled depth- and normal-aware (0 = the quality's: 1 reference, 0.5 interactive)"},
+       &R::renderScale, 0, 1, {0, 0.25, 0.5, 1}},
+      {{"temporal.reuse", "auto|on|off",
+        "below render scale 1: cycle the sampled pixel and reproject the last frames' (auto = on in interactive)"},
+       &R::temporal, 0, 0},
       // (splat joins the choices with the splat pass)
       {{"mode", "march", "primary visibility: sphere tracing"}, &R::mode, 0, 0},
       {{"sdf.max_steps", "int", "primary-ray step cap"}, &R::sdfMaxSteps, 1, 4096},
@@ -69,6 +83,15 @@ bool choiceAllowed(const char* choices, const std::string& value) {
 
 }  // namespace
 
+Sampling samplingOf(const RenderSettings& s) {
+  bool interactive = s.quality == "interactive";
+  float scale = s.renderScale > 0 ? s.renderScale : interactive ? 0.5f : 1.0f;
+  Sampling out;
+  out.stride = int(std::lround(1.0 / scale));
+  out.temporal = out.stride > 1 && (s.temporal == "on" || (s.temporal == "auto" && interactive));
+  return out;
+}
+
 const std::vector<SettingInfo>& settingsTable() {
   static const std::vector<SettingInfo> infos = [] {
     std::vector<SettingInfo> v;
@@ -81,7 +104,12 @@ const std::vector<SettingInfo>& settingsTable() {
 Status setSetting(RenderSettings& s, const std::string& key, const std::string& value) {
   const Entry* e = find(key);
   if (!e) return Error{"", key, "unknown setting"};
-  auto range = [&] { return " in [" + std::to_string(e->min) + ", " + std::to_string(e->max) + "]"; };
+  auto number = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return std::string(buf);
+  };
+  auto range = [&] { return " in [" + number(e->min) + ", " + number(e->max) + "]"; };
   if (auto m = std::get_if<std::string RenderSettings::*>(&e->member)) {
     if (!choiceAllowed(e->info.kind, value)) return Error{"", key, std::string("must be one of ") + e->info.kind};
     s.*(*m) = value;
@@ -96,6 +124,11 @@ Status setSetting(RenderSettings& s, const std::string& key, const std::string& 
     if (value.empty() || *end != '\0' || !std::isfinite(v) || (isInt && v != std::floor(v)))
       return Error{"", key, std::string("must be ") + (isInt ? "an integer" : "a finite number")};
     if (v < e->min || v > e->max) return Error{"", key, "must be" + range()};
+    if (!e->only.empty() && std::find(e->only.begin(), e->only.end(), v) == e->only.end()) {
+      std::string list;
+      for (double o : e->only) list += (list.empty() ? "" : ", ") + number(o);
+      return Error{"", key, "must be one of " + list};
+    }
     if (isInt) s.*std::get<int RenderSettings::*>(e->member) = int(v);
     else s.*std::get<float RenderSettings::*>(e->member) = float(v);
   }

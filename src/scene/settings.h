@@ -9,6 +9,12 @@
 namespace hybrid {
 
 struct RenderSettings {
+  // quality: reference (every ray for every pixel at full resolution, nothing reused across frames)
+  // | interactive (reduced render scale with temporal reuse). Empty: the command's default
+  // (render: reference; demo and bench: interactive). Its parts are settings of their own.
+  std::string quality;
+  float renderScale = 0;          // render.scale: the SDF march and lighting rays' scale (0 = the quality's)
+  std::string temporal = "auto";  // temporal.reuse: auto (on in interactive) | on | off
   std::string mode = "march";     // march (splat comes with the splat pass)
   int sdfMaxSteps = 128;          // sdf.max_steps: primary-ray step cap
   std::string sdfMethod = "enhanced";  // sdf.method: enhanced (Keinert 2014) | plain (Hart 1996, the baseline)
@@ -32,6 +38,19 @@ struct RenderSettings {
   bool meshFields = true;         // mesh.distance_fields: shadow, AO and reflection rays see the meshes
   int meshFieldResolution = 64;   // mesh.field_resolution: voxels along a mesh's longest side
 };
+
+// What the parts of the configuration come to: the march and lighting run on one output pixel in
+// stride x stride per frame, at a phase that cycles when temporal reuse is on.
+struct Sampling {
+  int stride = 1;
+  bool temporal = false;
+  bool reference() const { return stride == 1; }
+};
+Sampling samplingOf(const RenderSettings& settings);
+// The command's default configuration, unless the scene or --set chose one.
+inline void defaultQuality(RenderSettings& s, const char* quality) {
+  if (s.quality.empty()) s.quality = quality;
+}
 
 struct SettingInfo {
   const char* key;

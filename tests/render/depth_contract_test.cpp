@@ -62,7 +62,11 @@ std::string boxFile() {
 
 }  // namespace
 
-class DepthContract : public RenderTest, public ::testing::WithParamInterface<int> {};
+// The cases at render scale 1, at 0.5 in one frame with no history (the SDF layer from a quarter
+// of the output's pixels, the mesh exact at every one), and at 0.5 once a still view has shaded
+// every pixel (temporal reuse: then exactly as at scale 1).
+enum class Config { reference, halfOneFrame, halfConverged };
+class DepthContract : public RenderTest, public ::testing::WithParamInterface<std::tuple<int, Config>> {};
 
 static const std::vector<Case>& cases() {
   static const std::vector<Case> all = {
@@ -102,13 +106,25 @@ static const std::vector<Case>& cases() {
 
 TEST_P(DepthContract, MatchesAnalyticReference) {
   if (!std::filesystem::exists(boxFile())) GTEST_SKIP() << "no ../shared/assets";
-  const Case& c = cases()[GetParam()];
+  const Case& c = cases()[std::get<0>(GetParam())];
+  Config config = std::get<1>(GetParam());
   std::string json = c.json;
   json.replace(json.find("BOX"), 3, boxFile());
   Scene scene = parse(json);
   scene.settings.ao = "off";
   const int W = 160, H = 120;
-  FrameOutputs out = render(scene, W, H);
+  FrameOutputs out;
+  bool oneFrame = config == Config::halfOneFrame;
+  if (config == Config::reference) {
+    out = render(scene, W, H);
+  } else {
+    scene.settings.renderScale = 0.5f;
+    scene.settings.temporal = oneFrame ? "off" : "on";
+    auto f = frame(W, H);
+    ASSERT_FALSE(f->setScene(scene));
+    for (int i = 0; i < (oneFrame ? 1 : 4); ++i) f->renderOnce();
+    out = f->readback();
+  }
   CameraBasis cam = cameraBasis(scene.camera, W, H);
 
   // Reference layer and view depth per pixel.
@@ -134,9 +150,16 @@ TEST_P(DepthContract, MatchesAnalyticReference) {
   for (int j = 1; j < H - 1; ++j)
     for (int i = 1; i < W - 1; ++i) {
       int k = j * W + i;
-      bool band = false;  // a silhouette or intersection curve within one pixel
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) band |= layer[(j + dj) * W + i + di] != layer[k];
+      // A silhouette or intersection curve within one pixel; from one frame at scale 0.5, within
+      // three where it is the SDF's (the one pixel of scale 1 and the two between its samples).
+      bool band = false;
+      for (int dj = -3; dj <= 3; ++dj)
+        for (int di = -3; di <= 3; ++di) {
+          int n = std::clamp(j + dj, 0, H - 1) * W + std::clamp(i + di, 0, W - 1);
+          bool near = std::abs(di) <= 1 && std::abs(dj) <= 1;
+          bool sdfEdge = oneFrame && (layer[n] == 2 || layer[k] == 2);
+          if ((near || sdfEdge) && layer[n] != layer[k]) band = true;
+        }
       if (band) continue;
       ++compared;
       if (out.layer.at(i, j) != layer[k]) {
@@ -145,16 +168,28 @@ TEST_P(DepthContract, MatchesAnalyticReference) {
       }
       if (layer[k] == 0) continue;
       double rel = std::abs(out.depth.at(i, j) - depth[k]) / depth[k];
-      worst = std::max(worst, rel);
-      if (rel > 1e-5) ++badDepth;
+      // Below scale 1 an SDF pixel between samples is on a sample's tangent plane: off by the
+      // surface's curvature over a pixel or two. Mesh pixels and sampled pixels stay exact.
+      bool between = oneFrame && layer[k] == 2 && (i % 2 != 0 || j % 2 != 0);
+      double tolerance = between ? 1e-2 : 1e-5;
+      worst = std::max(worst, rel / tolerance);
+      if (rel > tolerance) ++badDepth;
     }
   EXPECT_GT(compared, W * H / 2);
   EXPECT_EQ(wrongLayer, 0) << c.name;
-  EXPECT_EQ(badDepth, 0) << c.name << ": worst relative depth error " << worst;
+  EXPECT_EQ(badDepth, 0) << c.name << ": worst relative depth error " << worst << " times its tolerance";
 }
 
-INSTANTIATE_TEST_SUITE_P(Cases, DepthContract, ::testing::Range(0, int(cases().size())),
-                         [](const auto& info) { return std::string(cases()[info.param].name); });
+INSTANTIATE_TEST_SUITE_P(Cases, DepthContract,
+                         ::testing::Combine(::testing::Range(0, int(cases().size())),
+                                            ::testing::Values(Config::reference, Config::halfOneFrame,
+                                                              Config::halfConverged)),
+                         [](const auto& info) {
+                           Config c = std::get<1>(info.param);
+                           return std::string(cases()[std::get<0>(info.param)].name) +
+                                  (c == Config::halfOneFrame ? "_half_scale_one_frame"
+                                   : c == Config::halfConverged ? "_half_scale_converged" : "");
+                         });
 
 // A mesh and an SDF surface at the same world point get depths within a few ulp: the same box
 // as a glTF mesh and as an SDF box, rendered apart.

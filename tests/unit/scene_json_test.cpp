@@ -55,7 +55,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"sdf": [{"shape": "sphere", "radius": 1, "material": "nope"}]})",
                 "scenes/a.json: /sdf/0/material: no material named \"nope\""},
         BadCase{R"({"sdf": [{"shape": "sphere", "radius": 1, "colour": [1, 0, 0]}]})", "scenes/a.json: /sdf/0/colour: unknown key"},
-        BadCase{R"({"settings": {"sdf.max_steps": -3}})", "scenes/a.json: /settings/sdf.max_steps: must be in [1.000000, 4096.000000]"},
+        BadCase{R"({"settings": {"sdf.max_steps": -3}})", "scenes/a.json: /settings/sdf.max_steps: must be in [1, 4096]"},
         BadCase{R"([1, 2])", "scenes/a.json: /: must be an object"}));
 
 TEST(SceneJson, SaveThenLoadKeepsTheScene) {

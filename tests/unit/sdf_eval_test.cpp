@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
 
 #include "compile/sdf_codegen.h"
 #include "compile/sdf_eval.h"
+#include "scene/camera.h"
 #include "scene/scene_json.h"
 
 using namespace hybrid;
@@ -169,4 +171,21 @@ TEST(SphereTrace, RelaxationFindsTheFirstSurfaceInFewerSteps) {
   ASSERT_TRUE(unit.hit && relaxed.hit);
   EXPECT_NEAR(relaxed.t, unit.t, 1e-6 * unit.t);
   EXPECT_LT(relaxed.steps, 0.7 * unit.steps) << relaxed.steps << " relaxed, " << unit.steps << " unit steps";
+}
+
+// The sampled pixel of each k x k block cycles through every position, in the ordered-dither order.
+TEST(SamplePhase, CoversEveryPixelOfTheBlockInBayerOrder) {
+  EXPECT_EQ(samplePhase(0, 2), glm::ivec2(0, 0));
+  EXPECT_EQ(samplePhase(1, 2), glm::ivec2(1, 1));
+  EXPECT_EQ(samplePhase(2, 2), glm::ivec2(1, 0));
+  EXPECT_EQ(samplePhase(3, 2), glm::ivec2(0, 1));
+  for (int k : {1, 2, 4}) {
+    std::set<std::pair<int, int>> seen;
+    for (int i = 0; i < k * k; ++i) seen.insert({samplePhase(i, k).x, samplePhase(i, k).y});
+    EXPECT_EQ(int(seen.size()), k * k);
+  }
+  // k = 4: the first four phases fall in four different 2x2 quadrants.
+  std::set<std::pair<int, int>> quadrants;
+  for (int i = 0; i < 4; ++i) quadrants.insert({samplePhase(i, 4).x / 2, samplePhase(i, 4).y / 2});
+  EXPECT_EQ(quadrants.size(), 4u);
 }

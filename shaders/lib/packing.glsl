@@ -1,0 +1,31 @@
+// Packed per-pixel records of the temporal pass: a sample (colour, layer, depth, normal) and the
+// history's geometry, each one RGBA32UI texel, so that a pixel costs one fetch. (Unsigned: halves
+// in a float's bits can make a denormal, which llvmpipe flushes to zero.)
+#ifndef HYBRID_PACKING_GLSL
+#define HYBRID_PACKING_GLSL
+
+// Octahedral normal encoding (Meyer et al. 2010) as two halves.
+uint packNormal(vec3 n) {
+  n /= abs(n.x) + abs(n.y) + abs(n.z) + 1e-20;
+  vec2 e = n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+  return packHalf2x16(e);
+}
+vec3 unpackNormal(uint bits) {
+  vec2 e = unpackHalf2x16(bits);
+  vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
+  if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+  return normalize(n);
+}
+
+// A sample: x colour rg (halves), y colour b and layer (halves), z linear view depth (+inf: sky), w normal.
+uvec4 packSample(vec3 color, float layer, float depth, vec3 n) {
+  return uvec4(packHalf2x16(color.rg), packHalf2x16(vec2(color.b, layer)), floatBitsToUint(depth),
+               layer == LAYER_SKY ? 0u : packNormal(n));
+}
+// The history's geometry: x linear view depth (+inf: sky), y layer, z normal, w the epoch in
+// which the pixel was shaded (0: reconstructed), so exact pixels are kept as they are while
+// nothing moves.
+uvec4 packGeometry(float depth, float layer, vec3 n, uint epoch) {
+  return uvec4(floatBitsToUint(depth), uint(layer), layer == LAYER_SKY ? 0u : packNormal(n), epoch);
+}
+#endif

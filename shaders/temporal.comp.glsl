@@ -1,0 +1,183 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Temporal reconstruction, below render scale 1. Each frame the SDF and lighting passes shade one
+// output pixel of every stride x stride block, at a phase that cycles, so a still view has shaded
+// every output pixel exactly after stride^2 frames. This pass writes every output pixel: a sampled
+// one as shaded; any other from the last frame's output reprojected through the two cameras and
+// this frame's depth (Karis 2014: rejected by depth, layer and normal, clamped to this frame's
+// neighbouring samples while anything moves), else from the samples around it that see its surface.
+// Its surface: the mesh's exact depth at the pixel, or an SDF sample's tangent plane (depth- and
+// normal-aware upsampling), so the mesh/SDF composite is decided per output pixel.
+// Straight-line code: llvmpipe runs both sides of a branch, and image reads and writes under a
+// partial mask cost several times more.
+#include "shared/bindings.h"
+layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
+#include "lib/camera.glsl"
+#include "lib/packing.glsl"
+
+layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
+layout(set = 0, binding = BINDING_SAMPLED_COLOR, rgba32ui) uniform readonly uimage2D samples;  // lib/packing.glsl
+layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
+layout(set = 0, binding = BINDING_HISTORY_COLOR) uniform sampler2D historyColor;  // linear filter
+layout(set = 0, binding = BINDING_HISTORY_GEOMETRY) uniform usampler2D historyGeometry;
+layout(set = 0, binding = BINDING_OUTPUT, rgba16f) uniform writeonly image2D historyOut;
+layout(set = 0, binding = BINDING_GEOMETRY_OUT, rgba32ui) uniform writeonly uimage2D geometryOut;
+
+const float INF = 1.0 / 0.0;
+
+struct Surface {
+  float z;          // linear view depth at the output pixel (INF: sky)
+  float layer;
+  vec3 n;
+  vec3 color;       // the sample's own colour
+  float distance2;  // from the output pixel to the sample's pixel, squared (output pixels)
+};
+
+// Sample s as the surface it saw, carried to output pixel q along its tangent plane.
+Surface sampleAt(ivec2 s, ivec2 q, vec3 rayQ) {
+  uvec4 t = imageLoad(samples, s);
+  vec2 rg = unpackHalf2x16(t.x), bl = unpackHalf2x16(t.y);
+  Surface r;
+  r.color = vec3(rg, bl.x);
+  r.layer = bl.y;
+  float z = uintBitsToFloat(t.z);
+  r.n = unpackNormal(t.w);
+  ivec2 o = outputPixel(s);
+  r.distance2 = dot(vec2(q - o), vec2(q - o));
+  vec3 p = pixelRay(vec2(o)) * z;  // camera-relative
+  float along = dot(r.n, rayQ);
+  float zq = abs(along) > 1e-6 ? dot(r.n, p) / along : z;
+  // (Not from a sample on the near plane, inside a solid: no surface there to follow.)
+  bool follow = r.distance2 > 0.0 && zq > 0.5 * z && zq < 2.0 * z && z > frame.cameraUp.w * 1.0001;
+  r.z = r.layer == LAYER_SKY ? INF : follow ? zq : z;
+  return r;
+}
+
+// Whether c can be what q shows, and its rank (lower first): nothing behind the mesh at q can be,
+// and a mesh sample stands for nothing (the rasterised mesh is exact at every output pixel); an
+// SDF sample whose plane passes in front of the mesh ranks first, then the mesh, then by distance.
+float rankOf(Surface c, float zMesh) {
+  if (c.layer == LAYER_MESH || c.z > zMesh * 1.0001) return INF;
+  return zMesh < INF ? 0.0 : c.distance2;
+}
+void pick(inout Surface best, inout float bestRank, Surface c, float rank) {
+  if (rank < bestRank) best = c, bestRank = rank;
+}
+
+// The last frame's pixel of the point at depth z along this frame's ray (a direction for the sky),
+// and that point's depth in the last frame's view.
+vec3 reproject(vec3 rayQ, float z) {
+  vec4 clip = z < INF ? frame.prevViewProjRel * vec4(rayQ * z, 1.0) : frame.prevViewProjRel * vec4(rayQ, 0.0);
+  vec2 pixel = (clip.xy / clip.w * 0.5 + 0.5) * frame.resolution.xy - 0.5;
+  return vec3(pixel, clip.w);
+}
+
+// Whether the last frame saw surface s where it reprojects to (its geometry there: g).
+bool historySees(Surface s, vec3 prev, uvec4 g) {
+  vec2 size = frame.resolution.xy;
+  bool inside = prev.z > 0.0 && all(greaterThanEqual(prev.xy, vec2(-0.5))) && all(lessThanEqual(prev.xy, size - 0.5));
+  float depth = uintBitsToFloat(g.x);
+  bool sameSurface = s.layer == LAYER_SKY || (abs(depth - prev.z) < 0.02 * prev.z && dot(unpackNormal(g.z), s.n) > 0.7);
+  return inside && float(g.y) == s.layer && sameSurface;
+}
+
+void gather(inout vec4 sum, Surface c, Surface s) {
+  bool same = c.layer == s.layer && (s.layer == LAYER_SKY || abs(c.z - s.z) < 0.05 * s.z);
+  sum += same ? vec4(c.color, 1.0) / c.distance2 : vec4(0.0);
+}
+
+void main() {
+  ivec2 q = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 size = ivec2(frame.resolution.xy);
+  if (q.x >= size.x || q.y >= size.y) return;
+  int k = int(frame.sampling.x);
+  ivec2 grid = ivec2(frame.sampledSize.xy);
+  ivec2 rel = q - ivec2(frame.sampling.yz);
+  ivec2 s0 = ivec2(floor(vec2(rel) / float(k)));
+  bool sampled = rel == s0 * k;  // then c0 is q's own sample
+  vec3 rayQ = pixelRay(vec2(q));
+  if (frame.sampling.w == HISTORY_CONVERGED) {  // (the same for every pixel: one side runs)
+    Surface own = sampleAt(clamp(s0, ivec2(0), grid - 1), q, rayQ);
+    vec3 color = texelFetch(historyColor, q, 0).rgb;
+    uvec4 geometry = texelFetch(historyGeometry, q, 0);
+    uint epoch = uint(frame.sampledSize.z);
+    imageStore(historyOut, q, vec4(sampled ? own.color : color, 1.0));
+    imageStore(geometryOut, q, sampled ? packGeometry(own.z, own.layer, own.n, epoch) : geometry);
+    return;
+  }
+
+  // The candidates: this frame's four samples around q, and the mesh at q itself (exact; with no
+  // mesh, the sky, the answer when every sample saw a mesh).
+  Surface c0 = sampleAt(clamp(s0, ivec2(0), grid - 1), q, rayQ);
+  Surface c1 = sampleAt(clamp(s0 + ivec2(1, 0), ivec2(0), grid - 1), q, rayQ);
+  Surface c2 = sampleAt(clamp(s0 + ivec2(0, 1), ivec2(0), grid - 1), q, rayQ);
+  Surface c3 = sampleAt(clamp(s0 + ivec2(1, 1), ivec2(0), grid - 1), q, rayQ);
+  float raster = texelFetch(rasterDepth, q, 0).r;
+  float zMesh = raster > 0.0 ? linearDepth(raster) : INF;
+  Surface m = Surface(zMesh, zMesh < INF ? LAYER_MESH : LAYER_SKY, -normalize(rayQ), vec3(0.0), 0.0);
+  // The mesh's normal: the nearest mesh sample's on its plane.
+  float nearestMesh = INF;
+  for (int i = 0; i < 4; ++i) {
+    Surface c = i == 0 ? c0 : i == 1 ? c1 : i == 2 ? c2 : c3;
+    bool onPlane = m.layer == LAYER_MESH && c.layer == LAYER_MESH && abs(c.z - m.z) < 0.02 * m.z && c.distance2 < nearestMesh;
+    m.n = onPlane ? c.n : m.n;
+    nearestMesh = onPlane ? c.distance2 : nearestMesh;
+  }
+
+  // A: what q most likely shows. B: the most likely other surface among the samples, if any.
+  // (The mesh at q ranks after an SDF plane in front of it; the sky stand-in after everything.)
+  float rankM = zMesh < INF ? 0.5 : 1e30;
+  Surface a = m;
+  float rankA = rankM;
+  pick(a, rankA, c0, rankOf(c0, zMesh));
+  pick(a, rankA, c1, rankOf(c1, zMesh));
+  pick(a, rankA, c2, rankOf(c2, zMesh));
+  pick(a, rankA, c3, rankOf(c3, zMesh));
+  Surface b = a;
+  float rankB = INF;
+  for (int i = 0; i < 5; ++i) {
+    Surface c = i == 0 ? c0 : i == 1 ? c1 : i == 2 ? c2 : i == 3 ? c3 : m;
+    bool other = c.layer != a.layer || (a.layer != LAYER_SKY && abs(c.z - a.z) > 0.05 * a.z);
+    float rank = i == 4 ? rankM : rankOf(c, zMesh);
+    pick(b, rankB, c, other ? rank : INF);
+  }
+
+  // Where the last frame saw them (nothing moved since: q itself, exact if shaded in this epoch).
+  bool still = frame.sampling.w == HISTORY_STILL, reprojecting = frame.sampling.w == HISTORY_REPROJECT;  // (else none)
+  vec3 prevA = still ? vec3(q, 0.0) : reproject(rayQ, a.z);
+  vec3 prevB = reproject(rayQ, b.z);
+  ivec2 maxPixel = size - 1;
+  uvec4 gA = texelFetch(historyGeometry, clamp(ivec2(round(prevA.xy)), ivec2(0), maxPixel), 0);
+  uvec4 gB = texelFetch(historyGeometry, clamp(ivec2(round(prevB.xy)), ivec2(0), maxPixel), 0);
+  vec3 historyA = still ? texelFetch(historyColor, q, 0).rgb  // (exactly, not a filter's neighbour)
+                        : textureLod(historyColor, (prevA.xy + 0.5) * frame.resolution.zw, 0.0).rgb;
+  vec3 historyB = textureLod(historyColor, (prevB.xy + 0.5) * frame.resolution.zw, 0.0).rgb;
+  uint epoch = uint(frame.sampledSize.z);
+  bool exact = still && gA.w == epoch;
+  bool seenA = exact || ((reprojecting || still) && historySees(a, prevA, gA));
+  bool seenB = (reprojecting || still) && rankB < INF && historySees(b, prevB, gB);
+
+  // Neither: this frame's samples on A's surface, by inverse distance (else the nearest sample: a
+  // surface no sample saw, such as a mesh thinner than the grid).
+  vec4 sum = vec4(0.0);
+  gather(sum, c0, a);
+  gather(sum, c1, a);
+  gather(sum, c2, a);
+  gather(sum, c3, a);
+  vec3 nearest = c0.color;
+  float nd = c0.distance2;
+  nearest = c1.distance2 < nd ? c1.color : nearest, nd = min(nd, c1.distance2);
+  nearest = c2.distance2 < nd ? c2.color : nearest, nd = min(nd, c2.distance2);
+  nearest = c3.distance2 < nd ? c3.color : nearest;
+  vec3 spatial = sum.w > 0.0 ? sum.rgb / sum.w : nearest;
+
+  // While anything moves, the history is clamped to the colours of this frame's samples around q.
+  vec3 lo = min(min(c0.color, c1.color), min(c2.color, c3.color));
+  vec3 hi = max(max(c0.color, c1.color), max(c2.color, c3.color));
+  vec3 color = exact ? historyA : seenA ? clamp(historyA, lo, hi) : seenB ? clamp(historyB, lo, hi) : spatial;
+  Surface s = seenA || !seenB ? a : b;
+  uvec4 geometry = exact ? gA : packGeometry(s.z, s.layer, s.n, 0u);
+  if (sampled) color = c0.color, geometry = packGeometry(c0.z, c0.layer, c0.n, epoch);
+  imageStore(historyOut, q, vec4(color, 1.0));
+  imageStore(geometryOut, q, geometry);
+}

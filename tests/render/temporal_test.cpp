@@ -1,0 +1,178 @@
+// The interactive configuration (render scale 0.5, temporal reuse) against the reference: a still
+// view converges to it, the history moves with the camera by the exact pixel offset, a
+// disocclusion takes no history, and a moved node leaves no ghost.
+#include <cmath>
+
+#include "render/render_fixture.h"
+
+namespace hybrid::test {
+
+namespace {
+
+double psnr(const Rgba8Image& a, const Rgba8Image& b) {
+  double sum = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i)
+    if (i % 4 != 3) {
+      double d = (double(a.pixels[i]) - b.pixels[i]) / 255.0;
+      sum += d * d, ++n;
+    }
+  return sum > 0 ? -10.0 * std::log10(sum / double(n)) : INFINITY;
+}
+
+int maxDifference(const Rgba8Image& a, int ax, int ay, const Rgba8Image& b, int bx, int by) {
+  int worst = 0;
+  for (int c = 0; c < 3; ++c)
+    worst = std::max(worst, std::abs(int(a.pixels[(size_t(ay) * a.width + ax) * 4 + c]) -
+                                     int(b.pixels[(size_t(by) * b.width + bx) * 4 + c])));
+  return worst;
+}
+
+// The red sphere's colour, not the grey and blue wall's.
+bool isRed(const Rgba8Image& img, int x, int y) {
+  const uint8_t* p = &img.pixels[(size_t(y) * img.width + x) * 4];
+  return p[0] > p[2] + 40;
+}
+
+// A grey wall facing the camera with a pattern of dark and light tiles on it, a red sphere in
+// front; lit head-on, without shadows, AO or reflections (their rays are not what is tested), and
+// no reflection blur, so that a converged picture is the reference exactly.
+const char* kWall = R"({
+  "camera": {"position": [0, 0, 5], "target": [0, 0, 0], "fov_y_deg": 40, "near": 0.05, "far": 100},
+  "lights": [{"type": "directional", "direction": [0.2, -0.3, -1], "intensity": 2}],
+  "sdf": [
+    {"shape": "box", "half_size": [6, 4, 0.1], "position": [0, 0, -0.1], "material": {"color": [0.5, 0.5, 0.5], "roughness": 1}},
+    {"op": "repeat", "period": [0.5, 0.5, 0], "children": [
+      {"shape": "box", "half_size": [0.12, 0.12, 0.02], "material": {"color": [0.05, 0.2, 0.6], "roughness": 1}}]},
+    {"shape": "sphere", "radius": 0.15, "position": [0.1, 0.05, 4], "material": {"color": [0.9, 0.1, 0.1], "roughness": 1}}],
+  "settings": {"shadow.enabled": false, "ao.mode": "off", "reflection.enabled": false, "reflection.blur": 0}})";
+
+}  // namespace
+
+class TemporalTest : public RenderTest {
+ protected:
+  static Scene interactive(Scene s) {
+    s.settings.quality = "interactive";
+    return s;
+  }
+  // Frames drawn one after another by one Frame, the output of the last.
+  FrameOutputs draw(Frame& f, int frames) {
+    for (int i = 0; i < frames; ++i) f.renderOnce();
+    return f.readback();
+  }
+};
+
+// A still camera: after one frame per phase the picture is the reference's (with reflection blur
+// too, within 38 dB: the blur gathers on the sampled grid); the first frame alone is not.
+TEST_F(TemporalTest, StillCameraConvergesToTheReference) {
+  const int W = 160, H = 96;
+  Scene wall = parse(kWall);
+  Rgba8Image reference = render(wall, W, H).color;
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(interactive(wall)));
+  Rgba8Image first = draw(*f, 1).color;
+  Rgba8Image converged = draw(*f, 3).color;
+  int worst = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) worst = std::max(worst, maxDifference(converged, x, y, reference, x, y));
+  EXPECT_LE(worst, 1) << "a still view shades every pixel once in four frames";
+  EXPECT_LT(psnr(first, reference), 40.0) << "one frame of a quarter of the pixels is not the reference";
+  Rgba8Image later = draw(*f, 5).color;
+  EXPECT_EQ(later.pixels, converged.pixels) << "and stays so";
+
+  Scene scene = load("content/scenes/default.json");
+  Rgba8Image defaultReference = render(scene, W, H).color;
+  auto g = frame(W, H);
+  ASSERT_FALSE(g->setScene(interactive(scene)));
+  EXPECT_GT(psnr(draw(*g, 4).color, defaultReference), 38.0);
+}
+
+// The camera moves right by what shifts the wall by exactly two pixels: what the history shows
+// of the wall is the last picture two pixels to the right, and where the sphere (a metre from the
+// camera, so it moves ten) uncovers the wall, the wall is shown, not the history's sphere.
+TEST_F(TemporalTest, ReprojectionMovesTheHistoryByTheExactPixelOffset) {
+  const int W = 160, H = 96;
+  Scene a = parse(kWall);
+  double tanHalf = std::tan(glm::radians(20.0)), distance = 5.0;
+  double step = 2.0 * (2.0 * tanHalf * distance / H);  // two pixels at the wall
+  Scene b = a;
+  b.camera.position.x += step;
+  b.camera.target.x += step;
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(interactive(a)));
+  FrameOutputs before = draw(*f, 8);
+  f->setCamera(b.camera);
+  FrameOutputs after = draw(*f, 1);
+  FrameOutputs reference = render(b, W, H);
+
+  // Over the wall away from the sphere and the tile edges: the history shifted by 2 matches.
+  int compared = 0, matched[5] = {0, 0, 0, 0, 0};
+  for (int y = 4; y < H - 4; ++y)
+    for (int x = 4; x < W - 8; ++x) {
+      bool wallBoth = true;
+      for (int dx = -2; dx <= 4 && wallBoth; ++dx)
+        for (int dy = -1; dy <= 1 && wallBoth; ++dy)
+          wallBoth = std::abs(before.depth.at(x + dx, y + dy) - 5.0f) < 0.05f && std::abs(after.depth.at(x, y) - 5.0f) < 0.05f;
+      if (!wallBoth || maxDifference(after.color, x, y, reference.color, x, y) > 2) continue;  // (sampled or not)
+      ++compared;
+      for (int s = 0; s <= 4; ++s) matched[s] += maxDifference(after.color, x, y, before.color, x + s, y) <= 2;
+    }
+  ASSERT_GT(compared, W * H / 4);
+  EXPECT_GT(matched[2], compared * 97 / 100) << "the wall moved by two pixels";
+  EXPECT_LT(matched[1], compared * 9 / 10);
+  EXPECT_LT(matched[3], compared * 9 / 10);
+
+  // Disoccluded: the wall now, two pixels clear of the sphere's outline, and the sphere where the
+  // wall was two pixels to the right before.
+  int uncovered = 0, sphere = 0;
+  for (int y = 2; y < H - 2; ++y)
+    for (int x = 2; x < W - 3; ++x) {
+      bool wallNow = true;
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) wallNow &= reference.depth.at(x + dx, y + dy) > 4.9f;
+      bool sphereBefore = before.depth.at(x + 2, y) < 4.0f;
+      if (!wallNow || !sphereBefore) continue;
+      ++uncovered;
+      sphere += isRed(after.color, x, y);
+    }
+  ASSERT_GT(uncovered, 20);
+  EXPECT_EQ(sphere, 0) << "of " << uncovered << " disoccluded pixels show the sphere: they take no history";
+}
+
+// The sphere moves away: the first frame after shows no sphere where it was (away from its new
+// place), and after one frame per phase the picture is the reference's again.
+TEST_F(TemporalTest, AMovedNodeLeavesNoGhost) {
+  const int W = 160, H = 96;
+  Scene a = parse(kWall);
+  Scene b = a;
+  b.sdf[2].position.x -= 0.35;
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(interactive(a)));
+  FrameOutputs before = draw(*f, 8);
+  ASSERT_FALSE(f->setScene(interactive(b)));
+  FrameOutputs next = draw(*f, 1);
+  FrameOutputs reference = render(b, W, H);
+  int vacated = 0, ghost = 0;
+  for (int y = 1; y < H - 1; ++y)
+    for (int x = 1; x < W - 1; ++x) {
+      bool wasSphere = before.depth.at(x, y) < 4.0f, isWall = reference.depth.at(x, y) > 4.9f;
+      bool interior = true;  // two pixels clear of the sphere's new and old outlines
+      for (int dy = -2; dy <= 2 && interior; ++dy)
+        for (int dx = -2; dx <= 2 && interior; ++dx) {
+          int cx = std::clamp(x + dx, 0, W - 1), cy = std::clamp(y + dy, 0, H - 1);
+          interior = (before.depth.at(cx, cy) < 4.0f) == wasSphere && (reference.depth.at(cx, cy) > 4.9f) == isWall;
+        }
+      if (!wasSphere || !isWall || !interior) continue;
+      ++vacated;
+      ghost += isRed(next.color, x, y);
+    }
+  ASSERT_GT(vacated, 100);
+  EXPECT_EQ(ghost, 0) << "of " << vacated << " pixels the sphere left";
+  Rgba8Image settled = draw(*f, 3).color;
+  int worst = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) worst = std::max(worst, maxDifference(settled, x, y, reference.color, x, y));
+  EXPECT_LE(worst, 1);
+}
+
+}  // namespace hybrid::test
