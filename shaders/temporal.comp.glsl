@@ -16,6 +16,7 @@ layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUnifo
 #include "lib/packing.glsl"
 
 layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
+layout(constant_id = 0) const int HISTORY_MODE = HISTORY_NONE;
 layout(set = 0, binding = BINDING_SAMPLED_COLOR, rgba32ui) uniform readonly uimage2D samples;  // lib/packing.glsl
 layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
 layout(set = 0, binding = BINDING_HISTORY_COLOR) uniform sampler2D historyColor;  // linear filter
@@ -95,16 +96,16 @@ void main() {
   ivec2 rel = q - ivec2(frame.sampling.yz);
   ivec2 s0 = ivec2(floor(vec2(rel) / float(k)));
   bool sampled = rel == s0 * k;  // then c0 is q's own sample
-  vec3 rayQ = pixelRay(vec2(q));
-  if (frame.sampling.w == HISTORY_CONVERGED) {  // (the same for every pixel: one side runs)
-    Surface own = sampleAt(clamp(s0, ivec2(0), grid - 1), q, rayQ);
-    vec3 color = texelFetch(historyColor, q, 0).rgb;
-    uvec4 geometry = texelFetch(historyGeometry, q, 0);
-    uint epoch = uint(frame.sampledSize.z);
-    imageStore(historyOut, q, vec4(sampled ? own.color : color, 1.0));
-    imageStore(geometryOut, q, sampled ? packGeometry(own.z, own.layer, own.n, epoch) : geometry);
+  if (HISTORY_MODE == HISTORY_CONVERGED) {  // the pixel as it was, or its new sample (unpacked no further)
+    uvec4 t = imageLoad(samples, clamp(s0, ivec2(0), grid - 1));
+    vec2 bl = unpackHalf2x16(t.y);
+    vec3 color = sampled ? vec3(unpackHalf2x16(t.x), bl.x) : texelFetch(historyColor, q, 0).rgb;
+    uvec4 geometry = sampled ? uvec4(t.z, uint(bl.y), t.w, uint(frame.sampledSize.z)) : texelFetch(historyGeometry, q, 0);
+    imageStore(historyOut, q, vec4(color, 1.0));
+    imageStore(geometryOut, q, geometry);
     return;
   }
+  vec3 rayQ = pixelRay(vec2(q));
 
   // The candidates: this frame's four samples around q, and the mesh at q itself (exact; with no
   // mesh, the sky, the answer when every sample saw a mesh).
@@ -143,15 +144,12 @@ void main() {
   }
 
   // Where the last frame saw them (nothing moved since: q itself, exact if shaded in this epoch).
-  bool still = frame.sampling.w == HISTORY_STILL, reprojecting = frame.sampling.w == HISTORY_REPROJECT;  // (else none)
+  const bool still = HISTORY_MODE == HISTORY_STILL, reprojecting = HISTORY_MODE == HISTORY_REPROJECT;  // (else none)
   vec3 prevA = still ? vec3(q, 0.0) : reproject(rayQ, a.z);
   vec3 prevB = reproject(rayQ, b.z);
   ivec2 maxPixel = size - 1;
   uvec4 gA = texelFetch(historyGeometry, clamp(ivec2(round(prevA.xy)), ivec2(0), maxPixel), 0);
   uvec4 gB = texelFetch(historyGeometry, clamp(ivec2(round(prevB.xy)), ivec2(0), maxPixel), 0);
-  vec3 historyA = still ? texelFetch(historyColor, q, 0).rgb  // (exactly, not a filter's neighbour)
-                        : textureLod(historyColor, (prevA.xy + 0.5) * frame.resolution.zw, 0.0).rgb;
-  vec3 historyB = textureLod(historyColor, (prevB.xy + 0.5) * frame.resolution.zw, 0.0).rgb;
   uint epoch = uint(frame.sampledSize.z);
   bool exact = still && gA.w == epoch;
   bool seenA = exact || ((reprojecting || still) && historySees(a, prevA, gA));
@@ -174,7 +172,11 @@ void main() {
   // While anything moves, the history is clamped to the colours of this frame's samples around q.
   vec3 lo = min(min(c0.color, c1.color), min(c2.color, c3.color));
   vec3 hi = max(max(c0.color, c1.color), max(c2.color, c3.color));
-  vec3 color = exact ? historyA : seenA ? clamp(historyA, lo, hi) : seenB ? clamp(historyB, lo, hi) : spatial;
+  // One filtered read, where the surface shown was seen (still: exactly q, not a filter's neighbour).
+  vec2 prev = seenA ? prevA.xy : prevB.xy;
+  vec3 history = still ? texelFetch(historyColor, q, 0).rgb
+                       : textureLod(historyColor, (prev + 0.5) * frame.resolution.zw, 0.0).rgb;
+  vec3 color = exact ? history : seenA || seenB ? clamp(history, lo, hi) : spatial;
   Surface s = seenA || !seenB ? a : b;
   uvec4 geometry = exact ? gA : packGeometry(s.z, s.layer, s.n, 0u);
   if (sampled) color = c0.color, geometry = packGeometry(c0.z, c0.layer, c0.n, epoch);

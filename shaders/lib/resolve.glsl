@@ -54,7 +54,7 @@ void main() {
   float depth = linearDepth(texelFetch(depthTex, px, 0).r);
 
   // Gather over a disc whose radius grows with roughness; skip samples on other surfaces.
-  float radius = roughness * frame.shadow.w / frame.sampling.x;  // in output pixels
+  float radius = roughness * frame.shadow.w / frame.sampling.x;  // (the blur is in output pixels)
   vec3 sum = imageLoad(reflectionIn, px).rgb;
   float weight = 1.0;
   if (radius >= 0.5) {

@@ -41,10 +41,12 @@ using mat4 = glm::mat4;
 #define BINDING_HISTORY_COLOR 18     // the last frame's colour, before blended meshes (linear filter)
 #define BINDING_HISTORY_GEOMETRY 19  // the last frame's geometry, packed (lib/packing.glsl)
 #define BINDING_GEOMETRY_OUT 20      // this frame's geometry (storage)
-#define HISTORY_NONE 0.0    // sampling.w: nothing to reuse (first frame, new structure, resize)
-#define HISTORY_REPROJECT 1.0  // the camera or the scene moved: reproject, reject, clamp
-#define HISTORY_STILL 2.0   // nothing moved since the last frame: its pixels stand where they were
-#define HISTORY_CONVERGED 3.0  // and every pixel has been shaded since: each is as it was, or its new sample
+// The temporal pass's variants (a specialisation constant: llvmpipe pays for a branch not taken).
+#define HISTORY_NONE 0       // nothing to reuse (first frame, new structure, resize)
+#define HISTORY_REPROJECT 1  // the camera or the scene moved: reproject, reject, clamp
+#define HISTORY_STILL 2      // nothing moved since the last frame: its pixels stand where they were
+#define HISTORY_CONVERGED 3  // and every pixel has been shaded since: each is as it was, or its new sample
+#define HISTORY_MODES 4
 #define MESH_RECORD_TEXELS 8       // texels per mesh instance record
 #define MESH_BRICK_STORED 10       // values per axis of a stored brick (8 and its apron)
 
@@ -82,7 +84,7 @@ struct FrameUniforms {
   vec4 tracer;          // hit epsilon per metre of distance, minimum epsilon (m), over-relaxation omega
   // Reduced render scale: the SDF and lighting passes shade output pixel stride * p + phase for
   // their pixel p (identity at scale 1).
-  vec4 sampling;        // x stride, yz phase, w history (HISTORY_*)
+  vec4 sampling;        // x stride, yz phase
   vec4 sampledSize;     // the sampled grid's W and H; z the epoch (frames since anything moved share it)
   mat4 prevViewProjRel; // this frame's camera-relative position -> the last frame's clip space
   GpuLight lights[MAX_LIGHTS];

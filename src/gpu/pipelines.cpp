@@ -45,10 +45,17 @@ void destroyPipelineLayout(Context& ctx, PipelineLayout& pl) {
   pl = {};
 }
 
-VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const uint32_t* spirv, size_t bytes) {
+VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const uint32_t* spirv, size_t bytes,
+                                 const std::vector<int32_t>& specialization) {
   VkShaderModule module = createShaderModule(ctx, spirv, bytes);
+  std::vector<VkSpecializationMapEntry> entries;
+  for (size_t i = 0; i < specialization.size(); ++i)
+    entries.push_back({uint32_t(i), uint32_t(i * sizeof(int32_t)), sizeof(int32_t)});
+  VkSpecializationInfo si{uint32_t(entries.size()), entries.data(), specialization.size() * sizeof(int32_t),
+                          specialization.data()};
   VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-  ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, module, "main"};
+  ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, module, "main",
+              specialization.empty() ? nullptr : &si};
   ci.layout = layout;
   VkPipeline p;
   VK_CHECK(vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &ci, nullptr, &p));

@@ -31,7 +31,9 @@ PipelineLayout createPipelineLayout(Context& ctx, const std::vector<Binding>& bi
 void destroyPipelineLayout(Context& ctx, PipelineLayout& layout);
 
 VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const std::vector<uint32_t>& spirv);
-VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const uint32_t* spirv, size_t bytes);
+// `specialization`: the values of constant_id 0, 1, ... (int each).
+VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const uint32_t* spirv, size_t bytes,
+                                 const std::vector<int32_t>& specialization = {});
 
 // A graphics pipeline for dynamic rendering: triangle lists, viewport and scissor dynamic (and
 // the cull mode, when `dynamicCull`), one blend state for every colour attachment.

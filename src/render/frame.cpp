@@ -31,12 +31,10 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
        {BINDING_HISTORY_GEOMETRY, tex}, {BINDING_OUTPUT, img}, {BINDING_GEOMETRY_OUT, img}},
       VK_SHADER_STAGE_COMPUTE_BIT);
   StaticSpirv resolve = staticSpirv(StaticShader::resolve_comp), tonemap = staticSpirv(StaticShader::tonemap_comp),
-              temporal = staticSpirv(StaticShader::temporal_comp),
               resolveSampled = staticSpirv(StaticShader::resolve_sampled_comp);
   p.resolve = createComputePipeline(ctx, p.resolveLayout.layout, resolve.code, resolve.bytes);
   p.resolveSampled = createComputePipeline(ctx, p.resolveLayout.layout, resolveSampled.code, resolveSampled.bytes);
   p.tonemap = createComputePipeline(ctx, p.tonemapLayout.layout, tonemap.code, tonemap.bytes);
-  p.temporal = createComputePipeline(ctx, p.temporalLayout.layout, temporal.code, temporal.bytes);
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
   for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout})
     all.insert(all.end(), l->bindings.begin(), l->bindings.end());
@@ -74,7 +72,8 @@ Frame::~Frame() {
   vkDestroyDescriptorPool(ctx_.device, passes_.pool, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolve, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.tonemap, nullptr);
-  vkDestroyPipeline(ctx_.device, passes_.temporal, nullptr);
+  for (VkPipeline pipeline : passes_.temporal)
+    if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   destroyPipelineLayout(ctx_, passes_.resolveLayout);
   destroyPipelineLayout(ctx_, passes_.tonemapLayout);
@@ -423,11 +422,11 @@ void Frame::updateSampling() {
   bool still = historyValid_ && sameCamera(prevCamera_, scene_.camera) && !valuesChanged_;
   if (!still) epoch_ = epoch_ % (1u << 20) + 1, framesInEpoch_ = 0;  // (exact in a float; never 0, the reconstructed pixels' mark)
   u.sampledSize = glm::vec4(float(grid.width), float(grid.height), float(epoch_), 0.0f);
-  float history = HISTORY_NONE;
+  historyMode_ = HISTORY_NONE;
   if (sampling_.temporal && historyValid_)
-    history = !still ? HISTORY_REPROJECT : framesInEpoch_ >= k * k ? HISTORY_CONVERGED : HISTORY_STILL;
+    historyMode_ = !still ? HISTORY_REPROJECT : framesInEpoch_ >= k * k ? HISTORY_CONVERGED : HISTORY_STILL;
   ++framesInEpoch_;
-  u.sampling = glm::vec4(float(k), float(phase.x), float(phase.y), history);
+  u.sampling = glm::vec4(float(k), float(phase.x), float(phase.y), 0.0f);
   u.prevViewProjRel = historyValid_ ? glm::mat4(previousViewProjection(prevCamera_, scene_.camera, int(targets_.extent.width), int(targets_.extent.height)))
                                     : glm::mat4(1.0f);
   std::memcpy(frameUniforms_.mapped, &u, sizeof u);
@@ -445,7 +444,7 @@ void Frame::record(VkCommandBuffer cmd) {
   timestamps_.end(cmd);
   // 2. Mesh G-buffer, depth test EQUAL (clears the G-buffer either way).
   timestamps_.begin(cmd, "gbuffer");
-  recordMeshGBufferPass(cmd, targets_, meshPipelines_, meshes_.get(), scene_);
+  recordMeshGBufferPass(cmd, targets_, meshPipelines_, meshes_.get(), scene_, !sampling_.reference());
   timestamps_.end(cmd);
   bool sampled = !sampling_.reference();
   const Targets& shaded = sampled ? sampled_ : targets_;  // where the SDF, lighting and resolve passes draw
@@ -467,7 +466,7 @@ void Frame::record(VkCommandBuffer cmd) {
   // 5a. Below render scale 1: every output pixel from this frame's samples and the history.
   if (sampled) {
     timestamps_.begin(cmd, "temporal");
-    recordTemporalPass(cmd, targets_, history_, historyIndex_, passes_);
+    recordTemporalPass(cmd, targets_, history_, historyIndex_, temporalPipeline(historyMode_), passes_);
     timestamps_.end(cmd);
   }
   // 5b. Alpha-blended mesh surfaces, lit forward, back to front.
@@ -483,6 +482,16 @@ void Frame::record(VkCommandBuffer cmd) {
 
 void Frame::renderOnce() {
   ctx_.submitNow([&](VkCommandBuffer cmd) { record(cmd); });
+}
+
+// One variant per history mode, made when first needed (most runs need one or two).
+VkPipeline Frame::temporalPipeline(int mode) {
+  VkPipeline& p = passes_.temporal[mode];
+  if (!p) {
+    StaticSpirv temporal = staticSpirv(StaticShader::temporal_comp);
+    p = createComputePipeline(ctx_, passes_.temporalLayout.layout, temporal.code, temporal.bytes, {mode});
+  }
+  return p;
 }
 
 void Frame::finishFrame() {

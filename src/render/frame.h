@@ -74,6 +74,7 @@ class Frame {
   void prepareSampling();
   void updateSampling();
   void finishFrame();
+  VkPipeline temporalPipeline(int mode);
   void sampledOutputs(FrameOutputs& out);
   Status prepareSky(const Scene& scene);
   Status prepareMeshes(const Scene& scene, const SdfProgram& program);
@@ -95,7 +96,8 @@ class Frame {
   bool historyValid_ = false;      // the history holds the last frame of this scene's structure
   bool valuesChanged_ = false;     // scene values changed since the last frame
   uint32_t epoch_ = 0;             // frames since the camera or a value last changed share it
-  int framesInEpoch_ = 0;          // frames recorded in it: from stride^2 on, every pixel was shaded in it
+  int framesInEpoch_ = 0;
+  int historyMode_ = 0;            // HISTORY_*: this frame's variant of the temporal pass          // frames recorded in it: from stride^2 on, every pixel was shaded in it
   uint64_t frameIndex_ = 0;        // sampled frames recorded: the phase
   int historyIndex_ = 0, lastWritten_ = 0;  // the history image this frame writes, and the last written
   glm::ivec2 phase_{0}, lastPhase_{0};     // this frame's phase of the sampled grid, and the last frame's  // the history image this frame writes, and the last written

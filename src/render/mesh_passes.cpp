@@ -118,7 +118,10 @@ void recordDepthPrepass(VkCommandBuffer cmd, const Targets& t, const MeshPipelin
 }
 
 void recordMeshGBufferPass(VkCommandBuffer cmd, const Targets& t, const MeshPipelines& p, const GpuMeshes* meshes,
-                           const Scene& scene) {
+                           const Scene& scene, bool sampled) {
+  // Below render scale 1 the SDF pass reads the mesh G-buffer only where the raster depth has a
+  // mesh: with no mesh, only that depth needs clearing.
+  bool none = sampled && (!meshes || meshes->draws().empty());
   const Image* colors[] = {&t.albedo, &t.normal, &t.emissive, &t.aux, &t.rasterDepth};
   for (const Image* c : colors)
     imageBarrier(cmd, *c, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
@@ -126,7 +129,8 @@ void recordMeshGBufferPass(VkCommandBuffer cmd, const Targets& t, const MeshPipe
                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
   VkRenderingAttachmentInfo color[5];
   for (int i = 0; i < 5; ++i)  // cleared to zero: the sky layer, far raster depth
-    color[i] = renderingAttachment(colors[i]->view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_CLEAR);
+    color[i] = renderingAttachment(colors[i]->view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                   none && i < 4 ? VK_ATTACHMENT_LOAD_OP_DONT_CARE : VK_ATTACHMENT_LOAD_OP_CLEAR);
   VkRenderingAttachmentInfo depth =
       renderingAttachment(t.depth.view, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_LOAD);
   VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};

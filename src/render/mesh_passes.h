@@ -19,8 +19,9 @@ void destroyMeshPipelines(Context& ctx, MeshPipelines& p);
 // `meshes` may be null (no meshes in the scene): the passes then only clear.
 void recordDepthPrepass(VkCommandBuffer cmd, const Targets& t, const MeshPipelines& p, const GpuMeshes* meshes,
                         const Scene& scene);
+// `sampled`: below render scale 1 (the G-buffer is read only where a mesh is).
 void recordMeshGBufferPass(VkCommandBuffer cmd, const Targets& t, const MeshPipelines& p, const GpuMeshes* meshes,
-                           const Scene& scene);
+                           const Scene& scene, bool sampled);
 // Alpha-blended surfaces, back to front, lit forward over the resolved image (depth read-only).
 void recordForwardBlendPass(VkCommandBuffer cmd, const Targets& t, const MeshPipelines& p, const GpuMeshes* meshes,
                             const Scene& scene);

@@ -12,7 +12,8 @@ namespace hybrid {
 struct PassResources {
   SceneLayouts sceneLayouts;
   PipelineLayout resolveLayout, tonemapLayout, temporalLayout;
-  VkPipeline resolve = VK_NULL_HANDLE, tonemap = VK_NULL_HANDLE, temporal = VK_NULL_HANDLE;
+  VkPipeline resolve = VK_NULL_HANDLE, tonemap = VK_NULL_HANDLE;
+  VkPipeline temporal[HISTORY_MODES] = {};  // per history mode (shaders/shared/bindings.h), made on first use
   VkPipeline resolveSampled = VK_NULL_HANDLE;  // the resolve on the sampled grid, packing for the temporal pass
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDescriptorSet sdfSet = VK_NULL_HANDLE, lightingSet = VK_NULL_HANDLE, resolveSet = VK_NULL_HANDLE,
@@ -36,7 +37,7 @@ void recordResolvePass(VkCommandBuffer cmd, const Targets& t, VkPipeline pipelin
 // Every output pixel from this frame's samples and the history (writes history `write`, then
 // copies its colour to the output's resolved image for the blended meshes and the tonemap).
 void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const History& history, int write,
-                        const PassResources& r);
+                        VkPipeline pipeline, const PassResources& r);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r);
 
 // Storage-image writes by `writer` made visible to the compute and transfer work after them.

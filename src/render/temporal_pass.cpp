@@ -3,10 +3,10 @@
 namespace hybrid {
 
 void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const History& history, int write,
-                        const PassResources& r) {
+                        VkPipeline pipeline, const PassResources& r) {
   // (The history it reads was written by this pass in an earlier submission: the barrier covers it.)
   storageWriteBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.temporal);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.temporalLayout.layout, 0, 1, &r.temporalSets[write], 0,
                           nullptr);
   dispatchFullscreen(cmd, output.extent);
