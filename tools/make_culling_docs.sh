@@ -14,15 +14,15 @@ for n in 10 100 500 1000; do
   /usr/bin/python3 "$here/tools/make_many_scene.py" "$n" --out "$out/many$n.scene.json"
   for baseline in all off; do
     echo "make_culling_docs: N=$n against $baseline" >&2
-    "$build/hybrid" bench "$out/many$n.scene.json" --size 320x180 --frames 3 --json \
+    "$build/hybrid" bench "$out/many$n.scene.json" --set quality=reference --size 320x180 --frames 3 --json \
       --set sdf.culling=grid --compare "sdf.culling=$baseline" > "$out/many${n}_$baseline.json.tmp"
     mv "$out/many${n}_$baseline.json.tmp" "$out/many${n}_$baseline.json"
   done
   if [ "$n" = 500 ]; then  # the noise floor: changes of step pattern that cull nothing
-    "$build/hybrid" bench "$out/many$n.scene.json" --size 320x180 --frames 3 --json --set sdf.culling=off \
+    "$build/hybrid" bench "$out/many$n.scene.json" --set quality=reference --size 320x180 --frames 3 --json --set sdf.culling=off \
       --compare sdf.culling=all > "$out/noise_off_all.json.tmp"
     mv "$out/noise_off_all.json.tmp" "$out/noise_off_all.json"
-    "$build/hybrid" bench "$out/many$n.scene.json" --size 320x180 --frames 3 --json --set sdf.culling=off \
+    "$build/hybrid" bench "$out/many$n.scene.json" --set quality=reference --size 320x180 --frames 3 --json --set sdf.culling=off \
       --compare sdf.relaxation=1.59 > "$out/noise_relaxation.json.tmp"
     mv "$out/noise_relaxation.json.tmp" "$out/noise_relaxation.json"
   fi

@@ -25,7 +25,7 @@ for r in 32 64 128 256; do
   echo "make_mesh_field_docs: bakes at $r" >&2
   for s in knot helmet; do
     scene="$out/knot.scene.json"; [ "$s" = helmet ] && scene="$helmet"
-    "$build/hybrid" bench "$scene" --size 64x36 --frames 1 --bake --set mesh.field_resolution=$r --json \
+    "$build/hybrid" bench "$scene" --set quality=reference --size 64x36 --frames 1 --bake --set mesh.field_resolution=$r --json \
       > "$out/bake_${s}_$r.json.tmp"
     mv "$out/bake_${s}_$r.json.tmp" "$out/bake_${s}_$r.json"
   done
@@ -34,14 +34,14 @@ for r in 16 32 64 128; do
   echo "make_mesh_field_docs: resolution $r against 256" >&2
   for s in knot helmet; do
     scene="$out/knot.scene.json"; [ "$s" = helmet ] && scene="$helmet"
-    "$build/hybrid" bench "$scene" --size 320x180 --frames 3 --set mesh.field_resolution=$r \
+    "$build/hybrid" bench "$scene" --set quality=reference --size 320x180 --frames 3 --set mesh.field_resolution=$r \
       --compare mesh.field_resolution=256 --json > "$out/sweep_${s}_$r.json.tmp"
     mv "$out/sweep_${s}_$r.json.tmp" "$out/sweep_${s}_$r.json"
   done
 done
 for s in knot helmet; do
   scene="$out/knot.scene.json"; [ "$s" = helmet ] && scene="$helmet"
-  "$build/hybrid" bench "$scene" --size 320x180 --frames 3 --compare mesh.distance_fields=false --json \
+  "$build/hybrid" bench "$scene" --set quality=reference --size 320x180 --frames 3 --compare mesh.distance_fields=false --json \
     > "$out/cost_$s.json.tmp"
   mv "$out/cost_$s.json.tmp" "$out/cost_$s.json"
 done

@@ -11,7 +11,7 @@ cmake --build "$build" --target hybrid -j"$(nproc)" >/dev/null
 sweep="sdf.epsilon_scale=0.05:4:7:log"
 for scene in default fractals cornell1; do
   echo "make_speed_docs: $scene" >&2
-  "$build/hybrid" bench "$here/content/scenes/$scene.json" --size 320x180 --frames 5 --json \
+  "$build/hybrid" bench "$here/content/scenes/$scene.json" --set quality=reference --size 320x180 --frames 5 --json \
     --sweep "$sweep" --csv "$out/$scene.csv" > "$out/$scene.json.tmp"
   mv "$out/$scene.json.tmp" "$out/$scene.json"
   /usr/bin/python3 "$here/tools/plot_sweep.py" "$out/$scene.csv" --out "$out/$scene.png" --title "$scene.json"
@@ -37,7 +37,7 @@ device = ""
 for scene in ["default", "fractals", "cornell1"]:
     j = json.load(open(f"{out}/{scene}.json"))
     device = j["device"]
-    e = j["sweep"]["at_equal_error"]
+    e = j["sweep"]["at_equal_depth_error"]
     if e.get("error") is None:
         print(f"| {scene} | not reached by both | | | | | | |")
         continue

@@ -38,14 +38,14 @@ def main():
         steps = [float(r["steps_per_pixel"]) for r in pts]
         # A floor keeps exact points on the log axis.
         err = [max(float(r["depth_rel_err_max"]), 1e-7) for r in pts]
-        rmse = [max(float(r["rmse"]), 1e-7) for r in pts]
+        rmse = [max(float(r.get("rmse_srgb", r["rmse"])), 1e-7) for r in pts]
         axes[0].plot(ms, err, "o-", label=method)
         axes[1].plot(steps, err, "o-", label=method)
         axes[2].plot(ms, rmse, "o-", label=method)
         for x, y, r in zip(steps, err, pts):
             axes[1].annotate(r["value"], (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points")
     labels = [("SDF pass ms", "max relative depth error"), ("primary steps per pixel", "max relative depth error"),
-              ("SDF pass ms", "linear colour RMSE")]
+              ("SDF pass ms", "colour RMSE (8-bit sRGB)")]
     for ax, (x, y) in zip(axes, labels):
         ax.set_xlabel(x)
         ax.set_ylabel(y)

@@ -17,7 +17,7 @@ namespace {
 const std::pair<const char*, const char*> kReferenceQuality[] = {
     {"sdf.method", "enhanced"},     {"sdf.relaxation", "1"},       {"sdf.epsilon_scale", "0.01"},
     {"sdf.max_steps", "4096"},      {"shadow.max_steps", "1024"},  {"reflection.max_steps", "1024"},
-    {"mesh.field_resolution", "256"},
+    {"mesh.field_resolution", "256"}, {"quality", "reference"},    {"render.scale", "1"},
 };
 
 // A point counts at an error level only with (almost) every pixel's hit or miss right: the
@@ -30,6 +30,8 @@ struct Errors {
   double depthMean = 0, depthMax = 0;  // metres of view depth, pixels both hit, off silhouettes
   double depthRelMax = 0;      // the same, relative to the depth
   double hitMismatch = 0;      // fraction of the pixels off silhouettes whose hit or miss differs
+  DisplayError display;        // of the tonemapped 8-bit images: what a viewer sees (linear error is
+                               // dominated by a few specular glints)
 };
 
 bool hitAt(const FrameOutputs& o, size_t i) { return o.layer.pixels[i] != 0.0f; }
@@ -89,11 +91,15 @@ Errors compare(const FrameOutputs& ref, const FrameOutputs& out) {
   }
   e.depthMean = both ? sum / double(both) : 0;
   e.hitMismatch = off ? double(mismatched) / double(off) : 0;
+  e.display = displayError(ref.color, out.color);
   return e;
 }
 
 nlohmann::ordered_json errorsJson(const Errors& e) {
-  return {{"rmse", e.rmse},
+  nlohmann::ordered_json psnr = std::isfinite(e.display.psnrDb) ? nlohmann::ordered_json(e.display.psnrDb) : nullptr;
+  return {{"rmse_srgb", e.display.rmse},
+          {"psnr_db", psnr},
+          {"rmse", e.rmse},
           {"rmse_off_silhouettes", e.rmseOffSilhouettes},
           {"depth_err_mean", e.depthMean},
           {"depth_err_max", e.depthMax},
@@ -121,12 +127,13 @@ double passMs(const FrameTiming& t, const char* name) {
 
 std::string csv(const std::vector<Point>& points, const std::string& param) {
   std::ostringstream out;
-  out << "method,param,value,total_ms,sdf_ms,lighting_ms,rmse,depth_err_mean,depth_err_max,depth_rel_err_max,"
-         "hit_mismatch,steps_per_pixel,evals_per_pixel\n";
+  out << "method,param,value,total_ms,sdf_ms,lighting_ms,rmse_srgb,psnr_db,rmse,depth_err_mean,depth_err_max,"
+         "depth_rel_err_max,hit_mismatch,steps_per_pixel,evals_per_pixel\n";
   for (const Point& p : points) {
     char line[512];
-    std::snprintf(line, sizeof line, "%s,%s,%s,%.4f,%.4f,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.4f,%.2f\n", p.method.c_str(),
-                  param.c_str(), p.value.c_str(), p.timing.totalMs, passMs(p.timing, "sdf"), passMs(p.timing, "lighting"),
+    std::snprintf(line, sizeof line, "%s,%s,%s,%.4f,%.4f,%.4f,%.6g,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.4f,%.2f\n",
+                  p.method.c_str(), param.c_str(), p.value.c_str(), p.timing.totalMs, passMs(p.timing, "sdf"),
+                  passMs(p.timing, "lighting"), p.errors.display.rmse, std::min(p.errors.display.psnrDb, 99.0),
                   p.errors.rmse, p.errors.depthMean, p.errors.depthMax, p.errors.depthRelMax, p.errors.hitMismatch,
                   p.steps, p.evals);
     out << line;
@@ -134,17 +141,19 @@ std::string csv(const std::vector<Point>& points, const std::string& param) {
   return out.str();
 }
 
-// The cheapest point of each method at the smallest error level every method reaches.
-nlohmann::ordered_json atEqualError(const std::vector<Point>& points, const std::vector<std::string>& methods) {
+// The cheapest point of each method at the smallest error level every method reaches, the error
+// being `metric` of a point (display-referred colour, or depth).
+nlohmann::ordered_json atEqualError(const std::vector<Point>& points, const std::vector<std::string>& methods,
+                                    double (*metric)(const Errors&), const char* name) {
   nlohmann::ordered_json j;
   double level = 0;
   for (const std::string& m : methods) {
     double best = INFINITY;
     for (const Point& p : points)
-      if (p.method == m && p.errors.hitMismatch <= kMaxHitMismatch) best = std::min(best, p.errors.depthRelMax);
+      if (p.method == m && p.errors.hitMismatch <= kMaxHitMismatch) best = std::min(best, metric(p.errors));
     level = std::max(level, best);
   }
-  j["metric"] = "depth_rel_err_max, with hit_mismatch <= 0.001";
+  j["metric"] = std::string(name) + ", with hit_mismatch <= 0.001";
   if (!std::isfinite(level)) {
     j["error"] = nullptr;  // some method never gets its hits right in this sweep
     return j;
@@ -154,7 +163,7 @@ nlohmann::ordered_json atEqualError(const std::vector<Point>& points, const std:
   for (const std::string& m : methods) {
     const Point* cheapest = nullptr;
     for (const Point& p : points)
-      if (p.method == m && p.errors.hitMismatch <= kMaxHitMismatch && p.errors.depthRelMax <= level &&
+      if (p.method == m && p.errors.hitMismatch <= kMaxHitMismatch && metric(p.errors) <= level &&
           (!cheapest || p.steps < cheapest->steps))
         cheapest = &p;
     j["methods"][m] = {{"value", std::stod(cheapest->value)},
@@ -249,9 +258,9 @@ Expected<nlohmann::ordered_json> runSweep(Frame& frame, const Scene& scene, cons
       p.errors = compare(reference, out);
       points.push_back(p);
       if (options.progress)
-        std::fprintf(stderr, "  %s %s=%s: %.2f ms, %.2f steps/px, depth rel err max %.3g, hit mismatch %.4f\n",
-                   method.c_str(), options.spec.param.c_str(), value.c_str(), p.timing.totalMs, p.steps,
-                   p.errors.depthRelMax, p.errors.hitMismatch);
+        std::fprintf(stderr, "  %s %s=%s: %.2f ms, %.2f steps/px, PSNR %.2f dB, depth rel err max %.3g, hit mismatch %.4f\n",
+                     method.c_str(), options.spec.param.c_str(), value.c_str(), p.timing.totalMs, p.steps,
+                     p.errors.display.psnrDb, p.errors.depthRelMax, p.errors.hitMismatch);
     }
 
   nlohmann::ordered_json j;
@@ -272,7 +281,9 @@ Expected<nlohmann::ordered_json> runSweep(Frame& frame, const Scene& scene, cons
     pj["evals_per_pixel"] = p.evals;
     j["points"].push_back(pj);
   }
-  j["at_equal_error"] = atEqualError(points, options.methods);
+  j["at_equal_error"] = atEqualError(points, options.methods, [](const Errors& e) { return e.display.rmse; }, "rmse_srgb");
+  j["at_equal_depth_error"] =
+      atEqualError(points, options.methods, [](const Errors& e) { return e.depthRelMax; }, "depth_rel_err_max");
   if (!options.csvPath.empty()) {
     std::string text = csv(points, options.spec.param);
     if (Status e = writeFileAtomic(options.csvPath, text.data(), text.size())) return *e;

@@ -83,6 +83,10 @@ TEST(Cli, BadArgumentsExitTwo) {
       {"bench " + scene + " --size 8x8 --sweep sdf.max_steps=0:8:2", "error: " + scene + ": --sweep sdf.max_steps=0: must be in [1, 4096]\n"},
       {"bench " + scene + " --sweep sdf.max_steps=1:8:2 --methods enhanced,fast", "error: --methods: unknown method fast (enhanced, plain) (see `hybrid --help`)\n"},
       {"bench " + scene + " --csv x.csv", "error: --csv and --methods go with --sweep (see `hybrid --help`)\n"},
+      {"bench " + scene + " --path spiral:3", "error: --path spiral:3: expected orbit:DEGREES or fly:METRES (see `hybrid --help`)\n"},
+      {"bench " + scene + " --path orbit:", "error: --path orbit:: expected orbit:DEGREES or fly:METRES (see `hybrid --help`)\n"},
+      {"bench " + scene + " --set render.scale=0.3", "error: --set: render.scale: must be one of 0, 0.25, 0.5, 1\n"},
+      {"bench " + scene + " --set quality=fast", "error: --set: quality: must be one of reference|interactive\n"},
       {"frobnicate", "error: unknown command \"frobnicate\" (see `hybrid --help`)\n"},
   };
   for (const Case& c : cases) {
@@ -90,6 +94,30 @@ TEST(Cli, BadArgumentsExitTwo) {
     EXPECT_EQ(r.code, 2) << c.args;
     EXPECT_EQ(r.output, c.message) << c.args;
   }
+}
+
+// The interactive configuration on a moving camera: every timed frame against the reference render
+// at its camera, the last frame written.
+TEST(Cli, BenchMeasuresTheInteractiveConfigurationOnACameraPath) {
+  std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/default.json", out = tmp("bench-last.png");
+  std::filesystem::remove(out);
+  Result r = run("bench " + scene + " --size 96x54 --frames 4 --json --path orbit:20 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["quality"]["config"], "interactive");
+  EXPECT_EQ(j["quality"]["render_scale"], 0.5);
+  EXPECT_EQ(j["path"], "orbit:20");
+  EXPECT_TRUE(j["passes"].contains("temporal"));
+  double worst = j["psnr_db"]["worst"].get<double>(), mean = j["psnr_db"]["mean"].get<double>();
+  EXPECT_GT(worst, 20.0);
+  EXPECT_LT(worst, 60.0) << "a moving camera reuses reprojected pixels: not the reference exactly";
+  EXPECT_GE(mean, worst);
+  EXPECT_GT(j["rmse_srgb"]["worst"].get<double>(), 0.0);
+  EXPECT_TRUE(std::filesystem::exists(out));
+  // The reference configuration compares with nothing: it is the reference.
+  Result ref = run("bench " + scene + " --size 32x18 --frames 1 --json --set quality=reference");
+  ASSERT_EQ(ref.code, 0) << ref.output;
+  EXPECT_FALSE(nlohmann::json::parse(ref.output).contains("psnr_db"));
 }
 
 TEST(Cli, UnwritableOutputIsAFailureWithoutPartialFiles) {
@@ -167,6 +195,10 @@ TEST(Cli, BenchSweepMeasuresErrorAgainstTheReference) {
     EXPECT_GT(p["total_ms"].get<double>(), 0.0);
   }
   EXPECT_LT(points[0]["steps_per_pixel"].get<double>(), points[1]["steps_per_pixel"].get<double>());
+  // Display-referred beside linear: one step finds half the surfaces, 64 steps all of them.
+  EXPECT_GT(points[0]["rmse_srgb"].get<double>(), 1.3 * points[1]["rmse_srgb"].get<double>()) << points.dump();
+  EXPECT_LT(points[0]["psnr_db"].get<double>(), points[1]["psnr_db"].get<double>());
+  EXPECT_EQ(j["sweep"]["at_equal_error"]["metric"], "rmse_srgb, with hit_mismatch <= 0.001");
   EXPECT_TRUE(j["sweep"]["at_equal_error"]["methods"].contains("plain")) << j["sweep"]["at_equal_error"].dump();
   std::ifstream in(csv);
   std::string line;
