@@ -68,6 +68,7 @@ hybrid_embed_sources(hybrid_shader_sources
   shaders/lib/brick_field.glsl
   shaders/lib/mesh_field.glsl
   shaders/sdf.frag.glsl
+  shaders/cone.frag.glsl
   shaders/lighting.frag.glsl)
 
 add_library(hybrid_core STATIC
@@ -127,6 +128,7 @@ add_library(hybrid_render STATIC
   src/render/resolve_pass.cpp
   src/render/tonemap_pass.cpp
   src/render/temporal_pass.cpp
+  src/render/cone_pass.cpp
   src/render/readback.cpp
   src/render/sky_texture.cpp
   src/render/gpu_meshes.cpp

@@ -5,6 +5,9 @@
 #include "lib/march.glsl"
 
 layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
+#ifdef CONE_START
+layout(set = 0, binding = BINDING_CONE_START) uniform sampler2D coneStart;  // free of surfaces up to it
+#endif
 #ifdef SAMPLED_PIXELS
 // Below render scale 1 this pass writes a grid of its own, one output pixel per block: where the
 // mesh is nearer, the mesh G-buffer's values at that pixel (so the composite is the output's).
@@ -28,6 +31,9 @@ void main() {
   vec3 origin = frame.cameraPosition.xyz;
   // Distances along the unit ray: view depth z is t / rayLength.
   float tNear = frame.cameraUp.w * rayLength;
+#ifdef CONE_START
+  tNear = max(tNear, texelFetch(coneStart, min(px, ivec2(frame.resolution.xy) - 1) / CONE_TILE, 0).r);
+#endif
   float tFar = frame.march.z * rayLength;
   // The mesh depth bounds the march: nothing behind it can show (and the depth test composites).
   float raster = texelFetch(rasterDepth, min(px, ivec2(frame.resolution.xy) - 1), 0).r;

@@ -58,7 +58,11 @@ void main() {
   vec3 sum = imageLoad(reflectionIn, px).rgb;
   float weight = 1.0;
   if (radius >= 0.5) {
+#ifdef PACKED_SAMPLES
+    const int taps = 8;  // (the sampled grid's pixels are twice as far apart: the disc has a quarter of them)
+#else
     const int taps = 16;
+#endif
     for (int i = 0; i < taps; ++i) {
       float a = float(i) * 2.39996323;  // golden angle
       float rr = radius * sqrt((float(i) + 0.5) / float(taps));

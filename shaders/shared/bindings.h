@@ -37,6 +37,8 @@ using mat4 = glm::mat4;
 #define BINDING_MESH_INSTANCES 14  // texel buffer: mesh-field header, then a record per instance (render/mesh_fields.h)
 #define BINDING_MESH_CELLS 15      // texel buffer: every mesh field's cells (brick slot, distance)
 #define BINDING_MESH_BRICKS 16     // texel buffer (R16F): every mesh field's bricks, in voxel units
+#define BINDING_CONE_START 21        // the cone prepass's safe start per tile (render/cone_pass.cpp)
+#define CONE_TILE 8                  // output pixels per side of a cone prepass tile
 #define BINDING_SAMPLED_COLOR 17     // temporal pass: the samples, packed (lib/packing.glsl)
 #define BINDING_HISTORY_COLOR 18     // the last frame's colour, before blended meshes (linear filter)
 #define BINDING_HISTORY_GEOMETRY 19  // the last frame's geometry, packed (lib/packing.glsl)

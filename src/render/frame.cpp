@@ -38,7 +38,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
   for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout})
     all.insert(all.end(), l->bindings.begin(), l->bindings.end());
-  p.pool = createDescriptorPool(ctx, all, 8);
+  p.pool = createDescriptorPool(ctx, all, 10);
   p.sdfSet = allocateSet(ctx, p.pool, p.sceneLayouts.sdf.setLayout);
   p.lightingSet = allocateSet(ctx, p.pool, p.sceneLayouts.lighting.setLayout);
   p.resolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
@@ -46,6 +46,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.sampledLightingSet = allocateSet(ctx, p.pool, p.sceneLayouts.lighting.setLayout);
   p.sampledResolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
   for (VkDescriptorSet& set : p.temporalSets) set = allocateSet(ctx, p.pool, p.temporalLayout.setLayout);
+  for (VkDescriptorSet& set : p.historyTonemapSets) set = allocateSet(ctx, p.pool, p.tonemapLayout.setLayout);
   f->sampled_ = createTargets(ctx, {1, 1}, true);  // (sized when a scene asks for a render scale below 1)
   f->history_ = createHistory(ctx, {1, 1});
   f->frameUniforms_ = createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
@@ -336,6 +337,7 @@ void Frame::writeDescriptors() {
       .sampled(BINDING_GNORMAL, t.normal.view, t.nearest, ro)
       .sampled(BINDING_GEMISSIVE, t.emissive.view, t.nearest, ro)
       .sampled(BINDING_GAUX, t.aux.view, t.nearest, ro)
+      .sampled(BINDING_CONE_START, t.coneStart.view, t.nearest, ro)
       .texelBuffer(BINDING_MESH_INSTANCES, fields ? fields->instancesView() : noMeshFields_.instances.view)
       .texelBuffer(BINDING_MESH_CELLS, fields ? fields->cellsView() : noMeshFields_.cells.view)
       .texelBuffer(BINDING_MESH_BRICKS, fields ? fields->bricksView() : noMeshFields_.bricks.view)
@@ -382,6 +384,12 @@ void Frame::writeDescriptors() {
         .storage(BINDING_OUTPUT, history_.color[i].view)
         .storage(BINDING_GEOMETRY_OUT, history_.geometry[i].view)
         .apply(ctx_, passes_.temporalSets[i]);
+  for (int i = 0; i < 2; ++i)
+    DescriptorWrites()
+        .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+        .storage(BINDING_HDR, history_.color[i].view)
+        .storage(BINDING_OUTPUT, t.ldr.view)
+        .apply(ctx_, passes_.historyTonemapSets[i]);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
       .storage(BINDING_HDR, t.resolved.view)
@@ -449,7 +457,12 @@ void Frame::record(VkCommandBuffer cmd) {
   bool sampled = !sampling_.reference();
   const Targets& shaded = sampled ? sampled_ : targets_;  // where the SDF, lighting and resolve passes draw
   // 3. SDF pass: sphere-trace every pixel (below render scale 1, one pixel per block) up to the
-  //    raster depth, write G-buffer and depth.
+  //    raster depth, from where the cone prepass found no surface, write G-buffer and depth.
+  if (scene->cone) {
+    timestamps_.begin(cmd, "cone");
+    recordConePass(cmd, targets_, *scene, passes_);
+    timestamps_.end(cmd);
+  }
   timestamps_.begin(cmd, "sdf");
   if (sampled) recordSampledSdfPass(cmd, targets_, sampled_, *scene, passes_);
   else recordSdfPass(cmd, targets_, *scene, passes_);
@@ -466,7 +479,7 @@ void Frame::record(VkCommandBuffer cmd) {
   // 5a. Below render scale 1: every output pixel from this frame's samples and the history.
   if (sampled) {
     timestamps_.begin(cmd, "temporal");
-    recordTemporalPass(cmd, targets_, history_, historyIndex_, temporalPipeline(historyMode_), passes_);
+    recordTemporalPass(cmd, targets_, history_, historyIndex_, temporalPipeline(historyMode_), passes_, blends());
     timestamps_.end(cmd);
   }
   // 5b. Alpha-blended mesh surfaces, lit forward, back to front.
@@ -475,7 +488,8 @@ void Frame::record(VkCommandBuffer cmd) {
   timestamps_.end(cmd);
   // 7. Tonemap into the 8-bit output.
   timestamps_.begin(cmd, "tonemap");
-  recordTonemapPass(cmd, targets_, passes_);
+  bool fromHistory = sampled && !blends();  // (nothing drawn over the history: no copy of it)
+  recordTonemapPass(cmd, targets_, passes_, fromHistory ? passes_.historyTonemapSets[historyIndex_] : passes_.tonemapSet);
   timestamps_.end(cmd);
   finishFrame();
 }
@@ -492,6 +506,13 @@ VkPipeline Frame::temporalPipeline(int mode) {
     p = createComputePipeline(ctx_, passes_.temporalLayout.layout, temporal.code, temporal.bytes, {mode});
   }
   return p;
+}
+
+bool Frame::blends() const {
+  if (meshes_)
+    for (const MeshDraw& d : meshes_->draws())
+      if (d.blend) return true;
+  return false;
 }
 
 void Frame::finishFrame() {

@@ -75,6 +75,7 @@ class Frame {
   void updateSampling();
   void finishFrame();
   VkPipeline temporalPipeline(int mode);
+  bool blends() const;  // the scene has alpha-blended meshes
   void sampledOutputs(FrameOutputs& out);
   Status prepareSky(const Scene& scene);
   Status prepareMeshes(const Scene& scene, const SdfProgram& program);

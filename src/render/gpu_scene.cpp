@@ -30,6 +30,7 @@ std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgr
   out << "#version 460\n" << pass;
   if (s.sdfMethod == "plain") out << "#define MARCH_PLAIN\n";
   if (!samplingOf(s).reference()) out << "#define SAMPLED_PIXELS\n";
+  if (samplingOf(s).conePrepass) out << "#define CONE_START\n";
   if (s.lighting == "phong") out << "#define LIGHTING_PHONG\n";
   if (s.shadows) out << "#define SHADOWS\n";
   if (s.reflections) out << "#define REFLECTIONS\n";
@@ -103,6 +104,11 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
   if (!light) return light.error();
   out.sdfFragment = *frag;
   out.lighting = *light;
+  if (samplingOf(scene.settings).conePrepass) {
+    auto cone = expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes) + entrySource("cone.frag.glsl"));
+    if (!cone) return cone.error();
+    out.cone = *cone;
+  }
   return out;
 }
 
@@ -113,6 +119,7 @@ SceneLayouts createSceneLayouts(Context& ctx) {
   l.sdf = createPipelineLayout(ctx,
                                {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_RASTER_DEPTH, tex},
                                 {BINDING_GALBEDO, tex}, {BINDING_GNORMAL, tex}, {BINDING_GEMISSIVE, tex}, {BINDING_GAUX, tex},
+                                {BINDING_CONE_START, tex},
                                 {BINDING_CULL_PARAMS, texel}, {BINDING_CULL_LISTS, texel},
                                 {BINDING_MESH_INSTANCES, texel}, {BINDING_MESH_CELLS, texel}, {BINDING_MESH_BRICKS, texel}},
                                VK_SHADER_STAGE_FRAGMENT_BIT);
@@ -140,7 +147,8 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   if (!program) return program.error();
   // A developer's look at what the scene compiled to (HYBRID_DUMP_SHADERS=DIR).
   if (const char* dir = std::getenv("HYBRID_DUMP_SHADERS")) {
-    for (auto [name, text] : {std::pair{"/sdf.frag", &sources.sdfFragment}, {"/lighting.frag", &sources.lighting}})
+    for (auto [name, text] : {std::pair{"/sdf.frag", &sources.sdfFragment}, {"/lighting.frag", &sources.lighting},
+                              {"/cone.frag", &sources.cone}})
       if (Status e = writeFileAtomic(dir + std::string(name), text->data(), text->size()))
         HYBRID_WARN("%s", e->message().c_str());
   }
@@ -162,6 +170,13 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   // a scene of a few dozen shapes with reflections (seconds as a fragment shader).
   GraphicsPipelineDesc lit{layouts.lighting.layout, vs.code, vs.bytes, light->spirv.data(), light->spirv.size() * 4};
   p->lighting = createGraphicsPipeline(ctx, lit);
+  if (!sources.cone.empty()) {
+    auto cone = compileGlsl(ShaderStage::fragment, sources.cone, "cone.frag", &errors);
+    if (!cone) return describe(scene, *program, sources.map, cone.error(), errors);
+    GraphicsPipelineDesc c{layouts.sdf.layout, vs.code, vs.bytes, cone->spirv.data(), cone->spirv.size() * 4};
+    c.colorFormats = {kConeStartFormat};
+    p->cone = createGraphicsPipeline(ctx, c);
+  }
   p->compileMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return p;
 }
@@ -169,6 +184,7 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
 void destroyScenePipelines(Context& ctx, ScenePipelines& p) {
   if (p.sdf) vkDestroyPipeline(ctx.device, p.sdf, nullptr);
   if (p.lighting) vkDestroyPipeline(ctx.device, p.lighting, nullptr);
+  if (p.cone) vkDestroyPipeline(ctx.device, p.cone, nullptr);
 }
 
 gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {

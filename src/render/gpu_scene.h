@@ -16,6 +16,7 @@ namespace hybrid {
 struct ScenePipelines {
   std::string structureKey;  // the generated source of both shaders: equal key, same pipelines
   VkPipeline sdf = VK_NULL_HANDLE, lighting = VK_NULL_HANDLE;
+  VkPipeline cone = VK_NULL_HANDLE;  // the cone prepass, when the settings ask for it
   double compileMs = 0;  // glslang + pipeline creation
 };
 
@@ -23,15 +24,15 @@ struct ScenePipelines {
 // Live sources read every value from the scene uniform buffer (edits need no new shader); baked
 // ones hold the values as constants, 5-6x faster on lavapipe, and change with every edit.
 struct SceneShaderSources {
-  std::string sdfFragment, lighting;
+  std::string sdfFragment, lighting, cone;  // (cone: empty without the prepass)
   GeneratedMap map;
-  std::string key() const { return sdfFragment + lighting; }
+  std::string key() const { return sdfFragment + lighting + cone; }
 };
 Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake);
 
 // The layouts every scene pipeline uses (they never change, so Frame owns them).
 struct SceneLayouts {
-  PipelineLayout sdf, lighting;
+  PipelineLayout sdf, lighting;  // (the cone prepass uses the SDF pass's)
 };
 SceneLayouts createSceneLayouts(Context& ctx);
 void destroySceneLayouts(Context& ctx, SceneLayouts& layouts);

@@ -21,7 +21,8 @@ struct PassResources {
   // Below render scale 1: lighting and resolve on the sampled grid's targets, and the temporal
   // pass, one set for each history image it writes.
   VkDescriptorSet sampledLightingSet = VK_NULL_HANDLE, sampledResolveSet = VK_NULL_HANDLE,
-                  temporalSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
+                  temporalSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE},
+                  historyTonemapSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // the tonemap straight from history i
 };
 
 // Reference: the SDF layer over the mesh G-buffer, by the depth test. Sampled (render scale below
@@ -29,16 +30,18 @@ struct PassResources {
 void recordSdfPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r);
 void recordSampledSdfPass(VkCommandBuffer cmd, const Targets& output, const Targets& sampled,
                           const ScenePipelines& scene, const PassResources& r);
+// The cone prepass, when the scene's pipelines have one: a safe start for the SDF pass's rays.
+void recordConePass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r);
 void gbufferToSampled(VkCommandBuffer cmd, const Targets& t);  // G-buffer and depth, from attachments to sampled
 void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r,
                         VkDescriptorSet set);
 void recordResolvePass(VkCommandBuffer cmd, const Targets& t, VkPipeline pipeline, const PassResources& r,
                        VkDescriptorSet set);
-// Every output pixel from this frame's samples and the history (writes history `write`, then
-// copies its colour to the output's resolved image for the blended meshes and the tonemap).
+// Every output pixel from this frame's samples and the history (writes history `write`; with
+// `forBlend`, then copies its colour to the output's resolved image for the blended meshes).
 void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const History& history, int write,
-                        VkPipeline pipeline, const PassResources& r);
-void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r);
+                        VkPipeline pipeline, const PassResources& r, bool forBlend);
+void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
 
 // Storage-image writes by `writer` made visible to the compute and transfer work after them.
 void storageWriteBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 writer);

@@ -45,6 +45,10 @@ FrameOutputs Frame::readback() {
   size_t n = size_t(e.width) * e.height;
   FrameOutputs out;
   out.color = {int(e.width), int(e.height), download(ctx, targets_.ldr, VK_IMAGE_LAYOUT_GENERAL, 4)};
+  if (!sampling_.reference()) {
+    sampledOutputs(out);
+    return out;
+  }
 
   const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
   std::vector<uint8_t> depthBytes = download(ctx, targets_.depth, ro, 4);
@@ -56,10 +60,6 @@ FrameOutputs Frame::readback() {
   const float* aux = reinterpret_cast<const float*>(auxBytes.data());
   const uint16_t* normal = reinterpret_cast<const uint16_t*>(normalBytes.data());
 
-  if (!sampling_.reference()) {
-    sampledOutputs(out);
-    return out;
-  }
   out.depth = floatImage(e, 1);
   out.layer = floatImage(e, 1);
   out.steps = floatImage(e, 1);
@@ -91,7 +91,8 @@ void Frame::sampledOutputs(FrameOutputs& out) {
   size_t n = size_t(e.width) * e.height;
   std::vector<uint8_t> geometryBytes = download(ctx, history_.geometry[lastWritten_], VK_IMAGE_LAYOUT_GENERAL, 16);
   std::vector<uint8_t> auxBytes = download(ctx, sampled_.aux, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, 16);
-  std::vector<uint8_t> linearBytes = download(ctx, targets_.resolved, VK_IMAGE_LAYOUT_GENERAL, 8);
+  const Image& linearImage = blends() ? targets_.resolved : history_.color[lastWritten_];
+  std::vector<uint8_t> linearBytes = download(ctx, linearImage, VK_IMAGE_LAYOUT_GENERAL, 8);
   const uint32_t* geometry = reinterpret_cast<const uint32_t*>(geometryBytes.data());
   const float* aux = reinterpret_cast<const float*>(auxBytes.data());
   const uint16_t* linear = reinterpret_cast<const uint16_t*>(linearBytes.data());

@@ -1,5 +1,7 @@
 #include "render/targets.h"
 
+#include "shaders/shared/bindings.h"
+
 namespace hybrid {
 
 Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
@@ -21,6 +23,8 @@ Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
                               : createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT,
                                             storage | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
   t.ldr = createImage(ctx, e, VK_FORMAT_R8G8B8A8_UNORM, storage);
+  t.coneStart = createImage(ctx, {(e.width + CONE_TILE - 1) / CONE_TILE, (e.height + CONE_TILE - 1) / CONE_TILE},
+                            kConeStartFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
   VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   si.magFilter = si.minFilter = VK_FILTER_NEAREST;
   si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
@@ -29,7 +33,8 @@ Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
 }
 
 void destroyTargets(Context& ctx, Targets& t) {
-  for (Image* i : {&t.depth, &t.albedo, &t.normal, &t.emissive, &t.aux, &t.rasterDepth, &t.hdr, &t.reflection, &t.resolved, &t.ldr})
+  for (Image* i : {&t.depth, &t.albedo, &t.normal, &t.emissive, &t.aux, &t.rasterDepth, &t.hdr, &t.reflection, &t.resolved, &t.ldr,
+                   &t.coneStart})
     destroyImage(ctx, *i);
   if (t.nearest) vkDestroySampler(ctx.device, t.nearest, nullptr);
   t = {};

@@ -16,6 +16,7 @@ struct Targets {
   Image reflection;  // RGBA16F: reflected radiance
   Image resolved;    // RGBA16F: lit colour + resolved reflection (the sampled grid's: RGBA32UI, packed)
   Image ldr;         // RGBA8: tonemapped, sRGB-encoded
+  Image coneStart;   // R32F, a texel per CONE_TILE^2 output pixels: where their rays may start
   VkSampler nearest = VK_NULL_HANDLE;
 };
 
@@ -30,6 +31,7 @@ History createHistory(Context& ctx, VkExtent2D extent);
 void destroyHistory(Context& ctx, History& h);
 
 constexpr VkFormat kRasterDepthFormat = VK_FORMAT_R32_SFLOAT;
+constexpr VkFormat kConeStartFormat = VK_FORMAT_R32_SFLOAT;
 constexpr VkFormat kGBufferFormats[] = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
                                         VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT};
 

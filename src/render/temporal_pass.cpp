@@ -3,7 +3,7 @@
 namespace hybrid {
 
 void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const History& history, int write,
-                        VkPipeline pipeline, const PassResources& r) {
+                        VkPipeline pipeline, const PassResources& r, bool forBlend) {
   // (The history it reads was written by this pass in an earlier submission: the barrier covers it.)
   storageWriteBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
@@ -11,6 +11,9 @@ void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const Histor
                           nullptr);
   dispatchFullscreen(cmd, output.extent);
   computeBarrier(cmd);
+  imageBarrier(cmd, output.ldr, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
+               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+  if (!forBlend) return;  // the tonemap reads the history itself
   // The frame goes on from a copy: blended meshes draw over it, and the history must not hold them.
   const Image& color = history.color[write];
   imageBarrier(cmd, color, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
@@ -32,8 +35,6 @@ void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const Histor
                    VK_PIPELINE_STAGE_2_TRANSFER_BIT,
                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT |
                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
-  imageBarrier(cmd, output.ldr, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
-               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
 }
 
 }  // namespace hybrid

@@ -2,9 +2,9 @@
 
 namespace hybrid {
 
-void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r) {
+void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set) {
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.tonemap);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.tonemapLayout.layout, 0, 1, &r.tonemapSet, 0, nullptr);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.tonemapLayout.layout, 0, 1, &set, 0, nullptr);
   dispatchFullscreen(cmd, t.extent);
   computeBarrier(cmd);
 }

@@ -34,6 +34,9 @@ const std::vector<Entry>& entries() {
       {{"temporal.reuse", "auto|on|off",
         "below render scale 1: cycle the sampled pixel and reproject the last frames' (auto = on in interactive)"},
        &R::temporal, 0, 0},
+      {{"sdf.cone_prepass", "auto|on|off",
+        "a cone per 8x8 pixels marched first gives their rays a safe start (auto = on in interactive)"},
+       &R::conePrepass, 0, 0},
       // (splat joins the choices with the splat pass)
       {{"mode", "march", "primary visibility: sphere tracing"}, &R::mode, 0, 0},
       {{"sdf.max_steps", "int", "primary-ray step cap"}, &R::sdfMaxSteps, 1, 4096},
@@ -89,6 +92,7 @@ Sampling samplingOf(const RenderSettings& s) {
   Sampling out;
   out.stride = int(std::lround(1.0 / scale));
   out.temporal = out.stride > 1 && (s.temporal == "on" || (s.temporal == "auto" && interactive));
+  out.conePrepass = s.conePrepass == "on" || (s.conePrepass == "auto" && interactive);
   return out;
 }
 

@@ -15,6 +15,7 @@ struct RenderSettings {
   std::string quality;
   float renderScale = 0;          // render.scale: the SDF march and lighting rays' scale (0 = the quality's)
   std::string temporal = "auto";  // temporal.reuse: auto (on in interactive) | on | off
+  std::string conePrepass = "auto";  // sdf.cone_prepass: auto (on in interactive) | on | off
   std::string mode = "march";     // march (splat comes with the splat pass)
   int sdfMaxSteps = 128;          // sdf.max_steps: primary-ray step cap
   std::string sdfMethod = "enhanced";  // sdf.method: enhanced (Keinert 2014) | plain (Hart 1996, the baseline)
@@ -44,6 +45,7 @@ struct RenderSettings {
 struct Sampling {
   int stride = 1;
   bool temporal = false;
+  bool conePrepass = false;  // primary rays start where a cone per tile found no surface
   bool reference() const { return stride == 1; }
 };
 Sampling samplingOf(const RenderSettings& settings);

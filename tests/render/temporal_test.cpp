@@ -51,8 +51,12 @@ const char* kWall = R"({
 
 class TemporalTest : public RenderTest {
  protected:
-  static Scene interactive(Scene s) {
+  // The interactive configuration; without the cone prepass, whose safe start changes where the
+  // march stops within the hit epsilon (the reference's own tolerance): the picture converges to
+  // the reference exactly.
+  static Scene interactive(Scene s, bool cone = false) {
     s.settings.quality = "interactive";
+    if (!cone) s.settings.conePrepass = "off";
     return s;
   }
   // Frames drawn one after another by one Frame, the output of the last.
@@ -62,8 +66,8 @@ class TemporalTest : public RenderTest {
   }
 };
 
-// A still camera: after one frame per phase the picture is the reference's (with reflection blur
-// too, within 38 dB: the blur gathers on the sampled grid); the first frame alone is not.
+// A still camera: after one frame per phase the picture is the reference's; the first frame alone
+// is not.
 TEST_F(TemporalTest, StillCameraConvergesToTheReference) {
   const int W = 160, H = 96;
   Scene wall = parse(kWall);
@@ -80,11 +84,13 @@ TEST_F(TemporalTest, StillCameraConvergesToTheReference) {
   Rgba8Image later = draw(*f, 5).color;
   EXPECT_EQ(later.pixels, converged.pixels) << "and stays so";
 
+  // The default scene in the whole configuration. (At 640x360 it is 40 dB from the reference; at
+  // this size a pixel's footprint, and with it the hit epsilon, is four times larger.)
   Scene scene = load("content/scenes/default.json");
   Rgba8Image defaultReference = render(scene, W, H).color;
   auto g = frame(W, H);
-  ASSERT_FALSE(g->setScene(interactive(scene)));
-  EXPECT_GT(psnr(draw(*g, 4).color, defaultReference), 38.0);
+  ASSERT_FALSE(g->setScene(interactive(scene, true)));
+  EXPECT_GT(psnr(draw(*g, 4).color, defaultReference), 33.0);
 }
 
 // The camera moves right by what shifts the wall by exactly two pixels: what the history shows
@@ -173,6 +179,49 @@ TEST_F(TemporalTest, AMovedNodeLeavesNoGhost) {
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) worst = std::max(worst, maxDifference(settled, x, y, reference.color, x, y));
   EXPECT_LE(worst, 1);
+}
+
+}  // namespace hybrid::test
+
+namespace hybrid::test {
+
+// The cone prepass: the same surfaces (its start is free of them for every ray of its tile, so no
+// hit off silhouettes is lost, and depths agree within the hit epsilon's footprint), in far fewer
+// steps.
+TEST_F(RenderTest, ConePrepassKeepsEveryHitInFewerSteps) {
+  const int W = 160, H = 96;
+  for (const char* path : {"content/scenes/default.json", "content/scenes/fractals.json", "content/scenes/domain.json"}) {
+    Scene scene = load(path);
+    FrameOutputs plain = render(scene, W, H);
+    scene.settings.conePrepass = "on";
+    FrameOutputs cone = render(scene, W, H);
+    double footprint = 2.0 * std::tan(glm::radians(double(scene.camera.fovYDeg)) / 2) / H;
+    int lost = 0, far = 0, hits = 0;
+    double stepsPlain = 0, stepsCone = 0;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        stepsPlain += plain.steps.at(x, y), stepsCone += cone.steps.at(x, y);
+        if (plain.layer.at(x, y) != 2.0f) continue;
+        bool silhouette = false;  // (where a ray passes within the hit epsilon of an edge, the step pattern decides)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            int nx = std::clamp(x + dx, 0, W - 1), ny = std::clamp(y + dy, 0, H - 1);
+            silhouette |= plain.layer.at(nx, ny) != 2.0f ||
+                          std::abs(plain.depth.at(nx, ny) - plain.depth.at(x, y)) > 0.05f * plain.depth.at(x, y);
+          }
+        if (silhouette) continue;
+        ++hits;
+        if (cone.layer.at(x, y) != 2.0f) {
+          ++lost;
+          continue;
+        }
+        float a = plain.depth.at(x, y), b = cone.depth.at(x, y);
+        far += std::abs(a - b) > 4.0 * scene.settings.sdfEpsilonScale * footprint * a;
+      }
+    EXPECT_EQ(lost, 0) << path;
+    EXPECT_LT(far, hits / 100) << path << ": depths beyond the hit epsilon";
+    EXPECT_LT(stepsCone, 0.8 * stepsPlain) << path;
+  }
 }
 
 }  // namespace hybrid::test
