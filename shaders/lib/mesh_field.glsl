@@ -3,12 +3,14 @@
 #ifndef HYBRID_MESH_FIELD_GLSL
 #define HYBRID_MESH_FIELD_GLSL
 
-int meshFieldCount() { return int(texelFetch(meshInstances, 0).x); }
+// (MESH_INSTANCES, the count, is compiled in, and the header comes from the frame uniforms: a
+// loop to a count read from the texel buffer, at every distance the rays take, made the lighting
+// pass 1.9x slower on llvmpipe.)
 // Secondary rays from a mesh's own surface start this far out: its field is half a voxel off.
-float meshFieldSurfaceOffset() { return 2.0 * texelFetch(meshInstances, 0).y; }
+float meshFieldSurfaceOffset() { return 2.0 * frame.meshFields.y; }
 
 // Where instance i's record starts (the mesh shapes' come first).
-int meshInstanceRecord(int i) { return 1 + MESH_RECORD_TEXELS * (int(texelFetch(meshInstances, 0).z) + i); }
+int meshInstanceRecord(int i) { return 1 + MESH_RECORD_TEXELS * (int(frame.meshFields.z) + i); }
 
 // Instance i's distance at p (world, relative to the render origin), in world units, as
 // brickFieldDistance's pair.
@@ -24,8 +26,7 @@ vec2 meshInstanceDistance(int i, vec3 p) {
 // estimate (see meshInstanceDistance).
 vec3 meshFieldNearest(vec3 p) {
   vec3 best = vec3(1e30, -1.0, 1e30);
-  int n = meshFieldCount();
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < MESH_INSTANCES; ++i) {
     vec2 d = meshInstanceDistance(i, p);
     if (d.x < best.x) best.xy = vec2(d.x, float(i));
     best.z = min(best.z, d.y);

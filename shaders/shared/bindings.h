@@ -89,6 +89,10 @@ struct FrameUniforms {
   vec4 sampling;        // x stride, yz phase
   vec4 sampledSize;     // the sampled grid's W and H; z the epoch (frames since anything moved share it)
   mat4 prevViewProjRel; // this frame's camera-relative position -> the last frame's clip space
+  // The lighting's mesh fields (lib/mesh_field.glsl): x instances, y the largest voxel of an
+  // instance (world units), z the first instance record (after the mesh shapes'). Read here, not
+  // from their texel buffer: every distance the rays take needs them.
+  vec4 meshFields;
   GpuLight lights[MAX_LIGHTS];
 };
 
@@ -113,7 +117,7 @@ struct MeshPush {
 static_assert(sizeof(GpuMaterial) == 15 * 16);
 static_assert(sizeof(MeshPush) == 128);
 static_assert(sizeof(GpuLight) == 32);
-static_assert(sizeof(FrameUniforms) == 2 * 64 + 15 * 16 + MAX_LIGHTS * 32);
+static_assert(sizeof(FrameUniforms) == 2 * 64 + 16 * 16 + MAX_LIGHTS * 32);
 }  // namespace hybrid::gpu
 #endif
 #endif

@@ -234,7 +234,8 @@ Status Frame::setScene(const Scene& given, bool bake) {
   auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
   if (!program) return program.error();
   if (Status e = prepareSky(scene)) return e;
-  auto sources = generateSceneShaders(scene, *program, bake);
+  if (Status e = prepareMeshes(scene, *program)) return e;  // (the shaders are compiled for its instances)
+  auto sources = generateSceneShaders(scene, *program, bake, meshInstanceCount());
   if (!sources) return sources.error();
   auto& slot = bake ? baked_ : live_;
   if (!slot || slot->structureKey != sources->key()) {
@@ -272,7 +273,8 @@ Status Frame::requestScene(const Scene& given) {
     if (!sky) return sky.error();
     destroySkyTexture(ctx_, *sky);
   }
-  auto sources = generateSceneShaders(scene, *program, false);
+  if (Status e = prepareMeshes(scene, *program)) return e;
+  auto sources = generateSceneShaders(scene, *program, false, meshInstanceCount());
   if (!sources) return sources.error();
   ++edit_;
   bakedFresh_ = false;
@@ -293,7 +295,7 @@ void Frame::settle() {
   if (bakedFresh_ || pending_ || !live_) return;
   auto program = buildSdfProgram(scene_, renderOrigin(scene_.camera));
   if (!program) return;
-  auto sources = generateSceneShaders(scene_, *program, true);
+  auto sources = generateSceneShaders(scene_, *program, true, meshInstanceCount());
   if (!sources) return;
   if (baked_ && baked_->structureKey == sources->key()) {
     bakedFresh_ = true;
@@ -435,6 +437,8 @@ void Frame::updateSampling() {
     historyMode_ = !still ? HISTORY_REPROJECT : framesInEpoch_ >= k * k ? HISTORY_CONVERGED : HISTORY_STILL;
   ++framesInEpoch_;
   u.sampling = glm::vec4(float(k), float(phase.x), float(phase.y), 0.0f);
+  const MeshFields* fields = meshes_ ? meshes_->fields() : nullptr;
+  u.meshFields = fields ? fields->header() : glm::vec4(0.0f);
   u.prevViewProjRel = historyValid_ ? glm::mat4(previousViewProjection(prevCamera_, scene_.camera, int(targets_.extent.width), int(targets_.extent.height)))
                                     : glm::mat4(1.0f);
   std::memcpy(frameUniforms_.mapped, &u, sizeof u);
@@ -506,6 +510,10 @@ VkPipeline Frame::temporalPipeline(int mode) {
     p = createComputePipeline(ctx_, passes_.temporalLayout.layout, temporal.code, temporal.bytes, {mode});
   }
   return p;
+}
+
+int Frame::meshInstanceCount() const {
+  return meshes_ && meshes_->fields() ? int(meshes_->fields()->instanceCount()) : 0;
 }
 
 bool Frame::blends() const {

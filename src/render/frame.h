@@ -76,6 +76,7 @@ class Frame {
   void finishFrame();
   VkPipeline temporalPipeline(int mode);
   bool blends() const;  // the scene has alpha-blended meshes
+  int meshInstanceCount() const;  // the lighting's mesh-field instances
   void sampledOutputs(FrameOutputs& out);
   Status prepareSky(const Scene& scene);
   Status prepareMeshes(const Scene& scene, const SdfProgram& program);

@@ -88,7 +88,8 @@ Error describe(const Scene& scene, const SdfProgram& program, const GeneratedMap
 
 }  // namespace
 
-Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake) {
+Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake,
+                                                  int meshInstances) {
   SceneShaderSources out;
   out.map = generateMap(program, minCulledRoots(scene.settings.sdfCulling));
   // The SDF pass counts primitive evaluations (the evals AOV); the lighting pass does not.
@@ -98,7 +99,9 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
   if (!frag) return frag.error();
   // The lighting pass's rays see the meshes too, through their distance fields (render/mesh_fields.h).
   bool meshFields = !scene.meshes.empty() && scene.settings.meshFields;
-  std::string fields = meshFields ? "#define MESH_FIELDS\n#include \"lib/mesh_field.glsl\"\n" : "";
+  std::string fields = meshFields ? "#define MESH_FIELDS\n#define MESH_INSTANCES " + std::to_string(meshInstances) +
+                                       "\n#include \"lib/mesh_field.glsl\"\n"
+                                 : "";
   auto light = expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes || meshFields) + fields +
                               entrySource("lighting.frag.glsl"));
   if (!light) return light.error();

@@ -28,7 +28,9 @@ struct SceneShaderSources {
   GeneratedMap map;
   std::string key() const { return sdfFragment + lighting + cone; }
 };
-Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake);
+// `meshInstances`: the lighting's mesh-field instances (structure: the loop over them is unrolled).
+Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake,
+                                                  int meshInstances);
 
 // The layouts every scene pipeline uses (they never change, so Frame owns them).
 struct SceneLayouts {

@@ -145,6 +145,7 @@ static void writeRecord(glm::vec4* r, const glm::dmat4& world, const MeshFields:
   r[7] = glm::vec4(f.roughness, v.voxelSize * scale, 0, 0);
 }
 
+
 void MeshFields::writeInstances(const Scene& scene) {
   std::vector<glm::vec4> t(1 + MESH_RECORD_TEXELS * std::max<size_t>(shapeCount + instances.size(), 1), glm::vec4(0));
   for (size_t k = 0; k < shapeCount; ++k)  // the SDF tree's nodes place them: identity here
@@ -164,6 +165,7 @@ void MeshFields::writeInstances(const Scene& scene) {
     maxVoxel = std::max(maxVoxel, f.volume->voxelSize * scale);
   }
   t[0] = glm::vec4(float(instances.size()), maxVoxel, float(shapeCount), 0);
+  header_ = t[0];
   std::memcpy(instances_.mapped, t.data(), t.size() * sizeof(glm::vec4));
 }
 

@@ -30,6 +30,8 @@ class MeshFields {
   VkBufferView cellsView() const { return cells_.view; }
   VkBufferView bricksView() const { return bricks_.view; }
   size_t instanceCount() const { return instances.size(); }
+  // What the frame uniforms hold of them: (instances, largest voxel, first instance record, 0).
+  glm::vec4 header() const { return header_; }
 
   struct Field {
     std::shared_ptr<const BrickVolume> volume;
@@ -50,6 +52,7 @@ class MeshFields {
   explicit MeshFields(Context& ctx) : ctx_(ctx) {}
   Context& ctx_;
   Buffer instances_, cells_, bricks_;
+  glm::vec4 header_{0};
 };
 
 // Resources for a scene without mesh fields (no instance, one empty cell, one value), so every
