@@ -3,6 +3,7 @@
 #include <imgui.h>
 #include <vulkan/vulkan.h>
 
+#include <cmath>
 #include <cstring>
 #include <functional>
 
@@ -15,7 +16,13 @@ bool editSettings(RenderSettings& s) {
   for (const SettingInfo& info : settingsTable()) {
     std::string key = info.key, value = getSetting(s, key), kind = info.kind;
     std::string next = value;
-    if (kind == "int") {
+    if (key == "render.scale") {  // (a number of a few values: a choice)
+      const char* names[] = {"0 (the quality's)", "1", "0.5", "0.25"};
+      const char* values[] = {"0", "1", "0.5", "0.25"};
+      float v = std::stof(value);
+      int current = v == 0 ? 0 : v == 1 ? 1 : v == 0.5f ? 2 : 3;
+      if (ImGui::Combo(info.key, &current, names, 4)) next = values[current];
+    } else if (kind == "int") {
       int v = std::stoi(value);
       if (ImGui::DragInt(info.key, &v, 1, 1, 4096)) next = std::to_string(v);
     } else if (kind == "float") {
@@ -110,6 +117,15 @@ DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoSta
     gpu += ms;
   }
   ImGui::Text("  %-10s %6.2f ms  (%s)", "GPU total", gpu, stats.baked ? "values baked in" : "live values");
+  ImGui::TextWrapped("%s", stats.configuration.c_str());
+  act.compareWithReference = ImGui::Button("Compare with the reference (P)");
+  if (stats.referencePsnrDb >= 0) {
+    ImGui::SameLine();
+    if (std::isfinite(stats.referencePsnrDb))
+      ImGui::Text("%.1f dB PSNR, RMSE %.4f (reference %.0f ms)", stats.referencePsnrDb, stats.referenceRmse, stats.referenceMs);
+    else
+      ImGui::Text("identical (reference %.0f ms)", stats.referenceMs);
+  }
   if (stats.compiling) ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "compiling the new scene shader...");
   else if (stats.lastSwapMs > 0)
     ImGui::Text("last structural change: %.0f ms to draw, compile %.0f ms,\nlongest frame meanwhile %.0f ms",
@@ -119,8 +135,8 @@ DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoSta
   act.reload = ImGui::Button("Reload (F5)");
   ImGui::SameLine();
   act.save = ImGui::Button("Save");
-  ImGui::SliderFloat("render scale", &renderScale, 0.25f, 1.0f, "%.2f");
-  ImGui::TextDisabled("WASD/QE move, Shift faster, right mouse looks");
+  ImGui::SliderFloat("output scale", &renderScale, 0.25f, 1.0f, "%.2f");  // (of the window; render.scale is a setting)
+  ImGui::TextDisabled("WASD/QE move, Shift faster, right mouse looks, P compares with the reference");
 
   if (ImGui::CollapsingHeader("Settings")) act.edited |= editSettings(scene.settings);
   if (ImGui::CollapsingHeader("Lights")) {

@@ -19,12 +19,17 @@ struct DemoStats {
   double lastCompileMs = 0;        // worker: glslang + pipeline creation
   double lastSwapMs = 0;           // structural change requested → new pipeline drawing
   double longestFrameDuringMs = 0; // the hitch: the longest frame meanwhile
+  std::string configuration;       // quality and its parts, as drawn
+  double referencePsnrDb = -1;     // the last frame against the reference render (P), when measured
+  double referenceRmse = 0;        // (display-referred: the 8-bit sRGB images)
+  double referenceMs = 0;          // what the reference frame took on the GPU
 };
 
 struct DemoActions {
   bool edited = false;  // the scene changed: request it
   bool reload = false;  // re-read the scene file
   bool save = false;    // write the scene file
+  bool compareWithReference = false;  // render the reference at this camera once and measure the difference
 };
 
 DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoStats& stats,

@@ -15,6 +15,7 @@
 #include <optional>
 
 #include "app/app.h"
+#include "app/bench.h"
 #include "app/demo_ui.h"
 #include "app/fly_camera.h"
 #include "assets/mesh_operands.h"
@@ -189,6 +190,7 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
   for (VkSemaphore& s : rendered) VK_CHECK(vkCreateSemaphore(ctx.device, &sci, nullptr, &s));
 
   FlyCamera camera(scene.camera);
+  std::unique_ptr<Frame> referenceFrame;  // made when P asks for the reference
   DemoStats stats;
   std::string error;
   bool resize = false, firstFrame = true, measuring = false;
@@ -237,7 +239,10 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
     if (act.reload || (!io.WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_F5))) {
       auto loaded = loadScene(scenePath);
       if (!loaded) error = loaded.error().message();  // the last good scene keeps drawing
-      else scene = *loaded, camera = FlyCamera(scene.camera), startBake(scene);
+      else {
+        scene = *loaded, camera = FlyCamera(scene.camera), startBake(scene);
+        defaultQuality(scene.settings, "interactive");
+      }
     }
     if (bake && bake->done.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
       bake->done.get();  // its errors are the scene's, which requesting it reports
@@ -261,6 +266,38 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
       }
     }
     if (auto e = frame->poll()) error = e->message();
+    // P: the reference configuration renders this camera once, and the last frame is measured
+    // against it (display-referred). It blocks for its compile and frame.
+    if (act.compareWithReference || (!io.WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_P))) {
+      vkDeviceWaitIdle(ctx.device);
+      Scene reference = frame->scene();
+      reference.settings.quality = "reference";
+      reference.settings.renderScale = 1;
+      if (!referenceFrame || referenceFrame->targets().extent.width != frame->targets().extent.width ||
+          referenceFrame->targets().extent.height != frame->targets().extent.height) {
+        auto made = Frame::create(ctx, frame->targets().extent);
+        if (made) referenceFrame = std::move(*made);
+      }
+      if (referenceFrame) {
+        if (Status e = referenceFrame->setScene(reference)) {
+          error = e->message();
+        } else {
+          referenceFrame->renderOnce();
+          DisplayError d = displayError(referenceFrame->readback().color, frame->readback().color);
+          stats.referencePsnrDb = d.psnrDb, stats.referenceRmse = d.rmse;
+          stats.referenceMs = 0;
+          for (auto& [name, ms] : referenceFrame->passTimes()) stats.referenceMs += ms;
+        }
+      }
+    }
+    {
+      Sampling s = frame->sampling();
+      char text[200];
+      std::snprintf(text, sizeof text, "%s: render scale %g, temporal reuse %s, cone prepass %s",
+                    frame->scene().settings.quality.c_str(), 1.0 / s.stride, s.temporal ? "on" : "off",
+                    s.conePrepass ? "on" : "off");
+      stats.configuration = text;
+    }
     if (measuring && !frame->compiling()) {
       stats.lastSwapMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - changeStart).count();
       stats.lastCompileMs = frame->lastCompileMs();
