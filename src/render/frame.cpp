@@ -135,9 +135,10 @@ Status Frame::prepareVolumes(const Scene& scene) {
   return std::nullopt;
 }
 
-Status Frame::uploadValues(const Scene& scene) {
-  auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
-  if (!program) return program.error();
+// The values of a scene whose program (and generated map) are built: parameters, the culling grid,
+// mesh instances, the frame uniforms. (One build of the program per change: the caller's.)
+Status Frame::uploadValues(const Scene& scene, const SdfProgram& builtProgram, const GeneratedMap& map) {
+  const SdfProgram* program = &builtProgram;
   if (Status e = prepareSky(scene)) return e;
   if (Status e = prepareMeshes(scene, *program)) return e;
   if (Status e = prepareVolumes(scene)) return e;
@@ -158,7 +159,6 @@ Status Frame::uploadValues(const Scene& scene) {
   std::memcpy(sceneParams_.mapped, program->params.data(), std::min(bytes, program->params.size() * sizeof(glm::vec4)));
   // The culling grid follows the values (a moved root changes cells); its code, the structure.
   const std::string& culling = scene.settings.sdfCulling;
-  GeneratedMap map = generateMap(*program, minCulledRoots(culling));
   glm::vec3 eye(scene.camera.position - renderOrigin(scene.camera));
   CullGrid grid = buildCullGrid(*program, map, culling == "all", &eye);
   std::vector<glm::vec4> params = cullParamTexels(grid, program->params);
@@ -247,7 +247,7 @@ Status Frame::setScene(const Scene& given, bool bake) {
   bakedFresh_ = bake;
   ++edit_;
   if (!bake) liveKey_ = sources->key();
-  return uploadValues(scene);
+  return uploadValues(scene, *program, sources->map);
 }
 
 void Frame::startBuild(const Scene& scene, SceneShaderSources sources, bool baked) {
@@ -281,7 +281,7 @@ Status Frame::requestScene(const Scene& given) {
   liveKey_ = sources->key();
   // Same structure as the live pipelines: just the values. A build still running finishes on its
   // own and is kept only if it still fits (poll).
-  if (live_ && live_->structureKey == liveKey_) return uploadValues(scene);
+  if (live_ && live_->structureKey == liveKey_) return uploadValues(scene, *program, sources->map);
   if (pending_ && !pending_->baked && pending_->key == liveKey_) {  // already compiling this one
     pending_->scene = scene;
     pending_->edit = edit_;
@@ -321,8 +321,11 @@ std::optional<Error> Frame::poll() {
     return std::nullopt;
   }
   replace(live_, std::move(*built));
-  if (Status e = uploadValues(p.edit == edit_ ? p.scene : scene_)) return e;
-  return std::nullopt;
+  // The values of the scene it was built for (or of the latest edit since, of the same structure).
+  const Scene& scene = p.edit == edit_ ? p.scene : scene_;
+  auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
+  if (!program) return program.error();
+  return uploadValues(scene, *program, generateMap(*program, minCulledRoots(scene.settings.sdfCulling)));
 }
 
 void Frame::writeDescriptors() {

@@ -70,7 +70,7 @@ class Frame {
     uint64_t edit;  // the edit it was started for: a baked build of an older edit is stale
     std::string key;
   };
-  Status uploadValues(const Scene& scene);
+  Status uploadValues(const Scene& scene, const SdfProgram& program, const GeneratedMap& map);
   void prepareSampling();
   void updateSampling();
   void finishFrame();

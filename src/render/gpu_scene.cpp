@@ -71,9 +71,12 @@ std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgr
   return out.str();
 }
 
-// A custom function's compile error, named by its node's JSON path and its own line.
-Error describe(const Scene& scene, const SdfProgram& program, const GeneratedMap& map, const Error& e,
-               const std::vector<ShaderError>& errors) {
+// A custom function's compile error, named by its node's JSON path and its own line. (The program
+// is built again for its nodes' paths: only when a compile failed.)
+Error describe(const Scene& scene, const GeneratedMap& map, const Error& e, const std::vector<ShaderError>& errors) {
+  auto built = buildSdfProgram(scene, renderOrigin(scene.camera));
+  if (!built) return built.error();
+  const SdfProgram& program = *built;
   for (const ShaderError& se : errors) {
     int k = se.sourceString - GeneratedMap::kCustomSourceBase;
     if (k >= 0 && k < int(map.customNodes.size()))
@@ -146,8 +149,6 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
                                                               const SceneShaderSources& sources,
                                                               const SceneLayouts& layouts) {
   auto start = std::chrono::steady_clock::now();
-  auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
-  if (!program) return program.error();
   // A developer's look at what the scene compiled to (HYBRID_DUMP_SHADERS=DIR).
   if (const char* dir = std::getenv("HYBRID_DUMP_SHADERS")) {
     for (auto [name, text] : {std::pair{"/sdf.frag", &sources.sdfFragment}, {"/lighting.frag", &sources.lighting},
@@ -157,9 +158,9 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   }
   std::vector<ShaderError> errors;
   auto frag = compileGlsl(ShaderStage::fragment, sources.sdfFragment, "sdf.frag", &errors);
-  if (!frag) return describe(scene, *program, sources.map, frag.error(), errors);
+  if (!frag) return describe(scene, sources.map, frag.error(), errors);
   auto light = compileGlsl(ShaderStage::fragment, sources.lighting, "lighting.frag", &errors);
-  if (!light) return describe(scene, *program, sources.map, light.error(), errors);
+  if (!light) return describe(scene, sources.map, light.error(), errors);
 
   auto p = std::make_unique<ScenePipelines>();
   p->structureKey = sources.key();
@@ -175,7 +176,7 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   p->lighting = createGraphicsPipeline(ctx, lit);
   if (!sources.cone.empty()) {
     auto cone = compileGlsl(ShaderStage::fragment, sources.cone, "cone.frag", &errors);
-    if (!cone) return describe(scene, *program, sources.map, cone.error(), errors);
+    if (!cone) return describe(scene, sources.map, cone.error(), errors);
     GraphicsPipelineDesc c{layouts.sdf.layout, vs.code, vs.bytes, cone->spirv.data(), cone->spirv.size() * 4};
     c.colorFormats = {kConeStartFormat};
     p->cone = createGraphicsPipeline(ctx, c);

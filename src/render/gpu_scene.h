@@ -39,7 +39,7 @@ struct SceneLayouts {
 SceneLayouts createSceneLayouts(Context& ctx);
 void destroySceneLayouts(Context& ctx, SceneLayouts& layouts);
 
-// Compiles and creates both pipelines; thread-safe (runs on a worker thread in the demo).
+// Compiles and creates the pipelines; thread-safe (runs on a worker thread in the demo).
 Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, const Scene& scene,
                                                               const SceneShaderSources& sources,
                                                               const SceneLayouts& layouts);
