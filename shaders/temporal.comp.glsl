@@ -19,6 +19,8 @@ layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
 layout(constant_id = 0) const int HISTORY_MODE = HISTORY_NONE;
 layout(set = 0, binding = BINDING_SAMPLED_COLOR, rgba32ui) uniform readonly uimage2D samples;  // lib/packing.glsl
 layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
+layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D meshAlbedo;  // the output's mesh G-buffer
+layout(set = 0, binding = BINDING_GEMISSIVE) uniform sampler2D meshEmissive;
 layout(set = 0, binding = BINDING_HISTORY_COLOR) uniform sampler2D historyColor;  // linear filter
 layout(set = 0, binding = BINDING_HISTORY_GEOMETRY) uniform usampler2D historyGeometry;
 layout(set = 0, binding = BINDING_OUTPUT, rgba16f) uniform writeonly image2D historyOut;
@@ -82,6 +84,36 @@ bool historySees(Surface s, vec3 prev, uvec4 g) {
   return inside && float(g.y) == s.layer && sameSurface;
 }
 
+// The history at pixel position p (pixel centres at integers), Catmull-Rom filtered from five
+// bilinear reads (Jimenez 2016's cut of the 4x4 kernel): bilinear alone blurs a little more every
+// frame the camera moves.
+vec3 catmullRom(vec2 p) {
+  vec2 centre = floor(p) + 0.5, f = p + 0.5 - centre;
+  vec2 w0 = f * (-0.5 + f * (1.0 - 0.5 * f)), w1 = 1.0 + f * f * (-2.5 + 1.5 * f);
+  vec2 w2 = f * (0.5 + f * (2.0 - 1.5 * f)), w3 = f * f * (-0.5 + 0.5 * f);
+  vec2 w12 = w1 + w2, t12 = centre + w2 / w12;
+  vec2 t0 = (centre - 1.0) * frame.resolution.zw, t3 = (centre + 2.0) * frame.resolution.zw;
+  t12 *= frame.resolution.zw;
+  vec3 c = textureLod(historyColor, vec2(t12.x, t0.y), 0.0).rgb * (w12.x * w0.y) +
+           textureLod(historyColor, vec2(t0.x, t12.y), 0.0).rgb * (w0.x * w12.y) +
+           textureLod(historyColor, t12, 0.0).rgb * (w12.x * w12.y) +
+           textureLod(historyColor, vec2(t3.x, t12.y), 0.0).rgb * (w3.x * w12.y) +
+           textureLod(historyColor, vec2(t12.x, t3.y), 0.0).rgb * (w12.x * w3.y);
+  float weight = w12.x * w0.y + w0.x * w12.y + w12.x * w12.y + w3.x * w12.y + w12.x * w3.y;
+  return max(c / weight, vec3(0.0));
+}
+
+// A sample's colour in q's terms: mesh samples come divided by their albedo; at a mesh pixel the
+// others are divided by its albedo too.
+vec3 inQ(Surface c, bool qMesh, vec3 albedoQ, vec3 emissiveQ) {
+  return qMesh && c.layer != LAYER_MESH ? max(c.color - emissiveQ, vec3(0.0)) / albedoQ : c.color;
+}
+void bound(inout vec3 lo, inout vec3 hi, Surface c, bool qMesh) {
+  bool comparable = qMesh || c.layer != LAYER_MESH;
+  lo = comparable ? min(lo, c.color) : lo;
+  hi = comparable ? max(hi, c.color) : hi;
+}
+
 void gather(inout vec4 sum, Surface c, Surface s) {
   bool same = c.layer == s.layer && (s.layer == LAYER_SKY || abs(c.z - s.z) < 0.05 * s.z);
   sum += same ? vec4(c.color, 1.0) / c.distance2 : vec4(0.0);
@@ -99,7 +131,10 @@ void main() {
   if (HISTORY_MODE == HISTORY_CONVERGED) {  // the pixel as it was, or its new sample (unpacked no further)
     uvec4 t = imageLoad(samples, clamp(s0, ivec2(0), grid - 1));
     vec2 bl = unpackHalf2x16(t.y);
-    vec3 color = sampled ? vec3(unpackHalf2x16(t.x), bl.x) : texelFetch(historyColor, q, 0).rgb;
+    bool mesh = bl.y == LAYER_MESH;
+    vec3 own = vec3(unpackHalf2x16(t.x), bl.x) * (mesh ? max(texelFetch(meshAlbedo, q, 0).rgb, vec3(MIN_ALBEDO)) : vec3(1.0)) +
+               (mesh ? texelFetch(meshEmissive, q, 0).rgb : vec3(0.0));
+    vec3 color = sampled ? own : texelFetch(historyColor, q, 0).rgb;
     uvec4 geometry = sampled ? uvec4(t.z, uint(bl.y), t.w, uint(frame.sampledSize.z)) : texelFetch(historyGeometry, q, 0);
     imageStore(historyOut, q, vec4(color, 1.0));
     imageStore(geometryOut, q, geometry);
@@ -115,6 +150,16 @@ void main() {
   Surface c3 = sampleAt(clamp(s0 + ivec2(1, 1), ivec2(0), grid - 1), q, rayQ);
   float raster = texelFetch(rasterDepth, q, 0).r;
   float zMesh = raster > 0.0 ? linearDepth(raster) : INF;
+  // Colours are compared and mixed as what q's surface is lit by: at a mesh pixel less its emission
+  // and divided by its albedo (mesh samples come so), both put back at the end; so textures stay
+  // sharp in motion.
+  bool qMesh = zMesh < INF;
+  vec3 albedoQ = qMesh ? max(texelFetch(meshAlbedo, q, 0).rgb, vec3(MIN_ALBEDO)) : vec3(1.0);
+  vec3 emissiveQ = qMesh ? texelFetch(meshEmissive, q, 0).rgb : vec3(0.0);
+  c0.color = inQ(c0, qMesh, albedoQ, emissiveQ);
+  c1.color = inQ(c1, qMesh, albedoQ, emissiveQ);
+  c2.color = inQ(c2, qMesh, albedoQ, emissiveQ);
+  c3.color = inQ(c3, qMesh, albedoQ, emissiveQ);
   Surface m = Surface(zMesh, zMesh < INF ? LAYER_MESH : LAYER_SKY, -normalize(rayQ), vec3(0.0), 0.0);
   // The mesh's normal: the nearest mesh sample's on its plane.
   float nearestMesh = INF;
@@ -169,17 +214,22 @@ void main() {
   nearest = c3.distance2 < nd ? c3.color : nearest;
   vec3 spatial = sum.w > 0.0 ? sum.rgb / sum.w : nearest;
 
-  // While anything moves, the history is clamped to the colours of this frame's samples around q.
-  vec3 lo = min(min(c0.color, c1.color), min(c2.color, c3.color));
-  vec3 hi = max(max(c0.color, c1.color), max(c2.color, c3.color));
+  // While anything moves, the history is clamped to the colours of this frame's samples around q
+  // (at a pixel without a mesh, the mesh samples' are not comparable: they are left out).
+  vec3 lo = vec3(INF), hi = vec3(-INF);
+  bound(lo, hi, c0, qMesh);
+  bound(lo, hi, c1, qMesh);
+  bound(lo, hi, c2, qMesh);
+  bound(lo, hi, c3, qMesh);
+  if (lo.x > hi.x) lo = vec3(0.0), hi = vec3(INF);
   // One filtered read, where the surface shown was seen (still: exactly q, not a filter's neighbour).
   vec2 prev = seenA ? prevA.xy : prevB.xy;
-  vec3 history = still ? texelFetch(historyColor, q, 0).rgb
-                       : textureLod(historyColor, (prev + 0.5) * frame.resolution.zw, 0.0).rgb;
+  vec3 history = max((still ? texelFetch(historyColor, q, 0).rgb : catmullRom(prev)) - emissiveQ, vec3(0.0)) / albedoQ;
   vec3 color = exact ? history : seenA || seenB ? clamp(history, lo, hi) : spatial;
   Surface s = seenA || !seenB ? a : b;
   uvec4 geometry = exact ? gA : packGeometry(s.z, s.layer, s.n, 0u);
   if (sampled) color = c0.color, geometry = packGeometry(c0.z, c0.layer, c0.n, epoch);
+  color = color * albedoQ + emissiveQ;
   imageStore(historyOut, q, vec4(color, 1.0));
   imageStore(geometryOut, q, geometry);
 }

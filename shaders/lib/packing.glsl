@@ -18,6 +18,9 @@ vec3 unpackNormal(uint bits) {
 }
 
 // A sample: x colour rg (halves), y colour b and layer (halves), z linear view depth (+inf: sky), w normal.
+// A mesh sample's colour is less its emission and divided by its albedo (at least MIN_ALBEDO):
+// textures are detail the full-resolution mesh G-buffer has, and lighting is smooth.
+#define MIN_ALBEDO (1.0 / 64.0)
 uvec4 packSample(vec3 color, float layer, float depth, vec3 n) {
   return uvec4(packHalf2x16(color.rg), packHalf2x16(vec2(color.b, layer)), floatBitsToUint(depth),
                layer == LAYER_SKY ? 0u : packNormal(n));

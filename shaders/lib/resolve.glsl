@@ -12,6 +12,9 @@ layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
 layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D gAlbedo;
 layout(set = 0, binding = BINDING_GNORMAL) uniform sampler2D gNormal;
 layout(set = 0, binding = BINDING_GAUX) uniform sampler2D gAux;
+#ifdef PACKED_SAMPLES
+layout(set = 0, binding = BINDING_GEMISSIVE) uniform sampler2D gEmissive;
+#endif
 layout(set = 0, binding = BINDING_HDR, rgba16f) uniform readonly image2D hdrIn;
 layout(set = 0, binding = BINDING_REFLECTION, rgba16f) uniform readonly image2D reflectionIn;
 #ifdef PACKED_SAMPLES
@@ -82,6 +85,14 @@ void main() {
   vec3 f0 = mix(vec3(0.04), albedoMetallic.rgb, albedoMetallic.a);
   vec2 ab = envBRDF(roughness, nv);
   color.rgb += reflected * (f0 * ab.x + ab.y);
-  storeResolved(px, color.rgb, texelFetch(gAux, px, 0).x, depth, n);
+  float layer = texelFetch(gAux, px, 0).x;
+#ifdef PACKED_SAMPLES
+  // A mesh sample goes out less its emission and divided by its albedo (lib/packing.glsl): the
+  // temporal pass puts back those of the output pixel it lands on, which the mesh G-buffer has at
+  // full resolution.
+  if (layer == LAYER_MESH)
+    color.rgb = max(color.rgb - texelFetch(gEmissive, px, 0).rgb, vec3(0.0)) / max(albedoMetallic.rgb, vec3(MIN_ALBEDO));
+#endif
+  storeResolved(px, color.rgb, layer, depth, n);
 }
 #endif

@@ -255,7 +255,7 @@ int cmdBench(const std::vector<std::string>& args) {
   // Against the reference configuration at every timed frame's camera (when this is not it).
   Sampling sampling = (*frame)->sampling();
   std::unique_ptr<Frame> referenceFrame;
-  if (!sampling.reference()) {
+  if (!sampling.reference() || sampling.conePrepass) {  // (the cone moves where rays stop within the epsilon)
     Scene reference = *scene;
     reference.settings.quality = "reference";
     reference.settings.renderScale = 1;

@@ -20,14 +20,16 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
                          img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
   p.resolveLayout = createPipelineLayout(ctx,
                                          {{BINDING_FRAME, ubo}, {BINDING_DEPTH, tex}, {BINDING_GALBEDO, tex},
-                                          {BINDING_GNORMAL, tex}, {BINDING_GAUX, tex}, {BINDING_HDR, img},
+                                          {BINDING_GNORMAL, tex}, {BINDING_GAUX, tex}, {BINDING_GEMISSIVE, tex}, {BINDING_HDR, img},
                                           {BINDING_REFLECTION, img}, {BINDING_OUTPUT, img}},
                                          VK_SHADER_STAGE_COMPUTE_BIT);
   p.tonemapLayout = createPipelineLayout(ctx, {{BINDING_FRAME, ubo}, {BINDING_HDR, img}, {BINDING_OUTPUT, img}},
                                          VK_SHADER_STAGE_COMPUTE_BIT);
   p.temporalLayout = createPipelineLayout(
       ctx,
-      {{BINDING_FRAME, ubo}, {BINDING_SAMPLED_COLOR, img}, {BINDING_RASTER_DEPTH, tex}, {BINDING_HISTORY_COLOR, tex},
+      {{BINDING_FRAME, ubo}, {BINDING_SAMPLED_COLOR, img}, {BINDING_RASTER_DEPTH, tex}, {BINDING_GALBEDO, tex},
+       {BINDING_GEMISSIVE, tex},
+       {BINDING_HISTORY_COLOR, tex},
        {BINDING_HISTORY_GEOMETRY, tex}, {BINDING_OUTPUT, img}, {BINDING_GEOMETRY_OUT, img}},
       VK_SHADER_STAGE_COMPUTE_BIT);
   StaticSpirv resolve = staticSpirv(StaticShader::resolve_comp), tonemap = staticSpirv(StaticShader::tonemap_comp),
@@ -372,6 +374,7 @@ void Frame::writeDescriptors() {
         .sampled(BINDING_GALBEDO, g->albedo.view, t.nearest, ro)
         .sampled(BINDING_GNORMAL, g->normal.view, t.nearest, ro)
         .sampled(BINDING_GAUX, g->aux.view, t.nearest, ro)
+        .sampled(BINDING_GEMISSIVE, g->emissive.view, t.nearest, ro)
         .storage(BINDING_HDR, g->hdr.view)
         .storage(BINDING_REFLECTION, g->reflection.view)
         .storage(BINDING_OUTPUT, g->resolved.view)
@@ -384,6 +387,8 @@ void Frame::writeDescriptors() {
         .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
         .storage(BINDING_SAMPLED_COLOR, sampled_.resolved.view)
         .sampled(BINDING_RASTER_DEPTH, t.rasterDepth.view, t.nearest, ro)
+        .sampled(BINDING_GALBEDO, t.albedo.view, t.nearest, ro)
+        .sampled(BINDING_GEMISSIVE, t.emissive.view, t.nearest, ro)
         .sampled(BINDING_HISTORY_COLOR, history_.color[1 - i].view, history_.linear, general)
         .sampled(BINDING_HISTORY_GEOMETRY, history_.geometry[1 - i].view, t.nearest, general)
         .storage(BINDING_OUTPUT, history_.color[i].view)

@@ -91,6 +91,15 @@ TEST_F(TemporalTest, StillCameraConvergesToTheReference) {
   auto g = frame(W, H);
   ASSERT_FALSE(g->setScene(interactive(scene, true)));
   EXPECT_GT(psnr(draw(*g, 4).color, defaultReference), 33.0);
+
+  // A textured mesh: its samples travel divided by their albedo and less their emission, which
+  // the output pixel's own put back (exactly, where a pixel is its own sample).
+  Scene helmet = load("content/scenes/helmet.json");
+  helmet.settings.conePrepass = "off";
+  Rgba8Image helmetReference = render(helmet, W, H).color;
+  auto h = frame(W, H);
+  ASSERT_FALSE(h->setScene(interactive(helmet)));
+  EXPECT_GT(psnr(draw(*h, 4).color, helmetReference), 40.0);
 }
 
 // The camera moves right by what shifts the wall by exactly two pixels: what the history shows
