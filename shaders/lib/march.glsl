@@ -47,16 +47,19 @@ Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float e
 // surface) within four footprints counts as a hit too. The stop lies up to an epsilon off the
 // surface, along the ray epsilon / cos, far more than depth precision needs: secant steps on the
 // distance along the ray close the gap (exact for a plane in one), and the iterate nearest the
-// surface is kept (a rough field such as a fractal may not converge).
+// surface is kept (a rough field such as a fractal may not converge). A secant step may also jump
+// across a thin solid to its far side, whose distance is as small: when the kept point lies beyond
+// the stop point's own sphere step by more than two epsilons, the distance midway is taken, and a
+// solid there (d < 0) means the stop point is kept instead.
 // One loop holds every map() call: the scene's code is inlined once, not at each call site.
 Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float epsPerMetre, float epsMin, float omega) {
   Hit h = Hit(false, tStart, tStart, 0);
   float t = tStart;
-  int refine = -1;  // -1 while marching, then the secant steps taken
+  int refine = -1;  // -1 while marching, then the secant steps taken, then HIT_REFINE_STEPS + 1: the check
   float t0 = 0.0, d0 = 0.0, lo = 0.0, hi = 0.0, best = 0.0, bestD = 1e30, stopD = 0.0;
   float prevD = 0.0, step = 0.0;  // the last point's distance and the step taken from it
   float relax = omega;
-  for (int i = 0; i < maxSteps + HIT_REFINE_STEPS + 2; ++i) {
+  for (int i = 0; i < maxSteps + HIT_REFINE_STEPS + 3; ++i) {
     // Past the end: done, unless a relaxed step (rounded) got there, which must be checked first.
     if (refine < 0 && t > tEnd && step <= prevD) break;
     float d = SCENE_DISTANCE(origin + dir * t);
@@ -87,8 +90,19 @@ Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float e
       t += step;
       continue;
     }
+    if (refine > HIT_REFINE_STEPS) {  // the check midway: a solid between the stop and the kept point
+      if (d < 0.0) best = h.tStop, bestD = abs(stopD);
+      break;
+    }
     if (abs(d) < bestD) best = t, bestD = abs(d);
-    if (refine >= HIT_REFINE_STEPS || abs(d0 - d) < 1e-20) break;
+    if (refine >= HIT_REFINE_STEPS || abs(d0 - d) < 1e-20) {
+      // Within the sphere step and two epsilons (an oblique surface's secant lands a little beyond
+      // it): nothing crossed that a pixel could show.
+      if (best <= h.tStop + max(stopD, 0.0) + 2.0 * max(epsPerMetre * h.tStop, epsMin)) break;
+      refine = HIT_REFINE_STEPS + 1;
+      t = 0.5 * (h.tStop + best);
+      continue;
+    }
     float t2 = clamp(t + d * (t - t0) / (d0 - d), lo, hi);
     t0 = t, d0 = d;
     t = t2;

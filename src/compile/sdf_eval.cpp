@@ -168,7 +168,7 @@ TraceResult sphereTrace(const SdfEvaluator& eval, glm::dvec3 origin, glm::dvec3 
   int refine = -1;
   double t0 = 0, d0 = 0, lo = 0, hi = 0, best = 0, bestD = 1e30, stopD = 0, tStop = 0;
   double omega = params.relaxation, relax = omega, prevD = 0, step = 0;
-  for (int i = 0; i < params.maxSteps + params.refineSteps + 2; ++i) {
+  for (int i = 0; i < params.maxSteps + params.refineSteps + 3; ++i) {
     if (refine < 0 && t > params.tMax && step <= prevD) break;
     double d = eval.distance(origin + dir * t);
     if (refine < 0) {
@@ -197,8 +197,17 @@ TraceResult sphereTrace(const SdfEvaluator& eval, glm::dvec3 origin, glm::dvec3 
       t += step;
       continue;
     }
+    if (refine > params.refineSteps) {  // the check midway (as lib/march.glsl)
+      if (d < 0) best = tStop, bestD = std::abs(stopD);
+      break;
+    }
     if (std::abs(d) < bestD) best = t, bestD = std::abs(d);
-    if (refine >= params.refineSteps || std::abs(d0 - d) < 1e-20) break;
+    if (refine >= params.refineSteps || std::abs(d0 - d) < 1e-20) {
+      if (best <= tStop + std::max(stopD, 0.0) + 2.0 * std::max(params.epsilonPerMetre * tStop, params.epsilonMin)) break;
+      refine = params.refineSteps + 1;
+      t = 0.5 * (tStop + best);
+      continue;
+    }
     double t2 = std::clamp(t + d * (t - t0) / (d0 - d), lo, hi);
     t0 = t, d0 = d;
     t = t2;

@@ -244,4 +244,42 @@ TEST_F(RenderTest, FarFromTheOriginRendersAsAtTheOrigin) {
   }
 }
 
+// A wall 0.2 m thick, tiles on its face: no pixel takes the wall's far side for its surface. (A
+// secant step of the hit refinement could jump across the wall, whose back face is as near a
+// surface: depth 5.2 at a pixel of this picture before the check midway.) GPU and CPU alike.
+TEST_F(RenderTest, HitRefinementNeverCrossesAThinSolid) {
+  Scene scene = parse(R"({
+    "camera": {"position": [0, 0, 5], "target": [0, 0, 0], "fov_y_deg": 40},
+    "sdf": [
+      {"shape": "box", "half_size": [6, 4, 0.1], "position": [0, 0, -0.1]},
+      {"op": "repeat", "period": [0.5, 0.5, 0], "children": [{"shape": "box", "half_size": [0.12, 0.12, 0.02]}]}],
+    "settings": {"shadow.enabled": false, "ao.mode": "off", "reflection.enabled": false}})");
+  const int W = 160, H = 96;
+  FrameOutputs out = render(scene, W, H);
+  int behind = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) behind += out.depth.at(i, j) > 5.03f;
+  EXPECT_EQ(behind, 0) << "pixels on the wall's far side";
+  auto program = buildSdfProgram(scene);
+  ASSERT_TRUE(program);
+  CameraBasis cam = cameraBasis(scene.camera, W, H);
+  SdfEvaluator eval(*program);
+  int cpuBehind = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      glm::dvec3 ray = pixelRay(cam, i, j, W, H);
+      double len = glm::length(ray);
+      TraceParams params;  // the GPU's, as the agreement tests set them
+      params.maxSteps = scene.settings.sdfMaxSteps;
+      params.tMin = cam.near * len;
+      params.tMax = cam.far * len;
+      params.epsilonPerMetre = scene.settings.sdfEpsilonScale * 2.0 * cam.tanHalfFov / H;
+      params.epsilonMin = 1e-6;
+      params.relaxation = scene.settings.sdfRelaxation;
+      TraceResult r = sphereTrace(eval, cam.position, ray / len, params);
+      cpuBehind += r.hit && r.t / len > 5.03;
+    }
+  EXPECT_EQ(cpuBehind, 0) << "pixels the CPU march puts on the wall's far side";
+}
+
 }  // namespace hybrid::test
