@@ -51,6 +51,7 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/tonemap.comp.glsl
   shaders/resolve_sampled.comp.glsl
   shaders/temporal.comp.glsl
+  shaders/history_depth.frag.glsl
   shaders/mesh_depth.vert.glsl
   shaders/mesh_depth.frag.glsl
   shaders/mesh_gbuffer.vert.glsl
@@ -129,6 +130,7 @@ add_library(hybrid_render STATIC
   src/render/tonemap_pass.cpp
   src/render/temporal_pass.cpp
   src/render/cone_pass.cpp
+  src/render/history_depth_pass.cpp
   src/render/readback.cpp
   src/render/sky_texture.cpp
   src/render/gpu_meshes.cpp

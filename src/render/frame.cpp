@@ -36,11 +36,20 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
               resolveSampled = staticSpirv(StaticShader::resolve_sampled_comp);
   p.resolve = createComputePipeline(ctx, p.resolveLayout.layout, resolve.code, resolve.bytes);
   p.resolveSampled = createComputePipeline(ctx, p.resolveLayout.layout, resolveSampled.code, resolveSampled.bytes);
+  p.historyDepthLayout = createPipelineLayout(ctx, {{BINDING_FRAME, ubo}, {BINDING_HISTORY_GEOMETRY, tex}},
+                                              VK_SHADER_STAGE_FRAGMENT_BIT);
+  {
+    StaticSpirv vs = staticSpirv(StaticShader::fullscreen_vert), fs = staticSpirv(StaticShader::history_depth_frag);
+    GraphicsPipelineDesc d{p.historyDepthLayout.layout, vs.code, vs.bytes, fs.code, fs.bytes};
+    d.depthFormat = VK_FORMAT_D32_SFLOAT;
+    d.depthCompare = VK_COMPARE_OP_ALWAYS;
+    p.historyDepth = createGraphicsPipeline(ctx, d);
+  }
   p.tonemap = createComputePipeline(ctx, p.tonemapLayout.layout, tonemap.code, tonemap.bytes);
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
-  for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout})
+  for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout, &p.historyDepthLayout})
     all.insert(all.end(), l->bindings.begin(), l->bindings.end());
-  p.pool = createDescriptorPool(ctx, all, 10);
+  p.pool = createDescriptorPool(ctx, all, 12);
   p.sdfSet = allocateSet(ctx, p.pool, p.sceneLayouts.sdf.setLayout);
   p.lightingSet = allocateSet(ctx, p.pool, p.sceneLayouts.lighting.setLayout);
   p.resolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
@@ -49,6 +58,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.sampledResolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
   for (VkDescriptorSet& set : p.temporalSets) set = allocateSet(ctx, p.pool, p.temporalLayout.setLayout);
   for (VkDescriptorSet& set : p.historyTonemapSets) set = allocateSet(ctx, p.pool, p.tonemapLayout.setLayout);
+  for (VkDescriptorSet& set : p.historyDepthSets) set = allocateSet(ctx, p.pool, p.historyDepthLayout.setLayout);
   f->sampled_ = createTargets(ctx, {1, 1}, true);  // (sized when a scene asks for a render scale below 1)
   f->history_ = createHistory(ctx, {1, 1});
   f->frameUniforms_ = createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
@@ -78,6 +88,8 @@ Frame::~Frame() {
   for (VkPipeline pipeline : passes_.temporal)
     if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
+  vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
+  destroyPipelineLayout(ctx_, passes_.historyDepthLayout);
   destroyPipelineLayout(ctx_, passes_.resolveLayout);
   destroyPipelineLayout(ctx_, passes_.tonemapLayout);
   destroyPipelineLayout(ctx_, passes_.temporalLayout);
@@ -400,6 +412,11 @@ void Frame::writeDescriptors() {
         .storage(BINDING_HDR, history_.color[i].view)
         .storage(BINDING_OUTPUT, t.ldr.view)
         .apply(ctx_, passes_.historyTonemapSets[i]);
+  for (int i = 0; i < 2; ++i)
+    DescriptorWrites()
+        .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+        .sampled(BINDING_HISTORY_GEOMETRY, history_.geometry[i].view, t.nearest, general)
+        .apply(ctx_, passes_.historyDepthSets[i]);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
       .storage(BINDING_HDR, t.resolved.view)
@@ -492,6 +509,7 @@ void Frame::record(VkCommandBuffer cmd) {
   if (sampled) {
     timestamps_.begin(cmd, "temporal");
     recordTemporalPass(cmd, targets_, history_, historyIndex_, temporalPipeline(historyMode_), passes_, blends());
+    if (blends()) recordHistoryDepthPass(cmd, targets_, historyIndex_, passes_);
     timestamps_.end(cmd);
   }
   // 5b. Alpha-blended mesh surfaces, lit forward, back to front.

@@ -15,6 +15,9 @@ struct PassResources {
   VkPipeline resolve = VK_NULL_HANDLE, tonemap = VK_NULL_HANDLE;
   VkPipeline temporal[HISTORY_MODES] = {};  // per history mode (shaders/shared/bindings.h), made on first use
   VkPipeline resolveSampled = VK_NULL_HANDLE;  // the resolve on the sampled grid, packing for the temporal pass
+  PipelineLayout historyDepthLayout;           // the output's depth from the temporal pass's geometry
+  VkPipeline historyDepth = VK_NULL_HANDLE;
+  VkDescriptorSet historyDepthSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // from geometry i
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDescriptorSet sdfSet = VK_NULL_HANDLE, lightingSet = VK_NULL_HANDLE, resolveSet = VK_NULL_HANDLE,
                   tonemapSet = VK_NULL_HANDLE;
@@ -41,6 +44,9 @@ void recordResolvePass(VkCommandBuffer cmd, const Targets& t, VkPipeline pipelin
 // `forBlend`, then copies its colour to the output's resolved image for the blended meshes).
 void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const History& history, int write,
                         VkPipeline pipeline, const PassResources& r, bool forBlend);
+// Below render scale 1, when blended meshes follow: the output's depth from the temporal pass's
+// geometry `written` (the depth buffer held the meshes only).
+void recordHistoryDepthPass(VkCommandBuffer cmd, const Targets& t, int written, const PassResources& r);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
 
 // Storage-image writes by `writer` made visible to the compute and transfer work after them.

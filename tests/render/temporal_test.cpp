@@ -190,6 +190,30 @@ TEST_F(TemporalTest, AMovedNodeLeavesNoGhost) {
   EXPECT_LE(worst, 1);
 }
 
+// Below render scale 1 a blended mesh behind an SDF sphere stays hidden by it: the depth buffer
+// the blended meshes test against gets the SDF layer from the temporal pass's geometry.
+TEST_F(TemporalTest, BlendedMeshesBehindTheSdfLayerStayHidden) {
+  const int W = 128, H = 96;
+  Scene scene = parse(R"({
+    "camera": {"position": [0, 0, 4], "target": [0, 0, 0], "fov_y_deg": 30},
+    "sdf": [{"shape": "sphere", "radius": 0.3, "position": [0.1, 0, 1], "material": {"color": [0.1, 0.8, 0.2], "roughness": 1}}],
+    "meshes": [{"file": ")" + sourcePath("tests/data/gltf/blend_quad.gltf") + R"(", "scale": 2}],
+    "settings": {"shadow.enabled": false, "ao.mode": "off", "reflection.enabled": false, "reflection.blur": 0}})");
+  FrameOutputs reference = render(scene, W, H);
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(interactive(scene)));
+  Rgba8Image converged = draw(*f, 4).color;
+  int sphere = 0, tinted = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      if (reference.layer.at(x, y) != 2.0f || reference.depth.at(x, y) > 3.5f) continue;
+      ++sphere;
+      tinted += maxDifference(converged, x, y, reference.color, x, y) > 2;
+    }
+  ASSERT_GT(sphere, 200);
+  EXPECT_EQ(tinted, 0) << "of " << sphere << " sphere pixels differ from the reference (the red glass over them?)";
+}
+
 }  // namespace hybrid::test
 
 namespace hybrid::test {
