@@ -66,8 +66,28 @@ struct Builder {
     if (!error) error = Error{scene.path, n.path, what};
   }
 
+  // Whether the node only combines its children's distances at the same point (CSG, round,
+  // onion): its local space may then be shifted without changing what it evaluates.
+  static bool translationInvariant(NodeKind k) {
+    return nodeClass(k) == NodeClass::combine || k == NodeKind::round || k == NodeKind::onion;
+  }
+
+  // Where a node's shapes are, in its parent's space, in double precision: a shape's (or domain
+  // operator's) position; a translation-invariant group's, moved to its children's centre.
+  static glm::dvec3 subtreeCentre(const SdfNode& n) { return n.position + toParent(n, groupShift(n)); }
+  static glm::dvec3 groupShift(const SdfNode& n) {  // in the node's local space
+    glm::dvec3 shift(0.0);
+    if (!translationInvariant(n.kind) || n.children.empty()) return shift;
+    for (const SdfNode& c : n.children) shift += subtreeCentre(c);
+    return shift / double(n.children.size());
+  }
+  static glm::dvec3 toParent(const SdfNode& n, glm::dvec3 local) {
+    return glm::dmat3(rotationFromDegrees(n.rotationDeg)) * (local * double(n.scale));
+  }
+
   // Returns the node's index; computes its bound in its parent's space. `origin`: what the parent
-  // space's coordinates are relative to (the render origin for top-level nodes).
+  // space's coordinates are relative to (the render origin for top-level nodes; for a child, its
+  // parent's shift), so that every float the GPU sees is small.
   int add(const SdfNode& n, int inheritedMaterial, glm::dvec3 origin = glm::dvec3(0)) {
     int index = int(prog.nodes.size());
     prog.nodes.push_back({});
@@ -82,17 +102,23 @@ struct Builder {
     if (usesA(n.kind)) fn.slots.a = alloc(1);
     if (usesB(n.kind)) fn.slots.b = alloc(1);
     if (usesC(n.kind)) fn.slots.c = alloc(1);
-    for (const SdfNode& c : n.children) fn.children.push_back(add(c, fn.material));
+    // A group written the natural way (no position, its shapes in world coordinates far from the
+    // origin) is evaluated in a local space shifted to its children's centre, in double
+    // precision: its children's floats are then small, whatever their distance to the origin.
+    glm::dvec3 shift = groupShift(n);
+    for (const SdfNode& c : n.children) fn.children.push_back(add(c, fn.material, shift));
     if (n.kind == NodeKind::mesh) {  // which of the program's mesh fields the generated code samples
       if (!n.meshField) failAt(n, "the mesh's distance field was not baked (a program built without the renderer)");
       fn.iterations = int(prog.meshFields.size());
       prog.meshFields.push_back(n.meshField);
     }
 
-    // Parent-from-local is T R S; the shader needs local-from-parent: S^-1 R^T (p - t).
+    // Parent-from-local is T R S; the shader needs local-from-parent: S^-1 R^T (p - t). With the
+    // shift s (local) and the parent's origin o: the local point less s is S^-1 R^T (p - t') for
+    // p relative to o, t' = t + R S s - o, formed in double.
     glm::mat3 rot = rotationFromDegrees(n.rotationDeg);
     glm::mat3 inv = glm::transpose(rot) / n.scale;
-    glm::vec3 position(n.position - origin);
+    glm::vec3 position(n.position + toParent(n, shift) - origin);
     glm::vec3 t = -(inv * position);
     glm::vec4* P = prog.params.data();
     for (int r = 0; r < 3; ++r) P[fn.slots.base + r] = glm::vec4(inv[0][r], inv[1][r], inv[2][r], t[r]);

@@ -5,6 +5,7 @@
 // Each asserts: no NaN or infinite colour, hit/miss agreeing on all but 0.1 % of the pixels away
 // from silhouettes, and depth within the hit epsilon. Fractals (a rough field: a thread thinner
 // than a pixel is there at every scale) are held to the pixel's cone rather than its centre ray.
+#include <algorithm>
 #include <cmath>
 
 #include "compile/sdf_eval.h"
@@ -241,6 +242,91 @@ TEST_F(RenderTest, FarFromTheOriginRendersAsAtTheOrigin) {
     EXPECT_LE(layerDiffers, W * H / 1000) << offset << " m away";
     EXPECT_LE(depthDiffers, W * H / 1000) << offset << " m away";
     EXPECT_LE(colourDiffers, W * H / 200) << offset << " m away";
+  }
+}
+
+namespace {
+
+// The nearest entry and exit of a ray with a sphere and an axis-aligned box (unit direction).
+bool sphereSpan(glm::dvec3 o, glm::dvec3 d, glm::dvec3 c, double r, double& t0, double& t1) {
+  glm::dvec3 oc = o - c;
+  double b = glm::dot(oc, d), q = glm::dot(oc, oc) - r * r, disc = b * b - q;
+  if (disc < 0) return false;
+  t0 = -b - std::sqrt(disc), t1 = -b + std::sqrt(disc);
+  return true;
+}
+bool boxSpan(glm::dvec3 o, glm::dvec3 d, glm::dvec3 c, glm::dvec3 h, double& t0, double& t1) {
+  t0 = -1e300, t1 = 1e300;
+  for (int k = 0; k < 3; ++k) {
+    double a = (c[k] - h[k] - o[k]) / d[k], b = (c[k] + h[k] - o[k]) / d[k];
+    t0 = std::max(t0, std::min(a, b)), t1 = std::min(t1, std::max(a, b));
+  }
+  return t0 <= t1 && t1 > 0;
+}
+
+}  // namespace
+
+// Groups written the natural way — operators without a position, their shapes in world
+// coordinates — 10, 100 and 1,000 km from the origin, against an analytic reference in double
+// precision: every float the GPU sees is relative to the render origin or to its group's centre.
+// With the camera at its render origin (offsets of whole 1,024 m cells) exactly as precise as at
+// the world origin; elsewhere in the cell the camera's own float position (up to 512 m from it)
+// sets a floor, the same at every distance. (Before, a child's position went to float in its
+// parent's space: p95 1.2e-4 at 10 km, 1.3e-3 at 100 km, 7e-3 at 1,000 km.)
+TEST_F(RenderTest, NestedGroupsFarFromTheOriginKeepTheirPrecision) {
+  const int W = 160, H = 96;
+  for (double offset : {0.0, 10240.0, 102400.0, 1024000.0, 1e4, 1e5, 1e6}) {
+    bool aligned = std::fmod(offset, 1024.0) == 0.0;
+    double x = offset, z = -offset;
+    char buf[1400];
+    std::snprintf(buf, sizeof buf, R"({"camera": {"position": [%.3f, 1.2, %.3f], "target": [%.3f, 0.4, %.3f], "near": 0.05, "far": 100},
+      "sdf": [{"op": "subtract", "children": [
+                {"shape": "box", "half_size": [0.5, 0.5, 0.5], "position": [%.3f, 0.5, %.3f]},
+                {"shape": "sphere", "radius": 0.62, "position": [%.3f, 0.8, %.3f]}]},
+              {"op": "union", "children": [{"op": "union", "children": [
+                {"shape": "sphere", "radius": 0.3, "position": [%.3f, 0.3, %.3f]},
+                {"shape": "box", "half_size": [0.2, 0.3, 0.2], "position": [%.3f, 0.3, %.3f]}]}]}],
+      "settings": {"shadow.enabled": false, "ao.mode": "off", "reflection.enabled": false}})",
+                  x + 0.2, z + 3.5, x, z, x, z, x, z, x + 1.1, z + 0.3, x + 1.1, z - 0.5);
+    Scene scene = parse(buf);
+    FrameOutputs out = render(scene, W, H);
+    CameraBasis cam = cameraBasis(scene.camera, W, H);
+    std::vector<double> depth(W * H, INFINITY);
+    for (int j = 0; j < H; ++j)
+      for (int i = 0; i < W; ++i) {
+        glm::dvec3 ray = pixelRay(cam, i, j, W, H), d = glm::normalize(ray), o = cam.position;
+        double best = INFINITY, b0, b1, s0, s1;
+        if (boxSpan(o, d, {x, 0.5, z}, glm::dvec3(0.5), b0, b1)) {  // the box less the sphere
+          bool carved = sphereSpan(o, d, {x, 0.8, z}, 0.62, s0, s1);
+          if (!carved || b0 < s0 || b0 > s1) best = b0;
+          else if (s1 < b1) best = s1;
+        }
+        if (sphereSpan(o, d, {x + 1.1, 0.3, z + 0.3}, 0.3, s0, s1) && s0 > 0) best = std::min(best, s0);
+        if (boxSpan(o, d, {x + 1.1, 0.3, z - 0.5}, {0.2, 0.3, 0.2}, b0, b1) && b0 > 0) best = std::min(best, b0);
+        depth[j * W + i] = best / glm::length(ray);
+      }
+    std::vector<double> rel;
+    int layerWrong = 0;
+    for (int j = 1; j < H - 1; ++j)
+      for (int i = 1; i < W - 1; ++i) {
+        double zr = depth[j * W + i];
+        bool edge = false;
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            double n = depth[(j + dj) * W + i + di];
+            edge |= std::isfinite(n) != std::isfinite(zr) || (std::isfinite(zr) && std::abs(n - zr) > 0.05 * zr);
+          }
+        if (edge) continue;
+        layerWrong += std::isfinite(zr) != std::isfinite(out.depth.at(i, j));
+        if (std::isfinite(zr) && std::isfinite(out.depth.at(i, j))) rel.push_back(std::abs(out.depth.at(i, j) - zr) / zr);
+      }
+    ASSERT_GT(rel.size(), size_t(500));
+    std::sort(rel.begin(), rel.end());
+    double median = rel[rel.size() / 2], p95 = rel[rel.size() * 95 / 100];
+    std::printf("nested groups %g m away: median relative depth error %.2g, p95 %.2g\n", offset, median, p95);
+    EXPECT_LE(layerWrong, 4) << offset << " m away";  // (2 at the world origin: grazing rims)
+    EXPECT_LT(median, aligned ? 1e-7 : 5e-6) << offset << " m away";
+    EXPECT_LT(p95, aligned ? 3e-7 : 2e-5) << offset << " m away";
   }
 }
 
