@@ -37,6 +37,16 @@ FloatImage floatImage(VkExtent2D e, int channels) {
   return f;
 }
 
+// Every output image but the colour, at the output's size.
+void allocateOutputs(FrameOutputs& out, VkExtent2D e) {
+  out.depth = floatImage(e, 1);
+  out.layer = floatImage(e, 1);
+  out.steps = floatImage(e, 1);
+  out.evals = floatImage(e, 1);
+  out.normal = floatImage(e, 3);
+  out.linear = floatImage(e, 3);
+}
+
 }  // namespace
 
 FrameOutputs Frame::readback() {
@@ -60,12 +70,7 @@ FrameOutputs Frame::readback() {
   const float* aux = reinterpret_cast<const float*>(auxBytes.data());
   const uint16_t* normal = reinterpret_cast<const uint16_t*>(normalBytes.data());
 
-  out.depth = floatImage(e, 1);
-  out.layer = floatImage(e, 1);
-  out.steps = floatImage(e, 1);
-  out.evals = floatImage(e, 1);
-  out.normal = floatImage(e, 3);
-  out.linear = floatImage(e, 3);
+  allocateOutputs(out, e);
   double nearZ = scene_.camera.near, farZ = scene_.camera.far;
   for (size_t i = 0; i < n; ++i) {
     out.layer.pixels[i] = aux[4 * i];
@@ -96,12 +101,7 @@ void Frame::sampledOutputs(FrameOutputs& out) {
   const uint32_t* geometry = reinterpret_cast<const uint32_t*>(geometryBytes.data());
   const float* aux = reinterpret_cast<const float*>(auxBytes.data());
   const uint16_t* linear = reinterpret_cast<const uint16_t*>(linearBytes.data());
-  out.depth = floatImage(e, 1);
-  out.layer = floatImage(e, 1);
-  out.steps = floatImage(e, 1);
-  out.evals = floatImage(e, 1);
-  out.normal = floatImage(e, 3);
-  out.linear = floatImage(e, 3);
+  allocateOutputs(out, e);
   int k = sampling_.stride;
   for (size_t i = 0; i < n; ++i) {
     const uint32_t* t = &geometry[4 * i];

@@ -4,6 +4,15 @@
 
 namespace hybrid {
 
+static VkSampler createClampedSampler(Context& ctx, VkFilter filter) {
+  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  si.magFilter = si.minFilter = filter;
+  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  VkSampler s;
+  VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &s));
+  return s;
+}
+
 Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
   Targets t;
   t.extent = e;
@@ -25,10 +34,7 @@ Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
   t.ldr = createImage(ctx, e, VK_FORMAT_R8G8B8A8_UNORM, storage);
   t.coneStart = createImage(ctx, {(e.width + CONE_TILE - 1) / CONE_TILE, (e.height + CONE_TILE - 1) / CONE_TILE},
                             kConeStartFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
-  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-  si.magFilter = si.minFilter = VK_FILTER_NEAREST;
-  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &t.nearest));
+  t.nearest = createClampedSampler(ctx, VK_FILTER_NEAREST);
   return t;
 }
 
@@ -54,10 +60,7 @@ History createHistory(Context& ctx, VkExtent2D e) {
                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
   });
-  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-  si.magFilter = si.minFilter = VK_FILTER_LINEAR;
-  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &h.linear));
+  h.linear = createClampedSampler(ctx, VK_FILTER_LINEAR);
   return h;
 }
 
