@@ -29,13 +29,16 @@ struct DisplayError {
 DisplayError displayError(const Rgba8Image& reference, const Rgba8Image& image);
 
 // `--path`: the camera of timed frame f of n, from the scene's camera: orbit:DEGREES (about the
-// target, around the camera's up axis), fly:METRES (towards the target, target moving along).
+// target, around the camera's up axis), fly:METRES (towards the target, target moving along), or a
+// file: {"cameras": [{"position": [x, y, z], "target": [x, y, z]}, ...]}, at least two, passed
+// through at even intervals (linearly between them; the first is where the warm-up stands).
 struct CameraPath {
-  enum class Kind { still, orbit, fly } kind = Kind::still;
+  enum class Kind { still, orbit, fly, file } kind = Kind::still;
   double amount = 0;
   std::string text;
+  std::vector<std::pair<glm::dvec3, glm::dvec3>> keys;  // a file's (position, target)
 };
-Expected<CameraPath> parseCameraPath(const std::string& text);
+Expected<CameraPath> parseCameraPath(const std::string& text);  // (a file's errors name the file)
 Camera cameraOnPath(const CameraPath& path, const Camera& start, int frame, int frames);
 
 // Colour RMSE (linear), depth errors and hit mismatch of `out` against `reference`, off the

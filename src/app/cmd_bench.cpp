@@ -13,6 +13,7 @@
 
 #include "app/app.h"
 #include "app/bench.h"
+#include "core/file_io.h"
 #include "render/frame.h"
 
 namespace hybrid {
@@ -62,7 +63,37 @@ DisplayError displayError(const Rgba8Image& reference, const Rgba8Image& image) 
   return e;
 }
 
+// A camera path file (see bench.h); its errors name the file and the JSON path.
+static Expected<CameraPath> readCameraPath(const std::string& file) {
+  auto text = readTextFile(file);
+  if (!text) return text.error();
+  CameraPath p;
+  p.kind = CameraPath::Kind::file;
+  p.text = file;
+  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+  if (j.is_discarded()) return Error{file, "", "not valid JSON"};
+  if (!j.is_object() || !j.contains("cameras") || !j["cameras"].is_array() || j["cameras"].size() < 2)
+    return Error{file, "/cameras", "must be an array of at least two cameras"};
+  for (size_t i = 0; i < j["cameras"].size(); ++i) {
+    const auto& c = j["cameras"][i];
+    glm::dvec3 v[2];
+    const char* keys[] = {"position", "target"};
+    for (int k = 0; k < 2; ++k) {
+      const auto* a = c.is_object() && c.contains(keys[k]) ? &c[keys[k]] : nullptr;
+      bool ok = a && a->is_array() && a->size() == 3;
+      for (int e = 0; ok && e < 3; ++e) ok = (*a)[e].is_number() && std::isfinite((*a)[e].get<double>());
+      if (!ok) return Error{file, "/cameras/" + std::to_string(i) + "/" + keys[k], "must be three finite numbers"};
+      v[k] = {(*a)[0].get<double>(), (*a)[1].get<double>(), (*a)[2].get<double>()};
+    }
+    if (glm::length(v[1] - v[0]) < 1e-9)
+      return Error{file, "/cameras/" + std::to_string(i) + "/target", "must differ from the position"};
+    p.keys.push_back({v[0], v[1]});
+  }
+  return p;
+}
+
 Expected<CameraPath> parseCameraPath(const std::string& text) {
+  if (text.size() > 5 && text.substr(text.size() - 5) == ".json") return readCameraPath(text);
   CameraPath p;
   p.text = text;
   size_t colon = text.find(':');
@@ -71,7 +102,7 @@ Expected<CameraPath> parseCameraPath(const std::string& text) {
   std::string amount = colon == std::string::npos ? "" : text.substr(colon + 1);
   p.amount = std::strtod(amount.c_str(), &end);
   if (amount.empty() || *end || !std::isfinite(p.amount) || std::abs(p.amount) > 1e6 || (kind != "orbit" && kind != "fly"))
-    return Error{"", "--path " + text, "expected orbit:DEGREES or fly:METRES"};
+    return Error{"", "--path " + text, "expected orbit:DEGREES, fly:METRES or FILE.json"};
   p.kind = kind == "orbit" ? CameraPath::Kind::orbit : CameraPath::Kind::fly;
   return p;
 }
@@ -82,6 +113,13 @@ Camera cameraOnPath(const CameraPath& path, const Camera& start, int frame, int 
   if (path.kind == CameraPath::Kind::orbit) {
     glm::dmat4 r = glm::rotate(glm::dmat4(1.0), glm::radians(path.amount * f), glm::normalize(glm::dvec3(start.up)));
     c.position = start.target + glm::dvec3(r * glm::dvec4(start.position - start.target, 0.0));
+  } else if (path.kind == CameraPath::Kind::file) {
+    // Key k at frame (k / (keys - 1)) of the path, the first at the warm-up's.
+    double along = f * double(path.keys.size() - 1);
+    size_t k = std::min(size_t(along), path.keys.size() - 2);
+    double u = along - double(k);
+    c.position = glm::mix(path.keys[k].first, path.keys[k + 1].first, u);
+    c.target = glm::mix(path.keys[k].second, path.keys[k + 1].second, u);
   } else if (path.kind == CameraPath::Kind::fly) {
     glm::dvec3 forward = glm::normalize(start.target - start.position) * (path.amount * f);
     c.position += forward;
@@ -238,6 +276,7 @@ int cmdBench(const std::vector<std::string>& args) {
   CameraPath path;
   if (!pathText.empty()) {
     auto p = parseCameraPath(pathText);
+    if (!p && !p.error().file.empty()) return reportError(p.error());  // a path file's
     if (!p) return usageError(p.error().where + ": " + p.error().what);
     path = *p;
   }
@@ -246,6 +285,8 @@ int cmdBench(const std::vector<std::string>& args) {
   auto scene = loadSceneWithOverrides(scenePath, sets);
   if (!scene) return reportError(scene.error());
   defaultQuality(scene->settings, "interactive");
+  if (path.kind == CameraPath::Kind::file)  // the warm-up stands at the path's first camera
+    scene->camera.position = path.keys[0].first, scene->camera.target = path.keys[0].second;
   auto ctx = createContext();
   if (!ctx) return reportError(ctx.error(), kExitFailure);
   auto frame = Frame::create(**ctx, {uint32_t(wh->first), uint32_t(wh->second)});

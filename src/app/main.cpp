@@ -76,7 +76,7 @@ static const char* kUsage =
     "                [--compare KEY=VALUE ...]   the same scene with those settings as a baseline\n"
     "                [--bake]                    bake the meshes' distance fields afresh and time it\n"
     "                [--out FILE.png]            the last timed frame\n"
-    "                [--path orbit:DEGREES|fly:METRES]  the timed frames move the camera\n"
+    "                [--path orbit:DEGREES|fly:METRES|FILE.json]  the timed frames move the camera\n"
     "  demo and bench use quality=interactive, render quality=reference, unless the scene or --set says\n"
     "AOVs: depth, layer, normal, steps. Settings: hybrid inspect --settings\n";
 

@@ -83,8 +83,9 @@ TEST(Cli, BadArgumentsExitTwo) {
       {"bench " + scene + " --size 8x8 --sweep sdf.max_steps=0:8:2", "error: " + scene + ": --sweep sdf.max_steps=0: must be in [1, 4096]\n"},
       {"bench " + scene + " --sweep sdf.max_steps=1:8:2 --methods enhanced,fast", "error: --methods: unknown method fast (enhanced, plain) (see `hybrid --help`)\n"},
       {"bench " + scene + " --csv x.csv", "error: --csv and --methods go with --sweep (see `hybrid --help`)\n"},
-      {"bench " + scene + " --path spiral:3", "error: --path spiral:3: expected orbit:DEGREES or fly:METRES (see `hybrid --help`)\n"},
-      {"bench " + scene + " --path orbit:", "error: --path orbit:: expected orbit:DEGREES or fly:METRES (see `hybrid --help`)\n"},
+      {"bench " + scene + " --path spiral:3", "error: --path spiral:3: expected orbit:DEGREES, fly:METRES or FILE.json (see `hybrid --help`)\n"},
+      {"bench " + scene + " --path orbit:", "error: --path orbit:: expected orbit:DEGREES, fly:METRES or FILE.json (see `hybrid --help`)\n"},
+      {"bench " + scene + " --path /no/such/path.json", "error: /no/such/path.json: No such file or directory\n"},
       {"bench " + scene + " --set render.scale=0.3", "error: --set: render.scale: must be one of 0, 0.25, 0.5, 1\n"},
       {"bench " + scene + " --set quality=fast", "error: --set: quality: must be one of reference|interactive\n"},
       {"frobnicate", "error: unknown command \"frobnicate\" (see `hybrid --help`)\n"},
@@ -114,6 +115,23 @@ TEST(Cli, BenchMeasuresTheInteractiveConfigurationOnACameraPath) {
   EXPECT_GE(mean, worst);
   EXPECT_GT(j["rmse_srgb"]["worst"].get<double>(), 0.0);
   EXPECT_TRUE(std::filesystem::exists(out));
+  // A path file: the cameras it lists; its errors name the file and the camera.
+  std::string path = tmp("path.json");
+  {
+    std::ofstream f(path);
+    f << R"({"cameras": [{"position": [0, 1.6, 6.5], "target": [0, 0.8, 0]}, {"position": [2, 1.6, 6], "target": [0, 0.8, 0]},
+                         {"position": [3, 2, 4], "target": [0, 0.5, 0]}]})";
+  }
+  Result moved = run("bench " + scene + " --size 64x36 --frames 3 --json --path " + path);
+  ASSERT_EQ(moved.code, 0) << moved.output;
+  EXPECT_EQ(nlohmann::json::parse(moved.output)["path"], path);
+  {
+    std::ofstream f(path);
+    f << R"({"cameras": [{"position": [0, 1, 5], "target": [0, 0, 0]}, {"position": [1, 1, 5], "target": [0, "up", 0]}]})";
+  }
+  Result bad = run("bench " + scene + " --size 64x36 --frames 3 --path " + path);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.output, "error: " + path + ": /cameras/1/target: must be three finite numbers\n");
   // The reference configuration compares with nothing: it is the reference.
   Result ref = run("bench " + scene + " --size 32x18 --frames 1 --json --set quality=reference");
   ASSERT_EQ(ref.code, 0) << ref.output;
