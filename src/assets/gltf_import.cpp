@@ -576,6 +576,15 @@ Expected<Prepared> prepare(const uint8_t* data, size_t size, const std::string& 
     jsonLength = le32(data + 12);
     if (le32(data + 16) != 0x4E4F534A || jsonLength > size - 20) return out;  // "JSON"
     jsonOffset = 20;
+    // The binary chunk must lie inside the file: tinygltf 2.7 copies a buffer's bytes from it
+    // without checking (a heap overflow, found by fuzz_gltf).
+    size_t binOffset = 20 + size_t(jsonLength);
+    if (size - binOffset >= 8) {
+      uint64_t binLength = le32(data + binOffset);
+      if (binOffset + 8 + binLength > size)
+        return Error{name, "", "the binary chunk (" + std::to_string(binLength) + " bytes) runs past the end of the file (" +
+                                   std::to_string(size) + " bytes)"};
+    }
   }
   auto j = nlohmann::json::parse(data + jsonOffset, data + jsonOffset + jsonLength, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return out;
