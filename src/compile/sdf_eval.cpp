@@ -16,12 +16,14 @@ bool SdfEvaluator::supported() const {
 
 double SdfEvaluator::distance(glm::dvec3 p) const {
   double d = 1e30;
+  p -= prog_.origin;
   for (int r : prog_.roots) d = std::min(d, node(r, p).d);
   return d;
 }
 
 int SdfEvaluator::material(glm::dvec3 p) const {
   DM best{1e30, 0};
+  p -= prog_.origin;
   for (int r : prog_.roots) {
     DM e = node(r, p);
     if (e.d < best.d) best = e;

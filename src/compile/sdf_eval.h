@@ -13,10 +13,12 @@ class SdfEvaluator {
   explicit SdfEvaluator(const SdfProgram& program) : prog_(program) {}
   // False when the program holds nodes only the GPU can evaluate (custom GLSL).
   bool supported() const;
+  // At p in world coordinates (double precision; the program's values are relative to its origin).
   double distance(glm::dvec3 p) const;
   int material(glm::dvec3 p) const;
   glm::dvec3 normal(glm::dvec3 p, double h = 1e-5) const;
-  // One node's distance at p in its parent's space (a root: the world), as the GPU's n<index>().
+  // One node's distance at p in its parent's space (a root: relative to the program's origin), as
+  // the GPU's n<index>().
   double nodeDistance(int index, glm::dvec3 p) const { return node(index, p).d; }
 
  private:

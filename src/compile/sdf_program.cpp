@@ -72,17 +72,62 @@ struct Builder {
     return nodeClass(k) == NodeClass::combine || k == NodeKind::round || k == NodeKind::onion;
   }
 
-  // Where a node's shapes are, in its parent's space, in double precision: a shape's (or domain
-  // operator's) position; a translation-invariant group's, moved to its children's centre.
+  // Whether a node's surface reaches infinitely far (a plane, a repeat without a count on an axis),
+  // as localBound will find; such a node has no centre to shift a group to.
+  static bool unbounded(const SdfNode& n) {
+    auto isUnbounded = [](const SdfNode& c) { return unbounded(c); };
+    const auto& kids = n.children;
+    switch (n.kind) {
+      case NodeKind::plane: return true;
+      case NodeKind::custom: return n.b.w <= 0;
+      case NodeKind::repeat:
+        for (int i = 0; i < 3; ++i)
+          if (n.a[i] > 0 && n.b[i] <= 0) return true;
+        break;
+      case NodeKind::op_union: case NodeKind::smooth_union: return std::any_of(kids.begin(), kids.end(), isUnbounded);
+      case NodeKind::op_intersect: case NodeKind::smooth_intersect:
+        return std::all_of(kids.begin(), kids.end(), isUnbounded);
+      default: break;  // subtract, the other operators: as their (first) child
+    }
+    return !kids.empty() && unbounded(kids[0]);
+  }
+
+  // Where a bounded node's shapes are, in its parent's space, in double precision: a shape's (or
+  // domain operator's) position; a translation-invariant group's, moved to its children's centre.
   static glm::dvec3 subtreeCentre(const SdfNode& n) { return n.position + toParent(n, groupShift(n)); }
   static glm::dvec3 groupShift(const SdfNode& n) {  // in the node's local space
     glm::dvec3 shift(0.0);
-    if (!translationInvariant(n.kind) || n.children.empty()) return shift;
-    for (const SdfNode& c : n.children) shift += subtreeCentre(c);
-    return shift / double(n.children.size());
+    if (!translationInvariant(n.kind)) return shift;
+    int bounded = 0;
+    for (const SdfNode& c : n.children)
+      if (!unbounded(c)) shift += subtreeCentre(c), ++bounded;
+    return bounded ? shift / double(bounded) : shift;
   }
   static glm::dvec3 toParent(const SdfNode& n, glm::dvec3 local) {
     return glm::dmat3(rotationFromDegrees(n.rotationDeg)) * (local * double(n.scale));
+  }
+  static glm::dvec3 toLocal(const SdfNode& n, glm::dvec3 parent) {
+    return glm::transpose(glm::dmat3(rotationFromDegrees(n.rotationDeg))) * (parent - n.position) / double(n.scale);
+  }
+
+  // Where the node's local space has its zero (its floats' reference), in that space: a group's
+  // centre; for a group of unbounded children only, or a repeat along its axes without a count
+  // (whose cells are all alike), the point nearest the parent space's reference `origin` (for
+  // the repeat, a whole number of periods away), chosen in double precision. A repeat at the
+  // world origin seen from 1,000 km away thus picks its cell near the camera, not in float.
+  static glm::dvec3 localZero(const SdfNode& n, glm::dvec3 origin) {
+    if (translationInvariant(n.kind) && !n.children.empty()) {
+      bool anyBounded = false;
+      for (const SdfNode& c : n.children) anyBounded |= !unbounded(c);
+      return anyBounded ? groupShift(n) : toLocal(n, origin);
+    }
+    glm::dvec3 zero(0.0);
+    if (n.kind == NodeKind::repeat) {
+      glm::dvec3 local = toLocal(n, origin);
+      for (int i = 0; i < 3; ++i)
+        if (n.a[i] > 0 && n.b[i] <= 0) zero[i] = std::round(local[i] / double(n.a[i])) * double(n.a[i]);
+    }
+    return zero;
   }
 
   // Returns the node's index; computes its bound in its parent's space. `origin`: what the parent
@@ -105,8 +150,10 @@ struct Builder {
     // A group written the natural way (no position, its shapes in world coordinates far from the
     // origin) is evaluated in a local space shifted to its children's centre, in double
     // precision: its children's floats are then small, whatever their distance to the origin.
-    glm::dvec3 shift = groupShift(n);
-    for (const SdfNode& c : n.children) fn.children.push_back(add(c, fn.material, shift));
+    // A repeat's children are relative to their cell's centre, whatever its zero.
+    glm::dvec3 shift = localZero(n, origin);
+    glm::dvec3 childOrigin = n.kind == NodeKind::repeat ? glm::dvec3(0.0) : shift;
+    for (const SdfNode& c : n.children) fn.children.push_back(add(c, fn.material, childOrigin));
     if (n.kind == NodeKind::mesh) {  // which of the program's mesh fields the generated code samples
       if (!n.meshField) failAt(n, "the mesh's distance field was not baked (a program built without the renderer)");
       fn.iterations = int(prog.meshFields.size());
@@ -219,6 +266,7 @@ struct Builder {
 
 Expected<SdfProgram> buildSdfProgram(const Scene& scene, glm::dvec3 origin) {
   SdfProgram prog;
+  prog.origin = origin;
   Builder b{scene, prog, std::nullopt};
   for (const SdfNode& n : scene.sdf) prog.roots.push_back(b.add(n, 0, origin));
   if (b.error) return *b.error;

@@ -55,12 +55,15 @@ struct SdfProgram {
   int materialCount = 0;
   // The mesh operands' fields, in order of their nodes (FlatNode::iterations holds the index).
   std::vector<std::shared_ptr<const BrickVolume>> meshFields;
+  // What the top-level nodes' positions are relative to (world coordinates, double precision).
+  glm::dvec3 origin{0.0};
 };
 
 // Flattens the scene's SDF tree and computes parameters, bounds and Lipschitz factors. Errors name
 // the node (a twist of an unbounded child, a repeat whose child overlaps beyond its neighbours...).
 // Top-level positions are taken relative to `origin` (in double precision, before they become
-// floats): the GPU's programs use renderOrigin(camera), the CPU evaluator the world origin.
+// floats): the GPU's programs use renderOrigin(camera); a CPU evaluator (collision, picking far
+// away) is as precise as the GPU near the origin it was built for.
 Expected<SdfProgram> buildSdfProgram(const Scene& scene, glm::dvec3 origin = glm::dvec3(0));
 
 // Building is cheap (microseconds for hundreds of nodes): callers rebuild on every edit and compare

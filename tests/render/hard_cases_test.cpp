@@ -330,6 +330,73 @@ TEST_F(RenderTest, NestedGroupsFarFromTheOriginKeepTheirPrecision) {
   }
 }
 
+// Everything else placed in the world, written the natural way, 10, 100 and 1,000 km out against
+// the same scene at the origin (no analytic reference): an unbounded repeat with no position in a
+// group (its cells are the world's, so a whole number of periods away the picture is the same;
+// before, it picked its cell in float: up to 14 % depth error at 1,000 km), a counted
+// repeat, a twist and a mirror placed far away inside groups with no position, a glTF mesh
+// instance and a mesh shape. Depth off silhouettes within 2e-6 relative (float rounding of
+// camera-relative values: a float of 1,000 km has a 6 cm spacing), layers and colours alike.
+TEST_F(RenderTest, DomainOperatorsAndMeshesFarFromTheOriginRenderAsAtTheOrigin) {
+  const std::string box = sourcePath("../shared/assets/gltf/khronos-sample-models/Box/glTF-Embedded/Box.gltf");
+  auto at = [&](double x, double z) {
+    char buf[4000];
+    std::snprintf(buf, sizeof buf, R"({"camera": {"position": [%.3f, 1.6, %.3f], "target": [%.3f, 0.3, %.3f], "near": 0.05, "far": 100},
+      "lights": [{"type": "directional", "direction": [0.3, -1, -0.4], "intensity": 3, "radius": 0.02}],
+      "sdf": [{"shape": "plane"},
+              {"op": "union", "children": [
+                {"op": "repeat", "period": [2, 0, 2], "children": [{"shape": "sphere", "radius": 0.15, "position": [0, 0.15, 0]}]}]},
+              {"op": "union", "children": [
+                {"op": "repeat", "period": [0.5, 0, 0], "count": [4, 0, 0], "position": [%.3f, 0.1, %.3f],
+                 "children": [{"shape": "box", "half_size": [0.1, 0.1, 0.1]}]},
+                {"op": "twist", "rate": 2, "position": [%.3f, 0.4, %.3f],
+                 "children": [{"shape": "box", "half_size": [0.15, 0.4, 0.15]}]},
+                {"op": "union", "children": [
+                  {"op": "mirror", "axes": "x", "position": [%.3f, 0.2, %.3f],
+                   "children": [{"shape": "sphere", "radius": 0.12, "position": [0.25, 0, 0]}]},
+                  {"shape": "mesh", "file": "%s", "scale": 0.4, "position": [%.3f, 0.2, %.3f]}]}]}],
+      "meshes": [{"file": "%s", "scale": 0.4, "position": [%.3f, 0.2, %.3f], "rotation_deg": [0, 25, 0]}],
+      "settings": {"reflection.enabled": false}})",
+                  x + 0.4, z + 3.2, x, z, x - 1.2, z + 0.6, x + 0.9, z - 0.3, x - 0.3, z - 0.6, box.c_str(), x + 0.3,
+                  z + 0.5, box.c_str(), x - 0.4, z + 1.1);
+    return parse(buf);
+  };
+  const int W = 128, H = 96;
+  FrameOutputs ref = render(at(0, 0), W, H);
+  for (double offset : {10240.0, 102400.0, 1024000.0}) {
+    FrameOutputs far = render(at(offset, -offset), W, H);
+    int layerDiffers = 0, colourDiffers = 0;
+    std::vector<double> rel;
+    for (int j = 1; j < H - 1; ++j)
+      for (int i = 1; i < W - 1; ++i) {
+        double z = ref.depth.at(i, j);
+        bool edge = false;
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            float n = ref.depth.at(i + di, j + dj);
+            edge |= ref.layer.at(i + di, j + dj) != ref.layer.at(i, j) || (std::isfinite(z) && std::abs(n - z) > 0.05 * z);
+          }
+        if (edge) continue;
+        layerDiffers += far.layer.at(i, j) != ref.layer.at(i, j);
+        if (std::isfinite(z)) rel.push_back(std::abs(far.depth.at(i, j) - z) / z);
+        for (int c = 0; c < 3; ++c)
+          if (std::abs(far.linear.at(i, j, c) - ref.linear.at(i, j, c)) > 0.02f * (1.0f + ref.linear.at(i, j, c))) {
+            ++colourDiffers;
+            break;
+          }
+      }
+    ASSERT_GT(rel.size(), size_t(W * H / 2));
+    std::sort(rel.begin(), rel.end());
+    double median = rel[rel.size() / 2], p95 = rel[rel.size() * 95 / 100], worst = rel.back();
+    std::printf("operators and meshes %g m away: relative depth error median %.2g, p95 %.2g, max %.2g; %d layers, %d colours differ\n",
+                offset, median, p95, worst, layerDiffers, colourDiffers);
+    EXPECT_LE(layerDiffers, 2) << offset << " m away";
+    EXPECT_LT(p95, 2e-6) << offset << " m away";
+    EXPECT_LT(worst, 1e-4) << offset << " m away";
+    EXPECT_LE(colourDiffers, W * H / 500) << offset << " m away";
+  }
+}
+
 // A wall 0.2 m thick, tiles on its face: no pixel takes the wall's far side for its surface. (A
 // secant step of the hit refinement could jump across the wall, whose back face is as near a
 // surface: depth 5.2 at a pixel of this picture before the check midway.) GPU and CPU alike.

@@ -189,3 +189,36 @@ TEST(SamplePhase, CoversEveryPixelOfTheBlockInBayerOrder) {
   for (int i = 0; i < 4; ++i) quadrants.insert({samplePhase(i, 4).x / 2, samplePhase(i, 4).y / 2});
   EXPECT_EQ(quadrants.size(), 4u);
 }
+
+// Physics and picking far from the origin: a program built for an origin near the queries (the
+// player's position, say) reads every value relative to it, so a nested group and an unbounded
+// repeat 1,000 km out are as exact on the CPU as at the origin. Built for the world origin
+// instead, the floats of 1e6 m are 6 cm apart and the distances off by centimetres.
+TEST(SdfEval, FarFromTheOriginAProgramBuiltNearbyIsExact) {
+  for (double x : {0.0, 1e4, 1e5, 1e6}) {
+    char buf[600];
+    std::snprintf(buf, sizeof buf, R"([{"op": "union", "children": [
+        {"shape": "sphere", "radius": 0.5, "position": [%.4f, 1, 0.25]},
+        {"shape": "box", "half_size": [0.5, 0.5, 0.5], "position": [%.4f, 0.5, -2]}]},
+      {"op": "repeat", "period": [3, 0, 3], "children": [{"shape": "sphere", "radius": 0.2, "position": [0, 4, 0]}]}])",
+                  x + 0.123, x - 1.377);
+    Scene s = sceneOf(buf);
+    auto prog = buildSdfProgram(s, glm::dvec3(x, 0, 0));
+    ASSERT_TRUE(prog);
+    SdfEvaluator eval(*prog);
+    if (x == 1e6) {
+      auto atWorldOrigin = buildSdfProgram(s);
+      glm::dvec3 p(x + 0.723, 1, 0.25);  // 0.1 beside the sphere along x
+      EXPECT_GT(std::abs(SdfEvaluator(*atWorldOrigin).distance(p) - 0.1), 1e-3) << "the test sees no float error";
+    }
+    for (double dx : {-0.3, 0.0, 0.2}) {
+      glm::dvec3 p(x + 0.123 + dx, 1.6, 0.25);  // above the sphere
+      EXPECT_NEAR(eval.distance(p), glm::length(p - glm::dvec3(x + 0.123, 1, 0.25)) - 0.5, 1e-6) << x;
+      glm::dvec3 q(x - 1.377 + dx, 1.25, -2);  // above the box
+      EXPECT_NEAR(eval.distance(q), 0.25, 1e-6) << x;
+      glm::dvec3 cell(std::round((x + dx) / 3) * 3, 4, 0);  // beside a repeated sphere
+      glm::dvec3 r = cell + glm::dvec3(0.1, 0, 0.3);
+      EXPECT_NEAR(eval.distance(r), glm::length(r - cell) - 0.2, 1e-6) << x;
+    }
+  }
+}
