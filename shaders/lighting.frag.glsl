@@ -54,6 +54,9 @@ vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo,
 }
 
 void main() {
+#ifdef MESH_FIELDS
+  loadMeshInstances();
+#endif
   ivec2 px = ivec2(gl_FragCoord.xy);  // this pass's pixel; the ray is its output pixel's
   vec3 ray = pixelRay(vec2(outputPixel(px)));
   vec3 dir = normalize(ray);
@@ -104,7 +107,19 @@ void main() {
   vec3 r = reflect(dir, n);
   vec3 reflected = skyColor(r);
 #ifdef REFLECTIONS
-  Hit h = march(origin, r, rayStart, frame.march.z, int(frame.shadow.z), frame.tracer.x, max(frame.tracer.y, 1e-5), frame.tracer.z);
+  // Each mesh instance inside its box, then the map up to the nearest mesh hit.
+  int steps = int(frame.shadow.z);
+  float tEnd = frame.march.z, epsMin = max(frame.tracer.y, 1e-5);
+  Hit h = Hit(false, tEnd, tEnd, 0);
+  int meshHit = -1;
+#ifdef MESH_FIELDS
+  for (int i = 0; i < MESH_INSTANCES; ++i) {
+    Hit m = marchField(origin, r, rayStart, tEnd, steps, frame.tracer.x, epsMin, frame.tracer.z, true, i);
+    if (m.hit) h = m, tEnd = m.t, meshHit = i;
+  }
+#endif
+  Hit sdfHit = march(origin, r, rayStart, tEnd, steps, frame.tracer.x, epsMin, frame.tracer.z);
+  if (sdfHit.hit) h = sdfHit, meshHit = -1;
   if (h.hit) {
     vec3 q = origin + r * h.t;
     float normalStep = max(frame.march.w * h.t, 1e-4);
@@ -112,16 +127,16 @@ void main() {
     vec4 cm = MATERIAL(2 * m);
     vec4 er = MATERIAL(2 * m + 1);
 #ifdef MESH_FIELDS
-    vec3 nearestMesh = meshFieldNearest(q);  // a mesh hit: its flat material (the field keeps no texture)
-    if (nearestMesh.y >= 0.0 && nearestMesh.x < map(q)) {
-      int b = meshInstanceRecord(int(nearestMesh.y));
+    if (meshHit >= 0) {  // a mesh hit: its flat material (the field keeps no texture)
+      int b = meshInstanceRecord(max(meshHit, 0));
       cm = texelFetch(meshInstances, b + 6);
-      vec4 extra = texelFetch(meshInstances, b + 7);
-      er = vec4(0.0, 0.0, 0.0, extra.x);
-      normalStep = max(normalStep, 0.5 * extra.y);  // across half a voxel: the field's gradient, not its noise
+      er = vec4(0.0, 0.0, 0.0, texelFetch(meshInstances, b + 7).x);
     }
 #endif
     vec3 qn = sdfNormal(q, normalStep);
+#ifdef MESH_FIELDS
+    if (meshHit >= 0) qn = meshInstanceNormal(max(meshHit, 0), q);
+#endif
     // One bounce: the reflected surface lit directly without shadows, plus its sky light, diffuse
     // and (so a metal seen in a mirror is not black) specular from the sky in its mirror direction.
     vec3 f0 = mix(vec3(0.04), cm.rgb, cm.a);

@@ -1,13 +1,33 @@
 // Sphere tracing of the primary and reflection rays (two methods, sdf.method), plus the shadow and
 // AO rays.
-// Needs map() from the generated scene code; the rays march SCENE_DISTANCE, which the lighting
-// pass defines as the map and the mesh fields together (lib/mesh_field.glsl) when there are meshes.
+// Needs map() from the generated scene code. The rays march the map or one mesh field (FIELD_AT);
+// AO samples SCENE_DISTANCE, which the lighting pass defines as the map and the mesh fields
+// together (lib/mesh_field.glsl) when there are meshes.
 #ifndef HYBRID_MARCH_GLSL
 #define HYBRID_MARCH_GLSL
 #ifndef SCENE_DISTANCE
 #define SCENE_DISTANCE map
-vec2 mapTwice(vec3 p) { return vec2(map(p)); }
-#define SCENE_SHADOW_DISTANCE mapTwice
+#endif
+
+// What a ray marches: the SDF map, or (meshField, in the lighting pass with meshes) one mesh
+// instance's field inside its box. The flag is a constant at every call site, so after inlining
+// each march holds one of the two and no branch: llvmpipe runs both sides of any branch it keeps,
+// and marching the map and each mesh apart (the first hit the nearest, the penumbra the least)
+// takes every mesh lookup off the steps that the map's surfaces need and off the rays that miss a
+// mesh's box. FIELD_AT gives (a bound, the distance as an estimate: soft shadows' penumbrae).
+#ifdef MESH_FIELDS
+#define FIELD_BEGIN                   \
+  MeshInstance fieldMesh;             \
+  if (meshField) {                    \
+    fieldMesh = MESH_INSTANCE(instance); \
+    vec2 inBox = meshInstanceSegment(fieldMesh, origin, dir); \
+    tStart = max(tStart, inBox.x);    \
+    tEnd = min(tEnd, inBox.y);        \
+  }
+#define FIELD_AT(p) (meshField ? meshInstanceDistanceAt(fieldMesh, p) : vec2(map(p)))
+#else
+#define FIELD_BEGIN
+#define FIELD_AT(p) vec2(map(p))
 #endif
 
 const int HIT_REFINE_STEPS = 3;
@@ -22,11 +42,13 @@ struct Hit {
 #ifdef MARCH_PLAIN
 // The baseline (sdf.method = plain): sphere tracing as Hart (1996) gives it, unit steps and a fixed
 // epsilon (the caller passes epsPerMetre 0), no refinement; out of steps is a miss.
-Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float epsPerMetre, float epsMin, float omega) {
+Hit marchField(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float epsPerMetre, float epsMin, float omega,
+              bool meshField, int instance) {
+  FIELD_BEGIN
   Hit h = Hit(false, tStart, tStart, 0);
   float t = tStart;
   for (int i = 0; i < maxSteps && t <= tEnd; ++i) {
-    float d = SCENE_DISTANCE(origin + dir * t);
+    float d = FIELD_AT(origin + dir * t).x;
     h.steps = i + 1;
     if (d < max(epsPerMetre * t, epsMin)) {
       h.hit = true;
@@ -52,7 +74,9 @@ Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float e
 // the stop point's own sphere step by more than two epsilons, the distance midway is taken, and a
 // solid there (d < 0) means the stop point is kept instead.
 // One loop holds every map() call: the scene's code is inlined once, not at each call site.
-Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float epsPerMetre, float epsMin, float omega) {
+Hit marchField(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float epsPerMetre, float epsMin, float omega,
+              bool meshField, int instance) {
+  FIELD_BEGIN
   Hit h = Hit(false, tStart, tStart, 0);
   float t = tStart;
   int refine = -1;  // -1 while marching, then the secant steps taken, then HIT_REFINE_STEPS + 1: the check
@@ -62,7 +86,7 @@ Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float e
   for (int i = 0; i < maxSteps + HIT_REFINE_STEPS + 3; ++i) {
     // Past the end: done, unless a relaxed step (rounded) got there, which must be checked first.
     if (refine < 0 && t > tEnd && step <= prevD) break;
-    float d = SCENE_DISTANCE(origin + dir * t);
+    float d = FIELD_AT(origin + dir * t).x;
     if (refine < 0) {
       h.steps = min(i + 1, maxSteps);
       bool last = i >= maxSteps;  // after the last step, only the test
@@ -123,13 +147,18 @@ Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float e
 }
 #endif
 
-// Normal from the tetrahedral difference (four map() calls instead of six), in a loop: each call
+// The primary march (and every ray of a pass without meshes): the map.
+Hit march(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, float epsPerMetre, float epsMin, float omega) {
+  return marchField(origin, dir, tStart, tEnd, maxSteps, epsPerMetre, epsMin, omega, false, 0);
+}
+
+// The map's normal from the tetrahedral difference (four map() calls instead of six), in a loop: each call
 // site of map() inlines the whole scene, and compile time grows faster than the code.
 vec3 sdfNormal(vec3 p, float h) {
   vec3 n = vec3(0.0);
   for (int i = 0; i < 4; ++i) {  // the corners (+--), (--+), (-+-), (+++)
     vec3 k = vec3(i == 0 || i == 3 ? 1.0 : -1.0, i >= 2 ? 1.0 : -1.0, i == 1 || i == 3 ? 1.0 : -1.0);
-    n += k * SCENE_DISTANCE(p + k * h);
+    n += k * map(p + k * h);
   }
   return normalize(n);
 }
@@ -139,23 +168,27 @@ vec3 sdfNormal(vec3 p, float h) {
 // (the light's size lowers it). Distances no nearer than the shaded point's own tangent plane
 // (offset + t n.l) are the receiver itself, whose falloff n.l already gives: they do not darken, so
 // a surface never self-shadows in terraces at grazing light, nor where the light nears a surface.
-float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float tMax, float k, int maxSteps) {
+// The penumbra factor (0: hard shadow) of one field; softShadow combines the fields'.
+float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, float tEnd, float k, int maxSteps,
+                     bool meshField, int instance) {
+  float tLight = tEnd;
+  FIELD_BEGIN
   float res = 1.0;
-  float t = tMin;
+  float t = tStart;
   float prev = 1e20;
   float nl = dot(n, dir);
   // The light itself: where the march ends varies from pixel to pixel with its step pattern, so the
   // penumbra of what lies near the light is taken at the light, not at the last sample (the
-  // loop's last iteration, so that map() has one call site).
+  // loop's last iteration, so that map() has one call site). A mesh's march ends at its box.
   for (int i = 0;; ++i) {
-    bool atLight = t >= tMax;
-    if (atLight ? tMax >= 1e6 : i >= maxSteps) break;
+    bool atLight = t >= tEnd;
+    if (atLight ? (meshField || tEnd >= 1e6) : i >= maxSteps) break;
     // The step's distance (a bound) and the penumbra's (an estimate: a mesh field's bound far from
     // its narrow band is not one).
-    vec2 both = SCENE_SHADOW_DISTANCE(origin + dir * (atLight ? tMax : t));
+    vec2 both = FIELD_AT(origin + dir * (atLight ? tLight : t));
     float d = both.x, e = both.y;
     if (atLight) {
-      if (e < 0.9 * (offset + tMax * nl)) res = min(res, k * e / tMax);
+      if (e < 0.9 * (offset + tLight * nl)) res = min(res, k * e / tLight);
       break;
     }
     if (d < 1e-5 * max(1.0, t)) return 0.0;
@@ -167,7 +200,19 @@ float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float 
     prev = e;
     t += d;
   }
-  res = clamp(res, 0.0, 1.0);
+  return clamp(res, 0.0, 1.0);
+}
+
+// The soft shadow toward a light tMax away: every mesh instance's field inside its box first
+// (short marches, none for a ray that misses the box), then the map unless a mesh already hid
+// the light.
+float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float tMax, float k, int maxSteps) {
+  float res = 1.0;
+#ifdef MESH_FIELDS
+  for (int i = 0; i < MESH_INSTANCES; ++i)
+    res = min(res, shadowPenumbra(origin, n, offset, dir, tMin, tMax, k, maxSteps, true, i));
+#endif
+  res = min(res, shadowPenumbra(origin, n, offset, dir, tMin, tMax, k, res > 0.0 ? maxSteps : 0, false, 0));
   return res * res * (3.0 - 2.0 * res);
 }
 

@@ -12,14 +12,60 @@ float meshFieldSurfaceOffset() { return 2.0 * frame.meshFields.y; }
 // Where instance i's record starts (the mesh shapes' come first).
 int meshInstanceRecord(int i) { return 1 + MESH_RECORD_TEXELS * (int(frame.meshFields.z) + i); }
 
-// Instance i's distance at p (world, relative to the render origin), in world units, as
-// brickFieldDistance's pair.
-vec2 meshInstanceDistance(int i, vec3 p) {
+// Instance i: its record's world-to-local rows and field.
+struct MeshInstance {
+  vec4 row0, row1, row2;
+  BrickField field;
+};
+MeshInstance meshInstance(int i) {
   int b = meshInstanceRecord(i);
+  return MeshInstance(texelFetch(meshInstances, b), texelFetch(meshInstances, b + 1), texelFetch(meshInstances, b + 2),
+                      brickField(b));
+}
+
+// The instance's distance at p (world, relative to the render origin), in world units, as
+// brickDistance's pair.
+vec2 meshInstanceDistanceAt(MeshInstance m, vec3 p) {
   vec4 p4 = vec4(p, 1.0);
-  vec3 q = vec3(dot(texelFetch(meshInstances, b), p4), dot(texelFetch(meshInstances, b + 1), p4),
-                dot(texelFetch(meshInstances, b + 2), p4));
-  return brickFieldDistance(b, q) * texelFetch(meshInstances, b + 5).w;
+  vec3 q = vec3(dot(m.row0, p4), dot(m.row1, p4), dot(m.row2, p4));
+  return brickDistance(m.field, q) * m.field.first.w;
+}
+// A few instances' records are read once per pixel (loadMeshInstances, at the start of the
+// lighting pass) rather than at every ray's start: on llvmpipe a fetch is dear.
+#if MESH_INSTANCES > 0 && MESH_INSTANCES <= 4
+MeshInstance cachedMeshInstances[MESH_INSTANCES];
+void loadMeshInstances() {
+  for (int i = 0; i < MESH_INSTANCES; ++i) cachedMeshInstances[i] = meshInstance(i);
+}
+#define MESH_INSTANCE(i) cachedMeshInstances[i]
+#else
+void loadMeshInstances() {}
+#define MESH_INSTANCE(i) meshInstance(i)
+#endif
+
+vec2 meshInstanceDistance(int i, vec3 p) { return meshInstanceDistanceAt(MESH_INSTANCE(i), p); }
+
+// The instance's surface normal at p (on its surface): the gradient of its field's trilinear
+// sample, one lookup instead of a difference's four (the gradient of a world point is the
+// world-to-local rows' transpose times the local one).
+vec3 meshInstanceNormal(int i, vec3 p) {
+  MeshInstance m = MESH_INSTANCE(i);
+  vec4 p4 = vec4(p, 1.0);
+  vec3 g;
+  brickDistance(m.field, vec3(dot(m.row0, p4), dot(m.row1, p4), dot(m.row2, p4)), g);
+  vec3 n = m.row0.xyz * g.x + m.row1.xyz * g.y + m.row2.xyz * g.z;
+  return n / max(length(n), 1e-20);
+}
+
+// Where a ray (unit direction) is inside the instance's field box: (entry, exit); entry > exit
+// when it misses. The surface is inside the box, so a ray needs the field there only.
+vec2 meshInstanceSegment(MeshInstance m, vec3 origin, vec3 dir) {
+  vec3 o = vec3(dot(m.row0, vec4(origin, 1.0)), dot(m.row1, vec4(origin, 1.0)), dot(m.row2, vec4(origin, 1.0)));
+  vec3 d = vec3(dot(m.row0.xyz, dir), dot(m.row1.xyz, dir), dot(m.row2.xyz, dir));  // t is the same in both spaces
+  vec3 inv = 1.0 / mix(d, vec3(1e-20), lessThan(abs(d), vec3(1e-20)));
+  vec3 a = (m.field.box.xyz - o) * inv, b = (brickFieldBoxMax(m.field) - o) * inv;
+  vec3 lo = min(a, b), hi = max(a, b);
+  return vec2(max(max(lo.x, lo.y), lo.z), min(min(hi.x, hi.y), hi.z));
 }
 
 // The nearest instance: its distance (a bound), which it is (-1: none), and the distance as an
@@ -34,15 +80,10 @@ vec3 meshFieldNearest(vec3 p) {
   return best;
 }
 
-// What the lighting pass's rays march: the SDF map and the meshes alike; and for soft shadows,
-// with the distance as an estimate beside it.
+// What AO samples: the SDF map and the meshes alike. (The shadow and reflection rays march each
+// instance apart, inside its box, and the map apart: lib/march.glsl's fields; a reflection hit's
+// normal is its own field's.)
 float sceneDistance(vec3 p) { return min(map(p), meshFieldNearest(p).x); }
-vec2 sceneShadowDistance(vec3 p) {
-  float m = map(p);
-  vec3 mesh = meshFieldNearest(p);
-  return vec2(min(m, mesh.x), min(m, mesh.z));
-}
 #define SCENE_DISTANCE sceneDistance
-#define SCENE_SHADOW_DISTANCE sceneShadowDistance
 
 #endif
