@@ -19,6 +19,11 @@ struct FrameTiming {
 // recorded (a camera path), `after(f)` once it is drawn (its image compared).
 FrameTiming timeFrames(Frame& frame, int frames, const std::function<void(int)>& before = {},
                        const std::function<void(int)>& after = {});
+// The same for several frames at once, their timed frames interleaved (frame f of each in turn):
+// on a shared machine the noise falls on all of them alike, so their ratios hold.
+std::vector<FrameTiming> timeFramesInterleaved(const std::vector<Frame*>& frames, int count,
+                                              const std::function<void(int, size_t)>& before = {},
+                                              const std::function<void(int, size_t)>& after = {});
 double meanOf(const FloatImage& image);
 
 // Display-referred error of an 8-bit image against a reference (RGB): RMSE in [0, 1] units and

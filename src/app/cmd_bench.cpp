@@ -23,29 +23,45 @@ static double median(std::vector<double> v) {
   return v.empty() ? 0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+std::vector<FrameTiming> timeFramesInterleaved(const std::vector<Frame*>& frames, int count,
+                                              const std::function<void(int, size_t)>& before,
+                                              const std::function<void(int, size_t)>& after) {
+  for (Frame* frame : frames) {
+    int stride = frame->sampling().stride;
+    for (int i = 0; i < std::max(1, stride * stride); ++i) frame->renderOnce();  // warm-up
+  }
+  struct Samples {
+    std::map<std::string, std::vector<double>> passes;
+    std::vector<std::string> order;
+    std::vector<double> totals;
+  };
+  std::vector<Samples> samples(frames.size());
+  for (int f = 0; f < count; ++f)
+    for (size_t k = 0; k < frames.size(); ++k) {
+      if (before) before(f, k);
+      frames[k]->renderOnce();
+      if (after) after(f, k);
+      Samples& s = samples[k];
+      double total = 0;
+      for (auto& [name, ms] : frames[k]->passTimes()) {
+        if (!s.passes.count(name)) s.order.push_back(name);
+        s.passes[name].push_back(ms);
+        total += ms;
+      }
+      s.totals.push_back(total);
+    }
+  std::vector<FrameTiming> timings(frames.size());
+  for (size_t k = 0; k < frames.size(); ++k) {
+    for (const std::string& name : samples[k].order) timings[k].passes.push_back({name, median(samples[k].passes[name])});
+    timings[k].totalMs = median(samples[k].totals);
+  }
+  return timings;
+}
+
 FrameTiming timeFrames(Frame& frame, int frames, const std::function<void(int)>& before,
                        const std::function<void(int)>& after) {
-  int stride = frame.sampling().stride;
-  for (int i = 0; i < std::max(1, stride * stride); ++i) frame.renderOnce();  // warm-up
-  std::map<std::string, std::vector<double>> passes;
-  std::vector<std::string> order;
-  std::vector<double> totals;
-  for (int f = 0; f < frames; ++f) {
-    if (before) before(f);
-    frame.renderOnce();
-    if (after) after(f);
-    double total = 0;
-    for (auto& [name, ms] : frame.passTimes()) {
-      if (!passes.count(name)) order.push_back(name);
-      passes[name].push_back(ms);
-      total += ms;
-    }
-    totals.push_back(total);
-  }
-  FrameTiming t;
-  for (const std::string& name : order) t.passes.push_back({name, median(passes[name])});
-  t.totalMs = median(totals);
-  return t;
+  return timeFramesInterleaved(
+      {&frame}, frames, [&](int f, size_t) { if (before) before(f); }, [&](int f, size_t) { if (after) after(f); })[0];
 }
 
 DisplayError displayError(const Rgba8Image& reference, const Rgba8Image& image) {
@@ -174,12 +190,11 @@ static std::optional<nlohmann::ordered_json> measureStructureChange(Frame& frame
   return h;
 }
 
-// `--compare KEY=VALUE ...`: the same scene with those settings (a baseline), timed in the same
-// process; the ratios baseline / this, and this image's errors against the baseline's.
-static Expected<nlohmann::ordered_json> compareWithBaseline(Frame& frame, const Scene& scene,
-                                                            const std::vector<std::string>& sets, int frames,
-                                                            const CameraPath& path, const FrameTiming& timing,
-                                                            const FrameOutputs& out) {
+// `--compare KEY=VALUE ...`: the same scene with those settings (a baseline), drawn by a second
+// frame in the same process, its frames interleaved with this one's (on a shared machine the
+// noise then falls on both alike); the ratios baseline / this, and this image's errors against
+// the baseline's.
+static Expected<Scene> baselineScene(const Scene& scene, const std::vector<std::string>& sets) {
   Scene baseline = scene;
   for (const std::string& kv : sets) {
     size_t eq = kv.find('=');
@@ -187,8 +202,12 @@ static Expected<nlohmann::ordered_json> compareWithBaseline(Frame& frame, const 
     if (Status e = setSetting(baseline.settings, kv.substr(0, eq), kv.substr(eq + 1)))
       return Error{"", "--compare " + kv, e->what};
   }
-  if (Status e = frame.setScene(baseline)) return *e;
-  FrameTiming t = timeFrames(frame, frames, [&](int f) { frame.setCamera(cameraOnPath(path, scene.camera, f, frames)); });
+  return baseline;
+}
+
+static nlohmann::ordered_json compareWithBaseline(Frame& frame, const std::vector<std::string>& sets,
+                                                  const FrameTiming& t, const FrameTiming& timing,
+                                                  const FrameOutputs& out) {
   FrameOutputs base = frame.readback();
   nlohmann::ordered_json j, b;
   j["set"] = sets;
@@ -208,8 +227,6 @@ static Expected<nlohmann::ordered_json> compareWithBaseline(Frame& frame, const 
   r["evals_per_pixel"] = ratio(meanOf(base.evals), meanOf(out.evals));
   j["ratios"] = r;
   j["errors"] = imageErrors(base, out);
-  frame.setCamera(scene.camera);
-  if (Status e = frame.setScene(scene)) return *e;  // back to the scene as given
   return j;
 }
 
@@ -318,7 +335,21 @@ int cmdBench(const std::vector<std::string>& args) {
     errors.push_back(displayError(referenceImage, (*frame)->readback().color));
 
   };
-  FrameTiming timing = timeFrames(**frame, frames, [&](int f) { (*frame)->setCamera(cameraAt(f)); }, compareFrame);
+  std::unique_ptr<Frame> baselineFrame;
+  std::vector<Frame*> timed = {frame->get()};
+  if (!baselineSets.empty()) {
+    auto baseline = baselineScene(*scene, baselineSets);
+    if (!baseline) return reportError(baseline.error());
+    auto b = Frame::create(**ctx, {uint32_t(wh->first), uint32_t(wh->second)});
+    if (!b) return reportError(b.error(), kExitFailure);
+    baselineFrame = std::move(*b);
+    if (Status e = baselineFrame->setScene(*baseline)) return reportError(*e);
+    timed.push_back(baselineFrame.get());
+  }
+  std::vector<FrameTiming> timings = timeFramesInterleaved(
+      timed, frames, [&](int f, size_t k) { timed[k]->setCamera(cameraAt(f)); },
+      [&](int f, size_t k) { if (k == 0) compareFrame(f); });
+  const FrameTiming& timing = timings[0];
   FrameOutputs out = (*frame)->readback();
   double steps = meanOf(out.steps), evals = meanOf(out.evals);
   if (!outPath.empty())
@@ -350,9 +381,7 @@ int cmdBench(const std::vector<std::string>& args) {
     j["rmse_srgb"] = {{"worst", worstRmse}, {"mean", meanRmse}};
   }
   if (!baselineSets.empty()) {
-    auto c = compareWithBaseline(**frame, *scene, baselineSets, frames, path, timing, out);
-    if (!c) return reportError(c.error());
-    j["compare"] = *c;
+    j["compare"] = compareWithBaseline(*baselineFrame, baselineSets, timings[1], timing, out);
   }
   if (bake) {
     auto b = benchBakes(*scene);
