@@ -101,7 +101,8 @@ add_library(hybrid_assets STATIC
   src/assets/mesh_processing.cpp
   src/assets/vdb_import.cpp
   src/assets/mesh_bake.cpp
-  src/assets/mesh_operands.cpp)
+  src/assets/mesh_operands.cpp
+  src/assets/model_cache.cpp)
 target_link_libraries(hybrid_assets PUBLIC hybrid_core hybrid_compile nlohmann_json::nlohmann_json)
 # OpenVDB: Debian ships no CMake config for it; its headers need Boost and Imath, its library TBB.
 find_library(OPENVDB_LIBRARY openvdb REQUIRED)

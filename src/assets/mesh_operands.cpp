@@ -28,15 +28,23 @@ void meshShapeFiles(const SdfNode& n, std::set<std::string>& files) {
 
 }  // namespace
 
-Status MeshOperandCache::resolveNode(const Scene& scene, SdfNode& node) {
+Status MeshOperandCache::resolveNode(const Scene& scene, SdfNode& node, ModelCache* models) {
   for (SdfNode& c : node.children)
-    if (Status e = resolveNode(scene, c)) return e;
+    if (Status e = resolveNode(scene, c, models)) return e;
   if (node.kind != NodeKind::mesh) return std::nullopt;
   auto key = std::make_pair(node.file, scene.settings.meshFieldResolution);
   auto found = fields_.find(key);
   if (found == fields_.end()) {
-    auto model = importGltf(node.file);
-    if (!model) return Error{scene.path, node.path + "/file", model.error().message()};
+    std::shared_ptr<const Model> model;
+    if (models) {
+      auto shared = models->get(node.file);
+      if (!shared) return Error{scene.path, node.path + "/file", shared.error().message()};
+      model = *shared;
+    } else {
+      auto own = importGltf(node.file);
+      if (!own) return Error{scene.path, node.path + "/file", own.error().message()};
+      model = std::make_shared<const Model>(std::move(*own));
+    }
     std::vector<glm::vec3> positions;
     std::vector<uint32_t> indices;
     fileTriangles(*model, positions, indices);
@@ -53,10 +61,10 @@ Status MeshOperandCache::resolveNode(const Scene& scene, SdfNode& node) {
   return std::nullopt;
 }
 
-Expected<Scene> MeshOperandCache::resolve(const Scene& scene) {
+Expected<Scene> MeshOperandCache::resolve(const Scene& scene, ModelCache* models) {
   Scene out = scene;
   for (SdfNode& n : out.sdf)
-    if (Status e = resolveNode(out, n)) return *e;
+    if (Status e = resolveNode(out, n, models)) return *e;
   return out;
 }
 

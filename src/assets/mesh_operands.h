@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "assets/model_cache.h"
 #include "compile/brick_volume.h"
 #include "core/error.h"
 #include "scene/scene.h"
@@ -17,10 +18,11 @@ namespace hybrid {
 class MeshOperandCache {
  public:
   // A copy of the scene whose mesh nodes carry their fields; errors name the node's file field.
-  Expected<Scene> resolve(const Scene& scene);
+  // A file is read through `models` when given (shared with the drawn meshes).
+  Expected<Scene> resolve(const Scene& scene, ModelCache* models = nullptr);
 
  private:
-  Status resolveNode(const Scene& scene, SdfNode& node);
+  Status resolveNode(const Scene& scene, SdfNode& node, ModelCache* models);
   std::map<std::pair<std::string, int>, std::shared_ptr<const BrickVolume>> fields_;
 };
 

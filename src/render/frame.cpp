@@ -1,6 +1,8 @@
 #include "render/frame.h"
 
 #include <cstring>
+#include <functional>
+#include <set>
 
 #include "assets/vdb_import.h"
 #include "compile/sdf_cull.h"
@@ -121,11 +123,20 @@ Status Frame::prepareMeshes(const Scene& scene, const SdfProgram& program) {
   meshes_.reset();
   meshKey_ = "\x01";
   if (!scene.meshes.empty() || !program.meshFields.empty()) {
-    auto meshes = GpuMeshes::create(ctx_, scene, program, frameUniforms_.buffer, meshPipelines_.setLayout);
+    auto meshes = GpuMeshes::create(ctx_, scene, program, frameUniforms_.buffer, meshPipelines_.setLayout, models_);
     if (!meshes) return meshes.error();
     meshes_ = std::move(*meshes);
   }
   meshKey_ = key;
+  // Only the files this scene uses stay imported (a textured model is tens of MiB).
+  std::set<std::string> files;
+  for (const MeshInstance& m : scene.meshes) files.insert(m.file);
+  std::function<void(const SdfNode&)> shapes = [&](const SdfNode& n) {
+    if (n.kind == NodeKind::mesh) files.insert(n.file);
+    for (const SdfNode& c : n.children) shapes(c);
+  };
+  for (const SdfNode& n : scene.sdf) shapes(n);
+  models_.keepOnly(files);
   if (sceneParams_.buffer) writeDescriptors();  // the lighting pass's mesh fields changed
   return std::nullopt;
 }
@@ -242,7 +253,7 @@ void Frame::waitPending() {
 
 Status Frame::setScene(const Scene& given, bool bake) {
   waitPending();
-  auto resolved = meshOperands_.resolve(given);  // mesh shapes get their fields
+  auto resolved = meshOperands_.resolve(given, &models_);  // mesh shapes get their fields
   if (!resolved) return resolved.error();
   const Scene& scene = *resolved;
   auto program = buildSdfProgram(scene, renderOrigin(scene.camera));
@@ -277,7 +288,7 @@ void Frame::startBuild(const Scene& scene, SceneShaderSources sources, bool bake
 }
 
 Status Frame::requestScene(const Scene& given) {
-  auto resolved = meshOperands_.resolve(given);
+  auto resolved = meshOperands_.resolve(given, &models_);
   if (!resolved) return resolved.error();
   const Scene& scene = *resolved;
   auto program = buildSdfProgram(scene, renderOrigin(scene.camera));

@@ -46,6 +46,7 @@ class Frame {
   bool compiling() const { return pending_.has_value(); }
   bool drawingBaked() const { return bakedFresh_; }
   double lastCompileMs() const { return lastCompileMs_; }
+  int gltfImports() const { return models_.imports(); }  // glTF files imported so far
 
   // New targets at a new size; the pipelines do not depend on it and are kept.
   void resize(VkExtent2D extent);
@@ -110,6 +111,7 @@ class Frame {
   MeshPipelines meshPipelines_;
   std::unique_ptr<GpuMeshes> meshes_;
   EmptyMeshFields noMeshFields_;  // bound when the scene has no mesh fields
+  ModelCache models_;              // the glTF files of the meshes and mesh shapes, imported once
   MeshOperandCache meshOperands_;  // the fields of the SDF tree's mesh shapes
   std::string meshKey_ = "\x01";  // none loaded yet
   std::string volumeKey_;         // the volumes last read (files and grids)

@@ -114,18 +114,19 @@ Image& GpuMeshes::texture(const ModelImage& image, bool srgb) {
 }
 
 Expected<std::unique_ptr<GpuMeshes>> GpuMeshes::create(Context& ctx, const Scene& scene, const SdfProgram& program,
-                                                       VkBuffer frameUniforms, VkDescriptorSetLayout layout) {
+                                                       VkBuffer frameUniforms, VkDescriptorSetLayout layout,
+                                                       ModelCache& modelCache) {
   std::unique_ptr<GpuMeshes> g(new GpuMeshes(ctx));
   auto start = std::chrono::steady_clock::now();
-  std::vector<Model> models;
+  std::vector<std::shared_ptr<const Model>> models;
   std::map<std::string, size_t> byFile;
   for (size_t i = 0; i < scene.meshes.size(); ++i) {
     const std::string& file = scene.meshes[i].file;
     if (byFile.count(file)) continue;
-    auto model = importGltf(file);
+    auto model = modelCache.get(file);
     if (!model) return Error{scene.path, "/meshes/" + std::to_string(i) + "/file", model.error().message()};
     byFile[file] = models.size();
-    models.push_back(std::move(*model));
+    models.push_back(*model);
   }
   g->importMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
@@ -133,7 +134,7 @@ Expected<std::unique_ptr<GpuMeshes>> GpuMeshes::create(Context& ctx, const Scene
   g->white_ = createTexture(ctx, 1, 1, white, false);
   g->flatNormal_ = createTexture(ctx, 1, 1, flat, false);
   size_t materialCount = 1;  // [0]: the glTF default material
-  for (const Model& m : models) materialCount += m.materials.size();
+  for (const auto& m : models) materialCount += m->materials.size();
   const VkDescriptorType ubo = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, tex = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   g->pool_ = createDescriptorPool(ctx, {{0, ubo}, {1, ubo}, {2, tex}, {3, tex}, {4, tex}, {5, tex}, {6, tex}},
                                   uint32_t(materialCount));
@@ -177,16 +178,16 @@ Expected<std::unique_ptr<GpuMeshes>> GpuMeshes::create(Context& ctx, const Scene
   };
   addMaterial(nullptr, ModelMaterial{});
   std::vector<int> materialBase;
-  for (const Model& m : models) {
+  for (const auto& m : models) {
     materialBase.push_back(int(g->materials_.size()));
-    for (const ModelMaterial& mat : m.materials) addMaterial(&m, mat);
+    for (const ModelMaterial& mat : m->materials) addMaterial(m.get(), mat);
   }
 
   // One vertex/index buffer per (model, mesh, primitive), shared by the instances drawing it.
   std::map<std::tuple<size_t, int, size_t>, std::pair<Buffer, Buffer>> uploaded;
   for (size_t i = 0; i < scene.meshes.size(); ++i) {
     size_t mi = byFile[scene.meshes[i].file];
-    const Model& model = models[mi];
+    const Model& model = *models[mi];
     for (const ModelInstance& inst : model.instances)
       for (size_t p = 0; p < model.meshes[inst.mesh].primitives.size(); ++p) {
         const Primitive& prim = model.meshes[inst.mesh].primitives[p];
@@ -223,7 +224,7 @@ Expected<std::unique_ptr<GpuMeshes>> GpuMeshes::create(Context& ctx, const Scene
   if (scene.settings.meshFields || !program.meshFields.empty()) {
     std::vector<std::string> files(byFile.size());
     for (auto& [file, index] : byFile) files[index] = file;
-    auto fields = MeshFields::create(ctx, scene, scene.settings.meshFields ? models : std::vector<Model>{}, files,
+    auto fields = MeshFields::create(ctx, scene, scene.settings.meshFields ? models : std::vector<std::shared_ptr<const Model>>{}, files,
                                      program.meshFields);
     if (!fields) return fields.error();
     if ((*fields)->instanceCount() > 0 || !program.meshFields.empty()) g->fields_ = std::move(*fields);

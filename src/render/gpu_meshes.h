@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "assets/model.h"
+#include "assets/model_cache.h"
 #include "compile/sdf_program.h"
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
@@ -47,7 +48,8 @@ class GpuMeshes {
   // glTF's own problem. `frameUniforms` is bound in every material's set.
   // The program's mesh shapes share the mesh fields' buffers.
   static Expected<std::unique_ptr<GpuMeshes>> create(Context& ctx, const Scene& scene, const SdfProgram& program,
-                                                     VkBuffer frameUniforms, VkDescriptorSetLayout layout);
+                                                     VkBuffer frameUniforms, VkDescriptorSetLayout layout,
+                                                     ModelCache& models);
   ~GpuMeshes();
   static std::string key(const Scene& scene, const SdfProgram& program);  // which files and fields it holds
 

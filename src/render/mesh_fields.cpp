@@ -64,7 +64,8 @@ struct BakeProgress {
 
 }  // namespace
 
-Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Scene& scene, const std::vector<Model>& models,
+Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Scene& scene,
+                                                         const std::vector<std::shared_ptr<const Model>>& models,
                                                          const std::vector<std::string>& files,
                                                          const std::vector<std::shared_ptr<const BrickVolume>>& shapes) {
   std::unique_ptr<MeshFields> g(new MeshFields(ctx));
@@ -76,7 +77,7 @@ Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Sce
   std::string cache = defaultCacheDir();
   for (size_t i = 0; i < scene.meshes.size() && !models.empty(); ++i) {
     size_t mi = size_t(std::find(files.begin(), files.end(), scene.meshes[i].file) - files.begin());
-    const Model& model = models[mi];
+    const Model& model = *models[mi];
     for (const ModelInstance& inst : model.instances) {
       auto key = std::make_pair(mi, inst.mesh);
       if (!fieldOf.count(key)) {

@@ -19,7 +19,8 @@ class MeshFields {
  public:
   // Bakes (or reads from the cache) the field of every mesh the scene's instances draw (models, as
   // loaded from files; none when the lighting does not use them), after the SDF tree's mesh shapes'.
-  static Expected<std::unique_ptr<MeshFields>> create(Context& ctx, const Scene& scene, const std::vector<Model>& models,
+  static Expected<std::unique_ptr<MeshFields>> create(Context& ctx, const Scene& scene,
+                                                      const std::vector<std::shared_ptr<const Model>>& models,
                                                       const std::vector<std::string>& files,
                                                       const std::vector<std::shared_ptr<const BrickVolume>>& shapes);
   ~MeshFields();

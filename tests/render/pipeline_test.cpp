@@ -41,6 +41,26 @@ TEST_F(RenderTest, ValueChangeNeedsNoNewPipeline) {
   EXPECT_NEAR(meanDepth(f->readback()) - before, 1.5, 0.2);
 }
 
+// One compile per change: a glTF file drawn and used as a mesh shape is imported once, and changes
+// that keep the files (an instance moved, a mesh shape added) import nothing.
+TEST_F(RenderTest, AGltfFileIsImportedOncePerFrame) {
+  const std::string box = sourcePath("../shared/assets/gltf/khronos-sample-models/Box/glTF-Embedded/Box.gltf");
+  auto sceneWith = [&](double x, bool secondShape) {
+    std::string shapes = R"({"shape": "mesh", "file": ")" + box + R"(", "position": [-1, 0.5, 0]})";
+    if (secondShape) shapes += R"(, {"shape": "mesh", "file": ")" + box + R"(", "position": [1, 0.5, 0], "scale": 0.5})";
+    return parse(R"({"sdf": [)" + shapes + R"(], "meshes": [{"file": ")" + box + R"(", "position": [)" +
+                 std::to_string(x) + R"(, 0.5, -1]}]})");
+  };
+  auto f = frame(64, 48);
+  ASSERT_FALSE(f->setScene(sceneWith(0, false)));
+  EXPECT_EQ(f->gltfImports(), 1);
+  ASSERT_FALSE(f->setScene(sceneWith(0.5, false)));
+  ASSERT_FALSE(f->setScene(sceneWith(0.5, true)));
+  EXPECT_EQ(f->gltfImports(), 1);
+  f->renderOnce();
+  EXPECT_GT(meanDepth(f->readback()), 0.0);
+}
+
 TEST_F(RenderTest, StructuralChangeKeepsTheOldPipelineDrawing) {
   auto f = frame(64, 64);
   ASSERT_FALSE(f->setScene(parse(kSphere), false));
