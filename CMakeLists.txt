@@ -56,7 +56,8 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/mesh_depth.frag.glsl
   shaders/mesh_gbuffer.vert.glsl
   shaders/mesh_gbuffer.frag.glsl
-  shaders/mesh_forward.frag.glsl)
+  shaders/mesh_forward.frag.glsl
+  shaders/clouds.comp.glsl)
 # Scene shaders: their sources are embedded and compiled at run time with the generated map().
 hybrid_embed_sources(hybrid_shader_sources
   shaders/shared/bindings.h
@@ -102,7 +103,8 @@ add_library(hybrid_assets STATIC
   src/assets/vdb_import.cpp
   src/assets/mesh_bake.cpp
   src/assets/mesh_operands.cpp
-  src/assets/model_cache.cpp)
+  src/assets/model_cache.cpp
+  src/assets/cloud_volume.cpp)
 target_link_libraries(hybrid_assets PUBLIC hybrid_core hybrid_compile nlohmann_json::nlohmann_json)
 # OpenVDB: Debian ships no CMake config for it; its headers need Boost and Imath, its library TBB.
 find_library(OPENVDB_LIBRARY openvdb REQUIRED)
@@ -132,6 +134,8 @@ add_library(hybrid_render STATIC
   src/render/temporal_pass.cpp
   src/render/cone_pass.cpp
   src/render/history_depth_pass.cpp
+  src/render/clouds_pass.cpp
+  src/render/cloud_volumes.cpp
   src/render/readback.cpp
   src/render/sky_texture.cpp
   src/render/gpu_meshes.cpp

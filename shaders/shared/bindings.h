@@ -43,6 +43,11 @@ using mat4 = glm::mat4;
 #define BINDING_HISTORY_COLOR 18     // the last frame's colour, before blended meshes (linear filter)
 #define BINDING_HISTORY_GEOMETRY 19  // the last frame's geometry, packed (lib/packing.glsl)
 #define BINDING_GEOMETRY_OUT 20      // this frame's geometry (storage)
+#define BINDING_CLOUD_RECORDS 22     // texel buffer: a record per cloud volume (render/cloud_volumes.h)
+#define BINDING_CLOUD_CELLS 23       // texel buffer: every cloud's cells (brick, gap to the nearest brick)
+#define BINDING_CLOUD_BRICKS 24      // texel buffer (RGBA16F): density, a voxel with its +x, +y, +xy neighbours
+#define BINDING_TRANSMITTANCE 25     // R32F storage: what the primary ray sees through the clouds (AOV)
+#define CLOUD_RECORD_TEXELS 6
 // The temporal pass's variants (a specialisation constant: llvmpipe pays for a branch not taken).
 #define HISTORY_NONE 0       // nothing to reuse (first frame, new structure, resize)
 #define HISTORY_REPROJECT 1  // the camera or the scene moved: reproject, reject, clamp
@@ -93,6 +98,11 @@ struct FrameUniforms {
   // instance (world units), z the first instance record (after the mesh shapes'). Read here, not
   // from their texel buffer: every distance the rays take needs them.
   vec4 meshFields;
+  // The clouds pass (shaders/clouds.comp.glsl): x volumes, y steps across a volume's box diagonal,
+  // z light steps, w jitter (0: every ray samples its steps' midpoints); and the sky's ambient
+  // radiance (rgb) that the clouds scatter.
+  vec4 clouds;
+  vec4 cloudAmbient;
   GpuLight lights[MAX_LIGHTS];
 };
 
@@ -117,7 +127,7 @@ struct MeshPush {
 static_assert(sizeof(GpuMaterial) == 15 * 16);
 static_assert(sizeof(MeshPush) == 128);
 static_assert(sizeof(GpuLight) == 32);
-static_assert(sizeof(FrameUniforms) == 2 * 64 + 16 * 16 + MAX_LIGHTS * 32);
+static_assert(sizeof(FrameUniforms) == 2 * 64 + 18 * 16 + MAX_LIGHTS * 32);
 }  // namespace hybrid::gpu
 #endif
 #endif

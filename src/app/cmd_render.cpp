@@ -22,8 +22,8 @@ int cmdRender(const std::vector<std::string>& args) {
         size_t eq = v.find('=');
         std::string name = v.substr(0, eq);
         if (eq == std::string::npos || eq + 1 == v.size()) return usageError("--aov expects NAME=FILE.pfm");
-        if (name != "depth" && name != "layer" && name != "normal" && name != "steps")
-          return usageError("unknown AOV \"" + name + "\" (depth, layer, normal, steps)");
+        if (name != "depth" && name != "layer" && name != "normal" && name != "steps" && name != "transmittance")
+          return usageError("unknown AOV \"" + name + "\" (depth, layer, normal, steps, transmittance)");
         aovs.push_back({name, v.substr(eq + 1)});
       }
     } else if (!a.empty() && a[0] == '-') {
@@ -52,7 +52,8 @@ int cmdRender(const std::vector<std::string>& args) {
   if (Status e = writePng(out, outputs.color)) return reportError(*e, kExitFailure);
   for (auto& [name, path] : aovs) {
     const FloatImage& img = name == "depth" ? outputs.depth : name == "layer" ? outputs.layer
-                            : name == "normal" ? outputs.normal : outputs.steps;
+                            : name == "normal" ? outputs.normal : name == "transmittance" ? outputs.transmittance
+                                                                                          : outputs.steps;
     if (Status e = writePfm(path, img)) return reportError(*e, kExitFailure);
   }
   return Context::validationMessages > 0 ? kExitFailure : kExitOk;

@@ -78,7 +78,7 @@ static const char* kUsage =
     "                [--out FILE.png]            the last timed frame\n"
     "                [--path orbit:DEGREES|fly:METRES|FILE.json]  the timed frames move the camera\n"
     "  demo and bench use quality=interactive, render quality=reference, unless the scene or --set says\n"
-    "AOVs: depth, layer, normal, steps. Settings: hybrid inspect --settings\n";
+    "AOVs: depth, layer, normal, steps, transmittance. Settings: hybrid inspect --settings\n";
 
 int main(int argc, char** argv) {
   using namespace hybrid;

@@ -5,6 +5,7 @@
 
 #include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetUtil.h>
 
 #include <cmath>
 #include <cstring>
@@ -132,7 +133,8 @@ Expected<VdbGrid> extract(openvdb::FloatGrid& grid, const VdbGridInfo& info) {
 }
 
 // In the child: OpenVDB reads the bytes; the grids' descriptions, and the one asked for, go back.
-Expected<std::string> readInChild(const uint8_t* data, size_t size, const std::optional<std::string>& gridName) {
+Expected<std::string> readInChild(const uint8_t* data, size_t size, const std::optional<std::string>& gridName,
+                                  bool asDensity) {
   ByteWriter w;
   w.bytes.append(kMagic, sizeof kMagic);
   try {
@@ -168,9 +170,11 @@ Expected<std::string> readInChild(const uint8_t* data, size_t size, const std::o
     if (!grid)
       return Error{"", "grid '" + infos[pick].name + "'",
                    "holds " + infos[pick].valueType + " values; only float grids can be loaded"};
+    bool fromLevelSet = asDensity && grid->getGridClass() == openvdb::GRID_LEVEL_SET;
+    if (fromLevelSet) openvdb::tools::sdfToFogVolume(*grid);
     auto loaded = extract(*grid, infos[pick]);
     if (!loaded) return loaded.error();
-    w.put(uint8_t(1));
+    w.put(uint8_t(fromLevelSet ? 2 : 1));
     w.put(uint32_t(pick)), w.put(loaded->background), w.put(loaded->minValue), w.put(loaded->maxValue);
     w.put(uint64_t(loaded->leaves.size()));
     for (const VdbLeaf& l : loaded->leaves) w.put(l.origin), w.put(l.active), w.put(l.values);
@@ -196,8 +200,10 @@ Expected<VdbContents> decode(const std::string& bytes, const std::string& name) 
     if (!getInfo(r, g)) return bad("grid description");
   uint8_t hasGrid;
   if (!r.get(hasGrid)) return bad("truncated");
+  if (hasGrid > 2) return bad("grid flag");
   if (hasGrid) {
     VdbGrid g;
+    g.fromLevelSet = hasGrid == 2;
     uint32_t pick;
     uint64_t leaves;
     if (!r.get(pick) || pick >= count || !r.get(g.background) || !r.get(g.minValue) || !r.get(g.maxValue) || !r.get(leaves))
@@ -220,14 +226,14 @@ Expected<VdbContents> decode(const std::string& bytes, const std::string& name) 
 }  // namespace
 
 Expected<VdbContents> readVdbFromMemory(const uint8_t* data, size_t size, const std::string& name,
-                                        const std::optional<std::string>& gridName, double seconds) {
+                                        const std::optional<std::string>& gridName, double seconds, bool asDensity) {
   if (size == 0) return Error{name, "", "is empty"};
   static std::once_flag registered;  // OpenVDB's type registry, once in the parent: each child inherits it
   std::call_once(registered, [] { openvdb::initialize(); });
   IsolationLimits limits;
   limits.addressSpaceBytes += 32 * uint64_t(size);  // decompressed grids are larger than their files
   limits.seconds = seconds > 0 ? seconds : 10 + double(size) / (4 << 20);
-  auto bytes = runIsolated([&] { return readInChild(data, size, gridName); }, limits);
+  auto bytes = runIsolated([&] { return readInChild(data, size, gridName, asDensity); }, limits);
   if (!bytes) {
     Error e = bytes.error();
     e.file = name;
@@ -239,10 +245,10 @@ Expected<VdbContents> readVdbFromMemory(const uint8_t* data, size_t size, const 
   return decode(*bytes, name);
 }
 
-Expected<VdbContents> readVdb(const std::string& path, const std::optional<std::string>& gridName) {
+Expected<VdbContents> readVdb(const std::string& path, const std::optional<std::string>& gridName, bool asDensity) {
   auto data = readBinaryFile(path);
   if (!data) return data.error();
-  return readVdbFromMemory(data->data(), data->size(), path, gridName);
+  return readVdbFromMemory(data->data(), data->size(), path, gridName, 0, asDensity);
 }
 
 }  // namespace hybrid

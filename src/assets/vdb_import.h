@@ -33,6 +33,7 @@ struct VdbLeaf {
 
 struct VdbGrid {
   VdbGridInfo info;
+  bool fromLevelSet = false;  // loaded as density: a level set converted to fog (OpenVDB's sdfToFogVolume)
   float background = 0;
   float minValue = 0, maxValue = 0;  // over active values
   std::vector<VdbLeaf> leaves;       // active tiles are split into leaves
@@ -49,11 +50,14 @@ constexpr size_t kVdbMaxLeaves = 131072;  // 256 MiB of float values
 // Reads the file's grids; with gridName, also that grid's leaves, which must be a float grid with a
 // linear transform and finite active values. An empty gridName loads the first float grid if there
 // is one (and none, without complaint, if there is not).
-Expected<VdbContents> readVdb(const std::string& path, const std::optional<std::string>& gridName = std::nullopt);
+// `asDensity`: a level set grid is converted to a fog volume (0 outside, rising to 1 inside over the
+// narrow band), as a cloud's density.
+Expected<VdbContents> readVdb(const std::string& path, const std::optional<std::string>& gridName = std::nullopt,
+                              bool asDensity = false);
 // From memory: the fuzzer's entry. `name` is the file the errors name. The reader is stopped after
 // `seconds` (0: 10 s plus 1 s per 4 MiB; OpenVDB loops for ever on some corrupt files).
 Expected<VdbContents> readVdbFromMemory(const uint8_t* data, size_t size, const std::string& name,
                                         const std::optional<std::string>& gridName = std::nullopt,
-                                        double seconds = 0);
+                                        double seconds = 0, bool asDensity = false);
 
 }  // namespace hybrid

@@ -48,8 +48,17 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
     p.historyDepth = createGraphicsPipeline(ctx, d);
   }
   p.tonemap = createComputePipeline(ctx, p.tonemapLayout.layout, tonemap.code, tonemap.bytes);
+  const VkDescriptorType texel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+  p.cloudsLayout = createPipelineLayout(ctx,
+                                        {{BINDING_FRAME, ubo}, {BINDING_DEPTH, tex}, {BINDING_HDR, img},
+                                         {BINDING_TRANSMITTANCE, img}, {BINDING_CLOUD_RECORDS, texel},
+                                         {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel}},
+                                        VK_SHADER_STAGE_COMPUTE_BIT);
+  StaticSpirv clouds = staticSpirv(StaticShader::clouds_comp);
+  p.clouds = createComputePipeline(ctx, p.cloudsLayout.layout, clouds.code, clouds.bytes);
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
-  for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout, &p.historyDepthLayout})
+  for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout, &p.historyDepthLayout,
+                  &p.cloudsLayout})
     all.insert(all.end(), l->bindings.begin(), l->bindings.end());
   p.pool = createDescriptorPool(ctx, all, 12);
   p.sdfSet = allocateSet(ctx, p.pool, p.sceneLayouts.sdf.setLayout);
@@ -61,6 +70,8 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   for (VkDescriptorSet& set : p.temporalSets) set = allocateSet(ctx, p.pool, p.temporalLayout.setLayout);
   for (VkDescriptorSet& set : p.historyTonemapSets) set = allocateSet(ctx, p.pool, p.tonemapLayout.setLayout);
   for (VkDescriptorSet& set : p.historyDepthSets) set = allocateSet(ctx, p.pool, p.historyDepthLayout.setLayout);
+  p.cloudsSet = allocateSet(ctx, p.pool, p.cloudsLayout.setLayout);
+  f->noClouds_ = CloudVolumes::empty(ctx);
   f->sampled_ = createTargets(ctx, {1, 1}, true);  // (sized when a scene asks for a render scale below 1)
   f->history_ = createHistory(ctx, {1, 1});
   f->frameUniforms_ = createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
@@ -92,6 +103,10 @@ Frame::~Frame() {
   vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
   destroyPipelineLayout(ctx_, passes_.historyDepthLayout);
+  vkDestroyPipeline(ctx_.device, passes_.clouds, nullptr);
+  destroyPipelineLayout(ctx_, passes_.cloudsLayout);
+  clouds_.reset();
+  noClouds_.reset();
   destroyPipelineLayout(ctx_, passes_.resolveLayout);
   destroyPipelineLayout(ctx_, passes_.tonemapLayout);
   destroyPipelineLayout(ctx_, passes_.temporalLayout);
@@ -141,22 +156,25 @@ Status Frame::prepareMeshes(const Scene& scene, const SdfProgram& program) {
   return std::nullopt;
 }
 
-// Reads the scene's volumes when they change, so that a missing or corrupt .vdb file, or a grid it
-// lacks, is the scene's error. (No pass draws them yet: the clouds pass is still to come.)
+// Reads the scene's volumes when their files or grids change (a missing or corrupt .vdb file, or a
+// grid it lacks, is the scene's error), else places them again (values, the render origin).
 Status Frame::prepareVolumes(const Scene& scene) {
   std::string key;
   for (const VolumeInstance& v : scene.volumes) key += v.file + "\n" + v.grid + "\n";
-  if (key == volumeKey_) return std::nullopt;
-  size_t bricks = 0;
-  for (size_t i = 0; i < scene.volumes.size(); ++i) {
-    auto vdb = readVdb(scene.volumes[i].file, scene.volumes[i].grid);
-    if (!vdb) return Error{scene.path, "/volumes/" + std::to_string(i) + "/file", vdb.error().message()};
-    bricks += vdb->loaded->leaves.size();
+  if (key == volumeKey_) {
+    if (clouds_) clouds_->writeRecords(scene);
+    return std::nullopt;
   }
-  if (!scene.volumes.empty())
-    HYBRID_WARN("%s: %zu volumes read (%zu bricks of 8^3) but not drawn: the clouds pass is not built yet",
-                scene.path.c_str(), scene.volumes.size(), bricks);
+  std::unique_ptr<CloudVolumes> clouds;
+  if (!scene.volumes.empty()) {
+    auto loaded = CloudVolumes::create(ctx_, scene);
+    if (!loaded) return loaded.error();
+    clouds = std::move(*loaded);
+  }
+  vkDeviceWaitIdle(ctx_.device);
+  clouds_ = std::move(clouds);
   volumeKey_ = key;
+  if (sceneParams_.buffer) writeDescriptors();
   return std::nullopt;
 }
 
@@ -433,6 +451,16 @@ void Frame::writeDescriptors() {
       .storage(BINDING_HDR, t.resolved.view)
       .storage(BINDING_OUTPUT, t.ldr.view)
       .apply(ctx_, passes_.tonemapSet);
+  const CloudVolumes* clouds = clouds_ ? clouds_.get() : noClouds_.get();
+  DescriptorWrites()
+      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+      .sampled(BINDING_DEPTH, t.depth.view, t.nearest, ro)
+      .storage(BINDING_HDR, t.resolved.view)
+      .storage(BINDING_TRANSMITTANCE, t.transmittance.view)
+      .texelBuffer(BINDING_CLOUD_RECORDS, clouds->recordsView())
+      .texelBuffer(BINDING_CLOUD_CELLS, clouds->cellsView())
+      .texelBuffer(BINDING_CLOUD_BRICKS, clouds->bricksView())
+      .apply(ctx_, passes_.cloudsSet);
 }
 
 void Frame::resize(VkExtent2D extent) {
@@ -519,17 +547,23 @@ void Frame::record(VkCommandBuffer cmd) {
   // 5a. Below render scale 1: every output pixel from this frame's samples and the history.
   if (sampled) {
     timestamps_.begin(cmd, "temporal");
-    recordTemporalPass(cmd, targets_, history_, historyIndex_, temporalPipeline(historyMode_), passes_, blends());
-    if (blends()) recordHistoryDepthPass(cmd, targets_, historyIndex_, passes_);
+    recordTemporalPass(cmd, targets_, history_, historyIndex_, temporalPipeline(historyMode_), passes_, overHistory());
+    if (overHistory()) recordHistoryDepthPass(cmd, targets_, historyIndex_, passes_);
     timestamps_.end(cmd);
   }
   // 5b. Alpha-blended mesh surfaces, lit forward, back to front.
   timestamps_.begin(cmd, "blend");
   recordForwardBlendPass(cmd, targets_, meshPipelines_, meshes_.get(), scene_);
   timestamps_.end(cmd);
+  // 6. Clouds: each volume marched from the camera to the scene's depth, over the lit image.
+  if (hasClouds()) {
+    timestamps_.begin(cmd, "clouds");
+    recordCloudsPass(cmd, targets_, passes_);
+    timestamps_.end(cmd);
+  }
   // 7. Tonemap into the 8-bit output.
   timestamps_.begin(cmd, "tonemap");
-  bool fromHistory = sampled && !blends();  // (nothing drawn over the history: no copy of it)
+  bool fromHistory = sampled && !overHistory();  // (nothing drawn over the history: no copy of it)
   recordTonemapPass(cmd, targets_, passes_, fromHistory ? passes_.historyTonemapSets[historyIndex_] : passes_.tonemapSet);
   timestamps_.end(cmd);
   finishFrame();
@@ -552,6 +586,9 @@ VkPipeline Frame::temporalPipeline(int mode) {
 int Frame::meshInstanceCount() const {
   return meshes_ && meshes_->fields() ? int(meshes_->fields()->instanceCount()) : 0;
 }
+
+bool Frame::hasClouds() const { return clouds_ && clouds_->count() > 0; }
+bool Frame::overHistory() const { return blends() || hasClouds(); }
 
 bool Frame::blends() const {
   if (meshes_)

@@ -9,6 +9,7 @@
 #include "core/image_io.h"
 #include "gpu/timestamps.h"
 #include "assets/mesh_operands.h"
+#include "render/cloud_volumes.h"
 #include "render/gpu_meshes.h"
 #include "render/mesh_passes.h"
 #include "render/passes.h"
@@ -25,6 +26,7 @@ struct FrameOutputs {
   FloatImage normal;  // 3 channels, world space
   FloatImage steps;   // primary-ray march steps
   FloatImage evals;   // primitive (shape) evaluations of the SDF pass: march, normal, material
+  FloatImage transmittance;  // what the primary ray sees through the clouds (1 where none)
 };
 
 class Frame {
@@ -77,8 +79,11 @@ class Frame {
   void finishFrame();
   VkPipeline temporalPipeline(int mode);
   bool blends() const;  // the scene has alpha-blended meshes
+  bool hasClouds() const;  // the scene has cloud volumes (the clouds pass runs)
+  bool overHistory() const;  // below render scale 1, something draws over a copy of the history
   int meshInstanceCount() const;  // the lighting's mesh-field instances
   void sampledOutputs(FrameOutputs& out);
+  void readTransmittance(FrameOutputs& out);
   Status prepareSky(const Scene& scene);
   Status prepareMeshes(const Scene& scene, const SdfProgram& program);
   Status prepareVolumes(const Scene& scene);
@@ -115,6 +120,7 @@ class Frame {
   MeshOperandCache meshOperands_;  // the fields of the SDF tree's mesh shapes
   std::string meshKey_ = "\x01";  // none loaded yet
   std::string volumeKey_;         // the volumes last read (files and grids)
+  std::unique_ptr<CloudVolumes> clouds_, noClouds_;  // the scene's clouds (none: null), and an empty set to bind
   std::unique_ptr<ScenePipelines> live_, baked_;
   bool bakedFresh_ = false;  // baked_ holds the current values: draw with it
   std::optional<Pending> pending_;

@@ -1,5 +1,7 @@
 #include "render/gpu_scene.h"
 
+#include <cmath>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -191,6 +193,21 @@ void destroyScenePipelines(Context& ctx, ScenePipelines& p) {
   if (p.cone) vkDestroyPipeline(ctx.device, p.cone, nullptr);
 }
 
+// The radiance a cloud scatters from the sky: the gradient's mean over the sphere (its upper half
+// from zenith to horizon, the lower from horizon to ground, as shaders/lib/sky.glsl draws them),
+// times the sky's intensity. (A cubemap sky: its gradient colours, which default to a blue sky.)
+static glm::vec3 skyAmbient(const Sky& sky) {
+  glm::dvec3 sum(0.0);
+  const int n = 64;
+  for (int i = 0; i < n; ++i) {  // y uniform in [-1, 1] is uniform over the sphere's area
+    double y = -1.0 + (i + 0.5) * 2.0 / n;
+    glm::dvec3 c = y >= 0 ? glm::mix(glm::dvec3(sky.horizon), glm::dvec3(sky.zenith), std::pow(y, 0.5))
+                          : glm::mix(glm::dvec3(sky.horizon), glm::dvec3(sky.ground), std::pow(-y, 0.4));
+    sum += c;
+  }
+  return glm::vec3(sum / double(n)) * sky.intensity;
+}
+
 gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
   gpu::FrameUniforms u{};
   CameraBasis b = cameraBasis(scene.camera, int(extent.width), int(extent.height));
@@ -213,6 +230,8 @@ gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
   int count = std::min<int>(int(scene.lights.size()), MAX_LIGHTS);
   u.skyGround = glm::vec4(scene.sky.ground, float(count));
   u.options = glm::vec4(s.sdfRasterBound ? 1.0f : 0.0f, 0, 0, 0);
+  u.clouds = glm::vec4(float(scene.volumes.size()), float(s.cloudSteps), float(s.cloudLightSteps), 0.0f);
+  u.cloudAmbient = glm::vec4(skyAmbient(scene.sky), 0.0f);
   // The plain baseline's fixed epsilon is the footprint at the camera's focus distance (its target).
   double epsPerMetre = s.sdfEpsilonScale * double(pixelAngle);
   if (s.sdfMethod == "plain") {

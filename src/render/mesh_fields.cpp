@@ -10,6 +10,7 @@
 #include <map>
 
 #include "core/log.h"
+#include "render/brick_texels.h"
 #include "scene/camera.h"
 #include "scene/sdf_node.h"
 #include "shaders/shared/bindings.h"
@@ -121,25 +122,11 @@ Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Sce
   if (values > ctx.properties.limits.maxTexelBufferElements)
     return Error{scene.path, "/meshes", "the meshes' distance fields need " + std::to_string(bricks) +
                                             " bricks, more than this device's texel buffers hold (lower mesh.field_resolution)"};
-  // Each texel holds a voxel's value and its +x, +y and +xy neighbours' (in voxel units), so the
-  // trilinear sample is two fetches, not eight: on llvmpipe a fetch costs the same at any width,
-  // and the fetches were most of a mesh field's cost. (The last row and column repeat the edge.)
-  g->bricks_ = createTexelBuffer(ctx, values * 8, VK_FORMAT_R16G16B16A16_SFLOAT);
+  g->bricks_ = createTexelBuffer(ctx, values * 8, VK_FORMAT_R16G16B16A16_SFLOAT);  // (render/brick_texels.h)
   glm::u16vec4* out = static_cast<glm::u16vec4*>(g->bricks_.mapped);
   std::memset(out, 0, values * 8);
-  for (const Field& f : g->fields) {
-    const std::vector<float>& v = f.volume->values;
-    auto at = [&](size_t brick, int x, int y, int z) {
-      x = std::min(x, kStored - 1), y = std::min(y, kStored - 1);
-      return glm::packHalf1x16(v[brick + (size_t(z) * kStored + y) * kStored + x] / f.volume->voxelSize);
-    };
-    for (size_t brick = 0; brick < v.size(); brick += size_t(kStored) * kStored * kStored)
-      for (int z = 0; z < kStored; ++z)
-        for (int y = 0; y < kStored; ++y)
-          for (int x = 0; x < kStored; ++x)
-            out[size_t(f.brickBase) * kStored * kStored * kStored + brick + (size_t(z) * kStored + y) * kStored + x] =
-                glm::u16vec4(at(brick, x, y, z), at(brick, x + 1, y, z), at(brick, x, y + 1, z), at(brick, x + 1, y + 1, z));
-  }
+  for (const Field& f : g->fields)
+    packBrickTexels(*f.volume, 1.0f / f.volume->voxelSize, out + size_t(f.brickBase) * kStored * kStored * kStored);
   g->cells_ = createTexelBuffer(ctx, cells.size() * sizeof(glm::vec2), VK_FORMAT_R32G32_SFLOAT);
   std::memcpy(g->cells_.mapped, cells.data(), cells.size() * sizeof(glm::vec2));
   g->instances_ = createTexelBuffer(ctx, (1 + MESH_RECORD_TEXELS * std::max<size_t>(g->shapeCount + g->instances.size(), 1)) * 16,

@@ -18,6 +18,9 @@ struct PassResources {
   PipelineLayout historyDepthLayout;           // the output's depth from the temporal pass's geometry
   VkPipeline historyDepth = VK_NULL_HANDLE;
   VkDescriptorSet historyDepthSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // from geometry i
+  PipelineLayout cloudsLayout;  // the clouds over the output's lit image, to its depth
+  VkPipeline clouds = VK_NULL_HANDLE;
+  VkDescriptorSet cloudsSet = VK_NULL_HANDLE;
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDescriptorSet sdfSet = VK_NULL_HANDLE, lightingSet = VK_NULL_HANDLE, resolveSet = VK_NULL_HANDLE,
                   tonemapSet = VK_NULL_HANDLE;
@@ -47,6 +50,8 @@ void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const Histor
 // Below render scale 1, when blended meshes follow: the output's depth from the temporal pass's
 // geometry `written` (the depth buffer held the meshes only).
 void recordHistoryDepthPass(VkCommandBuffer cmd, const Targets& t, int written, const PassResources& r);
+// The clouds over the output's lit image (resolved), up to its depth; writes the transmittance.
+void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
 
 // Storage-image writes by `writer` made visible to the compute and transfer work after them.

@@ -45,6 +45,7 @@ void allocateOutputs(FrameOutputs& out, VkExtent2D e) {
   out.evals = floatImage(e, 1);
   out.normal = floatImage(e, 3);
   out.linear = floatImage(e, 3);
+  out.transmittance = floatImage(e, 1);
 }
 
 }  // namespace
@@ -57,6 +58,7 @@ FrameOutputs Frame::readback() {
   out.color = {int(e.width), int(e.height), download(ctx, targets_.ldr, VK_IMAGE_LAYOUT_GENERAL, 4)};
   if (!sampling_.reference()) {
     sampledOutputs(out);
+    readTransmittance(out);
     return out;
   }
 
@@ -85,7 +87,16 @@ FrameOutputs Frame::readback() {
       out.linear.pixels[3 * i + c] = glm::unpackHalf1x16(linear[4 * i + c]);
     }
   }
+  readTransmittance(out);
   return out;
+}
+
+// The clouds pass's transmittance; 1 everywhere when the scene has no clouds (the pass did not run).
+void Frame::readTransmittance(FrameOutputs& out) {
+  std::fill(out.transmittance.pixels.begin(), out.transmittance.pixels.end(), 1.0f);
+  if (!hasClouds()) return;
+  std::vector<uint8_t> bytes = download(ctx_, targets_.transmittance, VK_IMAGE_LAYOUT_GENERAL, 4);
+  std::memcpy(out.transmittance.pixels.data(), bytes.data(), bytes.size());
 }
 
 // Below render scale 1: the geometry the temporal pass wrote for every output pixel, and the
@@ -96,7 +107,7 @@ void Frame::sampledOutputs(FrameOutputs& out) {
   size_t n = size_t(e.width) * e.height;
   std::vector<uint8_t> geometryBytes = download(ctx, history_.geometry[lastWritten_], VK_IMAGE_LAYOUT_GENERAL, 16);
   std::vector<uint8_t> auxBytes = download(ctx, sampled_.aux, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, 16);
-  const Image& linearImage = blends() ? targets_.resolved : history_.color[lastWritten_];
+  const Image& linearImage = overHistory() ? targets_.resolved : history_.color[lastWritten_];
   std::vector<uint8_t> linearBytes = download(ctx, linearImage, VK_IMAGE_LAYOUT_GENERAL, 8);
   const uint32_t* geometry = reinterpret_cast<const uint32_t*>(geometryBytes.data());
   const float* aux = reinterpret_cast<const float*>(auxBytes.data());

@@ -15,6 +15,7 @@ StaticSpirv staticSpirv(StaticShader shader) {
     case StaticShader::mesh_gbuffer_vert: return {spirv_mesh_gbuffer_vert, sizeof(spirv_mesh_gbuffer_vert)};
     case StaticShader::mesh_gbuffer_frag: return {spirv_mesh_gbuffer_frag, sizeof(spirv_mesh_gbuffer_frag)};
     case StaticShader::mesh_forward_frag: return {spirv_mesh_forward_frag, sizeof(spirv_mesh_forward_frag)};
+    case StaticShader::clouds_comp: return {spirv_clouds_comp, sizeof(spirv_clouds_comp)};
     default: return {spirv_tonemap_comp, sizeof(spirv_tonemap_comp)};
   }
 }

@@ -34,13 +34,14 @@ Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
   t.ldr = createImage(ctx, e, VK_FORMAT_R8G8B8A8_UNORM, storage);
   t.coneStart = createImage(ctx, {(e.width + CONE_TILE - 1) / CONE_TILE, (e.height + CONE_TILE - 1) / CONE_TILE},
                             kConeStartFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
+  t.transmittance = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, storage);
   t.nearest = createClampedSampler(ctx, VK_FILTER_NEAREST);
   return t;
 }
 
 void destroyTargets(Context& ctx, Targets& t) {
   for (Image* i : {&t.depth, &t.albedo, &t.normal, &t.emissive, &t.aux, &t.rasterDepth, &t.hdr, &t.reflection, &t.resolved, &t.ldr,
-                   &t.coneStart})
+                   &t.coneStart, &t.transmittance})
     destroyImage(ctx, *i);
   if (t.nearest) vkDestroySampler(ctx.device, t.nearest, nullptr);
   t = {};

@@ -17,6 +17,7 @@ struct Targets {
   Image resolved;    // RGBA16F: lit colour + resolved reflection (the sampled grid's: RGBA32UI, packed)
   Image ldr;         // RGBA8: tonemapped, sRGB-encoded
   Image coneStart;   // R32F, a texel per CONE_TILE^2 output pixels: where their rays may start
+  Image transmittance;  // R32F: what the primary ray sees through the clouds (written by the clouds pass)
   VkSampler nearest = VK_NULL_HANDLE;
 };
 

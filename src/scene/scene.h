@@ -51,10 +51,16 @@ struct MeshInstance {
   float scale = 1;
 };
 
+// A cloud: a density grid of a .vdb file placed in the world (DESIGN.md's volumes keys). Its grid's
+// own index-to-world transform comes first, then scale, rotation and position.
 struct VolumeInstance {
-  std::string file, grid = "density";
+  std::string file, grid;  // grid "": the file's only float grid
   glm::dvec3 position{0};
-  float scale = 1, density = 1;
+  glm::vec3 rotationDeg{0};
+  float scale = 1;
+  float density = 1;   // extinction per metre = density x the grid's value
+  float albedo = 0.9f; // scattering / extinction
+  float phaseG = 0.5f; // Henyey-Greenstein anisotropy of the forward lobe
 };
 
 struct Scene {

@@ -395,13 +395,18 @@ struct Loader {
         std::string p = child("/volumes", i);
         const json& e = (*v)[i];
         requireObject(e, p);
-        allowOnly(e, p, {"file", "grid", "position", "scale", "density"});
+        allowOnly(e, p, {"file", "grid", "position", "rotation_deg", "scale", "density", "albedo", "phase_g"});
         VolumeInstance vi;
         vi.file = resolve(required(e, "file", p, string));
         vi.grid = optional(e, "grid", p, vi.grid, string);
         vi.position = optional(e, "position", p, vi.position, position);
+        vi.rotationDeg = optional(e, "rotation_deg", p, vi.rotationDeg, vec<3>);
         vi.scale = optional(e, "scale", p, vi.scale, positive);
         vi.density = optional(e, "density", p, vi.density, nonNegative);
+        vi.albedo = optional(e, "albedo", p, vi.albedo, nonNegative);
+        if (vi.albedo > 1) fail(p + "/albedo", "must be in [0, 1]");
+        vi.phaseG = optional(e, "phase_g", p, vi.phaseG, number);
+        if (!(std::fabs(vi.phaseG) < 1)) fail(p + "/phase_g", "must be in (-1, 1)");
         scene.volumes.push_back(vi);
       }
     }

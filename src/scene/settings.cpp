@@ -69,6 +69,10 @@ const std::vector<Entry>& entries() {
        &R::meshFields, 0, 1},
       {{"mesh.field_resolution", "int", "distance-field voxels along a mesh's longest side"},
        &R::meshFieldResolution, 8, 512},  // (512: about 8 s and 100-200 MiB a mesh; beyond, minutes)
+      {{"clouds.steps", "int", "march steps across a cloud volume's box diagonal (empty cells are skipped)"},
+       &R::cloudSteps, 1, 4096},
+      {{"clouds.light_steps", "int", "steps of each cloud sample's march toward a directional light"},
+       &R::cloudLightSteps, 1, 256},
   };
   return table;
 }

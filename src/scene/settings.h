@@ -38,6 +38,8 @@ struct RenderSettings {
   float exposure = 1;             // tonemap.exposure
   bool meshFields = true;         // mesh.distance_fields: shadow, AO and reflection rays see the meshes
   int meshFieldResolution = 64;   // mesh.field_resolution: voxels along a mesh's longest side
+  int cloudSteps = 64;            // clouds.steps: march steps across a cloud's box diagonal
+  int cloudLightSteps = 6;        // clouds.light_steps: steps of each sample's march toward a light
 };
 
 // What the parts of the configuration come to: the march and lighting run on one output pixel in

@@ -69,7 +69,7 @@ TEST(Cli, BadArgumentsExitTwo) {
       {"render " + scene, "error: render needs --out FILE.png (see `hybrid --help`)\n"},
       {"render " + scene + " --out x.png --size 10by10", "error: --size: 10by10: expected WxH, e.g. 640x360\n"},
       {"render " + scene + " --out x.png --size 0x10", "error: --size: 0x10: each side must be in [1, 8192]\n"},
-      {"render " + scene + " --out x.png --aov colour=x.pfm", "error: unknown AOV \"colour\" (depth, layer, normal, steps) (see `hybrid --help`)\n"},
+      {"render " + scene + " --out x.png --aov colour=x.pfm", "error: unknown AOV \"colour\" (depth, layer, normal, steps, transmittance) (see `hybrid --help`)\n"},
       {"render " + scene + " --out x.png --set sdf.max_steps=-1", "error: --set: sdf.max_steps: must be in [1, 4096]\n"},
       {"render " + scene + " --out x.png --set nosuch=1", "error: --set: nosuch: unknown setting\n"},
       {"render /no/such/scene.json --out x.png", "error: /no/such/scene.json: No such file or directory\n"},

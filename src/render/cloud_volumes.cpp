@@ -1,0 +1,101 @@
+#include "render/cloud_volumes.h"
+
+#include <cstring>
+
+#include "assets/vdb_import.h"
+#include "core/log.h"
+#include "render/brick_texels.h"
+#include "scene/camera.h"
+#include "shaders/shared/bindings.h"
+
+namespace hybrid {
+
+Expected<std::unique_ptr<CloudVolumes>> CloudVolumes::create(Context& ctx, const Scene& scene) {
+  std::unique_ptr<CloudVolumes> c(new CloudVolumes(ctx));
+  for (size_t i = 0; i < scene.volumes.size(); ++i) {
+    const VolumeInstance& v = scene.volumes[i];
+    std::string where = "/volumes/" + std::to_string(i);
+    auto vdb = readVdb(v.file, v.grid, /*asDensity=*/true);
+    if (!vdb) return Error{scene.path, where + "/file", vdb.error().message()};
+    if (v.grid.empty()) {  // unnamed: the file's only float grid
+      std::string floats;
+      int count = 0;
+      for (const VdbGridInfo& g : vdb->grids)
+        if (g.valueType == "float") floats += (count++ ? ", '" : "'") + g.name + "'";
+      if (count == 0) return Error{scene.path, where + "/file", v.file + ": holds no float grid to draw as a cloud"};
+      if (count > 1)
+        return Error{scene.path, where + "/grid", v.file + " holds several float grids (" + floats + "): name one"};
+    }
+    if (!vdb->loaded) return Error{scene.path, where + "/file", v.file + ": no grid was loaded"};
+    if (vdb->loaded->fromLevelSet)
+      HYBRID_INFO("%s: grid '%s' is a level set: drawn as the fog volume OpenVDB makes of it (1 inside)", v.file.c_str(),
+                  vdb->loaded->info.name.c_str());
+    c->volumes_.push_back(buildCloudVolume(*vdb->loaded));
+  }
+  c->upload();
+  c->writeRecords(scene);
+  return c;
+}
+
+std::unique_ptr<CloudVolumes> CloudVolumes::empty(Context& ctx) {
+  std::unique_ptr<CloudVolumes> c(new CloudVolumes(ctx));
+  c->upload();
+  return c;
+}
+
+void CloudVolumes::upload() {
+  constexpr size_t perBrick = size_t(BrickVolume::kStored) * BrickVolume::kStored * BrickVolume::kStored;
+  std::vector<glm::vec2> cells;
+  size_t bricks = 0;
+  for (const CloudVolume& v : volumes_) {
+    cellBase_.push_back(int(cells.size()));
+    for (size_t k = 0; k < v.density.cellBrick.size(); ++k) {
+      int32_t b = v.density.cellBrick[k];
+      cells.emplace_back(b < 0 ? -1.0f : float(bricks + size_t(b)), v.density.cellDistance[k]);
+    }
+    bricks += v.density.brickCount();
+  }
+  if (cells.empty()) cells.emplace_back(-1.0f, 1e30f);
+  cells_ = createTexelBuffer(ctx_, cells.size() * sizeof(glm::vec2), VK_FORMAT_R32G32_SFLOAT);
+  std::memcpy(cells_.mapped, cells.data(), cells.size() * sizeof(glm::vec2));
+  size_t texels = std::max<size_t>(bricks, 1) * perBrick;
+  bricks_ = createTexelBuffer(ctx_, texels * 8, VK_FORMAT_R16G16B16A16_SFLOAT);
+  auto* out = static_cast<glm::u16vec4*>(bricks_.mapped);
+  std::memset(out, 0, texels * 8);
+  for (const CloudVolume& v : volumes_) {
+    packBrickTexels(v.density, 1.0f, out);
+    out += v.density.brickCount() * perBrick;
+  }
+  records_ = createTexelBuffer(ctx_, std::max<size_t>(volumes_.size(), 1) * CLOUD_RECORD_TEXELS * 16,
+                               VK_FORMAT_R32G32B32A32_SFLOAT);
+  std::memset(records_.mapped, 0, std::max<size_t>(volumes_.size(), 1) * CLOUD_RECORD_TEXELS * 16);
+}
+
+void CloudVolumes::writeRecords(const Scene& scene) {
+  glm::dvec3 origin = renderOrigin(scene.camera);
+  std::vector<glm::vec4> t(std::max<size_t>(volumes_.size(), 1) * CLOUD_RECORD_TEXELS, glm::vec4(0));
+  const int steps = scene.settings.cloudSteps;
+  for (size_t i = 0; i < volumes_.size() && i < scene.volumes.size(); ++i) {
+    const CloudVolume& v = volumes_[i];
+    const VolumeInstance& inst = scene.volumes[i];
+    glm::dmat4 world = cloudWorldFromIndex(inst, v.gridIndexToWorld);
+    world[3] -= glm::dvec4(origin, 0.0);  // (in double: small floats near the camera)
+    glm::dmat4 index = glm::inverse(world);
+    glm::vec4* r = &t[i * CLOUD_RECORD_TEXELS];
+    for (int row = 0; row < 3; ++row) r[row] = glm::vec4(index[0][row], index[1][row], index[2][row], index[3][row]);
+    const BrickVolume& d = v.density;
+    r[3] = glm::vec4(glm::vec3(d.cells), float(cellBase_[i]));
+    float diagonal = glm::length(glm::vec3(d.cells) * float(BrickVolume::kBrick));
+    r[4] = glm::vec4(glm::vec3(d.cellOrigin), diagonal / float(steps));
+    r[5] = glm::vec4(inst.density, inst.albedo, inst.phaseG, 0.0f);
+  }
+  std::memcpy(records_.mapped, t.data(), t.size() * sizeof(glm::vec4));
+}
+
+CloudVolumes::~CloudVolumes() {
+  destroyBuffer(ctx_, records_);
+  destroyBuffer(ctx_, cells_);
+  destroyBuffer(ctx_, bricks_);
+}
+
+}  // namespace hybrid
