@@ -157,6 +157,10 @@ add_executable(hybrid
 target_link_libraries(hybrid PRIVATE hybrid_render hybrid_assets PkgConfig::IMGUI)
 target_compile_definitions(hybrid PRIVATE HYBRID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# tools/make_cloud.cpp: fog-volume .vdb files (the default scene's cumulus, the analytic test cases).
+add_executable(hybrid_make_cloud tools/make_cloud.cpp)
+target_link_libraries(hybrid_make_cloud PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb)
+
 enable_testing()
 add_subdirectory(tests)
 if(HYBRID_FUZZ)

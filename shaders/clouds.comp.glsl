@@ -4,7 +4,7 @@
 // box from the camera to the scene's depth, so clouds behind a surface are hidden and a surface
 // inside a cloud is fogged by the part in front of it only. Single scattering toward each
 // directional light with a light march per sample (self-shadowed), a dual-lobe Henyey-Greenstein
-// phase, the sky's ambient light, and each step integrated energy-conservingly (Hillaire 2015):
+// phase, multiple scattering's octaves, the sky's ambient light, and each step integrated energy-conservingly (Hillaire 2015):
 // the in-scattering over a step is S (1 - exp(-sigma dt)) / sigma, not S dt. Composited over the
 // lit image in place; the transmittance goes to its AOV.
 #include "shared/bindings.h"
@@ -38,9 +38,10 @@ vec3 toIndex(Cloud c, vec3 p) {
 }
 vec3 toIndexDir(Cloud c, vec3 d) { return vec3(dot(c.row0.xyz, d), dot(c.row1.xyz, d), dot(c.row2.xyz, d)); }
 
-// The grid's value at index point q, trilinear in a brick (two fetches); x: the value, y: how far
-// (index units) q may move before a brick can be reached (0 in a brick's cell).
-vec2 cloudSample(Cloud c, vec3 q) {
+// The grid's value at index point q, trilinear in a brick (two fetches); x: the value, y: in an
+// empty cell, how far (index units) a ray along unit index direction u goes before a brick can
+// begin: to the cell's exit, then the cell's gap to the nearest brick (0 in a brick's cell).
+vec2 cloudSample(Cloud c, vec3 q, vec3 u) {
   vec3 rel = q + 0.5 - c.origin.xyz;
   vec3 cell = clamp(floor(rel / 8.0), vec3(0.0), c.cells.xyz - 1.0);
   ivec3 ci = ivec3(cell), dims = ivec3(c.cells.xyz);
@@ -55,9 +56,9 @@ vec2 cloudSample(Cloud c, vec3 q) {
   vec4 alongX = mix(vec4(z0.xz, z1.xz), vec4(z0.yw, z1.yw), t.x);
   vec2 alongY = mix(alongX.xz, alongX.yw, t.y);
   float value = mix(alongY.x, alongY.y, t.z);
-  vec3 toFaces = min(inCell + 0.5, 7.5 - inCell);
-  float leave = max(min(toFaces.x, min(toFaces.y, toFaces.z)), 0.0);
-  return entry.x >= 0.0 ? vec2(value, 0.0) : vec2(0.0, entry.y + leave);
+  vec3 toExit = (mix(vec3(-0.5), vec3(7.5), greaterThan(u, vec3(0.0))) - inCell) / mix(u, vec3(1e-20), lessThan(abs(u), vec3(1e-20)));
+  float leave = max(min(toExit.x, min(toExit.y, toExit.z)), 0.0);
+  return entry.x >= 0.0 ? vec2(value, 0.0) : vec2(0.0, leave + entry.y + 1e-3);
 }
 
 // Where a ray (world, unit direction) is inside the cloud's box: (entry, exit) in metres.
@@ -77,12 +78,22 @@ float henyeyGreenstein(float cosTheta, float g) {
 // A forward lobe (g) and a weaker backward one: clouds' silver lining and their glow seen from the sun's side.
 float cloudPhase(float cosTheta, float g) { return mix(henyeyGreenstein(cosTheta, g), henyeyGreenstein(cosTheta, -0.5 * g), 0.2); }
 
-// Transmittance from p toward the light through cloud c (its own shadow), in `steps` steps to the box's exit.
-float lightTransmittance(Cloud c, vec3 p, vec3 l, int steps) {
+// Optical depth from p toward the light through cloud c (its own shadow), in `steps` steps to the box's exit.
+float lightOpticalDepth(Cloud c, vec3 p, vec3 l, int steps) {
   vec2 seg = cloudSegment(c, p, l);
   float len = max(seg.y, 0.0), dt = len / float(steps), optical = 0.0;
-  for (int i = 0; i < steps; ++i) optical += cloudSample(c, toIndex(c, p + l * ((float(i) + 0.5) * dt))).x;
-  return exp(-c.medium.x * optical * dt);
+  vec3 u = normalize(toIndexDir(c, l));
+  for (int i = 0; i < steps; ++i) optical += cloudSample(c, toIndex(c, p + l * ((float(i) + 0.5) * dt)), u).x;
+  return c.medium.x * optical * dt;
+}
+
+// Single scattering plus Wrenninge et al.'s (2013) approximation of the multiple scattering that
+// makes clouds white: octave i scatters a^i as much, through b^i of the optical depth, with c^i of
+// the anisotropy (a = b = c = 1/2, three octaves).
+float scatteredFraction(float cosTheta, float g, float opticalDepth) {
+  float sum = 0.0, a = 1.0, b = 1.0, cg = 1.0;
+  for (int i = 0; i < 3; ++i, a *= 0.5, b *= 0.5, cg *= 0.5) sum += a * cloudPhase(cosTheta, g * cg) * exp(-opticalDepth * b);
+  return sum;
 }
 
 // A per-pixel offset in [0, 1) for the steps (interleaved gradient noise, Jimenez 2014), moved each frame.
@@ -106,20 +117,23 @@ void main() {
     Cloud c = cloud(v);
     vec2 seg = cloudSegment(c, eye, dir);
     float t0 = max(seg.x, 0.0), t1 = min(seg.y, tScene);
-    float indexPerMetre = length(toIndexDir(c, dir));
+    vec3 u = toIndexDir(c, dir);
+    float indexPerMetre = length(u);
+    u /= indexPerMetre;
     float dt = c.origin.w / indexPerMetre;  // the step in metres
     float sigmaScale = c.medium.x, albedo = c.medium.y, g = c.medium.z;
-    // Steps of dt from t0 (the last one cut at t1), each sampled at its offset point; an empty cell is
-    // crossed in one step to where a brick may begin.
+    // Steps of dt from t0 (the last one cut at t1), each sampled at its offset point; an empty cell
+    // (tested at the step's start) is crossed at once to where a brick may begin.
     float t = t0;
     for (int i = 0; i < 4096 && t < t1; ++i) {
       float step = min(dt, t1 - t);
-      vec3 p = eye + dir * (t + offset * step);
-      vec2 s = cloudSample(c, toIndex(c, p));
-      if (s.y > 0.0) {  // empty: skip to where a brick may be (at least one step)
-        t += max(s.y / indexPerMetre, step);
+      vec2 empty = cloudSample(c, toIndex(c, eye + dir * t), u);
+      if (empty.y > 0.0) {
+        t += empty.y / indexPerMetre;
         continue;
       }
+      vec3 p = eye + dir * (t + offset * step);
+      vec2 s = cloudSample(c, toIndex(c, p), u);
       float sigma = sigmaScale * s.x;
       if (sigma > 0.0) {
         vec3 light = albedo * frame.cloudAmbient.rgb;  // the sky, scattered isotropically
@@ -128,7 +142,7 @@ void main() {
           GpuLight gl = frame.lights[k];
           if (gl.positionOrDirection.w != LIGHT_DIRECTIONAL) continue;
           vec3 l = -normalize(gl.positionOrDirection.xyz);
-          light += albedo * gl.colorRadius.rgb * cloudPhase(dot(dir, l), g) * lightTransmittance(c, p, l, lightSteps);
+          light += albedo * gl.colorRadius.rgb * scatteredFraction(dot(dir, l), g, lightOpticalDepth(c, p, l, lightSteps));
         }
         float stepT = exp(-sigma * step);
         inscattered += transmittance * light * (1.0 - stepT);  // (sigma_s L (1 - T) / sigma_t, albedo in L)

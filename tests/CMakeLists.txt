@@ -22,9 +22,12 @@ add_executable(render_tests
   render/soak_test.cpp
   render/hard_cases_test.cpp
   render/culling_test.cpp
-  render/temporal_test.cpp)
+  render/temporal_test.cpp
+  render/clouds_test.cpp)
 target_link_libraries(render_tests PRIVATE hybrid_render GTest::gtest_main)
-target_compile_definitions(render_tests PRIVATE HYBRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(render_tests PRIVATE HYBRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HYBRID_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                           HYBRID_MAKE_CLOUD="$<TARGET_FILE:hybrid_make_cloud>")
+add_dependencies(render_tests hybrid_make_cloud)
 target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Mesh distance fields are cached in the build folder, not the user's cache.
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES

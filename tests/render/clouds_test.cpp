@@ -1,0 +1,253 @@
+// The clouds pass against analytic answers: a uniform density of 1 in a sphere or a box
+// (tools/make_cloud.cpp writes them, boundary voxels holding the fraction inside) seen through
+// transmittance exp(-sigma L), L the chord from a double-precision ray/shape intersection; hidden
+// behind surfaces; fogging a surface inside it by the part in front only. Every .vdb of the shared
+// assets renders or is refused with one line.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "assets/vdb_import.h"
+#include "render/render_fixture.h"
+#include "scene/camera.h"
+#include "scene/sdf_node.h"
+
+namespace hybrid::test {
+
+namespace {
+
+constexpr double kVoxel = 0.02;  // the tool's default for the analytic shapes
+
+// A .vdb written by the tool once per build folder.
+std::string cloudFile(const std::string& name, const std::string& kind, const std::string& options) {
+  std::string dir = std::string(HYBRID_BINARY_DIR) + "/test-cache/clouds";
+  std::filesystem::create_directories(dir);
+  std::string path = dir + "/" + name + ".vdb";
+  if (!std::filesystem::exists(path)) {
+    std::string cmd = std::string(HYBRID_MAKE_CLOUD) + " " + kind + " " + path + " " + options + " > /dev/null";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  return path;
+}
+
+// The chord of a unit-direction ray (local space) through a sphere (radius r at the origin) or a
+// box (half sizes h at the origin); false when it misses. [t0, t1] along the ray.
+bool sphereChord(glm::dvec3 o, glm::dvec3 d, double r, double& t0, double& t1) {
+  double b = glm::dot(o, d), q = glm::dot(o, o) - r * r, disc = b * b - q;
+  if (disc < 0) return false;
+  t0 = -b - std::sqrt(disc), t1 = -b + std::sqrt(disc);
+  return t1 > 0;
+}
+// (faces: which axes' slabs the ray enters and leaves by, as entry * 3 + exit.)
+bool boxChord(glm::dvec3 o, glm::dvec3 d, glm::dvec3 h, double& t0, double& t1, int* faces = nullptr) {
+  t0 = -1e300, t1 = 1e300;
+  int in = -1, out = -1;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-300) {
+      if (std::abs(o[k]) > h[k]) return false;
+      continue;
+    }
+    double a = (-h[k] - o[k]) / d[k], b = (h[k] - o[k]) / d[k];
+    if (std::min(a, b) > t0) t0 = std::min(a, b), in = k;
+    if (std::max(a, b) < t1) t1 = std::max(a, b), out = k;
+  }
+  if (faces) *faces = in * 3 + out;
+  return t0 <= t1 && t1 > 0;
+}
+
+struct Placement {
+  glm::dvec3 position;
+  glm::vec3 rotationDeg;
+  double scale;
+};
+
+// A ray in the world to the shape's local space: (origin, unit direction, metres per local unit).
+void toLocal(const Placement& p, glm::dvec3 o, glm::dvec3 d, glm::dvec3& lo, glm::dvec3& ld) {
+  glm::dmat3 rt = glm::transpose(glm::dmat3(rotationFromDegrees(p.rotationDeg)));
+  lo = rt * (o - p.position) / p.scale;
+  ld = rt * d;  // unit: t in local units is t_world / scale
+}
+
+std::string volumeScene(const std::string& file, const Placement& p, double density, const std::string& extra = "") {
+  char buf[2048];
+  std::snprintf(buf, sizeof buf, R"({"camera": {"position": [0.3, 2.4, 4.5], "target": [0, 2, 0], "fov_y_deg": 40, "near": 0.05, "far": 100},
+    "lights": [], %s
+    "volumes": [{"file": "%s", "position": [%.6f, %.6f, %.6f], "rotation_deg": [%g, %g, %g], "scale": %g, "density": %g}],
+    "settings": {"clouds.steps": 1024, "clouds.light_steps": 1, "shadow.enabled": false, "ao.mode": "off", "reflection.enabled": false}})",
+                extra.c_str(), file.c_str(), p.position.x, p.position.y, p.position.z, p.rotationDeg.x, p.rotationDeg.y,
+                p.rotationDeg.z, p.scale, density);
+  return buf;
+}
+
+}  // namespace
+
+// Transmittance through a uniform sphere and box, placed at scale 1, scaled, and rotated and
+// scaled: within 1e-3 of exp(-sigma L) on every pixel whose ray crosses the boundary voxels
+// steeply (the chords of the shape grown and shrunk by three voxels differ by under 16 voxels),
+// and exactly 1 where the ray misses the shape grown by three voxels (the trilinear field reaches
+// 2.6 voxels out).
+TEST_F(RenderTest, CloudTransmittanceMatchesTheAnalyticChord) {
+  const std::string sphere = cloudFile("uniform_sphere_r1", "sphere", "--radius 1 --voxel 0.02");
+  const std::string box = cloudFile("uniform_box", "box", "--half 1,0.5,0.75 --voxel 0.02");
+  const Placement placements[] = {{{0, 2, 0}, {0, 0, 0}, 1.0}, {{0.2, 2, -1}, {0, 0, 0}, 1.6}, {{0, 2.1, 0}, {20, 35, 10}, 0.7}};
+  const double sigma = 0.8;
+  const int W = 128, H = 96;
+  for (bool isBox : {false, true})
+    for (const Placement& p : placements) {
+      Scene scene = parse(volumeScene(isBox ? box : sphere, p, sigma));
+      FrameOutputs out = render(scene, W, H);
+      ASSERT_EQ(out.transmittance.width, W);
+      CameraBasis cam = cameraBasis(scene.camera, W, H);
+      int checked = 0, missed = 0, wrong = 0;
+      double worst = 0;
+      for (int j = 0; j < H; ++j)
+        for (int i = 0; i < W; ++i) {
+          glm::dvec3 d = glm::normalize(pixelRay(cam, i, j, W, H)), lo, ld;
+          toLocal(p, cam.position, d, lo, ld);
+          auto chord = [&](double grow, double& len, int& faces) {
+            double t0, t1;
+            faces = 0;
+            bool hit = isBox ? boxChord(lo, ld, glm::dvec3(1, 0.5, 0.75) + grow, t0, t1, &faces)
+                             : sphereChord(lo, ld, 1 + grow, t0, t1);
+            len = hit ? (t1 - std::max(t0, 0.0)) * p.scale : 0;
+            return hit;
+          };
+          double exact, grown, shrunk;
+          int faces, grownFaces, shrunkFaces;
+          chord(0, exact, faces);
+          bool outer = chord(3 * kVoxel, grown, grownFaces), inner = chord(-3 * kVoxel, shrunk, shrunkFaces);
+          float t = out.transmittance.at(i, j);
+          if (!outer) {
+            ++missed;
+            EXPECT_EQ(t, 1.0f) << "pixel (" << i << ", " << j << ") misses the shape";
+            continue;
+          }
+          // Off the boundary voxels: through the same faces of the grown and shrunk box (not near an
+          // edge, where a ray leaving by one face runs inside the next face's boundary voxels), within
+          // about 40 degrees of their normals.
+          if (!inner || grownFaces != shrunkFaces || grown - shrunk > 16 * kVoxel * p.scale) continue;
+          double e = std::abs(t - std::exp(-sigma * exact));
+          if (e > worst && getenv("CLOUD_DEBUG")) std::printf("  (%d, %d): T %.5f, exp %.5f, L %.4f, grown %.4f, shrunk %.4f\n", i, j, t, std::exp(-sigma * exact), exact, grown, shrunk);
+          worst = std::max(worst, e);
+          ++checked;
+          wrong += e > 1e-3;
+        }
+      std::printf("%s at scale %g, rotation (%g, %g, %g): %d pixels checked, worst |T - exp(-sigma L)| %.2g\n",
+                  isBox ? "box" : "sphere", p.scale, p.rotationDeg.x, p.rotationDeg.y, p.rotationDeg.z, checked, worst);
+      EXPECT_GT(checked, 80);
+      EXPECT_GT(missed, 400);
+      EXPECT_EQ(wrong, 0) << (isBox ? "box" : "sphere") << " at scale " << p.scale;
+    }
+}
+
+// A cloud behind an SDF wall and behind a mesh: transmittance exactly 1 on their pixels; and the
+// cloud seen beside them.
+TEST_F(RenderTest, CloudsBehindSurfacesAreHidden) {
+  const std::string box = cloudFile("uniform_box", "box", "--half 1,0.5,0.75 --voxel 0.02");
+  const std::string mesh = sourcePath("../shared/assets/gltf/khronos-sample-models/Box/glTF-Embedded/Box.gltf");
+  std::string surfaces = R"("sdf": [{"shape": "box", "half_size": [0.3, 0.6, 0.05], "position": [-0.45, 2, 1.5]}],
+    "meshes": [{"file": ")" + mesh + R"(", "position": [0.45, 2, 1.5], "scale": 0.5}],)";
+  for (std::string quality : {"reference", "interactive"}) {
+    Scene scene = parse(volumeScene(box, {{0, 2, 0}, {0, 0, 0}, 1.0}, 3.0, surfaces));
+    scene.settings.quality = quality;
+    auto f = frame(128, 96);
+    ASSERT_FALSE(f->setScene(scene));
+    for (int k = 0; k < 4; ++k) f->renderOnce();  // (interactive: a converged still view)
+    FrameOutputs out = f->readback();
+    int covered[3] = {0, 0, 0}, seen = 0, leaks = 0;
+    for (int j = 0; j < 96; ++j)
+      for (int i = 0; i < 128; ++i) {
+        int layer = int(out.layer.at(i, j));
+        covered[layer]++;
+        if (layer != 0) leaks += out.transmittance.at(i, j) != 1.0f;
+        else seen += out.transmittance.at(i, j) < 0.5f;
+      }
+    EXPECT_GT(covered[1], 300) << quality;  // mesh pixels
+    EXPECT_GT(covered[2], 300) << quality;  // SDF pixels
+    EXPECT_GT(seen, 500) << quality;
+    EXPECT_EQ(leaks, 0) << quality << ": surface pixels fogged by a cloud behind them";
+  }
+}
+
+// An SDF sphere inside a uniform cloud: its pixels fogged by the part of the cloud in front of it
+// only, exp(-sigma (t_hit - t_entry)).
+TEST_F(RenderTest, ASurfaceInsideACloudIsFoggedByTheFrontPartOnly) {
+  const std::string box = cloudFile("uniform_box", "box", "--half 1,0.5,0.75 --voxel 0.02");
+  const double sigma = 1.5;
+  Scene scene = parse(volumeScene(box, {{0, 2, 0}, {0, 0, 0}, 1.0}, sigma,
+                                  R"("sdf": [{"shape": "sphere", "radius": 0.3, "position": [0, 2, 0]}],)"));
+  const int W = 128, H = 96;
+  FrameOutputs out = render(scene, W, H);
+  CameraBasis cam = cameraBasis(scene.camera, W, H);
+  int checked = 0, wrong = 0;
+  double worst = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      if (out.layer.at(i, j) != 2) continue;
+      glm::dvec3 d = glm::normalize(pixelRay(cam, i, j, W, H)), o = cam.position - glm::dvec3(0, 2, 0);
+      double s0, s1, b0, b1, s0in, s1in;
+      // Off the sphere's silhouette (its hit well defined) and off the box's boundary voxels.
+      if (!sphereChord(o, d, 0.3, s0, s1) || !sphereChord(o, d, 0.27, s0in, s1in)) continue;
+      if (!boxChord(o, d, glm::dvec3(1, 0.5, 0.75), b0, b1)) continue;
+      double e = std::abs(out.transmittance.at(i, j) - std::exp(-sigma * (s0 - b0)));
+      worst = std::max(worst, e);
+      ++checked;
+      wrong += e > 2e-3;
+    }
+  std::printf("sphere inside a cloud: %d pixels checked, worst |T - exp(-sigma (t_hit - t_entry))| %.2g\n", checked, worst);
+  EXPECT_GT(checked, 150);
+  EXPECT_EQ(wrong, 0);
+}
+
+// Every .vdb of the shared assets: drawn (finite colours, transmittance in [0, 1], less than 1
+// somewhere), or refused with one line that names the file.
+TEST_F(RenderTest, EverySharedVdbRendersOrIsRefusedInOneLine) {
+  std::string dir = sourcePath("../shared/assets/vdb");
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no assets";
+  int drawn = 0, refused = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    if (entry.path().extension() != ".vdb") continue;
+    std::string file = entry.path().string();
+    // Framed by its first float grid's bounds (when it has one): seen from 2.5 extents along +z.
+    glm::dvec3 centre(0), extent(1);
+    if (auto info = readVdb(file))
+      for (const VdbGridInfo& g : info->grids)
+        if (g.valueType == "float" && g.indexMax.x >= g.indexMin.x) {
+          glm::dvec3 a(g.indexToWorld * glm::dvec4(glm::dvec3(g.indexMin), 1)), b(g.indexToWorld * glm::dvec4(glm::dvec3(g.indexMax), 1));
+          centre = 0.5 * (a + b), extent = glm::abs(b - a);
+          break;
+        }
+    double back = 2.5 * std::max({extent.x, extent.y, extent.z});
+    char camera[400];
+    std::snprintf(camera, sizeof camera, R"({"position": [%g, %g, %g], "target": [%g, %g, %g], "fov_y_deg": 50, "near": %g, "far": %g})",
+                  centre.x, centre.y, centre.z + back, centre.x, centre.y, centre.z, back * 1e-3, back * 10);
+    Scene scene = parse(std::string(R"({"camera": )") + camera + R"(, "volumes": [{"file": ")" + file +
+                        R"("}], "settings": {"clouds.steps": 64}})");
+    auto f = frame(64, 48);
+    Status e = f->setScene(scene);
+    if (e) {
+      std::string m = e->message();
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+      EXPECT_NE(m.find(entry.path().filename().string()), std::string::npos) << m;
+      std::printf("%s: refused: %s\n", file.c_str(), m.c_str());
+      ++refused;
+      continue;
+    }
+    f->renderOnce();
+    FrameOutputs out = f->readback();
+    float least = 1;
+    for (float t : out.transmittance.pixels) {
+      EXPECT_TRUE(t >= 0 && t <= 1) << file;
+      least = std::min(least, t);
+    }
+    for (float c : out.linear.pixels) ASSERT_TRUE(std::isfinite(c)) << file;
+    std::printf("%s: drawn, least transmittance %.3f\n", file.c_str(), least);
+    EXPECT_LT(least, 0.999f) << file << ": nothing of it was seen";
+    ++drawn;
+  }
+  EXPECT_GE(drawn, 3);
+  EXPECT_GE(refused, 1);  // pointgrid.vdb: no float grid
+}
+
+}  // namespace hybrid::test
