@@ -14,10 +14,16 @@ layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
 
 layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
 layout(set = 0, binding = BINDING_HDR, rgba16f) uniform image2D lit;
-layout(set = 0, binding = BINDING_TRANSMITTANCE, r32f) uniform writeonly image2D transmittanceOut;
+layout(set = 0, binding = BINDING_TRANSMITTANCE, r32f) uniform image2D transmittanceOut;
 layout(set = 0, binding = BINDING_CLOUD_RECORDS) uniform samplerBuffer cloudRecords;
 layout(set = 0, binding = BINDING_CLOUD_CELLS) uniform samplerBuffer cloudCells;
 layout(set = 0, binding = BINDING_CLOUD_BRICKS) uniform samplerBuffer cloudBricks;
+// One dispatch per volume, over the pixels its box covers on screen (render/clouds_pass.cpp),
+// farthest volume first: each composites over what is behind it.
+layout(push_constant) uniform CloudDispatch {
+  ivec4 rect;   // first pixel, size
+  ivec4 which;  // x: the volume
+} dispatch;
 
 const float PI = 3.14159265;
 
@@ -78,10 +84,12 @@ float henyeyGreenstein(float cosTheta, float g) {
 // A forward lobe (g) and a weaker backward one: clouds' silver lining and their glow seen from the sun's side.
 float cloudPhase(float cosTheta, float g) { return mix(henyeyGreenstein(cosTheta, g), henyeyGreenstein(cosTheta, -0.5 * g), 0.2); }
 
-// Optical depth from p toward the light through cloud c (its own shadow), in `steps` steps to the box's exit.
+// Optical depth from p toward the light through cloud c (its own shadow), in `steps` steps to the
+// box's exit (none: 0; on llvmpipe a loop whose lanes all have no steps left costs one turn, where a
+// branch would cost every turn).
 float lightOpticalDepth(Cloud c, vec3 p, vec3 l, int steps) {
   vec2 seg = cloudSegment(c, p, l);
-  float len = max(seg.y, 0.0), dt = len / float(steps), optical = 0.0;
+  float len = max(seg.y, 0.0), dt = len / float(max(steps, 1)), optical = 0.0;
   vec3 u = normalize(toIndexDir(c, l));
   for (int i = 0; i < steps; ++i) optical += cloudSample(c, toIndex(c, p + l * ((float(i) + 0.5) * dt)), u).x;
   return c.medium.x * optical * dt;
@@ -89,11 +97,14 @@ float lightOpticalDepth(Cloud c, vec3 p, vec3 l, int steps) {
 
 // Single scattering plus Wrenninge et al.'s (2013) approximation of the multiple scattering that
 // makes clouds white: octave i scatters a^i as much, through b^i of the optical depth, with c^i of
-// the anisotropy (a = b = c = 1/2, three octaves).
-float scatteredFraction(float cosTheta, float g, float opticalDepth) {
-  float sum = 0.0, a = 1.0, b = 1.0, cg = 1.0;
-  for (int i = 0; i < 3; ++i, a *= 0.5, b *= 0.5, cg *= 0.5) sum += a * cloudPhase(cosTheta, g * cg) * exp(-opticalDepth * b);
-  return sum;
+// the anisotropy (a = b = c = 1/2, three octaves). The phases are the ray's, once per light:
+// (a^i phase(g c^i)) for i = 0, 1, 2.
+vec3 octavePhases(float cosTheta, float g) {
+  return vec3(cloudPhase(cosTheta, g), 0.5 * cloudPhase(cosTheta, 0.5 * g), 0.25 * cloudPhase(cosTheta, 0.25 * g));
+}
+float scatteredFraction(vec3 phases, float opticalDepth) {
+  float e1 = exp(-0.25 * opticalDepth), e2 = e1 * e1;  // (exp(-od b^i), b = 1/2: one exp)
+  return dot(phases, vec3(e2 * e2, e2, e1));
 }
 
 // A per-pixel offset in [0, 1) for the steps (interleaved gradient noise, Jimenez 2014), moved each frame.
@@ -103,18 +114,18 @@ float jitter(ivec2 px) {
 }
 
 void main() {
-  ivec2 px = ivec2(gl_GlobalInvocationID.xy);
-  if (px.x >= int(frame.resolution.x) || px.y >= int(frame.resolution.y)) return;
+  if (any(greaterThanEqual(ivec2(gl_GlobalInvocationID.xy), dispatch.rect.zw))) return;
+  ivec2 px = dispatch.rect.xy + ivec2(gl_GlobalInvocationID.xy);
   vec3 ray = pixelRay(vec2(px));
   float len = length(ray);
   vec3 dir = ray / len, eye = frame.cameraPosition.xyz;
   float tScene = linearDepth(texelFetch(depthTex, px, 0).r) * len;  // the sky: the far plane
-  int volumes = int(frame.clouds.x), lightSteps = int(frame.clouds.z);
+  int lightSteps = int(frame.clouds.z);
   float offset = frame.clouds.w > 0.0 ? jitter(px) : 0.5;
   vec3 inscattered = vec3(0.0);
   float transmittance = 1.0;
-  for (int v = 0; v < volumes; ++v) {
-    Cloud c = cloud(v);
+  {
+    Cloud c = cloud(dispatch.which.x);
     vec2 seg = cloudSegment(c, eye, dir);
     float t0 = max(seg.x, 0.0), t1 = min(seg.y, tScene);
     vec3 u = toIndexDir(c, dir);
@@ -122,28 +133,36 @@ void main() {
     u /= indexPerMetre;
     float dt = c.origin.w / indexPerMetre;  // the step in metres
     float sigmaScale = c.medium.x, albedo = c.medium.y, g = c.medium.z;
-    // Steps of dt from t0 (the last one cut at t1), each sampled at its offset point; an empty cell
-    // (tested at the step's start) is crossed at once to where a brick may begin.
+    // Each directional light's direction and its octaves' phases for this ray (constant along it).
+    int count = min(int(frame.skyGround.w), MAX_LIGHTS);
+    vec3 toLight[MAX_LIGHTS], phases[MAX_LIGHTS], radiance[MAX_LIGHTS];
+    int suns = 0;
+    for (int k = 0; k < count; ++k) {
+      GpuLight gl = frame.lights[k];
+      if (gl.positionOrDirection.w != LIGHT_DIRECTIONAL) continue;
+      toLight[suns] = -normalize(gl.positionOrDirection.xyz);
+      phases[suns] = octavePhases(dot(dir, toLight[suns]), g);
+      radiance[suns++] = albedo * gl.colorRadius.rgb;
+    }
+    // Steps of dt from t0 (the last one cut at t1), each sampled at its offset point (the midpoint
+    // rule); a sample in an empty cell (density 0 there) moves on from it at once to where a brick
+    // may begin. One lookup a turn: every pixel's ray takes at least one turn per volume.
     float t = t0;
     for (int i = 0; i < 4096 && t < t1; ++i) {
       float step = min(dt, t1 - t);
-      vec2 empty = cloudSample(c, toIndex(c, eye + dir * t), u);
-      if (empty.y > 0.0) {
-        t += empty.y / indexPerMetre;
+      float at = t + offset * step;
+      vec3 p = eye + dir * at;
+      vec2 s = cloudSample(c, toIndex(c, p), u);
+      if (s.y > 0.0) {
+        t = max(at + s.y / indexPerMetre, t + step);
         continue;
       }
-      vec3 p = eye + dir * (t + offset * step);
-      vec2 s = cloudSample(c, toIndex(c, p), u);
       float sigma = sigmaScale * s.x;
-      if (sigma > 0.0) {
+      int marchToLight = sigma > 0.0 ? lightSteps : 0;
+      {
         vec3 light = albedo * frame.cloudAmbient.rgb;  // the sky, scattered isotropically
-        int count = int(frame.skyGround.w);
-        for (int k = 0; k < count; ++k) {
-          GpuLight gl = frame.lights[k];
-          if (gl.positionOrDirection.w != LIGHT_DIRECTIONAL) continue;
-          vec3 l = -normalize(gl.positionOrDirection.xyz);
-          light += albedo * gl.colorRadius.rgb * scatteredFraction(dot(dir, l), g, lightOpticalDepth(c, p, l, lightSteps));
-        }
+        for (int k = 0; k < suns; ++k)
+          light += radiance[k] * scatteredFraction(phases[k], lightOpticalDepth(c, p, toLight[k], marchToLight));
         float stepT = exp(-sigma * step);
         inscattered += transmittance * light * (1.0 - stepT);  // (sigma_s L (1 - T) / sigma_t, albedo in L)
         transmittance *= stepT;
@@ -153,5 +172,5 @@ void main() {
   }
   vec4 color = imageLoad(lit, px);
   imageStore(lit, px, vec4(color.rgb * transmittance + inscattered, color.a));
-  imageStore(transmittanceOut, px, vec4(transmittance));
+  imageStore(transmittanceOut, px, vec4(imageLoad(transmittanceOut, px).r * transmittance));
 }

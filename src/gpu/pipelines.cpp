@@ -23,7 +23,8 @@ VkRenderingAttachmentInfo renderingAttachment(VkImageView view, VkImageLayout la
   return a;  // clearValue zero: reversed-Z far depth, the sky layer, black
 }
 
-PipelineLayout createPipelineLayout(Context& ctx, const std::vector<Binding>& bindings, VkShaderStageFlags stages) {
+PipelineLayout createPipelineLayout(Context& ctx, const std::vector<Binding>& bindings, VkShaderStageFlags stages,
+                                    uint32_t pushBytes) {
   PipelineLayout pl;
   pl.bindings = bindings;
   std::vector<VkDescriptorSetLayoutBinding> b;
@@ -35,6 +36,8 @@ PipelineLayout createPipelineLayout(Context& ctx, const std::vector<Binding>& bi
   VkPipelineLayoutCreateInfo pi{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   pi.setLayoutCount = 1;
   pi.pSetLayouts = &pl.setLayout;
+  VkPushConstantRange push{stages, 0, pushBytes};
+  if (pushBytes) pi.pushConstantRangeCount = 1, pi.pPushConstantRanges = &push;
   VK_CHECK(vkCreatePipelineLayout(ctx.device, &pi, nullptr, &pl.layout));
   return pl;
 }

@@ -27,7 +27,9 @@ struct PipelineLayout {
   VkPipelineLayout layout = VK_NULL_HANDLE;
   std::vector<Binding> bindings;
 };
-PipelineLayout createPipelineLayout(Context& ctx, const std::vector<Binding>& bindings, VkShaderStageFlags stages);
+// `pushBytes`: a push-constant range of that size for the same stages (0: none).
+PipelineLayout createPipelineLayout(Context& ctx, const std::vector<Binding>& bindings, VkShaderStageFlags stages,
+                                    uint32_t pushBytes = 0);
 void destroyPipelineLayout(Context& ctx, PipelineLayout& layout);
 
 VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const std::vector<uint32_t>& spirv);

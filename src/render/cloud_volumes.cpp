@@ -1,5 +1,6 @@
 #include "render/cloud_volumes.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "assets/vdb_import.h"
@@ -74,11 +75,13 @@ void CloudVolumes::upload() {
 void CloudVolumes::writeRecords(const Scene& scene) {
   glm::dvec3 origin = renderOrigin(scene.camera);
   std::vector<glm::vec4> t(std::max<size_t>(volumes_.size(), 1) * CLOUD_RECORD_TEXELS, glm::vec4(0));
+  worldFromIndex_.assign(volumes_.size(), glm::dmat4(1));
   const int steps = scene.settings.cloudSteps;
   for (size_t i = 0; i < volumes_.size() && i < scene.volumes.size(); ++i) {
     const CloudVolume& v = volumes_[i];
     const VolumeInstance& inst = scene.volumes[i];
     glm::dmat4 world = cloudWorldFromIndex(inst, v.gridIndexToWorld);
+    worldFromIndex_[i] = world;
     world[3] -= glm::dvec4(origin, 0.0);  // (in double: small floats near the camera)
     glm::dmat4 index = glm::inverse(world);
     glm::vec4* r = &t[i * CLOUD_RECORD_TEXELS];
@@ -90,6 +93,42 @@ void CloudVolumes::writeRecords(const Scene& scene) {
     r[5] = glm::vec4(inst.density, inst.albedo, inst.phaseG, 0.0f);
   }
   std::memcpy(records_.mapped, t.data(), t.size() * sizeof(glm::vec4));
+}
+
+std::vector<CloudVolumes::Dispatch> CloudVolumes::dispatches(const Scene& scene, VkExtent2D extent) const {
+  CameraBasis cam = cameraBasis(scene.camera, int(extent.width), int(extent.height));
+  std::vector<std::pair<double, Dispatch>> out;
+  for (size_t i = 0; i < volumes_.size() && i < worldFromIndex_.size(); ++i) {
+    const BrickVolume& d = volumes_[i].density;
+    if (d.cellBrick.empty()) continue;
+    glm::dvec3 lo = glm::dvec3(d.cellOrigin) - 0.5, hi = glm::dvec3(d.cellOrigin + BrickVolume::kBrick * d.cells) - 0.5;
+    glm::dvec2 pmin(1e300), pmax(-1e300);
+    bool whole = false;
+    for (int k = 0; k < 8; ++k) {
+      glm::dvec3 corner((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
+      glm::dvec3 rel = glm::dvec3(worldFromIndex_[i] * glm::dvec4(corner, 1.0)) - cam.position;
+      double z = glm::dot(rel, cam.forward);
+      if (z < cam.near) {  // a corner behind the near plane: the box may cover anything
+        whole = true;
+        break;
+      }
+      glm::dvec2 ndc(glm::dot(rel, cam.right) / (z * cam.tanHalfFov * cam.aspect), glm::dot(rel, cam.up) / (z * cam.tanHalfFov));
+      glm::dvec2 pixel((ndc.x + 1) * 0.5 * extent.width, (1 - ndc.y) * 0.5 * extent.height);
+      pmin = glm::min(pmin, pixel), pmax = glm::max(pmax, pixel);
+    }
+    glm::ivec2 first(0), last(int(extent.width) - 1, int(extent.height) - 1);
+    if (!whole) {
+      first = glm::max(glm::ivec2(glm::floor(pmin)) - 1, first);
+      last = glm::min(glm::ivec2(glm::ceil(pmax)) + 1, last);
+    }
+    if (glm::any(glm::lessThan(last, first))) continue;  // off screen
+    glm::dvec3 centre(worldFromIndex_[i] * glm::dvec4(0.5 * (lo + hi), 1.0));
+    out.push_back({glm::length(centre - cam.position), {int(i), first, last - first + 1}});
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<Dispatch> result;
+  for (auto& [distance, d] : out) result.push_back(d);
+  return result;
 }
 
 CloudVolumes::~CloudVolumes() {

@@ -22,6 +22,14 @@ class CloudVolumes {
   ~CloudVolumes();
 
   void writeRecords(const Scene& scene);
+
+  // What the clouds pass draws of each volume: the pixels its box covers (conservatively: the whole
+  // output when the camera is near or inside it), farthest volume first; none off screen.
+  struct Dispatch {
+    int volume;
+    glm::ivec2 first, size;
+  };
+  std::vector<Dispatch> dispatches(const Scene& scene, VkExtent2D extent) const;
   size_t count() const { return volumes_.size(); }
   const std::vector<CloudVolume>& volumes() const { return volumes_; }
   VkBufferView recordsView() const { return records_.view; }
@@ -34,6 +42,7 @@ class CloudVolumes {
   Context& ctx_;
   std::vector<CloudVolume> volumes_;
   std::vector<int> cellBase_;
+  std::vector<glm::dmat4> worldFromIndex_;  // per volume, as last written
   Buffer records_, cells_, bricks_;
 };
 

@@ -53,7 +53,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
                                         {{BINDING_FRAME, ubo}, {BINDING_DEPTH, tex}, {BINDING_HDR, img},
                                          {BINDING_TRANSMITTANCE, img}, {BINDING_CLOUD_RECORDS, texel},
                                          {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel}},
-                                        VK_SHADER_STAGE_COMPUTE_BIT);
+                                        VK_SHADER_STAGE_COMPUTE_BIT, 32);
   StaticSpirv clouds = staticSpirv(StaticShader::clouds_comp);
   p.clouds = createComputePipeline(ctx, p.cloudsLayout.layout, clouds.code, clouds.bytes);
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
@@ -558,7 +558,7 @@ void Frame::record(VkCommandBuffer cmd) {
   // 6. Clouds: each volume marched from the camera to the scene's depth, over the lit image.
   if (hasClouds()) {
     timestamps_.begin(cmd, "clouds");
-    recordCloudsPass(cmd, targets_, passes_);
+    recordCloudsPass(cmd, targets_, passes_, clouds_->dispatches(scene_, targets_.extent));
     timestamps_.end(cmd);
   }
   // 7. Tonemap into the 8-bit output.

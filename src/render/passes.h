@@ -3,6 +3,7 @@
 // the next pass (the barriers sit at pass boundaries).
 #include "gpu/pipelines.h"
 #include "gpu/timestamps.h"
+#include "render/cloud_volumes.h"
 #include "render/gpu_scene.h"
 #include "render/targets.h"
 
@@ -51,7 +52,8 @@ void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const Histor
 // geometry `written` (the depth buffer held the meshes only).
 void recordHistoryDepthPass(VkCommandBuffer cmd, const Targets& t, int written, const PassResources& r);
 // The clouds over the output's lit image (resolved), up to its depth; writes the transmittance.
-void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r);
+void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r,
+                      const std::vector<CloudVolumes::Dispatch>& dispatches);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
 
 // Storage-image writes by `writer` made visible to the compute and transfer work after them.

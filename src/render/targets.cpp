@@ -34,7 +34,7 @@ Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
   t.ldr = createImage(ctx, e, VK_FORMAT_R8G8B8A8_UNORM, storage);
   t.coneStart = createImage(ctx, {(e.width + CONE_TILE - 1) / CONE_TILE, (e.height + CONE_TILE - 1) / CONE_TILE},
                             kConeStartFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
-  t.transmittance = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, storage);
+  t.transmittance = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, storage | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
   t.nearest = createClampedSampler(ctx, VK_FILTER_NEAREST);
   return t;
 }
