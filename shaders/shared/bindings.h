@@ -47,6 +47,8 @@ using mat4 = glm::mat4;
 #define BINDING_CLOUD_CELLS 23       // texel buffer: every cloud's cells (brick, gap to the nearest brick)
 #define BINDING_CLOUD_BRICKS 24      // texel buffer (RGBA16F): density, a voxel with its +x, +y, +xy neighbours
 #define BINDING_TRANSMITTANCE 25     // R32F storage: what the primary ray sees through the clouds (AOV)
+#define BINDING_CLOUD_GRID 26        // RGBA16F storage: below render scale 1, a volume's light (rgb) and transmittance per grid pixel
+#define BINDING_CLOUD_GRID_DEPTH 27  // R32F storage: the distance each grid pixel's ray was marched to
 #define CLOUD_RECORD_TEXELS 6
 // The temporal pass's variants (a specialisation constant: llvmpipe pays for a branch not taken).
 #define HISTORY_NONE 0       // nothing to reuse (first frame, new structure, resize)
@@ -98,9 +100,8 @@ struct FrameUniforms {
   // instance (world units), z the first instance record (after the mesh shapes'). Read here, not
   // from their texel buffer: every distance the rays take needs them.
   vec4 meshFields;
-  // The clouds pass (shaders/clouds.comp.glsl): x volumes, y steps across a volume's box diagonal,
-  // z light steps, w jitter (0: every ray samples its steps' midpoints); and the sky's ambient
-  // radiance (rgb) that the clouds scatter.
+  // The clouds pass (shaders/lib/clouds.glsl): x volumes, y steps across a volume's box diagonal,
+  // z light steps, w 0; and the sky's ambient radiance (rgb) that the clouds scatter.
   vec4 clouds;
   vec4 cloudAmbient;
   GpuLight lights[MAX_LIGHTS];

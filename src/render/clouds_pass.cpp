@@ -3,7 +3,10 @@
 namespace hybrid {
 
 void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r,
-                      const std::vector<CloudVolumes::Dispatch>& dispatches) {
+                      const std::vector<CloudVolumes::Dispatch>& dispatches, int stride) {
+  for (const Image* grid : {&t.cloudGrid, &t.cloudGridDepth})
+    imageBarrier(cmd, *grid, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
+                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
   // Transmittance 1 where no volume is drawn; each volume's dispatch multiplies its own in.
   imageBarrier(cmd, t.transmittance, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
                VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
@@ -23,16 +26,27 @@ void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources
   di.memoryBarrierCount = 1;
   di.pMemoryBarriers = &b;
   vkCmdPipelineBarrier2(cmd, &di);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.clouds);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsLayout.layout, 0, 1, &r.cloudsSet, 0, nullptr);
-  for (const CloudVolumes::Dispatch& d : dispatches) {
-    int32_t push[8] = {d.first.x, d.first.y, d.size.x, d.size.y, d.volume, 0, 0, 0};
+  auto run = [&](VkPipeline pipeline, int volume, glm::ivec2 first, glm::ivec2 size) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+    int32_t push[8] = {first.x, first.y, size.x, size.y, volume, stride, 0, 0};
     vkCmdPushConstants(cmd, r.cloudsLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, push);
-    vkCmdDispatch(cmd, (uint32_t(d.size.x) + COMPUTE_GROUP_X - 1) / COMPUTE_GROUP_X,
-                  (uint32_t(d.size.y) + COMPUTE_GROUP_Y - 1) / COMPUTE_GROUP_Y, 1);
-    computeBarrier(cmd);  // (the next volume composites over this one's pixels)
+    vkCmdDispatch(cmd, (uint32_t(size.x) + COMPUTE_GROUP_X - 1) / COMPUTE_GROUP_X,
+                  (uint32_t(size.y) + COMPUTE_GROUP_Y - 1) / COMPUTE_GROUP_Y, 1);
+    computeBarrier(cmd);  // (the next dispatch reads what this one wrote)
+  };
+  for (const CloudVolumes::Dispatch& d : dispatches) {
+    if (stride <= 1) {
+      run(r.clouds, d.volume, d.first, d.size);
+      continue;
+    }
+    // The grid's blocks that the rectangle's pixels (and their bilinear neighbours) touch.
+    glm::ivec2 gridSize = (glm::ivec2(int(t.extent.width), int(t.extent.height)) + stride - 1) / stride;
+    glm::ivec2 first = glm::max(d.first / stride - 1, glm::ivec2(0));
+    glm::ivec2 last = glm::min((d.first + d.size - 1) / stride + 1, gridSize - 1);
+    run(r.cloudsGrid, d.volume, first, last - first + 1);
+    run(r.cloudsComposite, d.volume, d.first, d.size);
   }
-  computeBarrier(cmd);
 }
 
 }  // namespace hybrid

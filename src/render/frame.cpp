@@ -52,10 +52,14 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.cloudsLayout = createPipelineLayout(ctx,
                                         {{BINDING_FRAME, ubo}, {BINDING_DEPTH, tex}, {BINDING_HDR, img},
                                          {BINDING_TRANSMITTANCE, img}, {BINDING_CLOUD_RECORDS, texel},
-                                         {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel}},
+                                         {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel},
+                                         {BINDING_CLOUD_GRID, img}, {BINDING_CLOUD_GRID_DEPTH, img}},
                                         VK_SHADER_STAGE_COMPUTE_BIT, 32);
-  StaticSpirv clouds = staticSpirv(StaticShader::clouds_comp);
+  StaticSpirv clouds = staticSpirv(StaticShader::clouds_comp), cloudsGrid = staticSpirv(StaticShader::clouds_grid_comp),
+              cloudsComposite = staticSpirv(StaticShader::clouds_composite_comp);
   p.clouds = createComputePipeline(ctx, p.cloudsLayout.layout, clouds.code, clouds.bytes);
+  p.cloudsGrid = createComputePipeline(ctx, p.cloudsLayout.layout, cloudsGrid.code, cloudsGrid.bytes);
+  p.cloudsComposite = createComputePipeline(ctx, p.cloudsLayout.layout, cloudsComposite.code, cloudsComposite.bytes);
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
   for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout, &p.historyDepthLayout,
                   &p.cloudsLayout})
@@ -103,7 +107,8 @@ Frame::~Frame() {
   vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
   destroyPipelineLayout(ctx_, passes_.historyDepthLayout);
-  vkDestroyPipeline(ctx_.device, passes_.clouds, nullptr);
+  for (VkPipeline pipeline : {passes_.clouds, passes_.cloudsGrid, passes_.cloudsComposite})
+    vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyPipelineLayout(ctx_, passes_.cloudsLayout);
   clouds_.reset();
   noClouds_.reset();
@@ -460,6 +465,8 @@ void Frame::writeDescriptors() {
       .texelBuffer(BINDING_CLOUD_RECORDS, clouds->recordsView())
       .texelBuffer(BINDING_CLOUD_CELLS, clouds->cellsView())
       .texelBuffer(BINDING_CLOUD_BRICKS, clouds->bricksView())
+      .storage(BINDING_CLOUD_GRID, t.cloudGrid.view)
+      .storage(BINDING_CLOUD_GRID_DEPTH, t.cloudGridDepth.view)
       .apply(ctx_, passes_.cloudsSet);
 }
 
@@ -558,7 +565,7 @@ void Frame::record(VkCommandBuffer cmd) {
   // 6. Clouds: each volume marched from the camera to the scene's depth, over the lit image.
   if (hasClouds()) {
     timestamps_.begin(cmd, "clouds");
-    recordCloudsPass(cmd, targets_, passes_, clouds_->dispatches(scene_, targets_.extent));
+    recordCloudsPass(cmd, targets_, passes_, clouds_->dispatches(scene_, targets_.extent), sampling_.stride);
     timestamps_.end(cmd);
   }
   // 7. Tonemap into the 8-bit output.

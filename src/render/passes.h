@@ -20,7 +20,8 @@ struct PassResources {
   VkPipeline historyDepth = VK_NULL_HANDLE;
   VkDescriptorSet historyDepthSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // from geometry i
   PipelineLayout cloudsLayout;  // the clouds over the output's lit image, to its depth
-  VkPipeline clouds = VK_NULL_HANDLE;
+  VkPipeline clouds = VK_NULL_HANDLE;  // at full resolution, in place
+  VkPipeline cloudsGrid = VK_NULL_HANDLE, cloudsComposite = VK_NULL_HANDLE;  // below render scale 1
   VkDescriptorSet cloudsSet = VK_NULL_HANDLE;
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDescriptorSet sdfSet = VK_NULL_HANDLE, lightingSet = VK_NULL_HANDLE, resolveSet = VK_NULL_HANDLE,
@@ -52,8 +53,9 @@ void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const Histor
 // geometry `written` (the depth buffer held the meshes only).
 void recordHistoryDepthPass(VkCommandBuffer cmd, const Targets& t, int written, const PassResources& r);
 // The clouds over the output's lit image (resolved), up to its depth; writes the transmittance.
+// `stride` > 1: each volume marched once per stride x stride block, then upsampled by depth.
 void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r,
-                      const std::vector<CloudVolumes::Dispatch>& dispatches);
+                      const std::vector<CloudVolumes::Dispatch>& dispatches, int stride);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
 
 // Storage-image writes by `writer` made visible to the compute and transfer work after them.

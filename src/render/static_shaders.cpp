@@ -16,6 +16,8 @@ StaticSpirv staticSpirv(StaticShader shader) {
     case StaticShader::mesh_gbuffer_frag: return {spirv_mesh_gbuffer_frag, sizeof(spirv_mesh_gbuffer_frag)};
     case StaticShader::mesh_forward_frag: return {spirv_mesh_forward_frag, sizeof(spirv_mesh_forward_frag)};
     case StaticShader::clouds_comp: return {spirv_clouds_comp, sizeof(spirv_clouds_comp)};
+    case StaticShader::clouds_grid_comp: return {spirv_clouds_grid_comp, sizeof(spirv_clouds_grid_comp)};
+    case StaticShader::clouds_composite_comp: return {spirv_clouds_composite_comp, sizeof(spirv_clouds_composite_comp)};
     default: return {spirv_tonemap_comp, sizeof(spirv_tonemap_comp)};
   }
 }

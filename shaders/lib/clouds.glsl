@@ -1,0 +1,152 @@
+// The clouds' march (lib for clouds*.comp.glsl): a volume's records, its density lookup with empty
+// cells skipped, the light march, the phase and the integration of one ray. Needs `frame`.
+#ifndef HYBRID_CLOUDS_GLSL
+#define HYBRID_CLOUDS_GLSL
+layout(set = 0, binding = BINDING_CLOUD_RECORDS) uniform samplerBuffer cloudRecords;
+layout(set = 0, binding = BINDING_CLOUD_CELLS) uniform samplerBuffer cloudCells;
+layout(set = 0, binding = BINDING_CLOUD_BRICKS) uniform samplerBuffer cloudBricks;
+// One dispatch per volume, over the pixels its box covers on screen (render/clouds_pass.cpp),
+// farthest volume first: each composites over what is behind it.
+layout(push_constant) uniform CloudDispatch {
+  ivec4 rect;   // first pixel, size (of the pass's image: the output, or the clouds' grid)
+  ivec4 which;  // x: the volume, y: output pixels per grid pixel along each axis
+} dispatch;
+
+const float PI = 3.14159265;
+
+struct Cloud {
+  vec4 row0, row1, row2;  // index-from-world (world relative to the render origin)
+  vec4 cells;             // dims, first cell
+  vec4 origin;            // first voxel of cell 0, step in index units
+  vec4 medium;            // extinction per metre per unit value, albedo, phase g, 0
+};
+Cloud cloud(int i) {
+  int b = CLOUD_RECORD_TEXELS * i;
+  return Cloud(texelFetch(cloudRecords, b), texelFetch(cloudRecords, b + 1), texelFetch(cloudRecords, b + 2),
+               texelFetch(cloudRecords, b + 3), texelFetch(cloudRecords, b + 4), texelFetch(cloudRecords, b + 5));
+}
+vec3 toIndex(Cloud c, vec3 p) {
+  vec4 p4 = vec4(p, 1.0);
+  return vec3(dot(c.row0, p4), dot(c.row1, p4), dot(c.row2, p4));
+}
+vec3 toIndexDir(Cloud c, vec3 d) { return vec3(dot(c.row0.xyz, d), dot(c.row1.xyz, d), dot(c.row2.xyz, d)); }
+
+// The grid's value at index point q, trilinear in a brick (two fetches); x: the value, y: in an
+// empty cell, how far (index units) a ray along unit index direction u goes before a brick can
+// begin: to the cell's exit, then the cell's gap to the nearest brick (0 in a brick's cell).
+vec2 cloudSample(Cloud c, vec3 q, vec3 u) {
+  vec3 rel = q + 0.5 - c.origin.xyz;
+  vec3 cell = clamp(floor(rel / 8.0), vec3(0.0), c.cells.xyz - 1.0);
+  ivec3 ci = ivec3(cell), dims = ivec3(c.cells.xyz);
+  vec2 entry = texelFetch(cloudCells, int(c.cells.w) + ci.x + dims.x * (ci.y + dims.y * ci.z)).xy;
+  vec3 inCell = q - (c.origin.xyz + cell * 8.0);  // voxels from the cell's first voxel centre
+  const int S = MESH_BRICK_STORED;
+  vec3 f = clamp(inCell + 1.0, vec3(0.0), vec3(float(S) - 1.001));
+  ivec3 i0 = ivec3(f);
+  vec3 t = f - vec3(i0);
+  int at = max(int(entry.x), 0) * S * S * S + (i0.z * S + i0.y) * S + i0.x;
+  vec4 z0 = texelFetch(cloudBricks, at), z1 = texelFetch(cloudBricks, at + S * S);
+  vec4 alongX = mix(vec4(z0.xz, z1.xz), vec4(z0.yw, z1.yw), t.x);
+  vec2 alongY = mix(alongX.xz, alongX.yw, t.y);
+  float value = mix(alongY.x, alongY.y, t.z);
+  vec3 toExit = (mix(vec3(-0.5), vec3(7.5), greaterThan(u, vec3(0.0))) - inCell) / mix(u, vec3(1e-20), lessThan(abs(u), vec3(1e-20)));
+  float leave = max(min(toExit.x, min(toExit.y, toExit.z)), 0.0);
+  return entry.x >= 0.0 ? vec2(value, 0.0) : vec2(0.0, leave + entry.y + 1e-3);
+}
+
+// Where a ray (world, unit direction) is inside the cloud's box: (entry, exit) in metres.
+vec2 cloudSegment(Cloud c, vec3 o, vec3 d) {
+  vec3 io = toIndex(c, o), id = toIndexDir(c, d);
+  vec3 inv = 1.0 / mix(id, vec3(1e-20), lessThan(abs(id), vec3(1e-20)));
+  vec3 lo = c.origin.xyz - 0.5, hi = lo + c.cells.xyz * 8.0;
+  vec3 a = (lo - io) * inv, b = (hi - io) * inv;
+  vec3 near = min(a, b), far = max(a, b);
+  return vec2(max(max(near.x, near.y), near.z), min(min(far.x, far.y), far.z));
+}
+
+float henyeyGreenstein(float cosTheta, float g) {
+  float denom = 1.0 + g * g - 2.0 * g * cosTheta;
+  return (1.0 - g * g) / (4.0 * PI * denom * sqrt(denom));
+}
+// A forward lobe (g) and a weaker backward one: clouds' silver lining and their glow seen from the sun's side.
+float cloudPhase(float cosTheta, float g) { return mix(henyeyGreenstein(cosTheta, g), henyeyGreenstein(cosTheta, -0.5 * g), 0.2); }
+
+// Optical depth from p toward the light through cloud c (its own shadow), in `steps` steps to the
+// box's exit (none: 0; on llvmpipe a loop whose lanes all have no steps left costs one turn, where a
+// branch would cost every turn).
+float lightOpticalDepth(Cloud c, vec3 p, vec3 l, int steps) {
+  vec2 seg = cloudSegment(c, p, l);
+  float len = max(seg.y, 0.0), dt = len / float(max(steps, 1)), optical = 0.0;
+  vec3 u = normalize(toIndexDir(c, l));
+  for (int i = 0; i < steps; ++i) optical += cloudSample(c, toIndex(c, p + l * ((float(i) + 0.5) * dt)), u).x;
+  return c.medium.x * optical * dt;
+}
+
+// Single scattering plus Wrenninge et al.'s (2013) approximation of the multiple scattering that
+// makes clouds white: octave i scatters a^i as much, through b^i of the optical depth, with c^i of
+// the anisotropy (a = b = c = 1/2, three octaves). The phases are the ray's, once per light:
+// (a^i phase(g c^i)) for i = 0, 1, 2.
+vec3 octavePhases(float cosTheta, float g) {
+  return vec3(cloudPhase(cosTheta, g), 0.5 * cloudPhase(cosTheta, 0.5 * g), 0.25 * cloudPhase(cosTheta, 0.25 * g));
+}
+float scatteredFraction(vec3 phases, float opticalDepth) {
+  float e1 = exp(-0.25 * opticalDepth), e2 = e1 * e1;  // (exp(-od b^i), b = 1/2: one exp)
+  return dot(phases, vec3(e2 * e2, e2, e1));
+}
+
+struct CloudLight {
+  vec3 inscattered;  // radiance scattered toward the eye
+  float transmittance;
+};
+
+// Cloud c along the ray from eye (unit direction dir) up to tScene, each step sampled at `offset`
+// of its length: single scattering toward each directional light with a light march per sample
+// (self-shadowed), the octaves of multiple scattering, the sky's ambient light, each step
+// integrated energy-conservingly (Hillaire 2015): S (1 - exp(-sigma dt)) / sigma, not S dt.
+CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
+  int lightSteps = int(frame.clouds.z);
+  CloudLight r = CloudLight(vec3(0.0), 1.0);
+  vec2 seg = cloudSegment(c, eye, dir);
+  float t0 = max(seg.x, 0.0), t1 = min(seg.y, tScene);
+  vec3 u = toIndexDir(c, dir);
+  float indexPerMetre = length(u);
+  u /= indexPerMetre;
+  float dt = c.origin.w / indexPerMetre;  // the step in metres
+  float sigmaScale = c.medium.x, albedo = c.medium.y, g = c.medium.z;
+  // Each directional light's direction and its octaves' phases for this ray (constant along it).
+  int count = min(int(frame.skyGround.w), MAX_LIGHTS);
+  vec3 toLight[MAX_LIGHTS], phases[MAX_LIGHTS], radiance[MAX_LIGHTS];
+  int suns = 0;
+  for (int k = 0; k < count; ++k) {
+    GpuLight gl = frame.lights[k];
+    if (gl.positionOrDirection.w != LIGHT_DIRECTIONAL) continue;
+    toLight[suns] = -normalize(gl.positionOrDirection.xyz);
+    phases[suns] = octavePhases(dot(dir, toLight[suns]), g);
+    radiance[suns++] = albedo * gl.colorRadius.rgb;
+  }
+  // Steps of dt from t0 (the last one cut at t1), each sampled at its offset point (the midpoint
+  // rule); a sample in an empty cell (density 0 there) moves on from it at once to where a brick
+  // may begin. One lookup a turn: every pixel's ray takes at least one turn per volume.
+  float t = t0;
+  for (int i = 0; i < 4096 && t < t1; ++i) {
+    float step = min(dt, t1 - t);
+    float at = t + offset * step;
+    vec3 p = eye + dir * at;
+    vec2 s = cloudSample(c, toIndex(c, p), u);
+    if (s.y > 0.0) {
+      t = max(at + s.y / indexPerMetre, t + step);
+      continue;
+    }
+    float sigma = sigmaScale * s.x;
+    int marchToLight = sigma > 0.0 ? lightSteps : 0;
+    vec3 light = albedo * frame.cloudAmbient.rgb;  // the sky, scattered isotropically
+    for (int k = 0; k < suns; ++k)
+      light += radiance[k] * scatteredFraction(phases[k], lightOpticalDepth(c, p, toLight[k], marchToLight));
+    float stepT = exp(-sigma * step);
+    r.inscattered += r.transmittance * light * (1.0 - stepT);  // (sigma_s L (1 - T) / sigma_t, albedo in L)
+    r.transmittance *= stepT;
+    t += step;
+  }
+  return r;
+}
+#endif
