@@ -14,6 +14,7 @@ layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
 layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
 layout(set = 0, binding = BINDING_HDR, rgba16f) uniform image2D lit;
 layout(set = 0, binding = BINDING_TRANSMITTANCE, r32f) uniform image2D transmittanceOut;
+layout(set = 0, binding = BINDING_CLOUD_READS, r32f) uniform image2D readsOut;
 layout(set = 0, binding = BINDING_CLOUD_GRID, rgba16f) uniform readonly image2D gridLight;
 layout(set = 0, binding = BINDING_CLOUD_GRID_DEPTH, r32f) uniform readonly image2D gridDepth;
 
@@ -51,4 +52,5 @@ void main() {
   vec4 color = imageLoad(lit, px);
   imageStore(lit, px, vec4(color.rgb * r.transmittance + r.inscattered, color.a));
   imageStore(transmittanceOut, px, vec4(imageLoad(transmittanceOut, px).r * r.transmittance));
+  imageStore(readsOut, px, vec4(imageLoad(readsOut, px).r + float(cloudReads)));
 }

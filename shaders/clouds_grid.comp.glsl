@@ -12,6 +12,7 @@ layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
 layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
 layout(set = 0, binding = BINDING_CLOUD_GRID, rgba16f) uniform writeonly image2D gridLight;
 layout(set = 0, binding = BINDING_CLOUD_GRID_DEPTH, r32f) uniform writeonly image2D gridDepth;
+layout(set = 0, binding = BINDING_CLOUD_READS, r32f) uniform image2D readsOut;
 
 void main() {
   if (any(greaterThanEqual(ivec2(gl_GlobalInvocationID.xy), dispatch.rect.zw))) return;
@@ -28,4 +29,6 @@ void main() {
   CloudLight r = marchCloud(cloud(dispatch.which.x), frame.cameraPosition.xyz, ray / len, tScene, 0.5);
   imageStore(gridLight, g, vec4(r.inscattered, r.transmittance));
   imageStore(gridDepth, g, vec4(tScene / len));  // as a view depth: comparable from any pixel's ray
+  ivec2 counted = min(g * k, size - 1);
+  imageStore(readsOut, counted, vec4(imageLoad(readsOut, counted).r + float(cloudReads)));
 }

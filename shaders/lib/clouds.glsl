@@ -34,7 +34,9 @@ vec3 toIndexDir(Cloud c, vec3 d) { return vec3(dot(c.row0.xyz, d), dot(c.row1.xy
 // The grid's value at index point q, trilinear in a brick (two fetches); x: the value, y: in an
 // empty cell, how far (index units) a ray along unit index direction u goes before a brick can
 // begin: to the cell's exit, then the cell's gap to the nearest brick (0 in a brick's cell).
+int cloudReads = 0;  // density lookups of this invocation (bench's cloud_reads_per_pixel)
 vec2 cloudSample(Cloud c, vec3 q, vec3 u) {
+  ++cloudReads;
   vec3 rel = q + 0.5 - c.origin.xyz;
   vec3 cell = clamp(floor(rel / 8.0), vec3(0.0), c.cells.xyz - 1.0);
   ivec3 ci = ivec3(cell), dims = ivec3(c.cells.xyz);
@@ -133,7 +135,7 @@ CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
     float at = t + offset * step;
     vec3 p = eye + dir * at;
     vec2 s = cloudSample(c, toIndex(c, p), u);
-    if (s.y > 0.0) {
+    if (s.y > 0.0 && frame.clouds.w == 0.0) {
       t = max(at + s.y / indexPerMetre, t + step);
       continue;
     }

@@ -49,6 +49,7 @@ using mat4 = glm::mat4;
 #define BINDING_TRANSMITTANCE 25     // R32F storage: what the primary ray sees through the clouds (AOV)
 #define BINDING_CLOUD_GRID 26        // RGBA16F storage: below render scale 1, a volume's light (rgb) and transmittance per grid pixel
 #define BINDING_CLOUD_GRID_DEPTH 27  // R32F storage: the distance each grid pixel's ray was marched to
+#define BINDING_CLOUD_READS 28       // R32F storage: density lookups per output pixel (a grid ray's, at its block's first pixel)
 #define CLOUD_RECORD_TEXELS 6
 // The temporal pass's variants (a specialisation constant: llvmpipe pays for a branch not taken).
 #define HISTORY_NONE 0       // nothing to reuse (first frame, new structure, resize)
@@ -101,7 +102,8 @@ struct FrameUniforms {
   // from their texel buffer: every distance the rays take needs them.
   vec4 meshFields;
   // The clouds pass (shaders/lib/clouds.glsl): x volumes, y steps across a volume's box diagonal,
-  // z light steps, w 0; and the sky's ambient radiance (rgb) that the clouds scatter.
+  // z light steps, w 1 for a dense march (no empty cell skipped: the baseline); and the sky's
+  // ambient radiance (rgb) that the clouds scatter.
   vec4 clouds;
   vec4 cloudAmbient;
   GpuLight lights[MAX_LIGHTS];

@@ -18,6 +18,7 @@ const std::pair<const char*, const char*> kReferenceQuality[] = {
     {"sdf.method", "enhanced"},     {"sdf.relaxation", "1"},       {"sdf.epsilon_scale", "0.01"},
     {"sdf.max_steps", "4096"},      {"shadow.max_steps", "1024"},  {"reflection.max_steps", "1024"},
     {"mesh.field_resolution", "256"}, {"quality", "reference"},    {"render.scale", "1"},
+    {"clouds.steps", "2048"},       {"clouds.light_steps", "32"},
 };
 
 // A point counts at an error level only with (almost) every pixel's hit or miss right: the
@@ -115,7 +116,7 @@ Status setOrFail(Scene& scene, const std::string& key, const std::string& value)
 struct Point {
   std::string method, value;
   FrameTiming timing;
-  double steps = 0, evals = 0;
+  double steps = 0, evals = 0, cloudReads = 0;
   Errors errors;
 };
 
@@ -255,6 +256,7 @@ Expected<nlohmann::ordered_json> runSweep(Frame& frame, const Scene& scene, cons
       FrameOutputs out = frame.readback();
       p.steps = meanOf(out.steps);
       p.evals = meanOf(out.evals);
+      p.cloudReads = meanOf(out.cloudReads);
       p.errors = compare(reference, out);
       points.push_back(p);
       if (options.progress)
@@ -279,6 +281,7 @@ Expected<nlohmann::ordered_json> runSweep(Frame& frame, const Scene& scene, cons
     pj.update(errorsJson(p.errors));
     pj["steps_per_pixel"] = p.steps;
     pj["evals_per_pixel"] = p.evals;
+    if (!scene.volumes.empty()) pj["cloud_reads_per_pixel"] = p.cloudReads;
     j["points"].push_back(pj);
   }
   j["at_equal_error"] = atEqualError(points, options.methods, [](const Errors& e) { return e.display.rmse; }, "rmse_srgb");

@@ -365,6 +365,7 @@ int cmdBench(const std::vector<std::string>& args) {
   j["total_ms"] = timing.totalMs;
   j["steps_per_pixel"] = steps;
   j["evals_per_pixel"] = evals;
+  if (!scene->volumes.empty()) j["cloud_reads_per_pixel"] = meanOf(out.cloudReads);
   j["pipeline_compile_ms"] = (*frame)->lastCompileMs();
   j["quality"] = {{"config", scene->settings.quality}, {"render_scale", 1.0 / sampling.stride}, {"temporal", sampling.temporal}};
   j["path"] = path.kind == CameraPath::Kind::still ? "still" : path.text;
@@ -406,6 +407,8 @@ int cmdBench(const std::vector<std::string>& args) {
     for (auto& [name, ms] : timing.passes) std::printf("  %-10s %8.2f ms\n", name.c_str(), ms);
     std::printf("  %-10s %8.2f ms\n  steps/pixel %.2f\n  primitive evaluations/pixel %.1f\n", "total",
                 timing.totalMs, steps, evals);
+    if (j.contains("cloud_reads_per_pixel"))
+      std::printf("  cloud density lookups/pixel %.1f\n", j["cloud_reads_per_pixel"].get<double>());
     std::printf("  configuration %s (render scale %g, temporal %s), camera %s\n", scene->settings.quality.c_str(),
                 1.0 / sampling.stride, sampling.temporal ? "on" : "off", j["path"].get<std::string>().c_str());
     if (j.contains("psnr_db"))

@@ -7,12 +7,15 @@ void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources
   for (const Image* grid : {&t.cloudGrid, &t.cloudGridDepth})
     imageBarrier(cmd, *grid, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-  // Transmittance 1 where no volume is drawn; each volume's dispatch multiplies its own in.
-  imageBarrier(cmd, t.transmittance, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
-               VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-  VkClearColorValue one{{1.0f, 1.0f, 1.0f, 1.0f}};
+  // Transmittance 1 where no volume is drawn (each volume's dispatch multiplies its own in), and
+  // no lookups yet.
   VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  vkCmdClearColorImage(cmd, t.transmittance.image, VK_IMAGE_LAYOUT_GENERAL, &one, 1, &all);
+  for (auto [image, value] : {std::pair{&t.transmittance, 1.0f}, std::pair{&t.cloudReads, 0.0f}}) {
+    imageBarrier(cmd, *image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
+                 VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    VkClearColorValue clear{{value, value, value, value}};
+    vkCmdClearColorImage(cmd, image->image, VK_IMAGE_LAYOUT_GENERAL, &clear, 1, &all);
+  }
   // The lit image (written by compute, a copy, or the blended meshes as an attachment) is read and
   // written in place; the depth was last written as an attachment.
   VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};

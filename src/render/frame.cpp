@@ -53,7 +53,8 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
                                         {{BINDING_FRAME, ubo}, {BINDING_DEPTH, tex}, {BINDING_HDR, img},
                                          {BINDING_TRANSMITTANCE, img}, {BINDING_CLOUD_RECORDS, texel},
                                          {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel},
-                                         {BINDING_CLOUD_GRID, img}, {BINDING_CLOUD_GRID_DEPTH, img}},
+                                         {BINDING_CLOUD_GRID, img}, {BINDING_CLOUD_GRID_DEPTH, img},
+                                         {BINDING_CLOUD_READS, img}},
                                         VK_SHADER_STAGE_COMPUTE_BIT, 32);
   StaticSpirv clouds = staticSpirv(StaticShader::clouds_comp), cloudsGrid = staticSpirv(StaticShader::clouds_grid_comp),
               cloudsComposite = staticSpirv(StaticShader::clouds_composite_comp);
@@ -467,6 +468,7 @@ void Frame::writeDescriptors() {
       .texelBuffer(BINDING_CLOUD_BRICKS, clouds->bricksView())
       .storage(BINDING_CLOUD_GRID, t.cloudGrid.view)
       .storage(BINDING_CLOUD_GRID_DEPTH, t.cloudGridDepth.view)
+      .storage(BINDING_CLOUD_READS, t.cloudReads.view)
       .apply(ctx_, passes_.cloudsSet);
 }
 

@@ -27,6 +27,7 @@ struct FrameOutputs {
   FloatImage steps;   // primary-ray march steps
   FloatImage evals;   // primitive (shape) evaluations of the SDF pass: march, normal, material
   FloatImage transmittance;  // what the primary ray sees through the clouds (1 where none)
+  FloatImage cloudReads;     // the clouds pass's density lookups per pixel (0 where none)
 };
 
 class Frame {

@@ -46,6 +46,7 @@ void allocateOutputs(FrameOutputs& out, VkExtent2D e) {
   out.normal = floatImage(e, 3);
   out.linear = floatImage(e, 3);
   out.transmittance = floatImage(e, 1);
+  out.cloudReads = floatImage(e, 1);
 }
 
 }  // namespace
@@ -97,6 +98,8 @@ void Frame::readTransmittance(FrameOutputs& out) {
   if (!hasClouds()) return;
   std::vector<uint8_t> bytes = download(ctx_, targets_.transmittance, VK_IMAGE_LAYOUT_GENERAL, 4);
   std::memcpy(out.transmittance.pixels.data(), bytes.data(), bytes.size());
+  bytes = download(ctx_, targets_.cloudReads, VK_IMAGE_LAYOUT_GENERAL, 4);
+  std::memcpy(out.cloudReads.pixels.data(), bytes.data(), bytes.size());
 }
 
 // Below render scale 1: the geometry the temporal pass wrote for every output pixel, and the

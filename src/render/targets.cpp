@@ -37,13 +37,14 @@ Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
   t.transmittance = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, storage | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
   t.cloudGrid = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage);  // (a k x smaller corner of it used)
   t.cloudGridDepth = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, storage);
+  t.cloudReads = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, storage | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
   t.nearest = createClampedSampler(ctx, VK_FILTER_NEAREST);
   return t;
 }
 
 void destroyTargets(Context& ctx, Targets& t) {
   for (Image* i : {&t.depth, &t.albedo, &t.normal, &t.emissive, &t.aux, &t.rasterDepth, &t.hdr, &t.reflection, &t.resolved, &t.ldr,
-                   &t.coneStart, &t.transmittance, &t.cloudGrid, &t.cloudGridDepth})
+                   &t.coneStart, &t.transmittance, &t.cloudGrid, &t.cloudGridDepth, &t.cloudReads})
     destroyImage(ctx, *i);
   if (t.nearest) vkDestroySampler(ctx.device, t.nearest, nullptr);
   t = {};

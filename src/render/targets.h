@@ -19,6 +19,7 @@ struct Targets {
   Image coneStart;   // R32F, a texel per CONE_TILE^2 output pixels: where their rays may start
   Image transmittance;  // R32F: what the primary ray sees through the clouds (written by the clouds pass)
   Image cloudGrid, cloudGridDepth;  // below render scale 1, a volume's clouds per k x k block (RGBA16F, R32F)
+  Image cloudReads;  // R32F: the clouds pass's density lookups per output pixel
   VkSampler nearest = VK_NULL_HANDLE;
 };
 

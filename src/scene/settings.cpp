@@ -73,6 +73,8 @@ const std::vector<Entry>& entries() {
        &R::cloudSteps, 1, 4096},
       {{"clouds.light_steps", "int", "steps of each cloud sample's march toward a directional light"},
        &R::cloudLightSteps, 1, 256},
+      {{"clouds.skip_empty", "bool", "cross a cloud's empty cells at once (off: a dense march, the baseline)"},
+       &R::cloudSkipEmpty, 0, 1},
   };
   return table;
 }

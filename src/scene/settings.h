@@ -40,6 +40,7 @@ struct RenderSettings {
   int meshFieldResolution = 64;   // mesh.field_resolution: voxels along a mesh's longest side
   int cloudSteps = 64;            // clouds.steps: march steps across a cloud's box diagonal
   int cloudLightSteps = 6;        // clouds.light_steps: steps of each sample's march toward a light
+  bool cloudSkipEmpty = true;     // clouds.skip_empty: cross empty cells at once (off: a dense march, the baseline)
 };
 
 // What the parts of the configuration come to: the march and lighting run on one output pixel in
