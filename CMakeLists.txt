@@ -71,6 +71,7 @@ hybrid_embed_sources(hybrid_shader_sources
   shaders/lib/cull_grid.glsl
   shaders/lib/brick_field.glsl
   shaders/lib/mesh_field.glsl
+  shaders/lib/clouds.glsl
   shaders/sdf.frag.glsl
   shaders/cone.frag.glsl
   shaders/lighting.frag.glsl)

@@ -47,6 +47,11 @@ vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo,
     float s = 1.0;
 #ifdef SHADOWS
     if (shadows) s = softShadow(origin, n, offset, l, shadowStart, dist, k, int(frame.shadow.x));
+#ifdef CLOUD_VOLUMES
+    // (A surface's light path crosses a whole cloud: twice a cloud sample's steps toward the light.)
+    if (shadows && light.positionOrDirection.w == LIGHT_DIRECTIONAL)
+      s *= cloudsTransmittance(origin, l, CLOUD_VOLUMES, 2 * int(frame.clouds.z));
+#endif
 #endif
     sum += surface(n, v, l, albedo, metallic, roughness) * radiance * s;
   }

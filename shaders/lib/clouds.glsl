@@ -5,14 +5,8 @@
 layout(set = 0, binding = BINDING_CLOUD_RECORDS) uniform samplerBuffer cloudRecords;
 layout(set = 0, binding = BINDING_CLOUD_CELLS) uniform samplerBuffer cloudCells;
 layout(set = 0, binding = BINDING_CLOUD_BRICKS) uniform samplerBuffer cloudBricks;
-// One dispatch per volume, over the pixels its box covers on screen (render/clouds_pass.cpp),
-// farthest volume first: each composites over what is behind it.
-layout(push_constant) uniform CloudDispatch {
-  ivec4 rect;   // first pixel, size (of the pass's image: the output, or the clouds' grid)
-  ivec4 which;  // x: the volume, y: output pixels per grid pixel along each axis
-} dispatch;
 
-const float PI = 3.14159265;
+const float CLOUD_PI = 3.14159265;
 
 struct Cloud {
   vec4 row0, row1, row2;  // index-from-world (world relative to the render origin)
@@ -68,7 +62,7 @@ vec2 cloudSegment(Cloud c, vec3 o, vec3 d) {
 
 float henyeyGreenstein(float cosTheta, float g) {
   float denom = 1.0 + g * g - 2.0 * g * cosTheta;
-  return (1.0 - g * g) / (4.0 * PI * denom * sqrt(denom));
+  return (1.0 - g * g) / (4.0 * CLOUD_PI * denom * sqrt(denom));
 }
 // A forward lobe (g) and a weaker backward one: clouds' silver lining and their glow seen from the sun's side.
 float cloudPhase(float cosTheta, float g) { return mix(henyeyGreenstein(cosTheta, g), henyeyGreenstein(cosTheta, -0.5 * g), 0.2); }
@@ -78,9 +72,9 @@ float cloudPhase(float cosTheta, float g) { return mix(henyeyGreenstein(cosTheta
 // branch would cost every turn).
 float lightOpticalDepth(Cloud c, vec3 p, vec3 l, int steps) {
   vec2 seg = cloudSegment(c, p, l);
-  float len = max(seg.y, 0.0), dt = len / float(max(steps, 1)), optical = 0.0;
+  float start = max(seg.x, 0.0), len = max(seg.y - start, 0.0), dt = len / float(max(steps, 1)), optical = 0.0;
   vec3 u = normalize(toIndexDir(c, l));
-  for (int i = 0; i < steps; ++i) optical += cloudSample(c, toIndex(c, p + l * ((float(i) + 0.5) * dt)), u).x;
+  for (int i = 0; i < steps; ++i) optical += cloudSample(c, toIndex(c, p + l * (start + (float(i) + 0.5) * dt)), u).x;
   return c.medium.x * optical * dt;
 }
 
@@ -94,6 +88,15 @@ vec3 octavePhases(float cosTheta, float g) {
 float scatteredFraction(vec3 phases, float opticalDepth) {
   float e1 = exp(-0.25 * opticalDepth), e2 = e1 * e1;  // (exp(-od b^i), b = 1/2: one exp)
   return dot(phases, vec3(e2 * e2, e2, e1));
+}
+
+// What reaches p from a directional light (toward l) through every cloud: exp of the optical depth
+// along the light ray, in `steps` steps over each box it crosses (the lighting pass's shadow rays
+// take it: surfaces under clouds are shadowed by them).
+float cloudsTransmittance(vec3 p, vec3 l, int volumes, int steps) {
+  float optical = 0.0;
+  for (int v = 0; v < volumes; ++v) optical += lightOpticalDepth(cloud(v), p, l, steps);
+  return exp(-optical);
 }
 
 struct CloudLight {

@@ -397,6 +397,7 @@ void Frame::writeDescriptors() {
       .texelBuffer(BINDING_MESH_BRICKS, fields ? fields->bricksView() : noMeshFields_.bricks.view)
       .apply(ctx_, passes_.sdfSet);
   // The lighting and resolve passes, on the output's targets or the sampled grid's.
+  const CloudVolumes* clouds = clouds_ ? clouds_.get() : noClouds_.get();
   for (const Targets* g : {&targets_, &sampled_}) {
     DescriptorWrites()
         .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
@@ -414,6 +415,9 @@ void Frame::writeDescriptors() {
         .texelBuffer(BINDING_MESH_INSTANCES, fields ? fields->instancesView() : noMeshFields_.instances.view)
         .texelBuffer(BINDING_MESH_CELLS, fields ? fields->cellsView() : noMeshFields_.cells.view)
         .texelBuffer(BINDING_MESH_BRICKS, fields ? fields->bricksView() : noMeshFields_.bricks.view)
+        .texelBuffer(BINDING_CLOUD_RECORDS, clouds->recordsView())  // (shadows of the clouds on surfaces)
+        .texelBuffer(BINDING_CLOUD_CELLS, clouds->cellsView())
+        .texelBuffer(BINDING_CLOUD_BRICKS, clouds->bricksView())
         .apply(ctx_, g == &targets_ ? passes_.lightingSet : passes_.sampledLightingSet);
     DescriptorWrites()
         .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
@@ -457,7 +461,6 @@ void Frame::writeDescriptors() {
       .storage(BINDING_HDR, t.resolved.view)
       .storage(BINDING_OUTPUT, t.ldr.view)
       .apply(ctx_, passes_.tonemapSet);
-  const CloudVolumes* clouds = clouds_ ? clouds_.get() : noClouds_.get();
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
       .sampled(BINDING_DEPTH, t.depth.view, t.nearest, ro)

@@ -107,7 +107,10 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
   std::string fields = meshFields ? "#define MESH_FIELDS\n#define MESH_INSTANCES " + std::to_string(meshInstances) +
                                        "\n#include \"lib/mesh_field.glsl\"\n"
                                  : "";
-  auto light = expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes || meshFields) + fields +
+  // Surfaces under clouds: the shadow rays toward a directional light take the clouds' transmittance.
+  std::string clouds = scene.volumes.empty() ? "" : "#define CLOUD_VOLUMES " + std::to_string(scene.volumes.size()) +
+                                                        "\n#include \"lib/clouds.glsl\"\n";
+  auto light = expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes || meshFields) + fields + clouds +
                               entrySource("lighting.frag.glsl"));
   if (!light) return light.error();
   out.sdfFragment = *frag;
@@ -137,7 +140,8 @@ SceneLayouts createSceneLayouts(Context& ctx) {
                                      {BINDING_GALBEDO, tex}, {BINDING_GNORMAL, tex}, {BINDING_GEMISSIVE, tex},
                                      {BINDING_GAUX, tex}, {BINDING_HDR, img}, {BINDING_REFLECTION, img},
                                      {BINDING_SKY, tex}, {BINDING_MESH_INSTANCES, texel}, {BINDING_MESH_CELLS, texel},
-                                     {BINDING_MESH_BRICKS, texel}},
+                                     {BINDING_MESH_BRICKS, texel}, {BINDING_CLOUD_RECORDS, texel},
+                                     {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel}},
                                     VK_SHADER_STAGE_FRAGMENT_BIT);
   return l;
 }

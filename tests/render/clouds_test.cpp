@@ -200,6 +200,44 @@ TEST_F(RenderTest, ASurfaceInsideACloudIsFoggedByTheFrontPartOnly) {
   EXPECT_EQ(wrong, 0);
 }
 
+// A uniform cloud 1 m thick between the sun (straight down) and the floor: the floor under it
+// receives exp(-sigma) of the direct light that the floor beside it receives (no sky light; the
+// camera below the cloud, so that no pixel's ray crosses it).
+TEST_F(RenderTest, CloudsShadowTheSurfacesUnderThem) {
+  const std::string box = cloudFile("uniform_box", "box", "--half 1,0.5,0.75 --voxel 0.02");
+  const double sigma = 0.9;
+  char json[1400];
+  std::snprintf(json, sizeof json, R"({"camera": {"position": [0, 0.6, 3.5], "target": [0, 0, 0], "fov_y_deg": 50, "near": 0.05, "far": 100},
+    "lights": [{"type": "directional", "direction": [0, -1, 0], "intensity": 3, "radius": 0.01}],
+    "sky": {"type": "gradient", "zenith": [0, 0, 0], "horizon": [0, 0, 0], "ground": [0, 0, 0]},
+    "sdf": [{"shape": "plane"}],
+    "volumes": [{"file": "%s", "position": [0, 3, 0], "density": %g}],
+    "settings": {"clouds.light_steps": 64, "ao.mode": "off", "reflection.enabled": false, "lighting.ambient": 0}})",
+                box.c_str(), sigma);
+  Scene scene = parse(json);
+  const int W = 128, H = 96;
+  FrameOutputs out = render(scene, W, H);
+  CameraBasis cam = cameraBasis(scene.camera, W, H);
+  double under = 0, beside = 0;
+  int nUnder = 0, nBeside = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      if (out.layer.at(i, j) != 2) continue;
+      glm::dvec3 ray = pixelRay(cam, i, j, W, H);
+      glm::dvec3 p = cam.position + ray * double(out.depth.at(i, j));  // on the floor
+      double g = out.linear.at(i, j, 1);
+      // Under the footprint, clear of its boundary voxels by 0.1 m; beside it by 0.3 m.
+      if (std::abs(p.x) < 0.9 && std::abs(p.z) < 0.65) under += g, ++nUnder;
+      else if (std::abs(p.x) > 1.3 || std::abs(p.z) > 1.05) beside += g, ++nBeside;
+    }
+  ASSERT_GT(nUnder, 200);
+  ASSERT_GT(nBeside, 200);
+  double ratio = (under / nUnder) / (beside / nBeside);
+  std::printf("floor under a cloud 1 m thick (sigma %g): %.4f of the light beside it (exp(-sigma) = %.4f)\n", sigma, ratio,
+              std::exp(-sigma));
+  EXPECT_NEAR(ratio, std::exp(-sigma), 0.01 * std::exp(-sigma));
+}
+
 // Every .vdb of the shared assets: drawn (finite colours, transmittance in [0, 1], less than 1
 // somewhere), or refused with one line that names the file.
 TEST_F(RenderTest, EverySharedVdbRendersOrIsRefusedInOneLine) {
