@@ -150,6 +150,14 @@ void main() {
                 cm.rgb * (1.0 - cm.a) * skyColor(qn) * frame.ambientOcclusion.z +
                 fresnelSchlick(f0, max(dot(qn, -r), 0.0)) * skyColor(rr) + er.rgb;
   }
+#ifdef CLOUD_VOLUMES
+  // A reflection ray that leaves the scene sees the clouds in the sky: each volume over the sky, in
+  // steps four times as long as the primary rays' (the rays that hit a surface march none).
+  for (int v = 0; v < CLOUD_VOLUMES; ++v) {
+    CloudLight cl = marchCloud(cloud(v), origin, r, h.hit ? 0.0 : frame.march.z, 0.5, 4.0, 2);
+    if (!h.hit) reflected = reflected * cl.transmittance + cl.inscattered;
+  }
+#endif
 #endif
   imageStore(hdrOut, px, vec4(color, 1.0));
   imageStore(reflectionOut, px, vec4(reflected * ao, 1.0));

@@ -108,15 +108,15 @@ struct CloudLight {
 // of its length: single scattering toward each directional light with a light march per sample
 // (self-shadowed), the octaves of multiple scattering, the sky's ambient light, each step
 // integrated energy-conservingly (Hillaire 2015): S (1 - exp(-sigma dt)) / sigma, not S dt.
-CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
-  int lightSteps = int(frame.clouds.z);
+// `coarser`: steps that many times as long (reflections); `lightSteps` toward each light.
+CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset, float coarser, int lightSteps) {
   CloudLight r = CloudLight(vec3(0.0), 1.0);
   vec2 seg = cloudSegment(c, eye, dir);
   float t0 = max(seg.x, 0.0), t1 = min(seg.y, tScene);
   vec3 u = toIndexDir(c, dir);
   float indexPerMetre = length(u);
   u /= indexPerMetre;
-  float dt = c.origin.w / indexPerMetre;  // the step in metres
+  float dt = coarser * c.origin.w / indexPerMetre;  // the step in metres
   float sigmaScale = c.medium.x, albedo = c.medium.y, g = c.medium.z;
   // Each directional light's direction and its octaves' phases for this ray (constant along it).
   int count = min(int(frame.skyGround.w), MAX_LIGHTS);
@@ -153,5 +153,8 @@ CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
     t += step;
   }
   return r;
+}
+CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
+  return marchCloud(c, eye, dir, tScene, offset, 1.0, int(frame.clouds.z));
 }
 #endif

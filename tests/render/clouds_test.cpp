@@ -238,6 +238,50 @@ TEST_F(RenderTest, CloudsShadowTheSurfacesUnderThem) {
   EXPECT_NEAR(ratio, std::exp(-sigma), 0.01 * std::exp(-sigma));
 }
 
+// A mirror floor under a cloud that scatters nothing (albedo 0): where the reflected ray crosses
+// the cloud, the mirror shows the sky times the cloud's transmittance along that ray (its coarse
+// steps: within 0.1 of exp(-sigma L)); where it misses the cloud, exactly the sky.
+TEST_F(RenderTest, ReflectionsThatLeaveTheSceneSeeTheClouds) {
+  const std::string box = cloudFile("uniform_box", "box", "--half 1,0.5,0.75 --voxel 0.02");
+  const double sigma = 0.7;
+  auto sceneWith = [&](bool cloud) {
+    char json[1600];
+    std::snprintf(json, sizeof json, R"({"camera": {"position": [0, 1.2, 4.5], "target": [0, 0, 0], "fov_y_deg": 50, "near": 0.05, "far": 100},
+      "lights": [], "materials": {"mirror": {"color": [1, 1, 1], "metallic": 1, "roughness": 0}},
+      "sdf": [{"shape": "plane", "material": "mirror"}],
+      %s "settings": {"ao.mode": "off", "lighting.ambient": 0}})",
+                  cloud ? (R"("volumes": [{"file": ")" + box + R"(", "position": [0, 2.5, -1], "density": 0.7, "albedo": 0}],)").c_str() : "");
+    return parse(json);
+  };
+  const int W = 128, H = 96;
+  FrameOutputs with = render(sceneWith(true), W, H), without = render(sceneWith(false), W, H);
+  CameraBasis cam = cameraBasis(sceneWith(false).camera, W, H);
+  int crossing = 0, clear = 0, wrong = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      if (without.layer.at(i, j) != 2 || without.linear.at(i, j, 2) < 1e-3) continue;
+      glm::dvec3 ray = pixelRay(cam, i, j, W, H), d = glm::normalize(ray);
+      glm::dvec3 p = cam.position + ray * double(without.depth.at(i, j));  // on the mirror
+      glm::dvec3 r(d.x, -d.y, d.z), o = p - glm::dvec3(0, 2.5, -1);
+      double t0, t1, g0, g1, s0, s1;
+      bool hit = boxChord(o, r, glm::dvec3(1, 0.5, 0.75), t0, t1);
+      bool grown = boxChord(o, r, glm::dvec3(1, 0.5, 0.75) + 3 * kVoxel, g0, g1);
+      bool shrunk = boxChord(o, r, glm::dvec3(1, 0.5, 0.75) - 0.1, s0, s1);
+      double ratio = with.linear.at(i, j, 2) / without.linear.at(i, j, 2);
+      if (!grown) {
+        ++clear;
+        wrong += std::abs(ratio - 1) > 1e-3;  // (half-float images)
+      } else if (hit && shrunk) {
+        ++crossing;
+        wrong += std::abs(ratio - std::exp(-sigma * (t1 - t0))) > 0.1;
+      }
+    }
+  std::printf("mirror under a cloud: %d reflections cross it, %d miss it\n", crossing, clear);
+  EXPECT_GT(crossing, 200);
+  EXPECT_GT(clear, 200);
+  EXPECT_EQ(wrong, 0);
+}
+
 // Every .vdb of the shared assets: drawn (finite colours, transmittance in [0, 1], less than 1
 // somewhere), or refused with one line that names the file.
 TEST_F(RenderTest, EverySharedVdbRendersOrIsRefusedInOneLine) {
