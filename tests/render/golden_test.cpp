@@ -216,3 +216,20 @@ TEST_F(RenderTest, MeshShapeBlendsAndMatchesTheShapeItIs) {
 }
 }  // namespace hybrid::test
 
+
+namespace hybrid::test {
+// The generated cumulus (content/clouds/cumulus.vdb) lit from two sun angles: from beside and
+// above the camera (its sunlit face) and from behind it (backlit: the silver lining of the forward
+// lobe), over a floor it shadows.
+static std::string cloudScene(const char* sun) {
+  return R"({"camera": {"position": [0, 4, 26], "target": [0, 9, 0], "fov_y_deg": 50, "far": 500},
+    "lights": [{"type": "directional", "direction": )" + std::string(sun) + R"(, "intensity": 4, "radius": 0.02}],
+    "sdf": [{"shape": "plane", "material": {"color": [0.45, 0.5, 0.42], "roughness": 0.9}}],
+    "volumes": [{"file": ")" + sourcePath("content/clouds/cumulus.vdb") + R"(", "position": [0, 6, 0], "density": 6, "albedo": 0.95, "phase_g": 0.5}]})";
+}
+
+TEST_F(RenderTest, CloudGoldens) {
+  expectGolden("cloud_cumulus_sunlit", render(parse(cloudScene("[0.4, -0.6, -0.7]")), 128, 96).color);
+  expectGolden("cloud_cumulus_backlit", render(parse(cloudScene("[-0.2, -0.35, 0.9]")), 128, 96).color);
+}
+}  // namespace hybrid::test
