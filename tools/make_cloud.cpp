@@ -6,7 +6,8 @@
 //   hybrid_make_cloud box OUT.vdb --half X,Y,Z [--voxel H]
 //       a uniform density of 1 (the analytic test cases), each boundary voxel holding the fraction
 //       of it inside the shape (8^3 subsamples), so the trilinear field's chords are the shape's.
-// The grid is named "density", voxel (i, j, k) centred at (i, j, k) * voxel size.
+// The grid is named "density", voxel (i, j, k) centred at (i, j, k) * voxel size; --also NAME
+// writes a copy of it under that name too (a file with two float grids: the loader's error case).
 #include <openvdb/openvdb.h>
 
 #include <algorithm>
@@ -21,7 +22,7 @@ namespace {
 
 int usage(const char* what) {
   std::fprintf(stderr, "error: %s\nusage: hybrid_make_cloud cumulus|sphere|box OUT.vdb [--seed N] [--size M] "
-                       "[--voxel H] [--radius R] [--half X,Y,Z]\n", what);
+                       "[--voxel H] [--radius R] [--half X,Y,Z] [--also NAME]\n", what);
   return 2;
 }
 
@@ -81,12 +82,17 @@ int main(int argc, char** argv) {
   double voxel = kind == "cumulus" ? 0.1 : 0.02, size = 12, radius = 0;
   double half[3] = {0, 0, 0};
   uint32_t seed = 1;
+  std::string also;
   for (int i = 3; i < argc; ++i) {
     std::string a = argv[i];
     if (i + 1 >= argc) return usage((a + " needs a value").c_str());
     std::string v = argv[++i];
     char* end = nullptr;
-    if (a == "--seed") seed = uint32_t(std::strtoul(v.c_str(), &end, 10));
+    if (a == "--also") {
+      if (v.empty()) return usage("--also needs a grid name");
+      also = v;
+      end = &v.back() + 1;
+    } else if (a == "--seed") seed = uint32_t(std::strtoul(v.c_str(), &end, 10));
     else if (a == "--voxel") voxel = std::strtod(v.c_str(), &end);
     else if (a == "--size") size = std::strtod(v.c_str(), &end);
     else if (a == "--radius") radius = std::strtod(v.c_str(), &end);
@@ -149,7 +155,13 @@ int main(int argc, char** argv) {
   std::string partial = out + ".partial";  // renamed when complete: never a half-written file
   try {
     openvdb::io::File file(partial);
-    file.write({grid});
+    openvdb::GridPtrVec grids = {grid};
+    if (!also.empty()) {
+      openvdb::GridBase::Ptr copy = grid->deepCopyGrid();
+      copy->setName(also);
+      grids.push_back(copy);
+    }
+    file.write(grids);
     file.close();
   } catch (const openvdb::Exception& e) {
     std::remove(partial.c_str());

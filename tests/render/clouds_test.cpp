@@ -282,6 +282,19 @@ TEST_F(RenderTest, ReflectionsThatLeaveTheSceneSeeTheClouds) {
   EXPECT_EQ(wrong, 0);
 }
 
+// A file with two float grids and no `grid` named: refused, the error listing both.
+TEST_F(RenderTest, AnUnnamedGridMustBeTheFilesOnlyFloatGrid) {
+  const std::string two = cloudFile("two_grids", "sphere", "--radius 0.5 --voxel 0.05 --also smoke");
+  auto f = frame(32, 24);
+  Status e = f->setScene(parse(R"({"volumes": [{"file": ")" + two + R"("}]})"));
+  ASSERT_TRUE(e);
+  std::string m = e->message();
+  EXPECT_NE(m.find("/volumes/0/grid"), std::string::npos) << m;
+  EXPECT_NE(m.find("'density'"), std::string::npos) << m;
+  EXPECT_NE(m.find("'smoke'"), std::string::npos) << m;
+  EXPECT_FALSE(f->setScene(parse(R"({"volumes": [{"file": ")" + two + R"(", "grid": "smoke"}]})")));
+}
+
 // Every .vdb of the shared assets: drawn (finite colours, transmittance in [0, 1], less than 1
 // somewhere), or refused with one line that names the file.
 TEST_F(RenderTest, EverySharedVdbRendersOrIsRefusedInOneLine) {
