@@ -70,12 +70,21 @@ float cloudPhase(float cosTheta, float g) { return mix(henyeyGreenstein(cosTheta
 // Optical depth from p toward the light through cloud c (its own shadow), in `steps` steps to the
 // box's exit (none: 0; on llvmpipe a loop whose lanes all have no steps left costs one turn, where a
 // branch would cost every turn).
+// Empty cells are crossed at once here too (the midpoint rule: a step whose midpoint is empty adds nothing).
 float lightOpticalDepth(Cloud c, vec3 p, vec3 l, int steps) {
   vec2 seg = cloudSegment(c, p, l);
-  float start = max(seg.x, 0.0), len = max(seg.y - start, 0.0), dt = len / float(max(steps, 1)), optical = 0.0;
-  vec3 u = normalize(toIndexDir(c, l));
-  for (int i = 0; i < steps; ++i) optical += cloudSample(c, toIndex(c, p + l * (start + (float(i) + 0.5) * dt)), u).x;
-  return c.medium.x * optical * dt;
+  float start = max(seg.x, 0.0), end = max(seg.y, start), dt = (end - start) / float(max(steps, 1)), optical = 0.0;
+  vec3 u = toIndexDir(c, l);
+  float indexPerMetre = length(u);
+  u /= indexPerMetre;
+  float t = start;
+  for (int i = 0; i < steps && t < end; ++i) {
+    float step = min(dt, end - t), at = t + 0.5 * step;
+    vec2 s = cloudSample(c, toIndex(c, p + l * at), u);
+    optical += s.x * step;
+    t = s.y > 0.0 && frame.clouds.w == 0.0 ? max(at + s.y / indexPerMetre, t + step) : t + step;
+  }
+  return c.medium.x * optical;
 }
 
 // Single scattering plus Wrenninge et al.'s (2013) approximation of the multiple scattering that
