@@ -10,12 +10,7 @@ layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUnifo
 layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
 #include "lib/camera.glsl"
 #include "lib/clouds.glsl"
-// One dispatch per volume, over the pixels its box covers on screen (render/clouds_pass.cpp),
-// farthest volume first: each composites over what is behind it.
-layout(push_constant) uniform CloudDispatch {
-  ivec4 rect;   // first pixel, size (of the pass's image: the output, or the clouds' grid)
-  ivec4 which;  // x: the volume, y: output pixels per grid pixel along each axis
-} dispatch;
+#include "lib/cloud_dispatch.glsl"
 
 layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
 layout(set = 0, binding = BINDING_HDR, rgba16f) uniform image2D lit;
