@@ -9,6 +9,7 @@
 // The grid is named "density", voxel (i, j, k) centred at (i, j, k) * voxel size; --also NAME
 // writes a copy of it under that name too (a file with two float grids: the loader's error case).
 #include <openvdb/openvdb.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -152,7 +153,9 @@ int main(int argc, char** argv) {
     return usage(("unknown kind " + kind).c_str());
   }
   grid->pruneGrid();
-  std::string partial = out + ".partial";  // renamed when complete: never a half-written file
+  // Renamed when complete: never a half-written file, and writers of the same file at once (tests
+  // in parallel) each rename their own whole one.
+  std::string partial = out + "." + std::to_string(getpid()) + ".partial";
   try {
     openvdb::io::File file(partial);
     openvdb::GridPtrVec grids = {grid};

@@ -282,6 +282,32 @@ TEST_F(RenderTest, ReflectionsThatLeaveTheSceneSeeTheClouds) {
   EXPECT_EQ(wrong, 0);
 }
 
+// Clouds far from the origin (issue 16's rule: every value the GPU sees is relative to the render
+// origin, composed in double): 10 and 1,000 km out, whole render-origin cells away, the cloud's
+// transmittance is the origin's to float rounding.
+TEST_F(RenderTest, CloudsFarFromTheOriginRenderAsAtTheOrigin) {
+  const std::string box = cloudFile("uniform_box", "box", "--half 1,0.5,0.75 --voxel 0.02");
+  auto at = [&](double x) {
+    char json[1200];
+    std::snprintf(json, sizeof json, R"({"camera": {"position": [%.3f, 2.4, 4.5], "target": [%.3f, 2, 0], "fov_y_deg": 40, "near": 0.05, "far": 100},
+      "lights": [], "volumes": [{"file": "%s", "position": [%.3f, 2, 0], "rotation_deg": [0, 30, 0], "density": 0.8}],
+      "settings": {"clouds.steps": 256, "shadow.enabled": false, "ao.mode": "off", "reflection.enabled": false}})",
+                  x + 0.3, x, box.c_str(), x);
+    return parse(json);
+  };
+  FrameOutputs origin = render(at(0), 96, 72);
+  for (double x : {10240.0, 1024000.0}) {
+    FrameOutputs far = render(at(x), 96, 72);
+    float worst = 0, least = 1;
+    for (size_t i = 0; i < origin.transmittance.pixels.size(); ++i) {
+      worst = std::max(worst, std::abs(far.transmittance.pixels[i] - origin.transmittance.pixels[i]));
+      least = std::min(least, origin.transmittance.pixels[i]);
+    }
+    EXPECT_LT(least, 0.5f);
+    EXPECT_LT(worst, 1e-5f) << x << " m away";
+  }
+}
+
 // A file with two float grids and no `grid` named: refused, the error listing both.
 TEST_F(RenderTest, AnUnnamedGridMustBeTheFilesOnlyFloatGrid) {
   const std::string two = cloudFile("two_grids", "sphere", "--radius 0.5 --voxel 0.05 --also smoke");
