@@ -14,15 +14,10 @@ namespace hybrid {
 struct CloudVolume {
   BrickVolume density;        // the grid's values; voxel size 1 (index space)
   glm::dmat4 gridIndexToWorld{1};  // the grid's own transform (before the instance's)
-  float maxValue = 0;         // over the active voxels
 };
 
 // World from the grid's index space: the grid's own transform, then the instance's.
 glm::dmat4 cloudWorldFromIndex(const VolumeInstance& instance, const glm::dmat4& gridIndexToWorld);
 CloudVolume buildCloudVolume(const VdbGrid& grid);
-
-// Density (the grid's value, trilinear; 0 outside the bricks) at an index-space point: the CPU
-// mirror of shaders/lib/cloud_field.glsl's lookup, for tests.
-float sampleCloudDensity(const CloudVolume& v, glm::dvec3 index);
 
 }  // namespace hybrid
