@@ -9,6 +9,7 @@
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
 layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
 #include "lib/camera.glsl"
+layout(constant_id = 0) const bool CLOUD_LIGHT_MAP = false;  // (the interactive configuration: its light maps)
 #include "lib/clouds.glsl"
 #include "lib/cloud_dispatch.glsl"
 

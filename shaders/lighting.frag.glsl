@@ -25,7 +25,7 @@ vec3 surface(vec3 n, vec3 v, vec3 l, vec3 albedo, float metallic, float roughnes
 vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo, float metallic, float roughness, bool shadows,
                  float shadowStart) {
   vec3 sum = vec3(0.0);
-  int count = int(frame.skyGround.w);
+  int count = int(frame.skyGround.w), sun = -1;  // (sun: which directional light this is, for the clouds' light maps)
   for (int i = 0; i < count; ++i) {
     GpuLight light = frame.lights[i];
     vec3 l;
@@ -33,6 +33,7 @@ vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo,
     vec3 radiance = light.colorRadius.rgb;
     float k = frame.shadow.y;
     if (light.positionOrDirection.w == LIGHT_DIRECTIONAL) {
+      ++sun;
       l = -light.positionOrDirection.xyz;
       dist = frame.march.z;
       k = min(k, 1.0 / max(tan(light.colorRadius.w), 1e-4));  // the sun's angular size sets the penumbra
@@ -50,7 +51,7 @@ vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo,
 #ifdef CLOUD_VOLUMES
     // (A surface's light path crosses a whole cloud: twice a cloud sample's steps toward the light.)
     if (shadows && light.positionOrDirection.w == LIGHT_DIRECTIONAL)
-      s *= cloudsTransmittance(origin, l, CLOUD_VOLUMES, 2 * int(frame.clouds.z));
+      s *= cloudsTransmittance(origin, l, sun, CLOUD_VOLUMES, 2 * int(frame.clouds.z));
 #endif
 #endif
     sum += surface(n, v, l, albedo, metallic, roughness) * radiance * s;

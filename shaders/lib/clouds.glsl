@@ -1,10 +1,12 @@
 // The clouds' march (lib for clouds*.comp.glsl): a volume's records, its density lookup with empty
-// cells skipped, the light march, the phase and the integration of one ray. Needs `frame`.
+// cells skipped, the light march or the light map, the phase and the integration of one ray. Needs
+// `frame`, and `CLOUD_LIGHT_MAP` (a constant: the light maps are built and read, not a march per sample).
 #ifndef HYBRID_CLOUDS_GLSL
 #define HYBRID_CLOUDS_GLSL
 layout(set = 0, binding = BINDING_CLOUD_RECORDS) uniform samplerBuffer cloudRecords;
 layout(set = 0, binding = BINDING_CLOUD_CELLS) uniform samplerBuffer cloudCells;
 layout(set = 0, binding = BINDING_CLOUD_BRICKS) uniform samplerBuffer cloudBricks;
+layout(set = 0, binding = BINDING_CLOUD_LIGHT_MAP) uniform samplerBuffer cloudLightMap;
 
 const float CLOUD_PI = 3.14159265;
 
@@ -13,11 +15,14 @@ struct Cloud {
   vec4 cells;             // dims, first cell
   vec4 origin;            // first voxel of cell 0, step in index units
   vec4 medium;            // extinction per metre per unit value, albedo, phase g, 0
+  vec4 lattice;           // the light maps' points per axis, their spacing (index units) from the box's low corner
+  vec4 lightMaps;         // the first sun's map's first texel, texels per map (sun k's: first + k x texels)
 };
 Cloud cloud(int i) {
   int b = CLOUD_RECORD_TEXELS * i;
   return Cloud(texelFetch(cloudRecords, b), texelFetch(cloudRecords, b + 1), texelFetch(cloudRecords, b + 2),
-               texelFetch(cloudRecords, b + 3), texelFetch(cloudRecords, b + 4), texelFetch(cloudRecords, b + 5));
+               texelFetch(cloudRecords, b + 3), texelFetch(cloudRecords, b + 4), texelFetch(cloudRecords, b + 5),
+               texelFetch(cloudRecords, b + 6), texelFetch(cloudRecords, b + 7));
 }
 vec3 toIndex(Cloud c, vec3 p) {
   vec4 p4 = vec4(p, 1.0);
@@ -50,15 +55,16 @@ vec2 cloudSample(Cloud c, vec3 q, vec3 u) {
   return entry.x >= 0.0 ? vec2(value, 0.0) : vec2(0.0, leave + entry.y + 1e-3);
 }
 
-// Where a ray (world, unit direction) is inside the cloud's box: (entry, exit) in metres.
-vec2 cloudSegment(Cloud c, vec3 o, vec3 d) {
-  vec3 io = toIndex(c, o), id = toIndexDir(c, d);
-  vec3 inv = 1.0 / mix(id, vec3(1e-20), lessThan(abs(id), vec3(1e-20)));
+// Where a ray (index point q, index direction u) is inside the cloud's box: (entry, exit) in units of u.
+vec2 indexSegment(Cloud c, vec3 q, vec3 u) {
+  vec3 inv = 1.0 / mix(u, vec3(1e-20), lessThan(abs(u), vec3(1e-20)));
   vec3 lo = c.origin.xyz - 0.5, hi = lo + c.cells.xyz * 8.0;
-  vec3 a = (lo - io) * inv, b = (hi - io) * inv;
+  vec3 a = (lo - q) * inv, b = (hi - q) * inv;
   vec3 near = min(a, b), far = max(a, b);
   return vec2(max(max(near.x, near.y), near.z), min(min(far.x, far.y), far.z));
 }
+// Where a ray (world, unit direction) is inside the cloud's box: (entry, exit) in metres.
+vec2 cloudSegment(Cloud c, vec3 o, vec3 d) { return indexSegment(c, toIndex(c, o), toIndexDir(c, d)); }
 
 float henyeyGreenstein(float cosTheta, float g) {
   float denom = 1.0 + g * g - 2.0 * g * cosTheta;
@@ -67,24 +73,49 @@ float henyeyGreenstein(float cosTheta, float g) {
 // A forward lobe (g) and a weaker backward one: clouds' silver lining and their glow seen from the sun's side.
 float cloudPhase(float cosTheta, float g) { return mix(henyeyGreenstein(cosTheta, g), henyeyGreenstein(cosTheta, -0.5 * g), 0.2); }
 
-// Optical depth from p toward the light through cloud c (its own shadow), in `steps` steps to the
-// box's exit (none: 0; on llvmpipe a loop whose lanes all have no steps left costs one turn, where a
-// branch would cost every turn).
-// Empty cells are crossed at once here too (the midpoint rule: a step whose midpoint is empty adds nothing).
-float lightOpticalDepth(Cloud c, vec3 p, vec3 l, int steps) {
-  vec2 seg = cloudSegment(c, p, l);
-  float start = max(seg.x, 0.0), end = max(seg.y, start), dt = (end - start) / float(max(steps, 1)), optical = 0.0;
-  vec3 u = toIndexDir(c, l);
-  float indexPerMetre = length(u);
-  u /= indexPerMetre;
+// The grid's integral (value x metres) from index point q along uPerMetre (a world direction's
+// index image: index units per metre) to the box's exit, in `steps` steps (none: 0; on llvmpipe a
+// loop whose lanes all have no steps left costs one turn, where a branch would cost every turn).
+// With `skip`, empty cells are crossed at once (the midpoint rule: a step whose midpoint is empty
+// adds nothing). Times the medium's density, the optical depth: the cloud's own shadow.
+float indexOpticalDepth(Cloud c, vec3 q, vec3 uPerMetre, int steps, bool skip) {
+  vec2 seg = indexSegment(c, q, uPerMetre);
+  float start = max(seg.x, 0.0), end = max(seg.y, start), dt = (end - start) / float(max(steps, 1)), integral = 0.0;
+  float indexPerMetre = length(uPerMetre);
+  vec3 u = uPerMetre / indexPerMetre;
   float t = start;
   for (int i = 0; i < steps && t < end; ++i) {
     float step = min(dt, end - t), at = t + 0.5 * step;
-    vec2 s = cloudSample(c, toIndex(c, p + l * at), u);
-    optical += s.x * step;
-    t = s.y > 0.0 && frame.clouds.w == 0.0 ? max(at + s.y / indexPerMetre, t + step) : t + step;
+    vec2 s = cloudSample(c, q + uPerMetre * at, u);
+    integral += s.x * step;
+    t = s.y > 0.0 && skip ? max(at + s.y / indexPerMetre, t + step) : t + step;
   }
-  return c.medium.x * optical;
+  return integral;
+}
+
+// The same integral toward sun k from its light map (render/cloud_volumes.h), at index point q
+// clamped into the box: trilinear between the lattice's points, two fetches of neighbour texels.
+float mappedIntegral(Cloud c, vec3 q, int k) {
+  ++cloudReads;
+  vec3 f = clamp((q - (c.origin.xyz - 0.5)) / c.lattice.w, vec3(0.0), c.lattice.xyz - 1.001);
+  ivec3 i0 = ivec3(f), n = ivec3(c.lattice.xyz);
+  vec3 t = f - vec3(i0);
+  int at = int(c.lightMaps.x + c.lightMaps.y * float(k)) + i0.x + n.x * (i0.y + n.y * i0.z);
+  vec4 z0 = texelFetch(cloudLightMap, at), z1 = texelFetch(cloudLightMap, at + n.x * n.y);
+  vec4 alongX = mix(vec4(z0.xz, z1.xz), vec4(z0.yw, z1.yw), t.x);
+  vec2 alongY = mix(alongX.xz, alongX.yw, t.y);
+  return mix(alongY.x, alongY.y, t.z);
+}
+
+// Optical depth from p toward sun k (unit direction l) through cloud c: from the light map at the
+// point where the light ray meets the box (p, inside it), or a march of `steps`.
+float sunOpticalDepth(Cloud c, vec3 p, vec3 l, int k, int steps) {
+  vec3 q = toIndex(c, p), u = toIndexDir(c, l);
+  if (CLOUD_LIGHT_MAP) {
+    vec2 seg = indexSegment(c, q, u);
+    return seg.y > max(seg.x, 0.0) ? c.medium.x * mappedIntegral(c, q + u * max(seg.x, 0.0), k) : 0.0;
+  }
+  return c.medium.x * indexOpticalDepth(c, q, u, steps, frame.clouds.w == 0.0);
 }
 
 // Single scattering plus Wrenninge et al.'s (2013) approximation of the multiple scattering that
@@ -99,12 +130,12 @@ float scatteredFraction(vec3 phases, float opticalDepth) {
   return dot(phases, vec3(e2 * e2, e2, e1));
 }
 
-// What reaches p from a directional light (toward l) through every cloud: exp of the optical depth
-// along the light ray, in `steps` steps over each box it crosses (the lighting pass's shadow rays
-// take it: surfaces under clouds are shadowed by them).
-float cloudsTransmittance(vec3 p, vec3 l, int volumes, int steps) {
+// What reaches p from sun k (toward l) through every cloud: exp of the optical depth along the
+// light ray, from the light maps or in `steps` steps over each box it crosses (the lighting pass's
+// shadow rays take it: surfaces under clouds are shadowed by them).
+float cloudsTransmittance(vec3 p, vec3 l, int k, int volumes, int steps) {
   float optical = 0.0;
-  for (int v = 0; v < volumes; ++v) optical += lightOpticalDepth(cloud(v), p, l, steps);
+  for (int v = 0; v < volumes; ++v) optical += sunOpticalDepth(cloud(v), p, l, k, steps);
   return exp(-optical);
 }
 
@@ -155,7 +186,7 @@ CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset, f
     int marchToLight = sigma > 0.0 ? lightSteps : 0;
     vec3 light = albedo * frame.cloudAmbient.rgb;  // the sky, scattered isotropically
     for (int k = 0; k < suns; ++k)
-      light += radiance[k] * scatteredFraction(phases[k], lightOpticalDepth(c, p, toLight[k], marchToLight));
+      light += radiance[k] * scatteredFraction(phases[k], sunOpticalDepth(c, p, toLight[k], k, marchToLight));
     float stepT = exp(-sigma * step);
     r.inscattered += r.transmittance * light * (1.0 - stepT);  // (sigma_s L (1 - T) / sigma_t, albedo in L)
     r.transmittance *= stepT;

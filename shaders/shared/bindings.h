@@ -50,7 +50,10 @@ using mat4 = glm::mat4;
 #define BINDING_CLOUD_GRID 26        // RGBA16F storage: below render scale 1, a volume's light (rgb) and transmittance per grid pixel
 #define BINDING_CLOUD_GRID_DEPTH 27  // R32F storage: the distance each grid pixel's ray was marched to
 #define BINDING_CLOUD_READS 28       // R32F storage: density lookups per output pixel (a grid ray's, at its block's first pixel)
-#define CLOUD_RECORD_TEXELS 6
+#define BINDING_CLOUD_LIGHT_MAP 29    // texel buffer (RGBA16F): each cloud's optical depth toward each sun on a lattice, neighbour texels
+#define BINDING_CLOUD_LIGHT_SCRATCH 30  // storage buffer (float): the light-map pass's lattice values, before packing
+#define BINDING_CLOUD_LIGHT_OUT 31      // storage buffer (uvec2): the light map as the pass writes it (the texel buffer's memory)
+#define CLOUD_RECORD_TEXELS 8
 // The temporal pass's variants (a specialisation constant: llvmpipe pays for a branch not taken).
 #define HISTORY_NONE 0       // nothing to reuse (first frame, new structure, resize)
 #define HISTORY_REPROJECT 1  // the camera or the scene moved: reproject, reject, clamp

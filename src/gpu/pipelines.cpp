@@ -175,6 +175,11 @@ DescriptorWrites& DescriptorWrites::buffer(uint32_t binding, VkBuffer b, VkDevic
   pending_.push_back({binding, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, int(buffers.size() - 1)});
   return *this;
 }
+DescriptorWrites& DescriptorWrites::storageBuffer(uint32_t binding, VkBuffer b) {
+  buffers.push_back({b, 0, VK_WHOLE_SIZE});
+  pending_.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, int(buffers.size() - 1)});
+  return *this;
+}
 DescriptorWrites& DescriptorWrites::texelBuffer(uint32_t binding, VkBufferView view) {
   texelViews.push_back(view);
   pending_.push_back({binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, int(texelViews.size() - 1)});
@@ -198,7 +203,8 @@ void DescriptorWrites::apply(Context& ctx, VkDescriptorSet set) {
     w.dstBinding = p.binding;
     w.descriptorCount = 1;
     w.descriptorType = p.type;
-    if (p.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER) w.pBufferInfo = &buffers[p.index];
+    if (p.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER || p.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+      w.pBufferInfo = &buffers[p.index];
     else if (p.type == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER) w.pTexelBufferView = &texelViews[p.index];
     else w.pImageInfo = &images[p.index];
     writes.push_back(w);

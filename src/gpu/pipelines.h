@@ -69,6 +69,7 @@ struct DescriptorWrites {
   std::vector<VkBufferView> texelViews;
   std::vector<VkDescriptorImageInfo> images;
   DescriptorWrites& buffer(uint32_t binding, VkBuffer buffer, VkDeviceSize size);  // uniform
+  DescriptorWrites& storageBuffer(uint32_t binding, VkBuffer buffer);                // all of it
   DescriptorWrites& texelBuffer(uint32_t binding, VkBufferView view);  // uniform texel buffer
   DescriptorWrites& sampled(uint32_t binding, VkImageView view, VkSampler sampler, VkImageLayout layout);
   DescriptorWrites& storage(uint32_t binding, VkImageView view);

@@ -30,12 +30,18 @@ Buffer createBuffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, b
 
 Buffer createTexelBuffer(Context& ctx, VkDeviceSize size, VkFormat format) {
   Buffer b = createBuffer(ctx, size, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, true);
+  b.view = createBufferView(ctx, b, format);
+  return b;
+}
+
+VkBufferView createBufferView(Context& ctx, const Buffer& buffer, VkFormat format) {
   VkBufferViewCreateInfo vi{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
-  vi.buffer = b.buffer;
+  vi.buffer = buffer.buffer;
   vi.format = format;
   vi.range = VK_WHOLE_SIZE;
-  VK_CHECK(vkCreateBufferView(ctx.device, &vi, nullptr, &b.view));
-  return b;
+  VkBufferView view;
+  VK_CHECK(vkCreateBufferView(ctx.device, &vi, nullptr, &view));
+  return view;
 }
 
 void destroyBuffer(Context& ctx, Buffer& b) {

@@ -18,6 +18,8 @@ Buffer createBuffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, b
 // A host-visible uniform texel buffer of `format` texels, with its view. Shaders fetch texels with a
 // per-pixel index as a gather (llvmpipe reads storage buffers lane by lane).
 Buffer createTexelBuffer(Context& ctx, VkDeviceSize size, VkFormat format);
+// A view of the whole of `buffer` as `format` texels (the buffer made with a texel-buffer usage).
+VkBufferView createBufferView(Context& ctx, const Buffer& buffer, VkFormat format);
 void destroyBuffer(Context& ctx, Buffer& buffer);
 
 struct Image {

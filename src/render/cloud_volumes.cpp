@@ -70,6 +70,74 @@ void CloudVolumes::upload() {
   records_ = createTexelBuffer(ctx_, std::max<size_t>(volumes_.size(), 1) * CLOUD_RECORD_TEXELS * 16,
                                VK_FORMAT_R32G32B32A32_SFLOAT);
   std::memset(records_.mapped, 0, std::max<size_t>(volumes_.size(), 1) * CLOUD_RECORD_TEXELS * 16);
+  allocateLightMaps(0, 1);  // (none until a scene asks: the buffers of one texel, for the bindings)
+}
+
+namespace {
+int sunCount(const Scene& scene) {
+  int suns = 0;
+  for (size_t i = 0; i < scene.lights.size() && i < MAX_LIGHTS; ++i) suns += scene.lights[i].type == Light::Type::directional;
+  return suns;
+}
+}  // namespace
+
+glm::ivec3 CloudVolumes::lattice(size_t volume, int spacing) const {
+  return volumes_[volume].density.cells * (BrickVolume::kBrick / spacing) + 1;  // (spacing divides a brick)
+}
+
+size_t CloudVolumes::lightMapTexels(const Scene& scene) const {
+  if (!samplingOf(scene.settings).cloudLightMap) return 0;
+  size_t texels = 0;
+  for (size_t i = 0; i < volumes_.size(); ++i) {
+    glm::ivec3 n = lattice(i, scene.settings.cloudLightMapVoxels);
+    texels += size_t(n.x) * n.y * n.z;
+  }
+  return texels * size_t(sunCount(scene));
+}
+
+void CloudVolumes::allocateLightMaps(const Scene& scene) {
+  size_t largest = 1;  // (the scratch holds one map's lattice at a time)
+  for (size_t i = 0; i < volumes_.size(); ++i) {
+    glm::ivec3 n = lattice(i, scene.settings.cloudLightMapVoxels);
+    largest = std::max(largest, size_t(n.x) * n.y * n.z);
+  }
+  allocateLightMaps(lightMapTexels(scene), largest);
+}
+
+void CloudVolumes::allocateLightMaps(size_t texels, size_t largest) {
+  destroyBuffer(ctx_, lightMap_);
+  destroyBuffer(ctx_, lightScratch_);
+  lightMapCapacity_ = texels;
+  lightMap_ = createBuffer(ctx_, std::max<size_t>(lightMapCapacity_, 1) * 8,
+                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, false);
+  lightMap_.view = createBufferView(ctx_, lightMap_, VK_FORMAT_R16G16B16A16_SFLOAT);
+  lightScratch_ = createBuffer(ctx_, largest * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false);
+  lightMapBuiltFor_.clear();  // (nothing in the new buffer yet)
+}
+
+std::vector<CloudVolumes::LightMapBuild> CloudVolumes::staleLightMaps(const Scene& scene) {
+  std::vector<LightMapBuild> out;
+  if (lightMapCapacity_ == 0) return out;
+  int suns = sunCount(scene), spacing = scene.settings.cloudLightMapVoxels;
+  lightMapBuiltFor_.resize(volumes_.size() * size_t(suns), glm::vec4(0.0f));
+  int first = 0;
+  for (size_t i = 0; i < volumes_.size() && i < worldFromIndex_.size(); ++i) {
+    glm::ivec3 n = lattice(i, spacing);
+    int points = n.x * n.y * n.z;
+    glm::dmat3 indexFromWorld = glm::inverse(glm::dmat3(worldFromIndex_[i]));
+    int sun = 0;
+    for (size_t k = 0; k < scene.lights.size() && k < MAX_LIGHTS; ++k) {
+      if (scene.lights[k].type != Light::Type::directional) continue;
+      glm::vec3 toLight = -glm::normalize(scene.lights[k].direction);
+      glm::vec4 key(glm::vec3(indexFromWorld * glm::dvec3(toLight)), float(spacing));
+      glm::vec4& built = lightMapBuiltFor_[i * size_t(suns) + size_t(sun)];
+      if (built != key) out.push_back({int(i), first + points * sun, points, toLight});
+      built = key;
+      ++sun;
+    }
+    first += points * suns;
+  }
+  return out;
 }
 
 void CloudVolumes::writeRecords(const Scene& scene) {
@@ -77,6 +145,7 @@ void CloudVolumes::writeRecords(const Scene& scene) {
   std::vector<glm::vec4> t(std::max<size_t>(volumes_.size(), 1) * CLOUD_RECORD_TEXELS, glm::vec4(0));
   worldFromIndex_.assign(volumes_.size(), glm::dmat4(1));
   const int steps = scene.settings.cloudSteps;
+  int firstMapTexel = 0;
   for (size_t i = 0; i < volumes_.size() && i < scene.volumes.size(); ++i) {
     const CloudVolume& v = volumes_[i];
     const VolumeInstance& inst = scene.volumes[i];
@@ -91,6 +160,12 @@ void CloudVolumes::writeRecords(const Scene& scene) {
     float diagonal = glm::length(glm::vec3(d.cells) * float(BrickVolume::kBrick));
     r[4] = glm::vec4(glm::vec3(d.cellOrigin), diagonal / float(steps));
     r[5] = glm::vec4(inst.density, inst.albedo, inst.phaseG, 0.0f);
+    int spacing = scene.settings.cloudLightMapVoxels;
+    glm::ivec3 n = lattice(i, spacing);
+    int points = n.x * n.y * n.z;
+    r[6] = glm::vec4(glm::vec3(n), float(spacing));
+    r[7] = glm::vec4(float(firstMapTexel), float(points), 0.0f, 0.0f);
+    firstMapTexel += points * sunCount(scene);
   }
   std::memcpy(records_.mapped, t.data(), t.size() * sizeof(glm::vec4));
 }
@@ -135,6 +210,8 @@ CloudVolumes::~CloudVolumes() {
   destroyBuffer(ctx_, records_);
   destroyBuffer(ctx_, cells_);
   destroyBuffer(ctx_, bricks_);
+  destroyBuffer(ctx_, lightMap_);
+  destroyBuffer(ctx_, lightScratch_);
 }
 
 }  // namespace hybrid

@@ -2,7 +2,13 @@
 // The scene's clouds on the GPU (shaders/clouds.comp.glsl): every volume's density bricks in one
 // texel buffer (RGBA16F, render/brick_texels.h), their cells (brick, or the gap to the nearest
 // brick) in another, and a record per volume: index-from-world relative to the render origin, the
-// cell grid, the step, the medium. Records are rewritten when values or the render origin change.
+// cell grid, the step, the medium, its light maps. Records are rewritten when values or the render
+// origin change.
+//
+// The light maps (clouds.light_map): per volume and directional light, the grid's integral toward
+// the light (value x metres, to the box's exit) at the points of a lattice over the box, every
+// `clouds.light_map_voxels` voxels, as RGBA16F neighbour texels. Built on the GPU
+// (shaders/cloud_light_map.comp.glsl) when a light or a volume turns, or the lattice changes.
 #include <memory>
 #include <vector>
 
@@ -36,14 +42,37 @@ class CloudVolumes {
   VkBufferView cellsView() const { return cells_.view; }
   VkBufferView bricksView() const { return bricks_.view; }
 
+  // The light maps' buffers fit the scene's suns and lattice (else the caller, with the GPU idle,
+  // calls allocateLightMaps and rewrites the descriptors).
+  bool lightMapsFit(const Scene& scene) const { return lightMapTexels(scene) == lightMapCapacity_; }
+  void allocateLightMaps(const Scene& scene);
+  // The maps the scene's suns need that were not built for them yet, marked built: the caller
+  // records their pass (render/clouds_pass.cpp) before anything reads them.
+  struct LightMapBuild {
+    int volume;
+    int firstTexel;
+    int points;
+    glm::vec3 toLight;  // unit, world
+  };
+  std::vector<LightMapBuild> staleLightMaps(const Scene& scene);
+  VkBufferView lightMapView() const { return lightMap_.view; }
+  VkBuffer lightMapBuffer() const { return lightMap_.buffer; }
+  VkBuffer lightScratchBuffer() const { return lightScratch_.buffer; }
+
  private:
   explicit CloudVolumes(Context& ctx) : ctx_(ctx) {}
   void upload();
+  void allocateLightMaps(size_t texels, size_t largestLattice);
+  glm::ivec3 lattice(size_t volume, int spacing) const;  // the light map's points per axis
+  size_t lightMapTexels(const Scene& scene) const;        // every volume's maps (0: none built)
   Context& ctx_;
   std::vector<CloudVolume> volumes_;
   std::vector<int> cellBase_;
   std::vector<glm::dmat4> worldFromIndex_;  // per volume, as last written
   Buffer records_, cells_, bricks_;
+  Buffer lightMap_, lightScratch_;  // (at least one texel each, so that every binding is valid)
+  size_t lightMapCapacity_ = 0;     // texels the maps were allocated for
+  std::vector<glm::vec4> lightMapBuiltFor_;  // per volume and sun: the sun's index direction, the spacing
 };
 
 }  // namespace hybrid

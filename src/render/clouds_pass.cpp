@@ -3,7 +3,7 @@
 namespace hybrid {
 
 void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r,
-                      const std::vector<CloudVolumes::Dispatch>& dispatches, int stride) {
+                      const std::vector<CloudVolumes::Dispatch>& dispatches, int stride, bool lightMaps) {
   for (const Image* grid : {&t.cloudGrid, &t.cloudGridDepth})
     imageBarrier(cmd, *grid, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
@@ -40,16 +40,44 @@ void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources
   };
   for (const CloudVolumes::Dispatch& d : dispatches) {
     if (stride <= 1) {
-      run(r.clouds, d.volume, d.first, d.size);
+      run(r.clouds[lightMaps], d.volume, d.first, d.size);
       continue;
     }
     // The grid's blocks that the rectangle's pixels (and their bilinear neighbours) touch.
     glm::ivec2 gridSize = (glm::ivec2(int(t.extent.width), int(t.extent.height)) + stride - 1) / stride;
     glm::ivec2 first = glm::max(d.first / stride - 1, glm::ivec2(0));
     glm::ivec2 last = glm::min((d.first + d.size - 1) / stride + 1, gridSize - 1);
-    run(r.cloudsGrid, d.volume, first, last - first + 1);
-    run(r.cloudsComposite, d.volume, d.first, d.size);
+    run(r.cloudsGrid[lightMaps], d.volume, first, last - first + 1);
+    run(r.cloudsComposite[lightMaps], d.volume, d.first, d.size);
   }
+}
+
+// Each map: its lattice marched toward the sun into the scratch buffer, then packed into the map.
+// (A lattice point's march is at most the box's diagonal long, in steps of one voxel.)
+void recordCloudLightMapPass(VkCommandBuffer cmd, const PassResources& r, const std::vector<CloudVolumes::LightMapBuild>& builds) {
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudLightMap);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudLightLayout.layout, 0, 1, &r.cloudLightSet, 0, nullptr);
+  constexpr float kStepsPerVoxel = 1.0f;
+  for (const CloudVolumes::LightMapBuild& b : builds)
+    for (int phase = 0; phase < 2; ++phase) {
+      struct {
+        glm::vec4 toLight;
+        glm::ivec4 which;
+      } push{glm::vec4(b.toLight, kStepsPerVoxel), glm::ivec4(b.volume, b.firstTexel, phase, b.points)};
+      vkCmdPushConstants(cmd, r.cloudLightLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+      vkCmdDispatch(cmd, (uint32_t(b.points) + 63) / 64, 1, 1);
+      computeBarrier(cmd);  // (the packing reads the lattice; the next map's march rewrites it)
+    }
+  // The maps are read by the lighting pass (fragment) and the clouds pass (compute).
+  VkMemoryBarrier2 m{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+  m.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  m.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  m.dstStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  m.dstAccessMask = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_READ_BIT;
+  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  di.memoryBarrierCount = 1;
+  di.pMemoryBarriers = &m;
+  vkCmdPipelineBarrier2(cmd, &di);
 }
 
 }  // namespace hybrid

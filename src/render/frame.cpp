@@ -48,24 +48,35 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
     p.historyDepth = createGraphicsPipeline(ctx, d);
   }
   p.tonemap = createComputePipeline(ctx, p.tonemapLayout.layout, tonemap.code, tonemap.bytes);
-  const VkDescriptorType texel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+  const VkDescriptorType texel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ssbo = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   p.cloudsLayout = createPipelineLayout(ctx,
                                         {{BINDING_FRAME, ubo}, {BINDING_DEPTH, tex}, {BINDING_HDR, img},
                                          {BINDING_TRANSMITTANCE, img}, {BINDING_CLOUD_RECORDS, texel},
                                          {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel},
-                                         {BINDING_CLOUD_GRID, img}, {BINDING_CLOUD_GRID_DEPTH, img},
-                                         {BINDING_CLOUD_READS, img}},
+                                         {BINDING_CLOUD_LIGHT_MAP, texel}, {BINDING_CLOUD_GRID, img},
+                                         {BINDING_CLOUD_GRID_DEPTH, img}, {BINDING_CLOUD_READS, img}},
                                         VK_SHADER_STAGE_COMPUTE_BIT, 32);
   StaticSpirv clouds = staticSpirv(StaticShader::clouds_comp), cloudsGrid = staticSpirv(StaticShader::clouds_grid_comp),
               cloudsComposite = staticSpirv(StaticShader::clouds_composite_comp);
-  p.clouds = createComputePipeline(ctx, p.cloudsLayout.layout, clouds.code, clouds.bytes);
-  p.cloudsGrid = createComputePipeline(ctx, p.cloudsLayout.layout, cloudsGrid.code, cloudsGrid.bytes);
-  p.cloudsComposite = createComputePipeline(ctx, p.cloudsLayout.layout, cloudsComposite.code, cloudsComposite.bytes);
+  for (int map = 0; map < 2; ++map) {
+    p.clouds[map] = createComputePipeline(ctx, p.cloudsLayout.layout, clouds.code, clouds.bytes, {map});
+    p.cloudsGrid[map] = createComputePipeline(ctx, p.cloudsLayout.layout, cloudsGrid.code, cloudsGrid.bytes, {map});
+    p.cloudsComposite[map] =
+        createComputePipeline(ctx, p.cloudsLayout.layout, cloudsComposite.code, cloudsComposite.bytes, {map});
+  }
+  p.cloudLightLayout = createPipelineLayout(ctx,
+                                            {{BINDING_FRAME, ubo}, {BINDING_CLOUD_RECORDS, texel},
+                                             {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel},
+                                             {BINDING_CLOUD_LIGHT_MAP, texel}, {BINDING_CLOUD_LIGHT_SCRATCH, ssbo},
+                                             {BINDING_CLOUD_LIGHT_OUT, ssbo}},
+                                            VK_SHADER_STAGE_COMPUTE_BIT, 32);
+  StaticSpirv lightMap = staticSpirv(StaticShader::cloud_light_map_comp);
+  p.cloudLightMap = createComputePipeline(ctx, p.cloudLightLayout.layout, lightMap.code, lightMap.bytes);
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
   for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout, &p.historyDepthLayout,
-                  &p.cloudsLayout})
+                  &p.cloudsLayout, &p.cloudLightLayout})
     all.insert(all.end(), l->bindings.begin(), l->bindings.end());
-  p.pool = createDescriptorPool(ctx, all, 12);
+  p.pool = createDescriptorPool(ctx, all, 14);  // (the sets allocated below)
   p.sdfSet = allocateSet(ctx, p.pool, p.sceneLayouts.sdf.setLayout);
   p.lightingSet = allocateSet(ctx, p.pool, p.sceneLayouts.lighting.setLayout);
   p.resolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
@@ -76,6 +87,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   for (VkDescriptorSet& set : p.historyTonemapSets) set = allocateSet(ctx, p.pool, p.tonemapLayout.setLayout);
   for (VkDescriptorSet& set : p.historyDepthSets) set = allocateSet(ctx, p.pool, p.historyDepthLayout.setLayout);
   p.cloudsSet = allocateSet(ctx, p.pool, p.cloudsLayout.setLayout);
+  p.cloudLightSet = allocateSet(ctx, p.pool, p.cloudLightLayout.setLayout);
   f->noClouds_ = CloudVolumes::empty(ctx);
   f->sampled_ = createTargets(ctx, {1, 1}, true);  // (sized when a scene asks for a render scale below 1)
   f->history_ = createHistory(ctx, {1, 1});
@@ -108,9 +120,12 @@ Frame::~Frame() {
   vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
   destroyPipelineLayout(ctx_, passes_.historyDepthLayout);
-  for (VkPipeline pipeline : {passes_.clouds, passes_.cloudsGrid, passes_.cloudsComposite})
-    vkDestroyPipeline(ctx_.device, pipeline, nullptr);
+  for (int map = 0; map < 2; ++map)
+    for (VkPipeline pipeline : {passes_.clouds[map], passes_.cloudsGrid[map], passes_.cloudsComposite[map]})
+      vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyPipelineLayout(ctx_, passes_.cloudsLayout);
+  vkDestroyPipeline(ctx_.device, passes_.cloudLightMap, nullptr);
+  destroyPipelineLayout(ctx_, passes_.cloudLightLayout);
   clouds_.reset();
   noClouds_.reset();
   destroyPipelineLayout(ctx_, passes_.resolveLayout);
@@ -169,6 +184,12 @@ Status Frame::prepareVolumes(const Scene& scene) {
   for (const VolumeInstance& v : scene.volumes) key += v.file + "\n" + v.grid + "\n";
   if (key == volumeKey_) {
     if (clouds_) clouds_->writeRecords(scene);
+    if (clouds_ && !clouds_->lightMapsFit(scene)) {  // (another sun, lattice or configuration)
+      waitPending();
+      vkDeviceWaitIdle(ctx_.device);
+      clouds_->allocateLightMaps(scene);
+      if (sceneParams_.buffer) writeDescriptors();
+    }
     return std::nullopt;
   }
   std::unique_ptr<CloudVolumes> clouds;
@@ -176,6 +197,7 @@ Status Frame::prepareVolumes(const Scene& scene) {
     auto loaded = CloudVolumes::create(ctx_, scene);
     if (!loaded) return loaded.error();
     clouds = std::move(*loaded);
+    clouds->allocateLightMaps(scene);
   }
   vkDeviceWaitIdle(ctx_.device);
   clouds_ = std::move(clouds);
@@ -418,6 +440,7 @@ void Frame::writeDescriptors() {
         .texelBuffer(BINDING_CLOUD_RECORDS, clouds->recordsView())  // (shadows of the clouds on surfaces)
         .texelBuffer(BINDING_CLOUD_CELLS, clouds->cellsView())
         .texelBuffer(BINDING_CLOUD_BRICKS, clouds->bricksView())
+        .texelBuffer(BINDING_CLOUD_LIGHT_MAP, clouds->lightMapView())
         .apply(ctx_, g == &targets_ ? passes_.lightingSet : passes_.sampledLightingSet);
     DescriptorWrites()
         .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
@@ -469,10 +492,20 @@ void Frame::writeDescriptors() {
       .texelBuffer(BINDING_CLOUD_RECORDS, clouds->recordsView())
       .texelBuffer(BINDING_CLOUD_CELLS, clouds->cellsView())
       .texelBuffer(BINDING_CLOUD_BRICKS, clouds->bricksView())
+      .texelBuffer(BINDING_CLOUD_LIGHT_MAP, clouds->lightMapView())
       .storage(BINDING_CLOUD_GRID, t.cloudGrid.view)
       .storage(BINDING_CLOUD_GRID_DEPTH, t.cloudGridDepth.view)
       .storage(BINDING_CLOUD_READS, t.cloudReads.view)
       .apply(ctx_, passes_.cloudsSet);
+  DescriptorWrites()
+      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+      .texelBuffer(BINDING_CLOUD_RECORDS, clouds->recordsView())
+      .texelBuffer(BINDING_CLOUD_CELLS, clouds->cellsView())
+      .texelBuffer(BINDING_CLOUD_BRICKS, clouds->bricksView())
+      .texelBuffer(BINDING_CLOUD_LIGHT_MAP, clouds->lightMapView())
+      .storageBuffer(BINDING_CLOUD_LIGHT_SCRATCH, clouds->lightScratchBuffer())
+      .storageBuffer(BINDING_CLOUD_LIGHT_OUT, clouds->lightMapBuffer())
+      .apply(ctx_, passes_.cloudLightSet);
 }
 
 void Frame::resize(VkExtent2D extent) {
@@ -547,6 +580,16 @@ void Frame::record(VkCommandBuffer cmd) {
   if (sampled) recordSampledSdfPass(cmd, targets_, sampled_, *scene, passes_);
   else recordSdfPass(cmd, targets_, *scene, passes_);
   timestamps_.end(cmd);
+  // The clouds' light maps that a sun or a cloud's turn made stale, before anything reads them.
+  if (hasClouds() && sampling_.cloudLightMap) {
+    std::vector<CloudVolumes::LightMapBuild> builds = clouds_->staleLightMaps(scene_);
+    if (!builds.empty()) {
+      timestamps_.begin(cmd, "cloud_light_maps");
+      recordCloudLightMapPass(cmd, passes_, builds);
+      cloudLightMapsBuilt_ += int(builds.size());
+      timestamps_.end(cmd);
+    }
+  }
   // 4. Lighting: direct light, soft shadows, AO and reflection rays against the scene.
   timestamps_.begin(cmd, "lighting");
   recordLightingPass(cmd, shaded, *scene, passes_, sampled ? passes_.sampledLightingSet : passes_.lightingSet);
@@ -570,7 +613,8 @@ void Frame::record(VkCommandBuffer cmd) {
   // 6. Clouds: each volume marched from the camera to the scene's depth, over the lit image.
   if (hasClouds()) {
     timestamps_.begin(cmd, "clouds");
-    recordCloudsPass(cmd, targets_, passes_, clouds_->dispatches(scene_, targets_.extent), sampling_.stride);
+    recordCloudsPass(cmd, targets_, passes_, clouds_->dispatches(scene_, targets_.extent), sampling_.stride,
+                     sampling_.cloudLightMap);
     timestamps_.end(cmd);
   }
   // 7. Tonemap into the 8-bit output.

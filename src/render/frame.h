@@ -65,6 +65,9 @@ class Frame {
   const Scene& scene() const { return scene_; }
   const GpuMeshes* meshes() const { return meshes_.get(); }
 
+  // The clouds' light maps built since the frame was made (a sun's or a cloud's turn builds them).
+  int cloudLightMapsBuilt() const { return cloudLightMapsBuilt_; }
+
  private:
   explicit Frame(Context& ctx) : ctx_(ctx) {}
   struct Pending {
@@ -121,6 +124,7 @@ class Frame {
   MeshOperandCache meshOperands_;  // the fields of the SDF tree's mesh shapes
   std::string meshKey_ = "\x01";  // none loaded yet
   std::string volumeKey_;         // the volumes last read (files and grids)
+  int cloudLightMapsBuilt_ = 0;
   std::unique_ptr<CloudVolumes> clouds_, noClouds_;  // the scene's clouds (none: null), and an empty set to bind
   std::unique_ptr<ScenePipelines> live_, baked_;
   bool bakedFresh_ = false;  // baked_ holds the current values: draw with it

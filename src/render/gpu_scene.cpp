@@ -108,8 +108,12 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
                                        "\n#include \"lib/mesh_field.glsl\"\n"
                                  : "";
   // Surfaces under clouds: the shadow rays toward a directional light take the clouds' transmittance.
-  std::string clouds = scene.volumes.empty() ? "" : "#define CLOUD_VOLUMES " + std::to_string(scene.volumes.size()) +
-                                                        "\n#include \"lib/clouds.glsl\"\n";
+  // (From the clouds' light maps when the configuration builds them.)
+  std::string clouds = scene.volumes.empty() ? ""
+                                             : "#define CLOUD_VOLUMES " + std::to_string(scene.volumes.size()) +
+                                                   "\nconst bool CLOUD_LIGHT_MAP = " +
+                                                   (samplingOf(scene.settings).cloudLightMap ? "true" : "false") +
+                                                   ";\n#include \"lib/clouds.glsl\"\n";
   auto light = expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes || meshFields) + fields + clouds +
                               entrySource("lighting.frag.glsl"));
   if (!light) return light.error();
@@ -141,7 +145,8 @@ SceneLayouts createSceneLayouts(Context& ctx) {
                                      {BINDING_GAUX, tex}, {BINDING_HDR, img}, {BINDING_REFLECTION, img},
                                      {BINDING_SKY, tex}, {BINDING_MESH_INSTANCES, texel}, {BINDING_MESH_CELLS, texel},
                                      {BINDING_MESH_BRICKS, texel}, {BINDING_CLOUD_RECORDS, texel},
-                                     {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel}},
+                                     {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel},
+                                     {BINDING_CLOUD_LIGHT_MAP, texel}},
                                     VK_SHADER_STAGE_FRAGMENT_BIT);
   return l;
 }

@@ -20,9 +20,13 @@ struct PassResources {
   VkPipeline historyDepth = VK_NULL_HANDLE;
   VkDescriptorSet historyDepthSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // from geometry i
   PipelineLayout cloudsLayout;  // the clouds over the output's lit image, to its depth
-  VkPipeline clouds = VK_NULL_HANDLE;  // at full resolution, in place
-  VkPipeline cloudsGrid = VK_NULL_HANDLE, cloudsComposite = VK_NULL_HANDLE;  // below render scale 1
+  // Each without and with the light maps (CLOUD_LIGHT_MAP): at full resolution, in place; below
+  // render scale 1, the grid and the composite.
+  VkPipeline clouds[2] = {}, cloudsGrid[2] = {}, cloudsComposite[2] = {};
   VkDescriptorSet cloudsSet = VK_NULL_HANDLE;
+  PipelineLayout cloudLightLayout;  // the clouds' light maps (shaders/cloud_light_map.comp.glsl)
+  VkPipeline cloudLightMap = VK_NULL_HANDLE;
+  VkDescriptorSet cloudLightSet = VK_NULL_HANDLE;
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDescriptorSet sdfSet = VK_NULL_HANDLE, lightingSet = VK_NULL_HANDLE, resolveSet = VK_NULL_HANDLE,
                   tonemapSet = VK_NULL_HANDLE;
@@ -55,7 +59,9 @@ void recordHistoryDepthPass(VkCommandBuffer cmd, const Targets& t, int written, 
 // The clouds over the output's lit image (resolved), up to its depth; writes the transmittance.
 // `stride` > 1: each volume marched once per stride x stride block, then upsampled by depth.
 void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r,
-                      const std::vector<CloudVolumes::Dispatch>& dispatches, int stride);
+                      const std::vector<CloudVolumes::Dispatch>& dispatches, int stride, bool lightMaps);
+// The clouds' light maps that need building, before the lighting pass reads them.
+void recordCloudLightMapPass(VkCommandBuffer cmd, const PassResources& r, const std::vector<CloudVolumes::LightMapBuild>& builds);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
 
 // Storage-image writes by `writer` made visible to the compute and transfer work after them.

@@ -73,6 +73,13 @@ const std::vector<Entry>& entries() {
        &R::cloudSteps, 1, 4096},
       {{"clouds.light_steps", "int", "steps of each cloud sample's march toward a directional light"},
        &R::cloudLightSteps, 1, 256},
+      {{"clouds.light_map", "auto|on|off",
+        "each cloud's optical depth toward each sun precomputed on a lattice (rebuilt when a sun or a cloud turns), "
+        "so a cloud sample's self-shadow and a surface's cloud shadow are one lookup, not a march (auto = on in "
+        "interactive)"},
+       &R::cloudLightMap, 0, 0},
+      {{"clouds.light_map_voxels", "int", "the light map's lattice spacing in the grid's voxels"},
+       &R::cloudLightMapVoxels, 1, 8, {1, 2, 4, 8}},
       {{"clouds.skip_empty", "bool", "cross a cloud's empty cells at once (off: a dense march, the baseline)"},
        &R::cloudSkipEmpty, 0, 1},
   };
@@ -99,6 +106,7 @@ Sampling samplingOf(const RenderSettings& s) {
   out.stride = int(std::lround(1.0 / scale));
   out.temporal = out.stride > 1 && (s.temporal == "on" || (s.temporal == "auto" && interactive));
   out.conePrepass = s.conePrepass == "on" || (s.conePrepass == "auto" && interactive);
+  out.cloudLightMap = s.cloudLightMap == "on" || (s.cloudLightMap == "auto" && interactive);
   return out;
 }
 

@@ -40,6 +40,8 @@ struct RenderSettings {
   int meshFieldResolution = 64;   // mesh.field_resolution: voxels along a mesh's longest side
   int cloudSteps = 64;            // clouds.steps: march steps across a cloud's box diagonal
   int cloudLightSteps = 6;        // clouds.light_steps: steps of each sample's march toward a light
+  std::string cloudLightMap = "auto";  // clouds.light_map: auto | on | off (auto: on in interactive)
+  int cloudLightMapVoxels = 1;    // clouds.light_map_voxels: the light map's lattice spacing in voxels
   bool cloudSkipEmpty = true;     // clouds.skip_empty: cross empty cells at once (off: a dense march, the baseline)
 };
 
@@ -49,6 +51,7 @@ struct Sampling {
   int stride = 1;
   bool temporal = false;
   bool conePrepass = false;  // primary rays start where a cone per tile found no surface
+  bool cloudLightMap = false;  // clouds read their light maps instead of marching toward each sun
   bool reference() const { return stride == 1; }
 };
 Sampling samplingOf(const RenderSettings& settings);

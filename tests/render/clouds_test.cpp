@@ -206,36 +206,112 @@ TEST_F(RenderTest, ASurfaceInsideACloudIsFoggedByTheFrontPartOnly) {
 TEST_F(RenderTest, CloudsShadowTheSurfacesUnderThem) {
   const std::string box = cloudFile("uniform_box", "box", "--half 1,0.5,0.75 --voxel 0.02");
   const double sigma = 0.9;
-  char json[1400];
-  std::snprintf(json, sizeof json, R"({"camera": {"position": [0, 0.6, 3.5], "target": [0, 0, 0], "fov_y_deg": 50, "near": 0.05, "far": 100},
-    "lights": [{"type": "directional", "direction": [0, -1, 0], "intensity": 3, "radius": 0.01}],
-    "sky": {"type": "gradient", "zenith": [0, 0, 0], "horizon": [0, 0, 0], "ground": [0, 0, 0]},
-    "sdf": [{"shape": "plane"}],
-    "volumes": [{"file": "%s", "position": [0, 3, 0], "density": %g}],
-    "settings": {"clouds.light_steps": 64, "ao.mode": "off", "reflection.enabled": false, "lighting.ambient": 0}})",
-                box.c_str(), sigma);
-  Scene scene = parse(json);
+  // Marched toward the light from every floor pixel, and looked up in the cloud's light map.
+  for (const char* lightMap : {"off", "on"}) {
+    char json[1400];
+    std::snprintf(json, sizeof json, R"({"camera": {"position": [0, 0.6, 3.5], "target": [0, 0, 0], "fov_y_deg": 50, "near": 0.05, "far": 100},
+      "lights": [{"type": "directional", "direction": [0, -1, 0], "intensity": 3, "radius": 0.01}],
+      "sky": {"type": "gradient", "zenith": [0, 0, 0], "horizon": [0, 0, 0], "ground": [0, 0, 0]},
+      "sdf": [{"shape": "plane"}],
+      "volumes": [{"file": "%s", "position": [0, 3, 0], "density": %g}],
+      "settings": {"clouds.light_steps": 64, "clouds.light_map": "%s", "ao.mode": "off", "reflection.enabled": false,
+                   "lighting.ambient": 0}})",
+                  box.c_str(), sigma, lightMap);
+    Scene scene = parse(json);
+    const int W = 128, H = 96;
+    FrameOutputs out = render(scene, W, H);
+    CameraBasis cam = cameraBasis(scene.camera, W, H);
+    double under = 0, beside = 0;
+    int nUnder = 0, nBeside = 0;
+    for (int j = 0; j < H; ++j)
+      for (int i = 0; i < W; ++i) {
+        if (out.layer.at(i, j) != 2) continue;
+        glm::dvec3 ray = pixelRay(cam, i, j, W, H);
+        glm::dvec3 p = cam.position + ray * double(out.depth.at(i, j));  // on the floor
+        double g = out.linear.at(i, j, 1);
+        // Under the footprint, clear of its boundary voxels by 0.1 m; beside it by 0.3 m.
+        if (std::abs(p.x) < 0.9 && std::abs(p.z) < 0.65) under += g, ++nUnder;
+        else if (std::abs(p.x) > 1.3 || std::abs(p.z) > 1.05) beside += g, ++nBeside;
+      }
+    ASSERT_GT(nUnder, 200);
+    ASSERT_GT(nBeside, 200);
+    double ratio = (under / nUnder) / (beside / nBeside);
+    std::printf("light map %s: floor under a cloud 1 m thick (sigma %g): %.4f of the light beside it (exp(-sigma) = %.4f)\n",
+                lightMap, sigma, ratio, std::exp(-sigma));
+    EXPECT_NEAR(ratio, std::exp(-sigma), 0.01 * std::exp(-sigma)) << "light map " << lightMap;
+  }
+}
+
+// The light maps follow the sun: a frame whose sun turned after its first image draws what a new
+// frame draws for the new sun (its maps rebuilt, not the old sun's reused), and no map is rebuilt
+// when only the camera moves.
+TEST_F(RenderTest, CloudLightMapsAreRebuiltWhenTheSunTurns) {
+  const std::string cumulus = sourcePath("content/clouds/cumulus.vdb");
+  auto scene = [&](double sunX, double cameraX) {
+    char json[1400];
+    std::snprintf(json, sizeof json, R"({"camera": {"position": [%g, 2, 16], "target": [0, 2, 0], "fov_y_deg": 60, "near": 0.05, "far": 200},
+      "lights": [{"type": "directional", "direction": [%g, -1, -0.3], "intensity": 3}],
+      "sdf": [{"shape": "plane"}],
+      "volumes": [{"file": "%s", "position": [0, 4, 0], "density": 3}],
+      "settings": {"quality": "reference", "clouds.light_map": "on", "ao.mode": "off", "reflection.enabled": false}})",
+                  cameraX, sunX, cumulus.c_str());
+    return parse(json);
+  };
   const int W = 128, H = 96;
-  FrameOutputs out = render(scene, W, H);
-  CameraBasis cam = cameraBasis(scene.camera, W, H);
-  double under = 0, beside = 0;
-  int nUnder = 0, nBeside = 0;
-  for (int j = 0; j < H; ++j)
-    for (int i = 0; i < W; ++i) {
-      if (out.layer.at(i, j) != 2) continue;
-      glm::dvec3 ray = pixelRay(cam, i, j, W, H);
-      glm::dvec3 p = cam.position + ray * double(out.depth.at(i, j));  // on the floor
-      double g = out.linear.at(i, j, 1);
-      // Under the footprint, clear of its boundary voxels by 0.1 m; beside it by 0.3 m.
-      if (std::abs(p.x) < 0.9 && std::abs(p.z) < 0.65) under += g, ++nUnder;
-      else if (std::abs(p.x) > 1.3 || std::abs(p.z) > 1.05) beside += g, ++nBeside;
-    }
-  ASSERT_GT(nUnder, 200);
-  ASSERT_GT(nBeside, 200);
-  double ratio = (under / nUnder) / (beside / nBeside);
-  std::printf("floor under a cloud 1 m thick (sigma %g): %.4f of the light beside it (exp(-sigma) = %.4f)\n", sigma, ratio,
-              std::exp(-sigma));
-  EXPECT_NEAR(ratio, std::exp(-sigma), 0.01 * std::exp(-sigma));
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(scene(0.8, 0)));
+  f->renderOnce();
+  FrameOutputs before = f->readback();
+  ASSERT_FALSE(f->setScene(scene(-0.8, 0)));
+  f->renderOnce();
+  FrameOutputs turned = f->readback();
+  FrameOutputs fresh = render(scene(-0.8, 0), W, H);
+  double changed = 0, differs = 0;
+  for (size_t k = 0; k < fresh.linear.pixels.size(); ++k) {
+    changed = std::max(changed, double(std::abs(before.linear.pixels[k] - fresh.linear.pixels[k])));
+    differs = std::max(differs, double(std::abs(turned.linear.pixels[k] - fresh.linear.pixels[k])));
+  }
+  EXPECT_GT(changed, 0.05) << "the sun's turn should change the image";
+  EXPECT_EQ(differs, 0.0) << "the turned frame should draw what a new frame draws";
+  EXPECT_EQ(f->cloudLightMapsBuilt(), 2) << "one map per sun direction";
+  ASSERT_FALSE(f->setScene(scene(-0.8, 3)));
+  f->renderOnce();
+  EXPECT_EQ(f->cloudLightMapsBuilt(), 2) << "a camera move rebuilds no map";
+}
+
+// Speed against error, the reason for the light maps: the cumulus lit from its light maps is
+// nearer a fine march toward the sun (128 steps a sample) than the 6-step march it replaces is,
+// for fewer density lookups.
+TEST_F(RenderTest, CloudLightMapsAreNearerAFineLightMarchThanTheCoarseOne) {
+  const std::string cumulus = sourcePath("content/clouds/cumulus.vdb");
+  auto scene = [&](const char* settings) {
+    char json[1400];
+    std::snprintf(json, sizeof json, R"({"camera": {"position": [0, 3, 16], "target": [0, 3.5, 0], "fov_y_deg": 50, "near": 0.05, "far": 200},
+      "lights": [{"type": "directional", "direction": [0.5, -0.6, -0.4], "intensity": 3}],
+      "volumes": [{"file": "%s", "position": [0, 3, 0], "density": 3}],
+      "settings": {"quality": "reference", "clouds.steps": 256, %s}})",
+                  cumulus.c_str(), settings);
+    return parse(json);
+  };
+  const int W = 128, H = 72;
+  FrameOutputs fine = render(scene(R"("clouds.light_map": "off", "clouds.light_steps": 128)"), W, H);
+  FrameOutputs coarse = render(scene(R"("clouds.light_map": "off", "clouds.light_steps": 6)"), W, H);
+  FrameOutputs mapped = render(scene(R"("clouds.light_map": "on")"), W, H);
+  auto rmse = [&](const FrameOutputs& a) {
+    double sum = 0;
+    for (size_t k = 0; k < a.linear.pixels.size(); ++k) sum += std::pow(double(a.linear.pixels[k] - fine.linear.pixels[k]), 2);
+    return std::sqrt(sum / double(a.linear.pixels.size()));
+  };
+  auto reads = [](const FrameOutputs& a) {
+    double sum = 0;
+    for (float r : a.cloudReads.pixels) sum += r;
+    return sum / double(a.cloudReads.pixels.size());
+  };
+  double eMap = rmse(mapped), eCoarse = rmse(coarse);
+  std::printf("against a 128-step light march: light map RMSE %.5f (%.1f lookups/px), 6-step march %.5f (%.1f lookups/px)\n",
+              eMap, reads(mapped), eCoarse, reads(coarse));
+  EXPECT_LT(eMap, 0.5 * eCoarse);
+  EXPECT_LT(reads(mapped), 0.5 * reads(coarse));
 }
 
 // A mirror floor under a cloud that scatters nothing (albedo 0): where the reflected ray crosses
