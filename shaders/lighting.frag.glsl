@@ -152,12 +152,24 @@ void main() {
                 fresnelSchlick(f0, max(dot(qn, -r), 0.0)) * skyColor(rr) + er.rgb;
   }
 #ifdef CLOUD_VOLUMES
-  // A reflection ray that leaves the scene sees the clouds in the sky: each volume over the sky, in
-  // steps four times as long as the primary rays' (the rays that hit a surface march none).
+  // A reflection ray that leaves the scene sees the clouds in the sky: from the clouds' sky map
+  // (clouds_sky.comp.glsl), or each volume marched over the sky as a primary ray marches it (the
+  // rays that hit a surface march none).
+#ifdef CLOUD_SKY_MAP
+  // (Parallax: the map is seen from the camera; the reflected ray meets the clouds on a sphere of
+  // their distance around it, and the map is read in the direction of that point.)
+  vec3 fromEye = origin - frame.cameraPosition.xyz;
+  float b = dot(fromEye, r), radius = frame.cloudAmbient.w;
+  vec3 seen = fromEye + r * (sqrt(max(b * b - dot(fromEye, fromEye) + radius * radius, 0.0)) - b);
+  vec2 uv = cloudSkyUv(normalize(seen));
+  vec4 clouds = all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0))) ? texture(cloudSky, uv) : vec4(0, 0, 0, 1);
+  if (!h.hit) reflected = reflected * clouds.a + clouds.rgb;
+#else
   for (int v = 0; v < CLOUD_VOLUMES; ++v) {
-    CloudLight cl = marchCloud(cloud(v), origin, r, h.hit ? 0.0 : frame.march.z, 0.5, 4.0, 2);
+    CloudLight cl = marchCloud(cloud(v), origin, r, h.hit ? 0.0 : frame.march.z, 0.5);
     if (!h.hit) reflected = reflected * cl.transmittance + cl.inscattered;
   }
+#endif
 #endif
 #endif
   imageStore(hdrOut, px, vec4(color, 1.0));

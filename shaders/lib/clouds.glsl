@@ -139,6 +139,21 @@ float cloudsTransmittance(vec3 p, vec3 l, int k, int volumes, int steps) {
   return exp(-optical);
 }
 
+// The clouds' sky map's directions (frame.cloudSky: the clouds' bounds seen from the camera):
+// uv in [0, 1]^2 over azimuth (about -z toward +x) and elevation; outside it, no cloud.
+const float CLOUD_TWO_PI = 6.28318531;
+vec2 cloudSkyUv(vec3 d) {
+  float azimuth = atan(d.x, -d.z) - frame.cloudSky.x;
+  azimuth -= CLOUD_TWO_PI * floor(azimuth / CLOUD_TWO_PI + 0.5);  // (to -pi .. pi about the centre)
+  float elevation = asin(clamp(d.y, -1.0, 1.0));
+  return vec2(0.5 + 0.5 * azimuth / frame.cloudSky.y, (elevation - frame.cloudSky.z) / (frame.cloudSky.w - frame.cloudSky.z));
+}
+vec3 cloudSkyDirection(vec2 uv) {
+  float azimuth = frame.cloudSky.x + (2.0 * uv.x - 1.0) * frame.cloudSky.y;
+  float elevation = mix(frame.cloudSky.z, frame.cloudSky.w, uv.y);
+  return vec3(sin(azimuth) * cos(elevation), sin(elevation), -cos(azimuth) * cos(elevation));
+}
+
 struct CloudLight {
   vec3 inscattered;  // radiance scattered toward the eye
   float transmittance;

@@ -53,6 +53,9 @@ using mat4 = glm::mat4;
 #define BINDING_CLOUD_LIGHT_MAP 29    // texel buffer (RGBA16F): each cloud's optical depth toward each sun on a lattice, neighbour texels
 #define BINDING_CLOUD_LIGHT_SCRATCH 30  // storage buffer (float): the light-map pass's lattice values, before packing
 #define BINDING_CLOUD_LIGHT_OUT 31      // storage buffer (uvec2): the light map as the pass writes it (the texel buffer's memory)
+#define BINDING_CLOUD_SKY 32           // RGBA16F: the clouds seen from the camera (rgb light, a transmittance)
+#define CLOUD_SKY_WIDTH 64              // its texels: azimuth
+#define CLOUD_SKY_HEIGHT 32             //   and elevation
 #define CLOUD_RECORD_TEXELS 8
 // The temporal pass's variants (a specialisation constant: llvmpipe pays for a branch not taken).
 #define HISTORY_NONE 0       // nothing to reuse (first frame, new structure, resize)
@@ -106,9 +109,13 @@ struct FrameUniforms {
   vec4 meshFields;
   // The clouds pass (shaders/lib/clouds.glsl): x volumes, y steps across a volume's box diagonal,
   // z light steps, w 1 for a dense march (no empty cell skipped: the baseline); and the sky's
-  // ambient radiance (rgb) that the clouds scatter.
+  // ambient radiance (rgb) that the clouds scatter, with (w) the radius of the sphere around the
+  // camera that the clouds' sky map is seen on; and the directions the map covers (the clouds'
+  // bounds seen from the camera): azimuth about -z toward +x, its centre and half-width, then the
+  // least and greatest elevation, radians (render/cloud_volumes.h).
   vec4 clouds;
   vec4 cloudAmbient;
+  vec4 cloudSky;
   GpuLight lights[MAX_LIGHTS];
 };
 
@@ -133,7 +140,7 @@ struct MeshPush {
 static_assert(sizeof(GpuMaterial) == 15 * 16);
 static_assert(sizeof(MeshPush) == 128);
 static_assert(sizeof(GpuLight) == 32);
-static_assert(sizeof(FrameUniforms) == 2 * 64 + 18 * 16 + MAX_LIGHTS * 32);
+static_assert(sizeof(FrameUniforms) == 2 * 64 + 19 * 16 + MAX_LIGHTS * 32);
 }  // namespace hybrid::gpu
 #endif
 #endif

@@ -315,8 +315,7 @@ int cmdBench(const std::vector<std::string>& args) {
   std::unique_ptr<Frame> referenceFrame;
   if (!sampling.reference() || sampling.conePrepass) {  // (the cone moves where rays stop within the epsilon)
     Scene reference = *scene;
-    reference.settings.quality = "reference";
-    reference.settings.renderScale = 1;
+    makeReference(reference.settings);
     auto r = Frame::create(**ctx, {uint32_t(wh->first), uint32_t(wh->second)});
     if (!r) return reportError(r.error(), kExitFailure);
     referenceFrame = std::move(*r);

@@ -271,8 +271,7 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
     if (act.compareWithReference || (!io.WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_P))) {
       vkDeviceWaitIdle(ctx.device);
       Scene reference = frame->scene();
-      reference.settings.quality = "reference";
-      reference.settings.renderScale = 1;
+      makeReference(reference.settings);
       if (!referenceFrame || referenceFrame->targets().extent.width != frame->targets().extent.width ||
           referenceFrame->targets().extent.height != frame->targets().extent.height) {
         auto made = Frame::create(ctx, frame->targets().extent);

@@ -206,6 +206,42 @@ std::vector<CloudVolumes::Dispatch> CloudVolumes::dispatches(const Scene& scene,
   return result;
 }
 
+CloudVolumes::SkyMapView CloudVolumes::skyMapView(const Scene& scene) const {
+  const double pi = 3.14159265358979;
+  glm::dvec3 eye = cameraBasis(scene.camera, 1, 1).position;
+  std::vector<std::pair<glm::dvec3, double>> spheres;  // (centre from the eye, radius)
+  for (size_t i = 0; i < volumes_.size() && i < worldFromIndex_.size(); ++i) {
+    const BrickVolume& d = volumes_[i].density;
+    glm::dvec3 lo = glm::dvec3(d.cellOrigin) - 0.5, hi = lo + glm::dvec3(BrickVolume::kBrick * d.cells);
+    glm::dvec3 centre(worldFromIndex_[i] * glm::dvec4(0.5 * (lo + hi), 1.0));
+    double radius = glm::length(glm::dvec3(worldFromIndex_[i] * glm::dvec4(hi, 1.0)) - centre);
+    for (int k = 0; k < 8; ++k) {  // (a rotated or sheared box: its farthest corner)
+      glm::dvec3 corner((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
+      radius = std::max(radius, glm::length(glm::dvec3(worldFromIndex_[i] * glm::dvec4(corner, 1.0)) - centre));
+    }
+    spheres.push_back({centre - eye, radius});
+  }
+  SkyMapView view{glm::dvec4(0.0, pi, -pi / 2, pi / 2), 1e6};
+  if (spheres.empty()) return view;
+  glm::dvec3 mean(0.0);
+  double distance = 0;
+  for (auto& [c, r] : spheres) mean += glm::normalize(c), distance += glm::length(c);
+  view.radius = std::max(distance / double(spheres.size()), 1.0);
+  double centre = std::atan2(mean.x, -mean.z), half = 0, low = pi / 2, high = -pi / 2;
+  for (auto& [c, r] : spheres) {
+    double length = glm::length(c);
+    if (length <= r * 1.01) return view;  // (inside or at a cloud's sphere: every direction)
+    double spread = std::asin(r / length), elevation = std::asin(glm::clamp(c.y / length, -1.0, 1.0));
+    double azimuth = std::remainder(std::atan2(c.x, -c.z) - centre, 2 * pi);
+    // (Near a pole the azimuth's spread grows without bound: all of it.)
+    double cosine = std::cos(std::min(std::abs(elevation) + spread, pi / 2));
+    half = std::max(half, std::abs(azimuth) + (cosine > std::sin(spread) ? std::asin(std::sin(spread) / cosine) : pi));
+    low = std::min(low, elevation - spread), high = std::max(high, elevation + spread);
+  }
+  view.bounds = glm::dvec4(centre, std::min(half, pi), std::max(low, -pi / 2), std::min(high, pi / 2));
+  return view;
+}
+
 CloudVolumes::~CloudVolumes() {
   destroyBuffer(ctx_, records_);
   destroyBuffer(ctx_, cells_);

@@ -36,6 +36,15 @@ class CloudVolumes {
     glm::ivec2 first, size;
   };
   std::vector<Dispatch> dispatches(const Scene& scene, VkExtent2D extent) const;
+  // What the clouds' sky map covers: the directions of the volumes' bounding spheres seen from the
+  // camera (azimuth about -z toward +x: centre, half-width; least and greatest elevation; radians;
+  // every direction from inside one), and the radius of the sphere around the camera it is seen on,
+  // the mean distance to the volumes' centres (reflections of clouds about that far are placed right).
+  struct SkyMapView {
+    glm::dvec4 bounds;
+    double radius;
+  };
+  SkyMapView skyMapView(const Scene& scene) const;
   size_t count() const { return volumes_.size(); }
   const std::vector<CloudVolume>& volumes() const { return volumes_; }
   VkBufferView recordsView() const { return records_.view; }

@@ -52,6 +52,27 @@ void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources
   }
 }
 
+void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, bool lightMaps) {
+  // (The last frame's lighting read the map: its reads before these writes.)
+  VkMemoryBarrier2 before{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+  before.srcStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+  before.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  di.memoryBarrierCount = 1;
+  di.pMemoryBarriers = &before;
+  vkCmdPipelineBarrier2(cmd, &di);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsSky[lightMaps]);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsLayout.layout, 0, 1, &r.cloudsSet, 0, nullptr);
+  dispatchFullscreen(cmd, {CLOUD_SKY_WIDTH, CLOUD_SKY_HEIGHT});
+  VkMemoryBarrier2 after{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+  after.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  after.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  after.dstStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+  after.dstAccessMask = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
+  di.pMemoryBarriers = &after;
+  vkCmdPipelineBarrier2(cmd, &di);
+}
+
 // Each map: its lattice marched toward the sun into the scratch buffer, then packed into the map.
 // (A lattice point's march is at most the box's diagonal long, in steps of one voxel.)
 void recordCloudLightMapPass(VkCommandBuffer cmd, const PassResources& r, const std::vector<CloudVolumes::LightMapBuild>& builds) {

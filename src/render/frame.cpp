@@ -54,11 +54,14 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
                                          {BINDING_TRANSMITTANCE, img}, {BINDING_CLOUD_RECORDS, texel},
                                          {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel},
                                          {BINDING_CLOUD_LIGHT_MAP, texel}, {BINDING_CLOUD_GRID, img},
-                                         {BINDING_CLOUD_GRID_DEPTH, img}, {BINDING_CLOUD_READS, img}},
+                                         {BINDING_CLOUD_GRID_DEPTH, img}, {BINDING_CLOUD_READS, img},
+                                         {BINDING_CLOUD_SKY, img}},
                                         VK_SHADER_STAGE_COMPUTE_BIT, 32);
   StaticSpirv clouds = staticSpirv(StaticShader::clouds_comp), cloudsGrid = staticSpirv(StaticShader::clouds_grid_comp),
-              cloudsComposite = staticSpirv(StaticShader::clouds_composite_comp);
+              cloudsComposite = staticSpirv(StaticShader::clouds_composite_comp),
+              cloudsSky = staticSpirv(StaticShader::clouds_sky_comp);
   for (int map = 0; map < 2; ++map) {
+    p.cloudsSky[map] = createComputePipeline(ctx, p.cloudsLayout.layout, cloudsSky.code, cloudsSky.bytes, {map});
     p.clouds[map] = createComputePipeline(ctx, p.cloudsLayout.layout, clouds.code, clouds.bytes, {map});
     p.cloudsGrid[map] = createComputePipeline(ctx, p.cloudsLayout.layout, cloudsGrid.code, cloudsGrid.bytes, {map});
     p.cloudsComposite[map] =
@@ -89,12 +92,18 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.cloudsSet = allocateSet(ctx, p.pool, p.cloudsLayout.setLayout);
   p.cloudLightSet = allocateSet(ctx, p.pool, p.cloudLightLayout.setLayout);
   f->noClouds_ = CloudVolumes::empty(ctx);
+  f->cloudSky_ = createImage(ctx, {CLOUD_SKY_WIDTH, CLOUD_SKY_HEIGHT}, VK_FORMAT_R16G16B16A16_SFLOAT,
+                             VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
+  ctx.submitNow([&](VkCommandBuffer cmd) {
+    imageBarrier(cmd, f->cloudSky_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE, 0,
+                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+  });
   f->sampled_ = createTargets(ctx, {1, 1}, true);  // (sized when a scene asks for a render scale below 1)
   f->history_ = createHistory(ctx, {1, 1});
   f->frameUniforms_ = createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
   f->meshPipelines_ = createMeshPipelines(ctx);
   f->noMeshFields_ = createEmptyMeshFields(ctx);
-  f->timestamps_.create(ctx, 12);
+  f->timestamps_.create(ctx, 16);
   return f;
 }
 
@@ -121,13 +130,14 @@ Frame::~Frame() {
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
   destroyPipelineLayout(ctx_, passes_.historyDepthLayout);
   for (int map = 0; map < 2; ++map)
-    for (VkPipeline pipeline : {passes_.clouds[map], passes_.cloudsGrid[map], passes_.cloudsComposite[map]})
+    for (VkPipeline pipeline : {passes_.clouds[map], passes_.cloudsGrid[map], passes_.cloudsComposite[map], passes_.cloudsSky[map]})
       vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyPipelineLayout(ctx_, passes_.cloudsLayout);
   vkDestroyPipeline(ctx_.device, passes_.cloudLightMap, nullptr);
   destroyPipelineLayout(ctx_, passes_.cloudLightLayout);
   clouds_.reset();
   noClouds_.reset();
+  destroyImage(ctx_, cloudSky_);
   destroyPipelineLayout(ctx_, passes_.resolveLayout);
   destroyPipelineLayout(ctx_, passes_.tonemapLayout);
   destroyPipelineLayout(ctx_, passes_.temporalLayout);
@@ -441,6 +451,7 @@ void Frame::writeDescriptors() {
         .texelBuffer(BINDING_CLOUD_CELLS, clouds->cellsView())
         .texelBuffer(BINDING_CLOUD_BRICKS, clouds->bricksView())
         .texelBuffer(BINDING_CLOUD_LIGHT_MAP, clouds->lightMapView())
+        .sampled(BINDING_CLOUD_SKY, cloudSky_.view, history_.linear, VK_IMAGE_LAYOUT_GENERAL)
         .apply(ctx_, g == &targets_ ? passes_.lightingSet : passes_.sampledLightingSet);
     DescriptorWrites()
         .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
@@ -496,6 +507,7 @@ void Frame::writeDescriptors() {
       .storage(BINDING_CLOUD_GRID, t.cloudGrid.view)
       .storage(BINDING_CLOUD_GRID_DEPTH, t.cloudGridDepth.view)
       .storage(BINDING_CLOUD_READS, t.cloudReads.view)
+      .storage(BINDING_CLOUD_SKY, cloudSky_.view)
       .apply(ctx_, passes_.cloudsSet);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
@@ -548,6 +560,11 @@ void Frame::updateSampling() {
   u.sampling = glm::vec4(float(k), float(phase.x), float(phase.y), 0.0f);
   const MeshFields* fields = meshes_ ? meshes_->fields() : nullptr;
   u.meshFields = fields ? fields->header() : glm::vec4(0.0f);
+  if (hasClouds()) {
+    CloudVolumes::SkyMapView sky = clouds_->skyMapView(scene_);
+    u.cloudAmbient.w = float(sky.radius);
+    u.cloudSky = glm::vec4(sky.bounds);
+  }
   u.prevViewProjRel = historyValid_ ? glm::mat4(previousViewProjection(prevCamera_, scene_.camera, int(targets_.extent.width), int(targets_.extent.height)))
                                     : glm::mat4(1.0f);
   std::memcpy(frameUniforms_.mapped, &u, sizeof u);
@@ -590,6 +607,11 @@ void Frame::record(VkCommandBuffer cmd) {
       timestamps_.end(cmd);
     }
   }
+  if (hasClouds() && sampling_.cloudSkyMap) {  // (the clouds that reflection rays leaving the scene see)
+    timestamps_.begin(cmd, "cloud_sky");
+    recordCloudSkyPass(cmd, passes_, sampling_.cloudLightMap);
+    timestamps_.end(cmd);
+  }
   // 4. Lighting: direct light, soft shadows, AO and reflection rays against the scene.
   timestamps_.begin(cmd, "lighting");
   recordLightingPass(cmd, shaded, *scene, passes_, sampled ? passes_.sampledLightingSet : passes_.lightingSet);
@@ -613,7 +635,7 @@ void Frame::record(VkCommandBuffer cmd) {
   // 6. Clouds: each volume marched from the camera to the scene's depth, over the lit image.
   if (hasClouds()) {
     timestamps_.begin(cmd, "clouds");
-    recordCloudsPass(cmd, targets_, passes_, clouds_->dispatches(scene_, targets_.extent), sampling_.stride,
+    recordCloudsPass(cmd, targets_, passes_, clouds_->dispatches(scene_, targets_.extent), sampling_.cloudStride,
                      sampling_.cloudLightMap);
     timestamps_.end(cmd);
   }

@@ -125,6 +125,7 @@ class Frame {
   std::string meshKey_ = "\x01";  // none loaded yet
   std::string volumeKey_;         // the volumes last read (files and grids)
   int cloudLightMapsBuilt_ = 0;
+  Image cloudSky_;  // the clouds seen from the camera (clouds.sky_map), always GENERAL
   std::unique_ptr<CloudVolumes> clouds_, noClouds_;  // the scene's clouds (none: null), and an empty set to bind
   std::unique_ptr<ScenePipelines> live_, baked_;
   bool bakedFresh_ = false;  // baked_ holds the current values: draw with it

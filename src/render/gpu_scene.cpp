@@ -113,7 +113,9 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
                                              : "#define CLOUD_VOLUMES " + std::to_string(scene.volumes.size()) +
                                                    "\nconst bool CLOUD_LIGHT_MAP = " +
                                                    (samplingOf(scene.settings).cloudLightMap ? "true" : "false") +
-                                                   ";\n#include \"lib/clouds.glsl\"\n";
+                                                   ";\n#include \"lib/clouds.glsl\"\n" +
+                                                   "layout(set = 0, binding = BINDING_CLOUD_SKY) uniform sampler2D cloudSky;\n" +
+                                                   (samplingOf(scene.settings).cloudSkyMap ? "#define CLOUD_SKY_MAP\n" : "");
   auto light = expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes || meshFields) + fields + clouds +
                               entrySource("lighting.frag.glsl"));
   if (!light) return light.error();
@@ -146,7 +148,7 @@ SceneLayouts createSceneLayouts(Context& ctx) {
                                      {BINDING_SKY, tex}, {BINDING_MESH_INSTANCES, texel}, {BINDING_MESH_CELLS, texel},
                                      {BINDING_MESH_BRICKS, texel}, {BINDING_CLOUD_RECORDS, texel},
                                      {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel},
-                                     {BINDING_CLOUD_LIGHT_MAP, texel}},
+                                     {BINDING_CLOUD_LIGHT_MAP, texel}, {BINDING_CLOUD_SKY, tex}},
                                     VK_SHADER_STAGE_FRAGMENT_BIT);
   return l;
 }

@@ -23,6 +23,7 @@ struct PassResources {
   // Each without and with the light maps (CLOUD_LIGHT_MAP): at full resolution, in place; below
   // render scale 1, the grid and the composite.
   VkPipeline clouds[2] = {}, cloudsGrid[2] = {}, cloudsComposite[2] = {};
+  VkPipeline cloudsSky[2] = {};  // the clouds' sky map (clouds.sky_map), with the same layout and set
   VkDescriptorSet cloudsSet = VK_NULL_HANDLE;
   PipelineLayout cloudLightLayout;  // the clouds' light maps (shaders/cloud_light_map.comp.glsl)
   VkPipeline cloudLightMap = VK_NULL_HANDLE;
@@ -60,6 +61,8 @@ void recordHistoryDepthPass(VkCommandBuffer cmd, const Targets& t, int written, 
 // `stride` > 1: each volume marched once per stride x stride block, then upsampled by depth.
 void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r,
                       const std::vector<CloudVolumes::Dispatch>& dispatches, int stride, bool lightMaps);
+// The clouds seen from the camera into their sky map, before the lighting pass reads it.
+void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, bool lightMaps);
 // The clouds' light maps that need building, before the lighting pass reads them.
 void recordCloudLightMapPass(VkCommandBuffer cmd, const PassResources& r, const std::vector<CloudVolumes::LightMapBuild>& builds);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);

@@ -73,11 +73,19 @@ const std::vector<Entry>& entries() {
        &R::cloudSteps, 1, 4096},
       {{"clouds.light_steps", "int", "steps of each cloud sample's march toward a directional light"},
        &R::cloudLightSteps, 1, 256},
+      {{"clouds.scale", "float",
+        "scale of the clouds' rays per axis: 1, 0.5 or 0.25 of the output's pixels, upsampled by depth (0 = the "
+        "quality's: 1 reference, 0.25 interactive)"},
+       &R::cloudScale, 0, 1, {0, 0.25, 0.5, 1}},
       {{"clouds.light_map", "auto|on|off",
         "each cloud's optical depth toward each sun precomputed on a lattice (rebuilt when a sun or a cloud turns), "
         "so a cloud sample's self-shadow and a surface's cloud shadow are one lookup, not a march (auto = on in "
         "interactive)"},
        &R::cloudLightMap, 0, 0},
+      {{"clouds.sky_map", "auto|on|off",
+        "reflection rays that leave the scene read the clouds from a map of them around the camera (octahedral, "
+        "128 x 128, drawn each frame) instead of marching each cloud (auto = on in interactive)"},
+       &R::cloudSkyMap, 0, 0},
       {{"clouds.light_map_voxels", "int", "the light map's lattice spacing in the grid's voxels"},
        &R::cloudLightMapVoxels, 1, 8, {1, 2, 4, 8}},
       {{"clouds.skip_empty", "bool", "cross a cloud's empty cells at once (off: a dense march, the baseline)"},
@@ -106,7 +114,10 @@ Sampling samplingOf(const RenderSettings& s) {
   out.stride = int(std::lround(1.0 / scale));
   out.temporal = out.stride > 1 && (s.temporal == "on" || (s.temporal == "auto" && interactive));
   out.conePrepass = s.conePrepass == "on" || (s.conePrepass == "auto" && interactive);
+  float clouds = s.cloudScale > 0 ? s.cloudScale : interactive ? 0.25f : 1.0f;
+  out.cloudStride = int(std::lround(1.0 / clouds));
   out.cloudLightMap = s.cloudLightMap == "on" || (s.cloudLightMap == "auto" && interactive);
+  out.cloudSkyMap = s.cloudSkyMap == "on" || (s.cloudSkyMap == "auto" && interactive);
   return out;
 }
 

@@ -40,7 +40,9 @@ struct RenderSettings {
   int meshFieldResolution = 64;   // mesh.field_resolution: voxels along a mesh's longest side
   int cloudSteps = 64;            // clouds.steps: march steps across a cloud's box diagonal
   int cloudLightSteps = 6;        // clouds.light_steps: steps of each sample's march toward a light
+  float cloudScale = 0;           // clouds.scale: the clouds' rays' scale (0 = the quality's)
   std::string cloudLightMap = "auto";  // clouds.light_map: auto | on | off (auto: on in interactive)
+  std::string cloudSkyMap = "auto";  // clouds.sky_map: auto | on | off (auto: on in interactive)
   int cloudLightMapVoxels = 1;    // clouds.light_map_voxels: the light map's lattice spacing in voxels
   bool cloudSkipEmpty = true;     // clouds.skip_empty: cross empty cells at once (off: a dense march, the baseline)
 };
@@ -51,10 +53,18 @@ struct Sampling {
   int stride = 1;
   bool temporal = false;
   bool conePrepass = false;  // primary rays start where a cone per tile found no surface
+  int cloudStride = 1;         // output pixels per cloud ray along each axis (1: every pixel's own)
   bool cloudLightMap = false;  // clouds read their light maps instead of marching toward each sun
+  bool cloudSkyMap = false;    // reflection rays read the clouds' sky map instead of marching them
   bool reference() const { return stride == 1; }
 };
 Sampling samplingOf(const RenderSettings& settings);
+// The reference configuration of these settings: every ray for every pixel at full resolution.
+inline void makeReference(RenderSettings& s) {
+  s.quality = "reference";
+  s.renderScale = 1;
+  s.cloudScale = 1;
+}
 // The command's default configuration, unless the scene or --set chose one.
 inline void defaultQuality(RenderSettings& s, const char* quality) {
   if (s.quality.empty()) s.quality = quality;

@@ -360,6 +360,47 @@ TEST_F(RenderTest, ReflectionsThatLeaveTheSceneSeeTheClouds) {
 
 // Clouds far from the origin (issue 16's rule: every value the GPU sees is relative to the render
 // origin, composed in double): 10 and 1,000 km out, whole render-origin cells away, the cloud's
+// The interactive configuration's reflections of clouds come from the clouds' sky map (one lookup,
+// drawn from the camera) instead of a march per reflected ray. On a mirror floor that reflects a
+// cumulus 50 m away, the map's image of the cloud is where the march's is: the difference between
+// the two is a small part of what the cloud adds to the reflection (0.167 measured: mostly the view,
+// the cloud seen from the camera and not from the mirror image of it 3 m lower, since a map of
+// 128 x 64 gives 0.146; without the parallax correction, 0.675).
+TEST_F(RenderTest, TheCloudsSkyMapReflectsCloudsWhereTheMarchDoes) {
+  const std::string cumulus = sourcePath("content/clouds/cumulus.vdb");
+  auto scene = [&](bool cloud, const char* skyMap) {
+    char json[1600];
+    std::snprintf(json, sizeof json, R"({"camera": {"position": [0, 1.5, 0], "target": [0, 0, -20], "fov_y_deg": 50, "near": 0.05, "far": 300},
+      "lights": [{"type": "directional", "direction": [0.3, -0.8, -0.5], "intensity": 3}],
+      "materials": {"mirror": {"color": [1, 1, 1], "metallic": 1, "roughness": 0}},
+      "sdf": [{"shape": "plane", "material": "mirror"}],
+      %s%s%s "settings": {"quality": "reference", "clouds.sky_map": "%s", "ao.mode": "off", "lighting.ambient": 0}})",
+                  cloud ? R"("volumes": [{"file": ")" : "", cloud ? cumulus.c_str() : "",
+                  cloud ? R"(", "position": [0, 9, -50], "scale": 2, "density": 4, "albedo": 0.95}],)" : "", skyMap);
+    return parse(json);
+  };
+  const int W = 160, H = 96;
+  FrameOutputs marched = render(scene(true, "off"), W, H), mapped = render(scene(true, "on"), W, H),
+               clear = render(scene(false, "off"), W, H);
+  double added = 0, differs = 0;
+  int reflecting = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      if (marched.layer.at(i, j) != 2) continue;  // the mirror
+      double a = 0, d = 0;
+      for (int c = 0; c < 3; ++c) {
+        a += std::abs(double(marched.linear.at(i, j, c)) - clear.linear.at(i, j, c));
+        d += std::abs(double(mapped.linear.at(i, j, c)) - marched.linear.at(i, j, c));
+      }
+      if (a < 0.03) continue;  // (a reflection that the cloud does not change)
+      added += a, differs += d, ++reflecting;
+    }
+  std::printf("%d mirror pixels reflect the cloud; the sky map differs from the march by %.3f of what the cloud adds\n",
+              reflecting, differs / added);
+  ASSERT_GT(reflecting, 150);
+  EXPECT_LT(differs / added, 0.2);
+}
+
 // transmittance is the origin's to float rounding.
 TEST_F(RenderTest, CloudsFarFromTheOriginRenderAsAtTheOrigin) {
   const std::string box = cloudFile("uniform_box", "box", "--half 1,0.5,0.75 --voxel 0.02");
