@@ -61,7 +61,8 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/clouds_grid.comp.glsl
   shaders/clouds_composite.comp.glsl
   shaders/cloud_light_map.comp.glsl
-  shaders/clouds_sky.comp.glsl)
+  shaders/clouds_sky.comp.glsl
+  shaders/clouds_fallback.comp.glsl)
 # Scene shaders: their sources are embedded and compiled at run time with the generated map().
 hybrid_embed_sources(hybrid_shader_sources
   shaders/shared/bindings.h

@@ -1,10 +1,9 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Clouds at full resolution (DESIGN.md frame step 7; the reference configuration): every output
-// pixel's ray marched through the volume's box from the camera to the scene's depth, so clouds
+// pixel's ray marched through the volumes' boxes from the camera to the scene's depth, so clouds
 // behind a surface are hidden and a surface inside a cloud is fogged by the part in front of it
-// only (lib/clouds.glsl). Composited over the lit image in place; the transmittance multiplied
-// into its AOV.
+// only (lib/clouds.glsl). Composited over the lit image in place; the transmittance into its AOV.
 #include "shared/bindings.h"
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
 layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
@@ -24,9 +23,9 @@ void main() {
   vec3 ray = pixelRay(vec2(px));
   float len = length(ray);
   float tScene = linearDepth(texelFetch(depthTex, px, 0).r) * len;  // the sky: the far plane
-  CloudLight r = marchCloud(cloud(dispatch.which.x), frame.cameraPosition.xyz, ray / len, tScene, 0.5);
+  CloudLight r = marchClouds(frame.cameraPosition.xyz, ray / len, tScene, 0.5);
   vec4 color = imageLoad(lit, px);
   imageStore(lit, px, vec4(color.rgb * r.transmittance + r.inscattered, color.a));
-  imageStore(transmittanceOut, px, vec4(imageLoad(transmittanceOut, px).r * r.transmittance));
-  imageStore(readsOut, px, vec4(imageLoad(readsOut, px).r + float(cloudReads)));
+  imageStore(transmittanceOut, px, vec4(r.transmittance));
+  imageStore(readsOut, px, vec4(float(cloudReads)));
 }

@@ -1,10 +1,11 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Clouds below render scale 1, second half: every output pixel of the volume's rectangle takes the
+// Clouds below clouds.scale 1, second half: every output pixel of the volumes' rectangle takes the
 // clouds' grid bilinearly from the grid pixels whose rays ended where its own does (view depths
-// within 2 %, or both beyond the volume), so a cloud never fogs a surface in front of it nor leaks
-// past a silhouette; a pixel that none matches (a surface inside the cloud at an edge) marches its
-// own ray. In front of the volume's box: exactly no cloud.
+// within 2 %, or both beyond the volumes), so a cloud never fogs a surface in front of it nor leaks
+// past a silhouette; a pixel that none matches (a surface inside a cloud at an edge) is listed for
+// clouds_fallback.comp.glsl, which marches its own ray (here, a loop that only such pixels ran
+// would still cost every group a masked turn of the march). In front of every box: exactly no cloud.
 #include "shared/bindings.h"
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
 layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
@@ -17,42 +18,54 @@ layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
 layout(set = 0, binding = BINDING_HDR, rgba16f) uniform image2D lit;
 layout(set = 0, binding = BINDING_TRANSMITTANCE, r32f) uniform image2D transmittanceOut;
 layout(set = 0, binding = BINDING_CLOUD_READS, r32f) uniform image2D readsOut;
-layout(set = 0, binding = BINDING_CLOUD_GRID, rgba16f) uniform readonly image2D gridLight;
-layout(set = 0, binding = BINDING_CLOUD_GRID_DEPTH, r32f) uniform readonly image2D gridDepth;
+layout(set = 0, binding = BINDING_CLOUD_GRID_SAMPLED) uniform sampler2D gridLight;       // (linear)
+layout(set = 0, binding = BINDING_CLOUD_GRID_DEPTH_SAMPLED) uniform sampler2D gridDepth;  // (nearest)
+#include "lib/cloud_fallback.glsl"
 
 void main() {
   if (any(greaterThanEqual(ivec2(gl_GlobalInvocationID.xy), dispatch.rect.zw))) return;
   ivec2 px = dispatch.rect.xy + ivec2(gl_GlobalInvocationID.xy);
   int k = dispatch.which.y;
-  Cloud c = cloud(dispatch.which.x);
   vec3 ray = pixelRay(vec2(px));
   float len = length(ray);
   vec3 dir = ray / len, eye = frame.cameraPosition.xyz;
   float depth = linearDepth(texelFetch(depthTex, px, 0).r);
-  vec2 seg = cloudSegment(c, eye, dir) / len;  // as view depths
+  vec3 span = cloudsSpan(eye, dir);
+  vec2 seg = span.xy / len;  // as view depths
   CloudLight r = CloudLight(vec3(0.0), 1.0);
-  if (seg.y > max(seg.x, 0.0) && depth > seg.x) {
+  if (span.z > 0.0 && depth > seg.x) {
+    // The four grid pixels around this one, g0 to g0 + 1, with bilinear weights f; at the grid's
+    // edges the pair moved inside it with all the weight on the edge's pixel (the clamp).
+    ivec2 gridSize = (ivec2(frame.resolution.xy) + k - 1) / k;
     vec2 at = (vec2(px) - 0.5 * float(k - 1)) / float(k);
     ivec2 g0 = ivec2(floor(at));
     vec2 f = at - vec2(g0);
-    ivec2 gridSize = (ivec2(frame.resolution.xy) + k - 1) / k;
-    vec4 sum = vec4(0.0);
-    float weight = 0.0;
-    for (int j = 0; j < 2; ++j)
-      for (int i = 0; i < 2; ++i) {
-        ivec2 g = clamp(g0 + ivec2(i, j), ivec2(0), gridSize - 1);
-        float d = imageLoad(gridDepth, g).r;
-        bool same = abs(d - depth) <= 0.02 * depth || min(d, depth) >= seg.y;
-        float w = (i == 1 ? f.x : 1.0 - f.x) * (j == 1 ? f.y : 1.0 - f.y) * (same ? 1.0 : 0.0) + (same ? 1e-4 : 0.0);
-        sum += w * imageLoad(gridLight, g);
-        weight += w;
+    bvec2 low = lessThan(g0, ivec2(0)), high = greaterThanEqual(g0 + 1, gridSize);
+    f = mix(mix(f, vec2(0.0), low), vec2(1.0), high);
+    g0 = clamp(g0, ivec2(0), max(gridSize - 2, ivec2(0)));
+    vec2 texel = 1.0 / vec2(textureSize(gridDepth, 0));
+    // Their view depths in one gather: (g0.x, g0.y + 1), (g0.x + 1, g0.y + 1), (g0.x + 1, g0.y), g0.
+    vec4 d = textureGather(gridDepth, vec2(g0 + 1) * texel, 0);
+    bvec4 same = bvec4(uvec4(lessThanEqual(abs(d - depth), vec4(0.02 * depth))) | uvec4(greaterThanEqual(min(d, vec4(depth)), vec4(seg.y))));
+    if (all(same)) {
+      vec4 v = texture(gridLight, (vec2(g0) + 0.5 + f) * texel);  // (the four, bilinear: one lookup)
+      r = CloudLight(v.rgb, v.a);
+    } else {
+      vec4 w = vec4((1.0 - f.x) * f.y, f.x * f.y, f.x * (1.0 - f.y), (1.0 - f.x) * (1.0 - f.y)) * vec4(same) + 1e-4 * vec4(same);
+      float weight = w.x + w.y + w.z + w.w;
+      vec4 sum = w.x * texelFetch(gridLight, g0 + ivec2(0, 1), 0) + w.y * texelFetch(gridLight, g0 + ivec2(1, 1), 0) +
+                 w.z * texelFetch(gridLight, g0 + ivec2(1, 0), 0) + w.w * texelFetch(gridLight, g0, 0);
+      r = CloudLight(sum.rgb / max(weight, 1e-30), sum.a / max(weight, 1e-30));
+      if (weight == 0.0) {  // none alike: this pixel's own ray, later
+        uint i = atomicAdd(fallback.count, 1u);
+        fallback.pixels[i] = uint(px.x) | uint(px.y) << 16;
+        atomicMax(fallback.groups.x, i / 64u + 1u);
+        return;
       }
-    if (weight > 0.0) r = CloudLight(sum.rgb / weight, sum.a / weight);
-    // None alike: this pixel's own ray (a loop that only such pixels' groups run).
-    for (int n = 0; n < (weight > 0.0 ? 0 : 1); ++n) r = marchCloud(c, eye, dir, depth * len, 0.5);
+    }
   }
   vec4 color = imageLoad(lit, px);
   imageStore(lit, px, vec4(color.rgb * r.transmittance + r.inscattered, color.a));
-  imageStore(transmittanceOut, px, vec4(imageLoad(transmittanceOut, px).r * r.transmittance));
-  imageStore(readsOut, px, vec4(imageLoad(readsOut, px).r + float(cloudReads)));
+  imageStore(transmittanceOut, px, vec4(r.transmittance));
+  imageStore(readsOut, px, vec4(imageLoad(readsOut, px).r + float(cloudReads)));  // (the grid's, at a block's first pixel)
 }

@@ -19,23 +19,6 @@ void main() {
   const ivec2 size = ivec2(CLOUD_SKY_WIDTH, CLOUD_SKY_HEIGHT);
   if (any(greaterThanEqual(px, size))) return;
   vec3 dir = cloudSkyDirection((vec2(px) + 0.5) / vec2(size)), eye = frame.cameraPosition.xyz;
-  int volumes = int(frame.clouds.x);
-  // Front to back, each volume in the order the ray enters it (ties by index).
-  vec3 light = vec3(0.0);
-  float transmittance = 1.0, lastEntry = -1.0;
-  int last = -1;
-  for (int n = 0; n < volumes; ++n) {
-    int next = -1;
-    float best = 3.4e38;
-    for (int v = 0; v < volumes; ++v) {
-      float entry = max(cloudSegment(cloud(v), eye, dir).x, 0.0);
-      bool after = entry > lastEntry || (entry == lastEntry && v > last);
-      if (after && entry < best) best = entry, next = v;
-    }
-    CloudLight r = marchCloud(cloud(next), eye, dir, frame.march.z, 0.5);
-    light += transmittance * r.inscattered;
-    transmittance *= r.transmittance;
-    lastEntry = best, last = next;
-  }
-  imageStore(skyOut, px, vec4(light, transmittance));
+  CloudLight r = marchClouds(eye, dir, frame.march.z, 0.5);
+  imageStore(skyOut, px, vec4(r.inscattered, r.transmittance));
 }

@@ -212,4 +212,43 @@ CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset, f
 CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
   return marchCloud(c, eye, dir, tScene, offset, 1.0, int(frame.clouds.z));
 }
+
+// Every cloud along the ray up to tScene, front to back: the volumes whose boxes it crosses, each
+// in the order the ray enters it (ties by index), so that overlapping volumes composite as the ray
+// meets them; the others cost a box test a turn. (No array of entries: on llvmpipe a dynamically
+// indexed local array is scattered to memory per lane, slower than testing the boxes again.)
+CloudLight marchClouds(vec3 eye, vec3 dir, float tScene, float offset) {
+  int volumes = min(int(frame.clouds.x), MAX_CLOUD_VOLUMES);
+  CloudLight sum = CloudLight(vec3(0.0), 1.0);
+  float lastEntry = -1.0;
+  int last = -1;
+  for (int n = 0; n < volumes; ++n) {
+    int next = -1;
+    float best = 3.4e38;
+    for (int v = 0; v < volumes; ++v) {
+      vec2 seg = cloudSegment(cloud(v), eye, dir);
+      float entry = max(seg.x, 0.0);
+      bool crossed = seg.y > entry && entry < tScene, after = entry > lastEntry || (entry == lastEntry && v > last);
+      if (crossed && after && entry < best) best = entry, next = v;
+    }
+    if (next < 0) break;
+    CloudLight r = marchCloud(cloud(next), eye, dir, tScene, offset);
+    sum.inscattered += sum.transmittance * r.inscattered;
+    sum.transmittance *= r.transmittance;
+    lastEntry = best, last = next;
+  }
+  return sum;
+}
+
+// Where the ray meets the clouds' boxes: the nearest entry and the farthest exit (metres), and
+// whether it meets any.
+vec3 cloudsSpan(vec3 eye, vec3 dir) {
+  vec3 span = vec3(3.4e38, 0.0, 0.0);
+  for (int v = 0; v < int(frame.clouds.x); ++v) {
+    vec2 seg = cloudSegment(cloud(v), eye, dir);
+    bool crossed = seg.y > max(seg.x, 0.0);
+    span = crossed ? vec3(min(span.x, max(seg.x, 0.0)), max(span.y, seg.y), 1.0) : span;
+  }
+  return span;
+}
 #endif

@@ -47,7 +47,7 @@ using mat4 = glm::mat4;
 #define BINDING_CLOUD_CELLS 23       // texel buffer: every cloud's cells (brick, gap to the nearest brick)
 #define BINDING_CLOUD_BRICKS 24      // texel buffer (RGBA16F): density, a voxel with its +x, +y, +xy neighbours
 #define BINDING_TRANSMITTANCE 25     // R32F storage: what the primary ray sees through the clouds (AOV)
-#define BINDING_CLOUD_GRID 26        // RGBA16F storage: below render scale 1, a volume's light (rgb) and transmittance per grid pixel
+#define BINDING_CLOUD_GRID 26        // RGBA16F storage: below clouds.scale 1, the clouds' light (rgb) and transmittance per grid pixel
 #define BINDING_CLOUD_GRID_DEPTH 27  // R32F storage: the distance each grid pixel's ray was marched to
 #define BINDING_CLOUD_READS 28       // R32F storage: density lookups per output pixel (a grid ray's, at its block's first pixel)
 #define BINDING_CLOUD_LIGHT_MAP 29    // texel buffer (RGBA16F): each cloud's optical depth toward each sun on a lattice, neighbour texels
@@ -56,7 +56,13 @@ using mat4 = glm::mat4;
 #define BINDING_CLOUD_SKY 32           // RGBA16F: the clouds seen from the camera (rgb light, a transmittance)
 #define CLOUD_SKY_WIDTH 64              // its texels: azimuth
 #define CLOUD_SKY_HEIGHT 32             //   and elevation
+#define BINDING_CLOUD_GRID_SAMPLED 33        // the clouds' grid and its depth as the composite reads them (filtered, gathered)
+#define BINDING_CLOUD_GRID_DEPTH_SAMPLED 34
+#define BINDING_CLOUD_GRID_HISTORY 35        // the last frame's clouds' grid and its depth (temporal reuse)
+#define BINDING_CLOUD_GRID_DEPTH_HISTORY 36
+#define BINDING_CLOUD_FALLBACK 37  // storage buffer: the composite's pixels that no grid sample matches, and their dispatch
 #define CLOUD_RECORD_TEXELS 8
+#define MAX_CLOUD_VOLUMES 16  // a scene's volumes (each ray sorts the boxes it crosses)
 // The temporal pass's variants (a specialisation constant: llvmpipe pays for a branch not taken).
 #define HISTORY_NONE 0       // nothing to reuse (first frame, new structure, resize)
 #define HISTORY_REPROJECT 1  // the camera or the scene moved: reproject, reject, clamp

@@ -13,6 +13,9 @@ namespace hybrid {
 
 Expected<std::unique_ptr<CloudVolumes>> CloudVolumes::create(Context& ctx, const Scene& scene) {
   std::unique_ptr<CloudVolumes> c(new CloudVolumes(ctx));
+  if (scene.volumes.size() > MAX_CLOUD_VOLUMES)
+    return Error{scene.path, "/volumes", std::to_string(scene.volumes.size()) + " volumes: at most " +
+                                             std::to_string(MAX_CLOUD_VOLUMES) + " are drawn"};
   for (size_t i = 0; i < scene.volumes.size(); ++i) {
     const VolumeInstance& v = scene.volumes[i];
     std::string where = "/volumes/" + std::to_string(i);

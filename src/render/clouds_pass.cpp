@@ -2,13 +2,8 @@
 
 namespace hybrid {
 
-void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r,
-                      const std::vector<CloudVolumes::Dispatch>& dispatches, int stride, bool lightMaps) {
-  for (const Image* grid : {&t.cloudGrid, &t.cloudGridDepth})
-    imageBarrier(cmd, *grid, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
-                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-  // Transmittance 1 where no volume is drawn (each volume's dispatch multiplies its own in), and
-  // no lookups yet.
+void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, const CloudsDispatch& d) {
+  // Transmittance 1 where no cloud is drawn, and no lookups yet.
   VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
   for (auto [image, value] : {std::pair{&t.transmittance, 1.0f}, std::pair{&t.cloudReads, 0.0f}}) {
     imageBarrier(cmd, *image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
@@ -29,27 +24,46 @@ void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources
   di.memoryBarrierCount = 1;
   di.pMemoryBarriers = &b;
   vkCmdPipelineBarrier2(cmd, &di);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsLayout.layout, 0, 1, &r.cloudsSet, 0, nullptr);
-  auto run = [&](VkPipeline pipeline, int volume, glm::ivec2 first, glm::ivec2 size) {
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsLayout.layout, 0, 1, &r.cloudsSets[d.gridIndex], 0,
+                          nullptr);
+  auto run = [&](VkPipeline pipeline, glm::ivec2 first, glm::ivec2 size) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
-    int32_t push[8] = {first.x, first.y, size.x, size.y, volume, stride, 0, 0};
+    int32_t push[12] = {first.x, first.y, size.x, size.y, 0, d.stride, int32_t(d.frame), d.reuse ? 1 : 0,
+                        d.previousGrid.x, d.previousGrid.y, d.previousGrid.z, d.previousGrid.w};
     vkCmdPushConstants(cmd, r.cloudsLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, push);
     vkCmdDispatch(cmd, (uint32_t(size.x) + COMPUTE_GROUP_X - 1) / COMPUTE_GROUP_X,
                   (uint32_t(size.y) + COMPUTE_GROUP_Y - 1) / COMPUTE_GROUP_Y, 1);
-    computeBarrier(cmd);  // (the next dispatch reads what this one wrote)
   };
-  for (const CloudVolumes::Dispatch& d : dispatches) {
-    if (stride <= 1) {
-      run(r.clouds[lightMaps], d.volume, d.first, d.size);
-      continue;
-    }
-    // The grid's blocks that the rectangle's pixels (and their bilinear neighbours) touch.
-    glm::ivec2 gridSize = (glm::ivec2(int(t.extent.width), int(t.extent.height)) + stride - 1) / stride;
-    glm::ivec2 first = glm::max(d.first / stride - 1, glm::ivec2(0));
-    glm::ivec2 last = glm::min((d.first + d.size - 1) / stride + 1, gridSize - 1);
-    run(r.cloudsGrid[lightMaps], d.volume, first, last - first + 1);
-    run(r.cloudsComposite[lightMaps], d.volume, d.first, d.size);
+  auto rect = [](const glm::ivec4& r) { return std::pair{glm::ivec2(r.x, r.y), glm::ivec2(r.z, r.w)}; };
+  if (d.stride <= 1) {
+    for (const glm::ivec4& p : d.pixels) run(r.clouds[d.lightMaps], rect(p).first, rect(p).second);
+    computeBarrier(cmd);
+    return;
   }
+  // (No fallback pixel listed yet: its dispatch of 0 x 1 x 1 groups, then the count 0.)
+  const uint32_t reset[4] = {0, 1, 1, 0};
+  vkCmdUpdateBuffer(cmd, t.cloudFallback.buffer, 0, sizeof reset, reset);
+  VkMemoryBarrier2 cleared{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+  cleared.srcStageMask = VK_PIPELINE_STAGE_2_TRANSFER_BIT;
+  cleared.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+  cleared.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  cleared.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  di.pMemoryBarriers = &cleared;
+  vkCmdPipelineBarrier2(cmd, &di);
+  for (const glm::ivec4& g : d.grid) run(r.cloudsGrid[d.lightMaps], rect(g).first, rect(g).second);
+  computeBarrier(cmd);  // (the composite reads the grid)
+  for (const glm::ivec4& p : d.pixels) run(r.cloudsComposite[d.lightMaps], rect(p).first, rect(p).second);
+  VkMemoryBarrier2 listed{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+  listed.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  listed.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  listed.dstStageMask = VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  listed.dstAccessMask = VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
+                         VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  di.pMemoryBarriers = &listed;
+  vkCmdPipelineBarrier2(cmd, &di);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsFallback[d.lightMaps]);
+  vkCmdDispatchIndirect(cmd, t.cloudFallback.buffer, 0);
+  computeBarrier(cmd);
 }
 
 void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, bool lightMaps) {
@@ -62,7 +76,7 @@ void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, bool lightM
   di.pMemoryBarriers = &before;
   vkCmdPipelineBarrier2(cmd, &di);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsSky[lightMaps]);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsLayout.layout, 0, 1, &r.cloudsSet, 0, nullptr);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsLayout.layout, 0, 1, &r.cloudsSets[0], 0, nullptr);
   dispatchFullscreen(cmd, {CLOUD_SKY_WIDTH, CLOUD_SKY_HEIGHT});
   VkMemoryBarrier2 after{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
   after.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;

@@ -55,13 +55,18 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
                                          {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel},
                                          {BINDING_CLOUD_LIGHT_MAP, texel}, {BINDING_CLOUD_GRID, img},
                                          {BINDING_CLOUD_GRID_DEPTH, img}, {BINDING_CLOUD_READS, img},
-                                         {BINDING_CLOUD_SKY, img}},
-                                        VK_SHADER_STAGE_COMPUTE_BIT, 32);
+                                         {BINDING_CLOUD_SKY, img}, {BINDING_CLOUD_GRID_SAMPLED, tex},
+                                         {BINDING_CLOUD_GRID_DEPTH_SAMPLED, tex}, {BINDING_CLOUD_GRID_HISTORY, tex},
+                                         {BINDING_CLOUD_GRID_DEPTH_HISTORY, tex}, {BINDING_CLOUD_FALLBACK, ssbo}},
+                                        VK_SHADER_STAGE_COMPUTE_BIT, 48);
   StaticSpirv clouds = staticSpirv(StaticShader::clouds_comp), cloudsGrid = staticSpirv(StaticShader::clouds_grid_comp),
               cloudsComposite = staticSpirv(StaticShader::clouds_composite_comp),
-              cloudsSky = staticSpirv(StaticShader::clouds_sky_comp);
+              cloudsSky = staticSpirv(StaticShader::clouds_sky_comp),
+              cloudsFallback = staticSpirv(StaticShader::clouds_fallback_comp);
   for (int map = 0; map < 2; ++map) {
     p.cloudsSky[map] = createComputePipeline(ctx, p.cloudsLayout.layout, cloudsSky.code, cloudsSky.bytes, {map});
+    p.cloudsFallback[map] =
+        createComputePipeline(ctx, p.cloudsLayout.layout, cloudsFallback.code, cloudsFallback.bytes, {map});
     p.clouds[map] = createComputePipeline(ctx, p.cloudsLayout.layout, clouds.code, clouds.bytes, {map});
     p.cloudsGrid[map] = createComputePipeline(ctx, p.cloudsLayout.layout, cloudsGrid.code, cloudsGrid.bytes, {map});
     p.cloudsComposite[map] =
@@ -79,7 +84,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout, &p.historyDepthLayout,
                   &p.cloudsLayout, &p.cloudLightLayout})
     all.insert(all.end(), l->bindings.begin(), l->bindings.end());
-  p.pool = createDescriptorPool(ctx, all, 14);  // (the sets allocated below)
+  p.pool = createDescriptorPool(ctx, all, 15);  // (the sets allocated below)
   p.sdfSet = allocateSet(ctx, p.pool, p.sceneLayouts.sdf.setLayout);
   p.lightingSet = allocateSet(ctx, p.pool, p.sceneLayouts.lighting.setLayout);
   p.resolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
@@ -89,7 +94,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   for (VkDescriptorSet& set : p.temporalSets) set = allocateSet(ctx, p.pool, p.temporalLayout.setLayout);
   for (VkDescriptorSet& set : p.historyTonemapSets) set = allocateSet(ctx, p.pool, p.tonemapLayout.setLayout);
   for (VkDescriptorSet& set : p.historyDepthSets) set = allocateSet(ctx, p.pool, p.historyDepthLayout.setLayout);
-  p.cloudsSet = allocateSet(ctx, p.pool, p.cloudsLayout.setLayout);
+  for (VkDescriptorSet& set : p.cloudsSets) set = allocateSet(ctx, p.pool, p.cloudsLayout.setLayout);
   p.cloudLightSet = allocateSet(ctx, p.pool, p.cloudLightLayout.setLayout);
   f->noClouds_ = CloudVolumes::empty(ctx);
   f->cloudSky_ = createImage(ctx, {CLOUD_SKY_WIDTH, CLOUD_SKY_HEIGHT}, VK_FORMAT_R16G16B16A16_SFLOAT,
@@ -130,7 +135,8 @@ Frame::~Frame() {
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
   destroyPipelineLayout(ctx_, passes_.historyDepthLayout);
   for (int map = 0; map < 2; ++map)
-    for (VkPipeline pipeline : {passes_.clouds[map], passes_.cloudsGrid[map], passes_.cloudsComposite[map], passes_.cloudsSky[map]})
+    for (VkPipeline pipeline : {passes_.clouds[map], passes_.cloudsGrid[map], passes_.cloudsComposite[map], passes_.cloudsSky[map],
+                                 passes_.cloudsFallback[map]})
       vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyPipelineLayout(ctx_, passes_.cloudsLayout);
   vkDestroyPipeline(ctx_.device, passes_.cloudLightMap, nullptr);
@@ -495,20 +501,27 @@ void Frame::writeDescriptors() {
       .storage(BINDING_HDR, t.resolved.view)
       .storage(BINDING_OUTPUT, t.ldr.view)
       .apply(ctx_, passes_.tonemapSet);
-  DescriptorWrites()
-      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
-      .sampled(BINDING_DEPTH, t.depth.view, t.nearest, ro)
-      .storage(BINDING_HDR, t.resolved.view)
-      .storage(BINDING_TRANSMITTANCE, t.transmittance.view)
-      .texelBuffer(BINDING_CLOUD_RECORDS, clouds->recordsView())
-      .texelBuffer(BINDING_CLOUD_CELLS, clouds->cellsView())
-      .texelBuffer(BINDING_CLOUD_BRICKS, clouds->bricksView())
-      .texelBuffer(BINDING_CLOUD_LIGHT_MAP, clouds->lightMapView())
-      .storage(BINDING_CLOUD_GRID, t.cloudGrid.view)
-      .storage(BINDING_CLOUD_GRID_DEPTH, t.cloudGridDepth.view)
-      .storage(BINDING_CLOUD_READS, t.cloudReads.view)
-      .storage(BINDING_CLOUD_SKY, cloudSky_.view)
-      .apply(ctx_, passes_.cloudsSet);
+  // Clouds set i writes grid i and reads the other as its history.
+  for (int i = 0; i < 2; ++i)
+    DescriptorWrites()
+        .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+        .sampled(BINDING_DEPTH, t.depth.view, t.nearest, ro)
+        .storage(BINDING_HDR, t.resolved.view)
+        .storage(BINDING_TRANSMITTANCE, t.transmittance.view)
+        .texelBuffer(BINDING_CLOUD_RECORDS, clouds->recordsView())
+        .texelBuffer(BINDING_CLOUD_CELLS, clouds->cellsView())
+        .texelBuffer(BINDING_CLOUD_BRICKS, clouds->bricksView())
+        .texelBuffer(BINDING_CLOUD_LIGHT_MAP, clouds->lightMapView())
+        .storage(BINDING_CLOUD_GRID, t.cloudGrid[i].view)
+        .storage(BINDING_CLOUD_GRID_DEPTH, t.cloudGridDepth[i].view)
+        .storage(BINDING_CLOUD_READS, t.cloudReads.view)
+        .storage(BINDING_CLOUD_SKY, cloudSky_.view)
+        .sampled(BINDING_CLOUD_GRID_SAMPLED, t.cloudGrid[i].view, history_.linear, VK_IMAGE_LAYOUT_GENERAL)
+        .sampled(BINDING_CLOUD_GRID_DEPTH_SAMPLED, t.cloudGridDepth[i].view, t.nearest, VK_IMAGE_LAYOUT_GENERAL)
+        .sampled(BINDING_CLOUD_GRID_HISTORY, t.cloudGrid[1 - i].view, history_.linear, VK_IMAGE_LAYOUT_GENERAL)
+        .sampled(BINDING_CLOUD_GRID_DEPTH_HISTORY, t.cloudGridDepth[1 - i].view, t.nearest, VK_IMAGE_LAYOUT_GENERAL)
+        .storageBuffer(BINDING_CLOUD_FALLBACK, t.cloudFallback.buffer)
+        .apply(ctx_, passes_.cloudsSets[i]);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
       .texelBuffer(BINDING_CLOUD_RECORDS, clouds->recordsView())
@@ -551,6 +564,10 @@ void Frame::updateSampling() {
   VkExtent2D grid = sampled_.extent;
   if (sampling_.reference()) grid = targets_.extent;
   bool still = historyValid_ && sameCamera(prevCamera_, scene_.camera) && !valuesChanged_;
+  // The clouds' grid of the last frame is this one's history while the camera only turns (clouds
+  // stand far off: a turn moves them on screen by their direction alone) and nothing changed.
+  cloudReuse_ = sampling_.temporal && historyValid_ && !valuesChanged_ && prevCamera_.position == scene_.camera.position &&
+                prevCamera_.fovYDeg == scene_.camera.fovYDeg && cloudGridStride_ == sampling_.cloudStride;
   if (!still) epoch_ = epoch_ % (1u << 20) + 1, framesInEpoch_ = 0;  // (exact in a float; never 0, the reconstructed pixels' mark)
   u.sampledSize = glm::vec4(float(grid.width), float(grid.height), float(epoch_), 0.0f);
   historyMode_ = HISTORY_NONE;
@@ -635,8 +652,7 @@ void Frame::record(VkCommandBuffer cmd) {
   // 6. Clouds: each volume marched from the camera to the scene's depth, over the lit image.
   if (hasClouds()) {
     timestamps_.begin(cmd, "clouds");
-    recordCloudsPass(cmd, targets_, passes_, clouds_->dispatches(scene_, targets_.extent), sampling_.cloudStride,
-                     sampling_.cloudLightMap);
+    recordCloudsPass(cmd, targets_, passes_, cloudsDispatch());
     timestamps_.end(cmd);
   }
   // 7. Tonemap into the 8-bit output.
@@ -666,6 +682,51 @@ int Frame::meshInstanceCount() const {
 }
 
 bool Frame::hasClouds() const { return clouds_ && clouds_->count() > 0; }
+
+// The clouds pass's pixels (the volumes' rectangles, cut into disjoint ones: each pixel's ray
+// marches every volume once), its grid's, and its history.
+CloudsDispatch Frame::cloudsDispatch() {
+  CloudsDispatch d;
+  for (const CloudVolumes::Dispatch& v : clouds_->dispatches(scene_, targets_.extent)) {
+    std::vector<glm::ivec4> pieces = {glm::ivec4(v.first, v.first + v.size)};  // (first, end) while cutting
+    for (const glm::ivec4& o : d.pixels) {
+      std::vector<glm::ivec4> left;
+      for (glm::ivec4 p : pieces) {
+        glm::ivec4 cut(glm::max(glm::ivec2(p), glm::ivec2(o)), glm::min(glm::ivec2(p.z, p.w), glm::ivec2(o.z, o.w)));
+        if (cut.x >= cut.z || cut.y >= cut.w) {
+          left.push_back(p);
+          continue;
+        }
+        // What lies outside the cut: above, below, then left and right of it.
+        if (p.y < cut.y) left.push_back({p.x, p.y, p.z, cut.y});
+        if (cut.w < p.w) left.push_back({p.x, cut.w, p.z, p.w});
+        if (p.x < cut.x) left.push_back({p.x, cut.y, cut.x, cut.w});
+        if (cut.z < p.z) left.push_back({cut.z, cut.y, p.z, cut.w});
+      }
+      pieces = left;
+    }
+    d.pixels.insert(d.pixels.end(), pieces.begin(), pieces.end());
+  }
+  int k = d.stride = sampling_.cloudStride;
+  glm::ivec2 gridSize = (glm::ivec2(int(targets_.extent.width), int(targets_.extent.height)) + k - 1) / k;
+  glm::ivec2 low(INT32_MAX), high(-1);
+  for (glm::ivec4& p : d.pixels) {
+    if (k > 1) {  // the blocks its pixels and their bilinear neighbours touch
+      glm::ivec2 first = glm::max(glm::ivec2(p) / k - 1, glm::ivec2(0)), end = glm::min(glm::ivec2(p.z - 1, p.w - 1) / k + 1, gridSize - 1);
+      d.grid.push_back(glm::ivec4(first, end - first + 1));
+      low = glm::min(low, first), high = glm::max(high, end);
+    }
+    p = glm::ivec4(p.x, p.y, p.z - p.x, p.w - p.y);  // (first, size)
+  }
+  if (!d.grid.empty()) d.gridBounds = glm::ivec4(low, high - low + 1);
+  d.lightMaps = sampling_.cloudLightMap;
+  d.frame = frameIndex_;
+  d.reuse = cloudReuse_;
+  d.previousGrid = cloudPreviousGrid_;
+  d.gridIndex = cloudGridIndex_ = 1 - cloudGridIndex_;  // (the last frame's grid is the other)
+  cloudPreviousGrid_ = d.gridBounds, cloudGridStride_ = k;
+  return d;
+}
 bool Frame::overHistory() const { return blends() || hasClouds(); }
 
 bool Frame::blends() const {

@@ -84,6 +84,7 @@ class Frame {
   VkPipeline temporalPipeline(int mode);
   bool blends() const;  // the scene has alpha-blended meshes
   bool hasClouds() const;  // the scene has cloud volumes (the clouds pass runs)
+  CloudsDispatch cloudsDispatch();  // this frame's clouds pass (and the next one's history)
   bool overHistory() const;  // below render scale 1, something draws over a copy of the history
   int meshInstanceCount() const;  // the lighting's mesh-field instances
   void sampledOutputs(FrameOutputs& out);
@@ -125,6 +126,9 @@ class Frame {
   std::string meshKey_ = "\x01";  // none loaded yet
   std::string volumeKey_;         // the volumes last read (files and grids)
   int cloudLightMapsBuilt_ = 0;
+  bool cloudReuse_ = false;          // this frame's clouds' grid takes the last one's as history
+  glm::ivec4 cloudPreviousGrid_{0};  // the last frame's grid rectangle
+  int cloudGridStride_ = 0, cloudGridIndex_ = 0;
   Image cloudSky_;  // the clouds seen from the camera (clouds.sky_map), always GENERAL
   std::unique_ptr<CloudVolumes> clouds_, noClouds_;  // the scene's clouds (none: null), and an empty set to bind
   std::unique_ptr<ScenePipelines> live_, baked_;

@@ -22,9 +22,9 @@ struct PassResources {
   PipelineLayout cloudsLayout;  // the clouds over the output's lit image, to its depth
   // Each without and with the light maps (CLOUD_LIGHT_MAP): at full resolution, in place; below
   // render scale 1, the grid and the composite.
-  VkPipeline clouds[2] = {}, cloudsGrid[2] = {}, cloudsComposite[2] = {};
+  VkPipeline clouds[2] = {}, cloudsGrid[2] = {}, cloudsComposite[2] = {}, cloudsFallback[2] = {};
   VkPipeline cloudsSky[2] = {};  // the clouds' sky map (clouds.sky_map), with the same layout and set
-  VkDescriptorSet cloudsSet = VK_NULL_HANDLE;
+  VkDescriptorSet cloudsSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // set i writes clouds' grid i, reads the other
   PipelineLayout cloudLightLayout;  // the clouds' light maps (shaders/cloud_light_map.comp.glsl)
   VkPipeline cloudLightMap = VK_NULL_HANDLE;
   VkDescriptorSet cloudLightSet = VK_NULL_HANDLE;
@@ -58,9 +58,19 @@ void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const Histor
 // geometry `written` (the depth buffer held the meshes only).
 void recordHistoryDepthPass(VkCommandBuffer cmd, const Targets& t, int written, const PassResources& r);
 // The clouds over the output's lit image (resolved), up to its depth; writes the transmittance.
-// `stride` > 1: each volume marched once per stride x stride block, then upsampled by depth.
-void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r,
-                      const std::vector<CloudVolumes::Dispatch>& dispatches, int stride, bool lightMaps);
+// `stride` > 1: marched once per stride x stride block into the clouds' grid, then upsampled by depth.
+struct CloudsDispatch {
+  std::vector<glm::ivec4> pixels;  // the output pixels the volumes' boxes cover: disjoint rectangles (first, size)
+  int stride = 1;                  // output pixels per cloud ray along each axis
+  std::vector<glm::ivec4> grid;    // stride > 1: the grid pixels that cover each rectangle's
+  glm::ivec4 gridBounds{0};        //   and all of them (first, size)
+  bool lightMaps = false;
+  uint64_t frame = 0;            // (the steps' jitter)
+  bool reuse = false;            // the last frame's grid is this one's history (the camera only turned)
+  glm::ivec4 previousGrid{0};    // the last frame's grid bounds: where its grid is this one's history
+  int gridIndex = 0;             // the clouds' grid this frame writes (the other: the history)
+};
+void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, const CloudsDispatch& dispatch);
 // The clouds seen from the camera into their sky map, before the lighting pass reads it.
 void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, bool lightMaps);
 // The clouds' light maps that need building, before the lighting pass reads them.

@@ -20,6 +20,7 @@ StaticSpirv staticSpirv(StaticShader shader) {
     case StaticShader::clouds_composite_comp: return {spirv_clouds_composite_comp, sizeof(spirv_clouds_composite_comp)};
     case StaticShader::cloud_light_map_comp: return {spirv_cloud_light_map_comp, sizeof(spirv_cloud_light_map_comp)};
     case StaticShader::clouds_sky_comp: return {spirv_clouds_sky_comp, sizeof(spirv_clouds_sky_comp)};
+    case StaticShader::clouds_fallback_comp: return {spirv_clouds_fallback_comp, sizeof(spirv_clouds_fallback_comp)};
     default: return {spirv_tonemap_comp, sizeof(spirv_tonemap_comp)};
   }
 }

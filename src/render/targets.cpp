@@ -35,8 +35,30 @@ Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
   t.coneStart = createImage(ctx, {(e.width + CONE_TILE - 1) / CONE_TILE, (e.height + CONE_TILE - 1) / CONE_TILE},
                             kConeStartFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
   t.transmittance = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, storage | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-  t.cloudGrid = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, storage);  // (a k x smaller corner of it used)
-  t.cloudGridDepth = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, storage);
+  // (A k x smaller corner of each used; written as storage, read through samplers.)
+  for (int i = 0; i < 2; ++i) {
+    const VkImageUsageFlags grid = storage | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    t.cloudGrid[i] = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, grid);
+    t.cloudGridDepth[i] = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, grid);
+  }
+  t.cloudFallback = createBuffer(ctx, 16 + 4 * VkDeviceSize(e.width) * e.height,
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                                     VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                 false);
+  // (Cleared once: a bilinear read of the history at its rectangle's edge weighs its neighbours by
+  // 0, and 0 times a NaN left in fresh memory is NaN.)
+  ctx.submitNow([&](VkCommandBuffer cmd) {
+    VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    VkClearColorValue zero{};
+    for (Image* i : {&t.cloudGrid[0], &t.cloudGridDepth[0], &t.cloudGrid[1], &t.cloudGridDepth[1]}) {
+      imageBarrier(cmd, *i, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE, 0,
+                   VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+      vkCmdClearColorImage(cmd, i->image, VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &all);
+      imageBarrier(cmd, *i, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                   VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                   VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    }
+  });
   t.cloudReads = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, storage | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
   t.nearest = createClampedSampler(ctx, VK_FILTER_NEAREST);
   return t;
@@ -44,8 +66,9 @@ Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
 
 void destroyTargets(Context& ctx, Targets& t) {
   for (Image* i : {&t.depth, &t.albedo, &t.normal, &t.emissive, &t.aux, &t.rasterDepth, &t.hdr, &t.reflection, &t.resolved, &t.ldr,
-                   &t.coneStart, &t.transmittance, &t.cloudGrid, &t.cloudGridDepth, &t.cloudReads})
+                   &t.coneStart, &t.transmittance, &t.cloudGrid[0], &t.cloudGridDepth[0], &t.cloudGrid[1], &t.cloudGridDepth[1], &t.cloudReads})
     destroyImage(ctx, *i);
+  destroyBuffer(ctx, t.cloudFallback);
   if (t.nearest) vkDestroySampler(ctx.device, t.nearest, nullptr);
   t = {};
 }

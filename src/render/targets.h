@@ -18,7 +18,10 @@ struct Targets {
   Image ldr;         // RGBA8: tonemapped, sRGB-encoded
   Image coneStart;   // R32F, a texel per CONE_TILE^2 output pixels: where their rays may start
   Image transmittance;  // R32F: what the primary ray sees through the clouds (written by the clouds pass)
-  Image cloudGrid, cloudGridDepth;  // below render scale 1, a volume's clouds per k x k block (RGBA16F, R32F)
+  // Below clouds.scale 1: the clouds per k x k block (RGBA16F light and transmittance, R32F view
+  // depth), twice: one written each frame, the other the last frame's (temporal reuse); GENERAL.
+  Image cloudGrid[2], cloudGridDepth[2];
+  Buffer cloudFallback;  // the composite's pixels that march their own rays (shaders/lib/cloud_fallback.glsl)
   Image cloudReads;  // R32F: the clouds pass's density lookups per output pixel
   VkSampler nearest = VK_NULL_HANDLE;
 };

@@ -200,6 +200,43 @@ TEST_F(RenderTest, ASurfaceInsideACloudIsFoggedByTheFrontPartOnly) {
   EXPECT_EQ(wrong, 0);
 }
 
+// The same below clouds.scale 1 (the interactive configuration): the grid's blocks take the depth
+// of their farthest pixel, and a pixel whose depth no grid sample around it shares (the sphere's
+// rim against the cloud behind it) marches its own ray, so every sphere pixel, rim included, is
+// fogged by about the part in front of it: a grid sample matches a pixel within 2 % of its depth,
+// which here is up to about 0.1 of sigma's optical depth (measured worst 0.062, mean 0.02; a rim
+// left without its own ray would be off by about 0.6).
+TEST_F(RenderTest, ASurfaceInsideACloudIsFoggedByTheFrontPartOnlyBelowCloudScaleOne) {
+  const std::string box = cloudFile("uniform_box", "box", "--half 1,0.5,0.75 --voxel 0.02");
+  const double sigma = 1.5;
+  Scene scene = parse(volumeScene(box, {{0, 2, 0}, {0, 0, 0}, 1.0}, sigma,
+                                  R"("sdf": [{"shape": "sphere", "radius": 0.3, "position": [0, 2, 0]}],)"));
+  scene.settings.quality = "interactive";
+  const int W = 128, H = 96;
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(scene));
+  ASSERT_EQ(f->sampling().cloudStride, 4);
+  f->renderOnce();
+  FrameOutputs out = f->readback();
+  CameraBasis cam = cameraBasis(scene.camera, W, H);
+  int checked = 0;
+  double worst = 0, sum = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      glm::dvec3 d = glm::normalize(pixelRay(cam, i, j, W, H)), o = cam.position - glm::dvec3(0, 2, 0);
+      double s0, s1, b0, b1;
+      if (!sphereChord(o, d, 0.3, s0, s1) || !boxChord(o, d, glm::dvec3(1, 0.5, 0.75), b0, b1)) continue;
+      if (out.layer.at(i, j) != 2) continue;  // (a rim pixel that the sampled march missed)
+      double e = std::abs(out.transmittance.at(i, j) - std::exp(-sigma * (s0 - b0)));
+      worst = std::max(worst, e), sum += e, ++checked;
+    }
+  std::printf("clouds.scale 0.25: sphere inside a cloud, %d pixels, worst |T - exp(-sigma (t_hit - t_entry))| %.3g, mean %.2g\n",
+              checked, worst, sum / checked);
+  EXPECT_GT(checked, 200);
+  EXPECT_LT(worst, 0.1);
+  EXPECT_LT(sum / checked, 0.04);
+}
+
 // A uniform cloud 1 m thick between the sun (straight down) and the floor: the floor under it
 // receives exp(-sigma) of the direct light that the floor beside it receives (no sky light; the
 // camera below the cloud, so that no pixel's ray crosses it).
@@ -312,6 +349,38 @@ TEST_F(RenderTest, CloudLightMapsAreNearerAFineLightMarchThanTheCoarseOne) {
               eMap, reads(mapped), eCoarse, reads(coarse));
   EXPECT_LT(eMap, 0.5 * eCoarse);
   EXPECT_LT(reads(mapped), 0.5 * reads(coarse));
+}
+
+// Temporal reuse of the clouds' grid: each frame's steps start at a new offset and the grid is
+// blended with the last frame's, so a still view of a cumulus marched in 16 steps comes nearer a
+// march of 512 steps frame by frame than its first frame is.
+TEST_F(RenderTest, CloudStepsJitteredOverFramesAccumulate) {
+  const std::string cumulus = sourcePath("content/clouds/cumulus.vdb");
+  auto scene = [&](const char* settings) {
+    char json[1400];
+    std::snprintf(json, sizeof json, R"({"camera": {"position": [0, 3, 16], "target": [0, 3.5, 0], "fov_y_deg": 50, "near": 0.05, "far": 200},
+      "lights": [{"type": "directional", "direction": [0.5, -0.6, -0.4], "intensity": 3}],
+      "volumes": [{"file": "%s", "position": [0, 3, 0], "density": 3}],
+      "settings": {"clouds.light_map": "on", %s}})",
+                  cumulus.c_str(), settings);
+    return parse(json);
+  };
+  const int W = 128, H = 72;
+  // (The same grid, one frame of 512 steps: the error is the steps', not the upsampling's.)
+  FrameOutputs fine = render(scene(R"("quality": "interactive", "clouds.steps": 512)"), W, H);
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(scene(R"("quality": "interactive", "clouds.steps": 16)")));
+  auto rmse = [&](const FrameOutputs& a) {
+    double sum = 0;
+    for (size_t k = 0; k < a.linear.pixels.size(); ++k) sum += std::pow(double(a.linear.pixels[k] - fine.linear.pixels[k]), 2);
+    return std::sqrt(sum / double(a.linear.pixels.size()));
+  };
+  f->renderOnce();
+  double first = rmse(f->readback());
+  for (int i = 0; i < 15; ++i) f->renderOnce();
+  double later = rmse(f->readback());
+  std::printf("16 steps against 512: RMSE %.5f in the first frame, %.5f after 16\n", first, later);
+  EXPECT_LT(later, 0.8 * first);
 }
 
 // A mirror floor under a cloud that scatters nothing (albedo 0): where the reflected ray crosses
