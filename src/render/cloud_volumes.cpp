@@ -147,7 +147,7 @@ void CloudVolumes::writeRecords(const Scene& scene) {
   glm::dvec3 origin = renderOrigin(scene.camera);
   std::vector<glm::vec4> t(std::max<size_t>(volumes_.size(), 1) * CLOUD_RECORD_TEXELS, glm::vec4(0));
   worldFromIndex_.assign(volumes_.size(), glm::dmat4(1));
-  const int steps = scene.settings.cloudSteps;
+  const int steps = samplingOf(scene.settings).cloudSteps;
   int firstMapTexel = 0;
   for (size_t i = 0; i < volumes_.size() && i < scene.volumes.size(); ++i) {
     const CloudVolume& v = volumes_[i];

@@ -69,8 +69,10 @@ const std::vector<Entry>& entries() {
        &R::meshFields, 0, 1},
       {{"mesh.field_resolution", "int", "distance-field voxels along a mesh's longest side"},
        &R::meshFieldResolution, 8, 512},  // (512: about 8 s and 100-200 MiB a mesh; beyond, minutes)
-      {{"clouds.steps", "int", "march steps across a cloud volume's box diagonal (empty cells are skipped)"},
-       &R::cloudSteps, 1, 4096},
+      {{"clouds.steps", "int",
+        "march steps across a cloud volume's box diagonal, empty cells skipped (0 = the quality's: 64 reference, 32 "
+        "interactive, whose steps are jittered each frame and accumulated)"},
+       &R::cloudSteps, 0, 4096},
       {{"clouds.light_steps", "int", "steps of each cloud sample's march toward a directional light"},
        &R::cloudLightSteps, 1, 256},
       {{"clouds.scale", "float",
@@ -116,6 +118,7 @@ Sampling samplingOf(const RenderSettings& s) {
   out.conePrepass = s.conePrepass == "on" || (s.conePrepass == "auto" && interactive);
   float clouds = s.cloudScale > 0 ? s.cloudScale : interactive ? 0.25f : 1.0f;
   out.cloudStride = int(std::lround(1.0 / clouds));
+  out.cloudSteps = s.cloudSteps > 0 ? s.cloudSteps : interactive ? 32 : 64;
   out.cloudLightMap = s.cloudLightMap == "on" || (s.cloudLightMap == "auto" && interactive);
   out.cloudSkyMap = s.cloudSkyMap == "on" || (s.cloudSkyMap == "auto" && interactive);
   return out;

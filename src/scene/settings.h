@@ -38,7 +38,7 @@ struct RenderSettings {
   float exposure = 1;             // tonemap.exposure
   bool meshFields = true;         // mesh.distance_fields: shadow, AO and reflection rays see the meshes
   int meshFieldResolution = 64;   // mesh.field_resolution: voxels along a mesh's longest side
-  int cloudSteps = 64;            // clouds.steps: march steps across a cloud's box diagonal
+  int cloudSteps = 0;             // clouds.steps: march steps across a cloud's box diagonal (0 = the quality's)
   int cloudLightSteps = 6;        // clouds.light_steps: steps of each sample's march toward a light
   float cloudScale = 0;           // clouds.scale: the clouds' rays' scale (0 = the quality's)
   std::string cloudLightMap = "auto";  // clouds.light_map: auto | on | off (auto: on in interactive)
@@ -54,6 +54,7 @@ struct Sampling {
   bool temporal = false;
   bool conePrepass = false;  // primary rays start where a cone per tile found no surface
   int cloudStride = 1;         // output pixels per cloud ray along each axis (1: every pixel's own)
+  int cloudSteps = 64;         // steps across a cloud's box diagonal
   bool cloudLightMap = false;  // clouds read their light maps instead of marching toward each sun
   bool cloudSkyMap = false;    // reflection rays read the clouds' sky map instead of marching them
   bool reference() const { return stride == 1; }
