@@ -153,7 +153,7 @@ void main() {
   }
 #ifdef CLOUD_VOLUMES
   // A reflection ray that leaves the scene sees the clouds in the sky: from the clouds' sky map
-  // (clouds_sky.comp.glsl), or each volume marched over the sky as a primary ray marches it (the
+  // (clouds_sky.comp.glsl), or the volumes marched over the sky as a primary ray marches them (the
   // rays that hit a surface march none).
 #ifdef CLOUD_SKY_MAP
   // (Parallax: the map is seen from the camera; the reflected ray meets the clouds on a sphere of
@@ -165,10 +165,8 @@ void main() {
   vec4 clouds = all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0))) ? texture(cloudSky, uv) : vec4(0, 0, 0, 1);
   if (!h.hit) reflected = reflected * clouds.a + clouds.rgb;
 #else
-  for (int v = 0; v < CLOUD_VOLUMES; ++v) {
-    CloudLight cl = marchCloud(cloud(v), origin, r, h.hit ? 0.0 : frame.march.z, 0.5);
-    if (!h.hit) reflected = reflected * cl.transmittance + cl.inscattered;
-  }
+  CloudLight cl = marchClouds(origin, r, h.hit ? 0.0 : frame.march.z, 0.5);  // (a hit: none crossed, T = 1)
+  reflected = reflected * cl.transmittance + cl.inscattered;
 #endif
 #endif
 #endif

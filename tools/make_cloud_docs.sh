@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates docs/clouds.md: the clouds pass's speed against its error. Sweeps (one `hybrid bench
 # --sweep` run each, against the reference march: 2048 steps, 32 toward the light) over the step
-# count with empty cells skipped and without (the dense march of the same boxes), and over the
-# light steps; the interactive configuration against the reference on the clouds scene; and the
+# count with the light march and with the light maps, with empty cells skipped and without (the
+# dense march of the same boxes), over the light steps and the light map's lattice; the
+# interactive configuration against the reference on the clouds and default scenes; and the
 # bricks and memory of every cloud file used.
 # The sweeps draw content/scenes/clouds.json without its surfaces, so that the error is the clouds'.
 # Usage: tools/make_cloud_docs.sh [BUILD_DIR]
@@ -30,10 +31,14 @@ sweep() {  # name, extra arguments
   "$build/hybrid" bench "$scene" --size "$size" --frames 3 --set quality=reference --methods enhanced --json "$@" > "$out/$name.json"
 }
 sweep steps_sparse --sweep clouds.steps=8:256:6:log
-sweep steps_dense --sweep clouds.steps=8:256:6:log --set clouds.skip_empty=false
+sweep steps_map --sweep clouds.steps=8:256:6:log --set clouds.light_map=on
+sweep steps_map_dense --sweep clouds.steps=8:256:6:log --set clouds.light_map=on --set clouds.skip_empty=false
 sweep light_steps --sweep clouds.light_steps=1:32:6:log
-echo "make_cloud_docs: budget" >&2
-"$build/hybrid" bench "$here/content/scenes/clouds.json" --size 640x360 --frames 8 --compare quality=reference --json > "$out/budget.json"
+sweep light_map_voxels --sweep clouds.light_map_voxels=1:8:4:log --set clouds.light_map=on
+for scene in clouds default; do
+  echo "make_cloud_docs: budget, $scene" >&2
+  "$build/hybrid" bench "$here/content/scenes/$scene.json" --size 640x360 --frames 10 --compare quality=reference --json > "$out/budget_$scene.json"
+done
 for f in "$here"/content/clouds/*.vdb; do
   "$build/hybrid" inspect "$f" --json > "$out/$(basename "$f" .vdb).inspect.json"
 done
@@ -62,12 +67,29 @@ def table(name, title):
               f"{p['rmse']:.4f} | {p['rmse_srgb']:.4f} | {p['psnr_db']:.1f} |")
     print()
     return j["points"]
-sparse = table("steps_sparse", "Step count, empty cells skipped (the default)")
-dense = table("steps_dense", "Step count, the dense march of the same boxes (`clouds.skip_empty=false`)")
+sparse = table("steps_sparse", "Step count, the light march (each sample marched toward the sun in `clouds.light_steps`, 6)")
+mapped = table("steps_map", "Step count, the light maps (`clouds.light_map=on`, the interactive configuration's): empty cells skipped")
+dense = table("steps_map_dense", "Step count, the light maps, the dense march of the same boxes (`clouds.skip_empty=false`)")
 light = table("light_steps", "Light steps (each sample's march toward the sun; `clouds.steps` at its default)")
+lattice = table("light_map_voxels", "The light map's lattice spacing in voxels (`clouds.light_map_voxels`, light maps on)")
+
+def at_error(points, level):
+    """The fewest lookups per pixel among the points within `level` linear RMSE."""
+    ok = [p.get("cloud_reads_per_pixel", 0) for p in points if p["rmse"] <= level]
+    return min(ok) if ok else None
+print("## Sparse against dense at equal error\n")
+print("Density lookups per pixel (the bench's `cloud_reads_per_pixel`, light map lookups included) of the cheapest "
+      "step count within each error, the light maps on:\n")
+print("| linear RMSE within | empty cells skipped | dense | dense / sparse |")
+print("|---|---|---|---|")
+for level in (0.03, 0.02, 0.01, 0.005):
+    a, b = at_error(mapped, level), at_error(dense, level)
+    ratio = f"{b / a:.2f}" if a and b else "-"
+    print(f"| {level:g} | {a if a is None else f'{a:.1f}'} | {b if b is None else f'{b:.1f}'} | {ratio} |")
+print()
 
 fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
-for pts, label in [(sparse, "empty cells skipped"), (dense, "dense")]:
+for pts, label in [(sparse, "light march"), (mapped, "light maps"), (dense, "light maps, dense")]:
     a.loglog([p.get("cloud_reads_per_pixel", 0) for p in pts], [p["rmse"] for p in pts], "o-", label=label)
     b.loglog([p["passes"].get("clouds", 0) for p in pts], [p["rmse"] for p in pts], "o-", label=label)
 a.set_xlabel("density lookups per pixel"); a.set_ylabel("linear RMSE against the reference march")
@@ -79,20 +101,24 @@ fig.tight_layout()
 fig.savefig(f"{out}/steps.png", dpi=110)
 print("![steps against error](clouds/steps.png)\n")
 
-j = load("budget")
-b = j["compare"]["baseline"]
-print("## The clouds scene, interactive against reference (640x360)\n")
-print("| configuration | clouds ms | lighting ms | total ms | PSNR worst dB |")
-print("|---|---|---|---|---|")
-print(f"| reference | {b['passes'].get('clouds', 0):.1f} | {b['passes']['lighting']:.1f} | {b['total_ms']:.1f} | exact |")
-worst = j.get("psnr_db", {}).get("worst")
-print(f"| interactive | {j['passes'].get('clouds', 0):.1f} | {j['passes']['lighting']:.1f} | {j['total_ms']:.1f} | "
-      f"{worst:.1f} |" if worst is not None else "| interactive | | | | |")
+print("## Interactive against reference (640x360)\n")
+print("One `hybrid bench SCENE --size 640x360 --frames 10 --compare quality=reference` run per scene: the "
+      "interactive configuration (clouds.scale 0.25 with 32 jittered steps accumulated, the light maps, the sky "
+      "map for reflections) against the reference (every pixel's ray, 64 steps, a light march per sample).\n")
+print("| scene | configuration | clouds ms | cloud sky ms | lighting ms | total ms | PSNR worst dB |")
+print("|---|---|---|---|---|---|---|")
+for scene in ("clouds", "default"):
+    j = load(f"budget_{scene}")
+    b = j["compare"]["baseline"]
+    print(f"| {scene} | reference | {b['passes'].get('clouds', 0):.1f} | - | {b['passes']['lighting']:.1f} | {b['total_ms']:.1f} | exact |")
+    worst = j.get("psnr_db", {}).get("worst", 0)
+    print(f"| {scene} | interactive | {j['passes'].get('clouds', 0):.1f} | {j['passes'].get('cloud_sky', 0):.1f} | "
+          f"{j['passes']['lighting']:.1f} | {j['total_ms']:.1f} | {worst:.1f} |")
 print(f"\nDevice: {j['device']}.\n")
 
 print("## The cloud files\n")
-print("| file | grid | voxels | bricks (8^3) | GPU memory MiB |")
-print("|---|---|---|---|---|")
+print("| file | grid | voxels | bricks (8^3) | GPU memory MiB | light map per sun MiB (lattice 1 voxel) |")
+print("|---|---|---|---|---|---|")
 for f in sorted(glob.glob(f"{out}/*.inspect.json")):
     i = json.load(open(f))
     name = os.path.basename(f).replace(".inspect.json", ".vdb")
@@ -103,7 +129,12 @@ for f in sorted(glob.glob(f"{out}/*.inspect.json")):
         bricks = loaded.get("bricks", 0)
         # RGBA16F, 10^3 texels a brick (8^3 and the apron), plus an RG32F texel per cell
         mib = bricks * 1000 * 8 / 2**20
-        print(f"| content/clouds/{name} | {g.get('name')} | {g.get('active_voxels', 0)} | {bricks} | {mib:.1f} |")
+        lo, hi = g["index_bounds"]["min"], g["index_bounds"]["max"]
+        points = 1
+        for a, b in zip(lo, hi):  # (the cells' extent, brick-aligned, one lattice point a voxel plus one)
+            points *= (b // 8 - a // 8 + 1) * 8 + 1
+        print(f"| content/clouds/{name} | {g.get('name')} | {g.get('active_voxels', 0)} | {bricks} | {mib:.1f} | "
+              f"{points * 8 / 2**20:.1f} |")
 print("\nData: the JSON of every run in [clouds/](clouds/).")
 PY
 mv "$here/docs/clouds.md.tmp" "$here/docs/clouds.md"

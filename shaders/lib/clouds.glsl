@@ -163,15 +163,14 @@ struct CloudLight {
 // of its length: single scattering toward each directional light with a light march per sample
 // (self-shadowed), the octaves of multiple scattering, the sky's ambient light, each step
 // integrated energy-conservingly (Hillaire 2015): S (1 - exp(-sigma dt)) / sigma, not S dt.
-// `coarser`: steps that many times as long (reflections); `lightSteps` toward each light.
-CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset, float coarser, int lightSteps) {
+CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
   CloudLight r = CloudLight(vec3(0.0), 1.0);
   vec2 seg = cloudSegment(c, eye, dir);
   float t0 = max(seg.x, 0.0), t1 = min(seg.y, tScene);
   vec3 u = toIndexDir(c, dir);
   float indexPerMetre = length(u);
   u /= indexPerMetre;
-  float dt = coarser * c.origin.w / indexPerMetre;  // the step in metres
+  float dt = c.origin.w / indexPerMetre;  // the step in metres
   float sigmaScale = c.medium.x, albedo = c.medium.y, g = c.medium.z;
   // Each directional light's direction and its octaves' phases for this ray (constant along it).
   int count = min(int(frame.skyGround.w), MAX_LIGHTS);
@@ -198,7 +197,7 @@ CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset, f
       continue;
     }
     float sigma = sigmaScale * s.x;
-    int marchToLight = sigma > 0.0 ? lightSteps : 0;
+    int marchToLight = sigma > 0.0 ? int(frame.clouds.z) : 0;
     vec3 light = albedo * frame.cloudAmbient.rgb;  // the sky, scattered isotropically
     for (int k = 0; k < suns; ++k)
       light += radiance[k] * scatteredFraction(phases[k], sunOpticalDepth(c, p, toLight[k], k, marchToLight));
@@ -208,9 +207,6 @@ CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset, f
     t += step;
   }
   return r;
-}
-CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
-  return marchCloud(c, eye, dir, tScene, offset, 1.0, int(frame.clouds.z));
 }
 
 // Every cloud along the ray up to tScene, front to back: the volumes whose boxes it crosses, each
