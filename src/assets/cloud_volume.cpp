@@ -1,5 +1,6 @@
 #include "assets/cloud_volume.h"
 
+#include <algorithm>
 #include <unordered_map>
 
 #include "scene/sdf_node.h"

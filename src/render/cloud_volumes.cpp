@@ -1,6 +1,7 @@
 #include "render/cloud_volumes.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "assets/vdb_import.h"

@@ -13,17 +13,13 @@ void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources
   }
   // The lit image (written by compute, a copy, or the blended meshes as an attachment) is read and
   // written in place; the depth was last written as an attachment.
-  VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  b.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
-                   VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
-  b.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
-                    VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-  b.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-  b.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
-  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  di.memoryBarrierCount = 1;
-  di.pMemoryBarriers = &b;
-  vkCmdPipelineBarrier2(cmd, &di);
+  memoryBarrier(cmd,
+                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
+                    VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
+                    VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsLayout.layout, 0, 1, &r.cloudsSets[d.gridIndex], 0,
                           nullptr);
   auto run = [&](VkPipeline pipeline, glm::ivec2 first, glm::ivec2 size) {
@@ -43,24 +39,14 @@ void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources
   // (No fallback pixel listed yet: its dispatch of 0 x 1 x 1 groups, then the count 0.)
   const uint32_t reset[4] = {0, 1, 1, 0};
   vkCmdUpdateBuffer(cmd, t.cloudFallback.buffer, 0, sizeof reset, reset);
-  VkMemoryBarrier2 cleared{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  cleared.srcStageMask = VK_PIPELINE_STAGE_2_TRANSFER_BIT;
-  cleared.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-  cleared.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-  cleared.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-  di.pMemoryBarriers = &cleared;
-  vkCmdPipelineBarrier2(cmd, &di);
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
   for (const glm::ivec4& g : d.grid) run(r.cloudsGrid[d.lightMaps], rect(g).first, rect(g).second);
   computeBarrier(cmd);  // (the composite reads the grid)
   for (const glm::ivec4& p : d.pixels) run(r.cloudsComposite[d.lightMaps], rect(p).first, rect(p).second);
-  VkMemoryBarrier2 listed{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  listed.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-  listed.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-  listed.dstStageMask = VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-  listed.dstAccessMask = VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
-                         VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-  di.pMemoryBarriers = &listed;
-  vkCmdPipelineBarrier2(cmd, &di);
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsFallback[d.lightMaps]);
   vkCmdDispatchIndirect(cmd, t.cloudFallback.buffer, 0);
   computeBarrier(cmd);
@@ -68,23 +54,12 @@ void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources
 
 void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, bool lightMaps) {
   // (The last frame's lighting read the map: its reads before these writes.)
-  VkMemoryBarrier2 before{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  before.srcStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
-  before.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  di.memoryBarrierCount = 1;
-  di.pMemoryBarriers = &before;
-  vkCmdPipelineBarrier2(cmd, &di);
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, 0, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsSky[lightMaps]);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsLayout.layout, 0, 1, &r.cloudsSets[0], 0, nullptr);
   dispatchFullscreen(cmd, {CLOUD_SKY_WIDTH, CLOUD_SKY_HEIGHT});
-  VkMemoryBarrier2 after{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  after.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-  after.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-  after.dstStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
-  after.dstAccessMask = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
-  di.pMemoryBarriers = &after;
-  vkCmdPipelineBarrier2(cmd, &di);
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
 }
 
 // Each map: its lattice marched toward the sun into the scratch buffer, then packed into the map.
@@ -104,15 +79,9 @@ void recordCloudLightMapPass(VkCommandBuffer cmd, const PassResources& r, const 
       computeBarrier(cmd);  // (the packing reads the lattice; the next map's march rewrites it)
     }
   // The maps are read by the lighting pass (fragment) and the clouds pass (compute).
-  VkMemoryBarrier2 m{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  m.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-  m.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-  m.dstStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-  m.dstAccessMask = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_READ_BIT;
-  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  di.memoryBarrierCount = 1;
-  di.pMemoryBarriers = &m;
-  vkCmdPipelineBarrier2(cmd, &di);
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_READ_BIT);
 }
 
 }  // namespace hybrid

@@ -1,5 +1,6 @@
 #include "render/frame.h"
 
+#include <climits>
 #include <cstring>
 #include <functional>
 #include <set>
@@ -709,7 +710,7 @@ CloudsDispatch Frame::cloudsDispatch() {
   }
   int k = d.stride = sampling_.cloudStride;
   glm::ivec2 gridSize = (glm::ivec2(int(targets_.extent.width), int(targets_.extent.height)) + k - 1) / k;
-  glm::ivec2 low(INT32_MAX), high(-1);
+  glm::ivec2 low(INT_MAX), high(-1);
   for (glm::ivec4& p : d.pixels) {
     if (k > 1) {  // the blocks its pixels and their bilinear neighbours touch
       glm::ivec2 first = glm::max(glm::ivec2(p) / k - 1, glm::ivec2(0)), end = glm::min(glm::ivec2(p.z - 1, p.w - 1) / k + 1, gridSize - 1);

@@ -77,6 +77,9 @@ void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, bool lightM
 void recordCloudLightMapPass(VkCommandBuffer cmd, const PassResources& r, const std::vector<CloudVolumes::LightMapBuild>& builds);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
 
+// One global memory barrier: what `srcStage` did with `srcAccess` before what `dstStage` does after.
+void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess);
 // Storage-image writes by `writer` made visible to the compute and transfer work after them.
 void storageWriteBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 writer);
 inline void computeBarrier(VkCommandBuffer cmd) { storageWriteBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT); }

@@ -80,12 +80,25 @@ std::string volumeScene(const std::string& file, const Placement& p, double dens
   return buf;
 }
 
+// The shipped cumulus seen from 16 m in the sun, with `settings` (JSON members).
+Scene cumulusScene(const std::string& settings) {
+  const std::string cumulus = sourcePath("content/clouds/cumulus.vdb");
+  auto s = parseScene(R"({"camera": {"position": [0, 3, 16], "target": [0, 3.5, 0], "fov_y_deg": 50, "near": 0.05, "far": 200},
+      "lights": [{"type": "directional", "direction": [0.5, -0.6, -0.4], "intensity": 3}],
+      "volumes": [{"file": ")" + cumulus + R"(", "position": [0, 3, 0], "density": 3}],
+      "settings": {)" + settings + "}}",
+                      "inline.json");
+  EXPECT_TRUE(s) << s.error().message();
+  return s ? *s : Scene{};
+}
+
 }  // namespace
 
 // Transmittance through a uniform sphere and box, placed at scale 1, scaled, and rotated and
 // scaled: within 1e-3 of exp(-sigma L) on every pixel whose ray crosses the boundary voxels
 // steeply (the chords of the shape grown and shrunk by three voxels differ by under 16 voxels),
 // and exactly 1 where the ray misses the shape grown by three voxels (the trilinear field reaches
+
 // 2.6 voxels out).
 TEST_F(RenderTest, CloudTransmittanceMatchesTheAnalyticChord) {
   const std::string sphere = cloudFile("uniform_sphere_r1", "sphere", "--radius 1 --voxel 0.02");
@@ -320,16 +333,7 @@ TEST_F(RenderTest, CloudLightMapsAreRebuiltWhenTheSunTurns) {
 // nearer a fine march toward the sun (128 steps a sample) than the 6-step march it replaces is,
 // for fewer density lookups.
 TEST_F(RenderTest, CloudLightMapsAreNearerAFineLightMarchThanTheCoarseOne) {
-  const std::string cumulus = sourcePath("content/clouds/cumulus.vdb");
-  auto scene = [&](const char* settings) {
-    char json[1400];
-    std::snprintf(json, sizeof json, R"({"camera": {"position": [0, 3, 16], "target": [0, 3.5, 0], "fov_y_deg": 50, "near": 0.05, "far": 200},
-      "lights": [{"type": "directional", "direction": [0.5, -0.6, -0.4], "intensity": 3}],
-      "volumes": [{"file": "%s", "position": [0, 3, 0], "density": 3}],
-      "settings": {"quality": "reference", "clouds.steps": 256, %s}})",
-                  cumulus.c_str(), settings);
-    return parse(json);
-  };
+  auto scene = [&](const std::string& settings) { return cumulusScene(R"("quality": "reference", "clouds.steps": 256, )" + settings); };
   const int W = 128, H = 72;
   FrameOutputs fine = render(scene(R"("clouds.light_map": "off", "clouds.light_steps": 128)"), W, H);
   FrameOutputs coarse = render(scene(R"("clouds.light_map": "off", "clouds.light_steps": 6)"), W, H);
@@ -355,16 +359,7 @@ TEST_F(RenderTest, CloudLightMapsAreNearerAFineLightMarchThanTheCoarseOne) {
 // blended with the last frame's, so a still view of a cumulus marched in 16 steps comes nearer a
 // march of 512 steps frame by frame than its first frame is.
 TEST_F(RenderTest, CloudStepsJitteredOverFramesAccumulate) {
-  const std::string cumulus = sourcePath("content/clouds/cumulus.vdb");
-  auto scene = [&](const char* settings) {
-    char json[1400];
-    std::snprintf(json, sizeof json, R"({"camera": {"position": [0, 3, 16], "target": [0, 3.5, 0], "fov_y_deg": 50, "near": 0.05, "far": 200},
-      "lights": [{"type": "directional", "direction": [0.5, -0.6, -0.4], "intensity": 3}],
-      "volumes": [{"file": "%s", "position": [0, 3, 0], "density": 3}],
-      "settings": {"clouds.light_map": "on", %s}})",
-                  cumulus.c_str(), settings);
-    return parse(json);
-  };
+  auto scene = [&](const std::string& settings) { return cumulusScene(R"("clouds.light_map": "on", )" + settings); };
   const int W = 128, H = 72;
   // (The same grid, one frame of 512 steps: the error is the steps', not the upsampling's.)
   FrameOutputs fine = render(scene(R"("quality": "interactive", "clouds.steps": 512)"), W, H);
