@@ -60,27 +60,12 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
                                          {BINDING_CLOUD_GRID_DEPTH_SAMPLED, tex}, {BINDING_CLOUD_GRID_HISTORY, tex},
                                          {BINDING_CLOUD_GRID_DEPTH_HISTORY, tex}, {BINDING_CLOUD_FALLBACK, ssbo}},
                                         VK_SHADER_STAGE_COMPUTE_BIT, 48);
-  StaticSpirv clouds = staticSpirv(StaticShader::clouds_comp), cloudsGrid = staticSpirv(StaticShader::clouds_grid_comp),
-              cloudsComposite = staticSpirv(StaticShader::clouds_composite_comp),
-              cloudsSky = staticSpirv(StaticShader::clouds_sky_comp),
-              cloudsFallback = staticSpirv(StaticShader::clouds_fallback_comp);
-  for (int map = 0; map < 2; ++map) {
-    p.cloudsSky[map] = createComputePipeline(ctx, p.cloudsLayout.layout, cloudsSky.code, cloudsSky.bytes, {map});
-    p.cloudsFallback[map] =
-        createComputePipeline(ctx, p.cloudsLayout.layout, cloudsFallback.code, cloudsFallback.bytes, {map});
-    p.clouds[map] = createComputePipeline(ctx, p.cloudsLayout.layout, clouds.code, clouds.bytes, {map});
-    p.cloudsGrid[map] = createComputePipeline(ctx, p.cloudsLayout.layout, cloudsGrid.code, cloudsGrid.bytes, {map});
-    p.cloudsComposite[map] =
-        createComputePipeline(ctx, p.cloudsLayout.layout, cloudsComposite.code, cloudsComposite.bytes, {map});
-  }
   p.cloudLightLayout = createPipelineLayout(ctx,
                                             {{BINDING_FRAME, ubo}, {BINDING_CLOUD_RECORDS, texel},
                                              {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel},
                                              {BINDING_CLOUD_LIGHT_MAP, texel}, {BINDING_CLOUD_LIGHT_SCRATCH, ssbo},
                                              {BINDING_CLOUD_LIGHT_OUT, ssbo}},
                                             VK_SHADER_STAGE_COMPUTE_BIT, 32);
-  StaticSpirv lightMap = staticSpirv(StaticShader::cloud_light_map_comp);
-  p.cloudLightMap = createComputePipeline(ctx, p.cloudLightLayout.layout, lightMap.code, lightMap.bytes);
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
   for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout, &p.historyDepthLayout,
                   &p.cloudsLayout, &p.cloudLightLayout})
@@ -138,9 +123,9 @@ Frame::~Frame() {
   for (int map = 0; map < 2; ++map)
     for (VkPipeline pipeline : {passes_.clouds[map], passes_.cloudsGrid[map], passes_.cloudsComposite[map], passes_.cloudsSky[map],
                                  passes_.cloudsFallback[map]})
-      vkDestroyPipeline(ctx_.device, pipeline, nullptr);
+      if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyPipelineLayout(ctx_, passes_.cloudsLayout);
-  vkDestroyPipeline(ctx_.device, passes_.cloudLightMap, nullptr);
+  if (passes_.cloudLightMap) vkDestroyPipeline(ctx_.device, passes_.cloudLightMap, nullptr);
   destroyPipelineLayout(ctx_, passes_.cloudLightLayout);
   clouds_.reset();
   noClouds_.reset();
@@ -615,6 +600,7 @@ void Frame::record(VkCommandBuffer cmd) {
   if (sampled) recordSampledSdfPass(cmd, targets_, sampled_, *scene, passes_);
   else recordSdfPass(cmd, targets_, *scene, passes_);
   timestamps_.end(cmd);
+  if (hasClouds()) prepareCloudPipelines();
   // The clouds' light maps that a sun or a cloud's turn made stale, before anything reads them.
   if (hasClouds() && sampling_.cloudLightMap) {
     std::vector<CloudVolumes::LightMapBuild> builds = clouds_->staleLightMaps(scene_);
@@ -683,6 +669,27 @@ int Frame::meshInstanceCount() const {
 }
 
 bool Frame::hasClouds() const { return clouds_ && clouds_->count() > 0; }
+
+// The clouds' pipelines of this configuration, made when a frame first draws clouds with it (most
+// frames never do: six compute pipelines are not made for nothing).
+void Frame::prepareCloudPipelines() {
+  PassResources& p = passes_;
+  int map = sampling_.cloudLightMap ? 1 : 0;
+  if (p.clouds[map]) return;
+  auto make = [&](StaticShader shader, VkPipeline& out) {
+    StaticSpirv spirv = staticSpirv(shader);
+    out = createComputePipeline(ctx_, p.cloudsLayout.layout, spirv.code, spirv.bytes, {map});
+  };
+  make(StaticShader::clouds_comp, p.clouds[map]);
+  make(StaticShader::clouds_grid_comp, p.cloudsGrid[map]);
+  make(StaticShader::clouds_composite_comp, p.cloudsComposite[map]);
+  make(StaticShader::clouds_fallback_comp, p.cloudsFallback[map]);
+  make(StaticShader::clouds_sky_comp, p.cloudsSky[map]);
+  if (!p.cloudLightMap) {
+    StaticSpirv lightMap = staticSpirv(StaticShader::cloud_light_map_comp);
+    p.cloudLightMap = createComputePipeline(ctx_, p.cloudLightLayout.layout, lightMap.code, lightMap.bytes);
+  }
+}
 
 // The clouds pass's pixels (the volumes' rectangles, cut into disjoint ones: each pixel's ray
 // marches every volume once), its grid's, and its history.

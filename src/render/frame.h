@@ -85,6 +85,7 @@ class Frame {
   bool blends() const;  // the scene has alpha-blended meshes
   bool hasClouds() const;  // the scene has cloud volumes (the clouds pass runs)
   CloudsDispatch cloudsDispatch();  // this frame's clouds pass (and the next one's history)
+  void prepareCloudPipelines();
   bool overHistory() const;  // below render scale 1, something draws over a copy of the history
   int meshInstanceCount() const;  // the lighting's mesh-field instances
   void sampledOutputs(FrameOutputs& out);
