@@ -42,6 +42,8 @@ if(HYBRID_FUZZ)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
+# NanoVDB (header-only): its GridBuilder on the CPU, PNanoVDB.h compiled into the cloud shaders.
+find_path(NANOVDB_INCLUDE_DIR nanovdb/PNanoVDB.h REQUIRED)
 include(cmake/shaders.cmake)
 
 # Static shaders: compiled to SPIR-V at build time and linked in as arrays.
@@ -57,10 +59,11 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/mesh_gbuffer.vert.glsl
   shaders/mesh_gbuffer.frag.glsl
   shaders/mesh_forward.frag.glsl
+  shaders/cloud_light_map.comp.glsl
+  NANOVDB  # (each cloud shader also with CLOUD_NANOVDB_LIB: clouds.layout nanovdb)
   shaders/clouds.comp.glsl
   shaders/clouds_grid.comp.glsl
   shaders/clouds_composite.comp.glsl
-  shaders/cloud_light_map.comp.glsl
   shaders/clouds_sky.comp.glsl
   shaders/clouds_fallback.comp.glsl)
 # Scene shaders: their sources are embedded and compiled at run time with the generated map().
@@ -110,7 +113,8 @@ add_library(hybrid_assets STATIC
   src/assets/mesh_bake.cpp
   src/assets/mesh_operands.cpp
   src/assets/model_cache.cpp
-  src/assets/cloud_volume.cpp)
+  src/assets/cloud_volume.cpp
+  src/assets/cloud_nanovdb.cpp)
 target_link_libraries(hybrid_assets PUBLIC hybrid_core hybrid_compile nlohmann_json::nlohmann_json)
 # OpenVDB: Debian ships no CMake config for it; its headers need Boost and Imath, its library TBB.
 find_library(OPENVDB_LIBRARY openvdb REQUIRED)

@@ -10,6 +10,9 @@ layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
 #include "lib/camera.glsl"
 layout(constant_id = 0) const bool CLOUD_LIGHT_MAP = false;  // (the interactive configuration: its light maps)
 #include "lib/clouds.glsl"
+#ifdef CLOUD_NANOVDB_LIB  // (the build's second variant: clouds.layout nanovdb)
+#include "lib/cloud_nanovdb.glsl"
+#endif
 #include "lib/cloud_dispatch.glsl"
 
 layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;

@@ -9,6 +9,9 @@ layout(local_size_x = 64) in;
 #include "lib/camera.glsl"
 layout(constant_id = 0) const bool CLOUD_LIGHT_MAP = false;
 #include "lib/clouds.glsl"
+#ifdef CLOUD_NANOVDB_LIB  // (the build's second variant: clouds.layout nanovdb)
+#include "lib/cloud_nanovdb.glsl"
+#endif
 #include "lib/cloud_fallback.glsl"
 
 layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;

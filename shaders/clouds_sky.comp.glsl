@@ -11,6 +11,9 @@ layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUnifo
 layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
 layout(constant_id = 0) const bool CLOUD_LIGHT_MAP = false;
 #include "lib/clouds.glsl"
+#ifdef CLOUD_NANOVDB_LIB  // (the build's second variant: clouds.layout nanovdb)
+#include "lib/cloud_nanovdb.glsl"
+#endif
 
 layout(set = 0, binding = BINDING_CLOUD_SKY, rgba16f) uniform writeonly image2D skyOut;
 

@@ -35,6 +35,10 @@ sweep steps_map --sweep clouds.steps=8:256:6:log --set clouds.light_map=on
 sweep steps_map_dense --sweep clouds.steps=8:256:6:log --set clouds.light_map=on --set clouds.skip_empty=false
 sweep light_steps --sweep clouds.light_steps=1:32:6:log
 sweep light_map_voxels --sweep clouds.light_map_voxels=1:8:4:log --set clouds.light_map=on
+for quality in reference interactive; do
+  echo "make_cloud_docs: layouts, $quality" >&2
+  "$build/hybrid" bench "$here/content/scenes/clouds.json" --size 640x360 --frames 8 --set quality=$quality --compare clouds.layout=nanovdb --json > "$out/layout_$quality.json"
+done
 for scene in clouds default; do
   echo "make_cloud_docs: budget, $scene" >&2
   "$build/hybrid" bench "$here/content/scenes/$scene.json" --size 640x360 --frames 10 --compare quality=reference --json > "$out/budget_$scene.json"
@@ -100,6 +104,22 @@ fig.suptitle("clouds.steps 8 to 256: speed against error")
 fig.tight_layout()
 fig.savefig(f"{out}/steps.png", dpi=110)
 print("![steps against error](clouds/steps.png)\n")
+
+print("## The brick volume against NanoVDB\n")
+print("The clouds scene at 640x360, one `hybrid bench --set quality=Q --compare clouds.layout=nanovdb` run each: the "
+      "same grid as the engine's bricks (8^3 bricks with their neighbours' values, a cell grid with each empty cell's "
+      "gap to the nearest brick) and as a NanoVDB tree (NanoVDB's GridBuilder, read through PNanoVDB.h compiled as GLSL, "
+      "its empty nodes crossed at once). The reference marches each sample toward the sun through the layout; the "
+      "interactive configuration reads the light maps, so only the view march differs.\n")
+print("| configuration | bricks clouds ms | NanoVDB clouds ms | NanoVDB / bricks | linear RMSE between them | PSNR between them dB |")
+print("|---|---|---|---|---|---|")
+for quality in ("reference", "interactive"):
+    j = load(f"layout_{quality}")
+    b = j["compare"]["baseline"]
+    e = j["compare"]["errors"]
+    print(f"| {quality} | {j['passes'].get('clouds', 0):.1f} | {b['passes'].get('clouds', 0):.1f} | "
+          f"{b['passes'].get('clouds', 0) / max(j['passes'].get('clouds', 0), 1e-9):.2f}x | {e['rmse']:.4f} | {e['psnr_db']:.1f} |")
+print("\nKept: the bricks (the default, `clouds.layout=bricks`).\n")
 
 print("## Interactive against reference (640x360)\n")
 print("One `hybrid bench SCENE --size 640x360 --frames 10 --compare quality=reference` run per scene: the "

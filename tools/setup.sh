@@ -10,7 +10,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslang-dev glslang-tools spirv-tools
   libglfw3-dev libglm-dev
-  libopenvdb-dev libboost-dev libimath-dev libtbb-dev libblosc-dev zlib1g-dev
+  libopenvdb-dev libnanovdb-dev libboost-dev libimath-dev libtbb-dev libblosc-dev zlib1g-dev
   libtinygltf-dev libimgui-dev nlohmann-json3-dev libstb-dev
   libgtest-dev xvfb xauth
   clang libclang-rt-14-dev

@@ -16,7 +16,8 @@ struct Cloud {
   vec4 origin;            // first voxel of cell 0, step in index units
   vec4 medium;            // extinction per metre per unit value, albedo, phase g, 0
   vec4 lattice;           // the light maps' points per axis, their spacing (index units) from the box's low corner
-  vec4 lightMaps;         // the first sun's map's first texel, texels per map (sun k's: first + k x texels)
+  vec4 lightMaps;         // the first sun's map's first texel, texels per map (sun k's: first + k x texels);
+                          // z: clouds.layout nanovdb, its NanoVDB grid's first word (the float's bits)
 };
 Cloud cloud(int i) {
   int b = CLOUD_RECORD_TEXELS * i;
@@ -55,6 +56,17 @@ vec2 cloudSample(Cloud c, vec3 q, vec3 u) {
   return entry.x >= 0.0 ? vec2(value, 0.0) : vec2(0.0, leave + entry.y + 1e-3);
 }
 
+// The density lookup of the clouds' march: the bricks', or with CLOUD_NANOVDB_LIB (the static
+// cloud shaders' second build, which includes lib/cloud_nanovdb.glsl after this file) NanoVDB's
+// (clouds.layout). (Two builds, not a constant: PNanoVDB's code, even unused, takes llvmpipe seconds
+// to compile.)
+#ifdef CLOUD_NANOVDB_LIB
+vec2 nanoSample(Cloud c, vec3 q, vec3 u);
+#define CLOUD_DENSITY(c, q, u) nanoSample(c, q, u)
+#else
+#define CLOUD_DENSITY(c, q, u) cloudSample(c, q, u)
+#endif
+
 // Where a ray (index point q, index direction u) is inside the cloud's box: (entry, exit) in units of u.
 vec2 indexSegment(Cloud c, vec3 q, vec3 u) {
   vec3 inv = 1.0 / mix(u, vec3(1e-20), lessThan(abs(u), vec3(1e-20)));
@@ -86,7 +98,7 @@ float indexOpticalDepth(Cloud c, vec3 q, vec3 uPerMetre, int steps, bool skip) {
   float t = start;
   for (int i = 0; i < steps && t < end; ++i) {
     float step = min(dt, end - t), at = t + 0.5 * step;
-    vec2 s = cloudSample(c, q + uPerMetre * at, u);
+    vec2 s = CLOUD_DENSITY(c, q + uPerMetre * at, u);
     integral += s.x * step;
     t = s.y > 0.0 && skip ? max(at + s.y / indexPerMetre, t + step) : t + step;
   }
@@ -191,7 +203,7 @@ CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
     float step = min(dt, t1 - t);
     float at = t + offset * step;
     vec3 p = eye + dir * at;
-    vec2 s = cloudSample(c, toIndex(c, p), u);
+    vec2 s = CLOUD_DENSITY(c, toIndex(c, p), u);
     if (s.y > 0.0 && frame.clouds.w == 0.0) {
       t = max(at + s.y / indexPerMetre, t + step);
       continue;

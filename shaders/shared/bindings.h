@@ -61,6 +61,7 @@ using mat4 = glm::mat4;
 #define BINDING_CLOUD_GRID_HISTORY 35        // the last frame's clouds' grid and its depth (temporal reuse)
 #define BINDING_CLOUD_GRID_DEPTH_HISTORY 36
 #define BINDING_CLOUD_FALLBACK 37  // storage buffer: the composite's pixels that no grid sample matches, and their dispatch
+#define BINDING_CLOUD_NANOVDB 38   // texel buffer (R32UI): clouds.layout nanovdb, every volume's NanoVDB grid
 #define CLOUD_RECORD_TEXELS 8
 #define MAX_CLOUD_VOLUMES 16  // a scene's volumes (each ray sorts the boxes it crosses)
 // The temporal pass's variants (a specialisation constant: llvmpipe pays for a branch not taken).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "assets/cloud_nanovdb.h"
 #include "assets/vdb_import.h"
 #include "core/log.h"
 #include "render/brick_texels.h"
@@ -36,6 +37,7 @@ Expected<std::unique_ptr<CloudVolumes>> CloudVolumes::create(Context& ctx, const
       HYBRID_INFO("%s: grid '%s' is a level set: drawn as the fog volume OpenVDB makes of it (1 inside)", v.file.c_str(),
                   vdb->loaded->info.name.c_str());
     c->volumes_.push_back(buildCloudVolume(*vdb->loaded));
+    if (scene.settings.cloudLayout == "nanovdb") c->nanoGrids_.push_back(buildNanoGrid(*vdb->loaded));
   }
   c->upload();
   c->writeRecords(scene);
@@ -71,6 +73,11 @@ void CloudVolumes::upload() {
     packBrickTexels(v.density, 1.0f, out);
     out += v.density.brickCount() * perBrick;
   }
+  std::vector<uint32_t> nano;
+  for (const std::vector<uint32_t>& g : nanoGrids_) nanoBase_.push_back(uint32_t(nano.size())), nano.insert(nano.end(), g.begin(), g.end());
+  if (nano.empty()) nano.push_back(0);
+  nano_ = createTexelBuffer(ctx_, nano.size() * 4, VK_FORMAT_R32_UINT);
+  std::memcpy(nano_.mapped, nano.data(), nano.size() * 4);
   records_ = createTexelBuffer(ctx_, std::max<size_t>(volumes_.size(), 1) * CLOUD_RECORD_TEXELS * 16,
                                VK_FORMAT_R32G32B32A32_SFLOAT);
   std::memset(records_.mapped, 0, std::max<size_t>(volumes_.size(), 1) * CLOUD_RECORD_TEXELS * 16);
@@ -168,7 +175,10 @@ void CloudVolumes::writeRecords(const Scene& scene) {
     glm::ivec3 n = lattice(i, spacing);
     int points = n.x * n.y * n.z;
     r[6] = glm::vec4(glm::vec3(n), float(spacing));
-    r[7] = glm::vec4(float(firstMapTexel), float(points), 0.0f, 0.0f);
+    uint32_t nanoBase = i < nanoBase_.size() ? nanoBase_[i] : 0u;
+    float nanoBits;  // (the word offset of its NanoVDB grid, bit for bit)
+    std::memcpy(&nanoBits, &nanoBase, 4);
+    r[7] = glm::vec4(float(firstMapTexel), float(points), nanoBits, 0.0f);
     firstMapTexel += points * sunCount(scene);
   }
   std::memcpy(records_.mapped, t.data(), t.size() * sizeof(glm::vec4));
@@ -252,6 +262,7 @@ CloudVolumes::~CloudVolumes() {
   destroyBuffer(ctx_, bricks_);
   destroyBuffer(ctx_, lightMap_);
   destroyBuffer(ctx_, lightScratch_);
+  destroyBuffer(ctx_, nano_);
 }
 
 }  // namespace hybrid

@@ -65,6 +65,7 @@ class CloudVolumes {
   };
   std::vector<LightMapBuild> staleLightMaps(const Scene& scene);
   VkBufferView lightMapView() const { return lightMap_.view; }
+  VkBufferView nanoView() const { return nano_.view; }  // clouds.layout nanovdb: every volume's NanoVDB grid (R32UI)
   VkBuffer lightMapBuffer() const { return lightMap_.buffer; }
   VkBuffer lightScratchBuffer() const { return lightScratch_.buffer; }
 
@@ -80,6 +81,9 @@ class CloudVolumes {
   std::vector<glm::dmat4> worldFromIndex_;  // per volume, as last written
   Buffer records_, cells_, bricks_;
   Buffer lightMap_, lightScratch_;  // (at least one texel each, so that every binding is valid)
+  std::vector<std::vector<uint32_t>> nanoGrids_;  // clouds.layout nanovdb: each volume's NanoVDB grid
+  std::vector<uint32_t> nanoBase_;                // its first word in nano_
+  Buffer nano_;
   size_t lightMapCapacity_ = 0;     // texels the maps were allocated for
   std::vector<glm::vec4> lightMapBuiltFor_;  // per volume and sun: the sun's index direction, the spacing
 };

@@ -32,7 +32,7 @@ void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources
   };
   auto rect = [](const glm::ivec4& r) { return std::pair{glm::ivec2(r.x, r.y), glm::ivec2(r.z, r.w)}; };
   if (d.stride <= 1) {
-    for (const glm::ivec4& p : d.pixels) run(r.clouds[d.lightMaps], rect(p).first, rect(p).second);
+    for (const glm::ivec4& p : d.pixels) run(r.clouds[d.variant], rect(p).first, rect(p).second);
     computeBarrier(cmd);
     return;
   }
@@ -41,21 +41,21 @@ void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources
   vkCmdUpdateBuffer(cmd, t.cloudFallback.buffer, 0, sizeof reset, reset);
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-  for (const glm::ivec4& g : d.grid) run(r.cloudsGrid[d.lightMaps], rect(g).first, rect(g).second);
+  for (const glm::ivec4& g : d.grid) run(r.cloudsGrid[d.variant], rect(g).first, rect(g).second);
   computeBarrier(cmd);  // (the composite reads the grid)
-  for (const glm::ivec4& p : d.pixels) run(r.cloudsComposite[d.lightMaps], rect(p).first, rect(p).second);
+  for (const glm::ivec4& p : d.pixels) run(r.cloudsComposite[d.variant], rect(p).first, rect(p).second);
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                 VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                 VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsFallback[d.lightMaps]);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsFallback[d.variant]);
   vkCmdDispatchIndirect(cmd, t.cloudFallback.buffer, 0);
   computeBarrier(cmd);
 }
 
-void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, bool lightMaps) {
+void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, int variant) {
   // (The last frame's lighting read the map: its reads before these writes.)
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, 0, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsSky[lightMaps]);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsSky[variant]);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.cloudsLayout.layout, 0, 1, &r.cloudsSets[0], 0, nullptr);
   dispatchFullscreen(cmd, {CLOUD_SKY_WIDTH, CLOUD_SKY_HEIGHT});
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,

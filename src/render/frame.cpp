@@ -58,7 +58,8 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
                                          {BINDING_CLOUD_GRID_DEPTH, img}, {BINDING_CLOUD_READS, img},
                                          {BINDING_CLOUD_SKY, img}, {BINDING_CLOUD_GRID_SAMPLED, tex},
                                          {BINDING_CLOUD_GRID_DEPTH_SAMPLED, tex}, {BINDING_CLOUD_GRID_HISTORY, tex},
-                                         {BINDING_CLOUD_GRID_DEPTH_HISTORY, tex}, {BINDING_CLOUD_FALLBACK, ssbo}},
+                                         {BINDING_CLOUD_GRID_DEPTH_HISTORY, tex}, {BINDING_CLOUD_FALLBACK, ssbo},
+                                         {BINDING_CLOUD_NANOVDB, texel}},
                                         VK_SHADER_STAGE_COMPUTE_BIT, 48);
   p.cloudLightLayout = createPipelineLayout(ctx,
                                             {{BINDING_FRAME, ubo}, {BINDING_CLOUD_RECORDS, texel},
@@ -120,9 +121,9 @@ Frame::~Frame() {
   vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
   destroyPipelineLayout(ctx_, passes_.historyDepthLayout);
-  for (int map = 0; map < 2; ++map)
-    for (VkPipeline pipeline : {passes_.clouds[map], passes_.cloudsGrid[map], passes_.cloudsComposite[map], passes_.cloudsSky[map],
-                                 passes_.cloudsFallback[map]})
+  for (int v = 0; v < 4; ++v)
+    for (VkPipeline pipeline : {passes_.clouds[v], passes_.cloudsGrid[v], passes_.cloudsComposite[v], passes_.cloudsSky[v],
+                                passes_.cloudsFallback[v]})
       if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyPipelineLayout(ctx_, passes_.cloudsLayout);
   if (passes_.cloudLightMap) vkDestroyPipeline(ctx_.device, passes_.cloudLightMap, nullptr);
@@ -182,7 +183,7 @@ Status Frame::prepareMeshes(const Scene& scene, const SdfProgram& program) {
 // Reads the scene's volumes when their files or grids change (a missing or corrupt .vdb file, or a
 // grid it lacks, is the scene's error), else places them again (values, the render origin).
 Status Frame::prepareVolumes(const Scene& scene) {
-  std::string key;
+  std::string key = scene.settings.cloudLayout + "\n";  // (NanoVDB's grids are built only when drawn)
   for (const VolumeInstance& v : scene.volumes) key += v.file + "\n" + v.grid + "\n";
   if (key == volumeKey_) {
     if (clouds_) clouds_->writeRecords(scene);
@@ -507,6 +508,7 @@ void Frame::writeDescriptors() {
         .sampled(BINDING_CLOUD_GRID_HISTORY, t.cloudGrid[1 - i].view, history_.linear, VK_IMAGE_LAYOUT_GENERAL)
         .sampled(BINDING_CLOUD_GRID_DEPTH_HISTORY, t.cloudGridDepth[1 - i].view, t.nearest, VK_IMAGE_LAYOUT_GENERAL)
         .storageBuffer(BINDING_CLOUD_FALLBACK, t.cloudFallback.buffer)
+        .texelBuffer(BINDING_CLOUD_NANOVDB, clouds->nanoView())
         .apply(ctx_, passes_.cloudsSets[i]);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
@@ -613,7 +615,7 @@ void Frame::record(VkCommandBuffer cmd) {
   }
   if (hasClouds() && sampling_.cloudSkyMap) {  // (the clouds that reflection rays leaving the scene see)
     timestamps_.begin(cmd, "cloud_sky");
-    recordCloudSkyPass(cmd, passes_, sampling_.cloudLightMap);
+    recordCloudSkyPass(cmd, passes_, cloudVariant());
     timestamps_.end(cmd);
   }
   // 4. Lighting: direct light, soft shadows, AO and reflection rays against the scene.
@@ -670,22 +672,26 @@ int Frame::meshInstanceCount() const {
 
 bool Frame::hasClouds() const { return clouds_ && clouds_->count() > 0; }
 
-// The clouds' pipelines of this configuration, made when a frame first draws clouds with it (most
-// frames never do: six compute pipelines are not made for nothing).
+// The clouds' pipelines that this configuration draws with, each made when a frame first needs it
+// (most frames never do, and NanoVDB's take seconds to compile on llvmpipe).
 void Frame::prepareCloudPipelines() {
   PassResources& p = passes_;
-  int map = sampling_.cloudLightMap ? 1 : 0;
-  if (p.clouds[map]) return;
-  auto make = [&](StaticShader shader, VkPipeline& out) {
-    StaticSpirv spirv = staticSpirv(shader);
-    out = createComputePipeline(ctx_, p.cloudsLayout.layout, spirv.code, spirv.bytes, {map});
+  int v = cloudVariant();
+  bool nano = v >> 1;
+  auto make = [&](StaticShader bricks, StaticShader nanovdb, VkPipeline& out) {
+    if (out) return;
+    StaticSpirv spirv = staticSpirv(nano ? nanovdb : bricks);
+    out = createComputePipeline(ctx_, p.cloudsLayout.layout, spirv.code, spirv.bytes, {v & 1});
   };
-  make(StaticShader::clouds_comp, p.clouds[map]);
-  make(StaticShader::clouds_grid_comp, p.cloudsGrid[map]);
-  make(StaticShader::clouds_composite_comp, p.cloudsComposite[map]);
-  make(StaticShader::clouds_fallback_comp, p.cloudsFallback[map]);
-  make(StaticShader::clouds_sky_comp, p.cloudsSky[map]);
-  if (!p.cloudLightMap) {
+  using S = StaticShader;
+  if (sampling_.cloudStride <= 1) make(S::clouds_comp, S::clouds_comp_nanovdb, p.clouds[v]);
+  else {
+    make(S::clouds_grid_comp, S::clouds_grid_comp_nanovdb, p.cloudsGrid[v]);
+    make(S::clouds_composite_comp, S::clouds_composite_comp_nanovdb, p.cloudsComposite[v]);
+    make(S::clouds_fallback_comp, S::clouds_fallback_comp_nanovdb, p.cloudsFallback[v]);
+  }
+  if (sampling_.cloudSkyMap) make(S::clouds_sky_comp, S::clouds_sky_comp_nanovdb, p.cloudsSky[v]);
+  if (!p.cloudLightMap && sampling_.cloudLightMap) {
     StaticSpirv lightMap = staticSpirv(StaticShader::cloud_light_map_comp);
     p.cloudLightMap = createComputePipeline(ctx_, p.cloudLightLayout.layout, lightMap.code, lightMap.bytes);
   }
@@ -727,7 +733,7 @@ CloudsDispatch Frame::cloudsDispatch() {
     p = glm::ivec4(p.x, p.y, p.z - p.x, p.w - p.y);  // (first, size)
   }
   if (!d.grid.empty()) d.gridBounds = glm::ivec4(low, high - low + 1);
-  d.lightMaps = sampling_.cloudLightMap;
+  d.variant = cloudVariant();
   d.frame = frameIndex_;
   d.reuse = cloudReuse_;
   d.previousGrid = cloudPreviousGrid_;

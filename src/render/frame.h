@@ -86,6 +86,9 @@ class Frame {
   bool hasClouds() const;  // the scene has cloud volumes (the clouds pass runs)
   CloudsDispatch cloudsDispatch();  // this frame's clouds pass (and the next one's history)
   void prepareCloudPipelines();
+  int cloudVariant() const {  // (PassResources' clouds pipelines)
+    return (sampling_.cloudLightMap ? 1 : 0) + (scene_.settings.cloudLayout == "nanovdb" ? 2 : 0);
+  }
   bool overHistory() const;  // below render scale 1, something draws over a copy of the history
   int meshInstanceCount() const;  // the lighting's mesh-field instances
   void sampledOutputs(FrameOutputs& out);

@@ -20,10 +20,10 @@ struct PassResources {
   VkPipeline historyDepth = VK_NULL_HANDLE;
   VkDescriptorSet historyDepthSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // from geometry i
   PipelineLayout cloudsLayout;  // the clouds over the output's lit image, to its depth
-  // Each without and with the light maps (CLOUD_LIGHT_MAP): at full resolution, in place; below
-  // render scale 1, the grid and the composite.
-  VkPipeline clouds[2] = {}, cloudsGrid[2] = {}, cloudsComposite[2] = {}, cloudsFallback[2] = {};
-  VkPipeline cloudsSky[2] = {};  // the clouds' sky map (clouds.sky_map), with the same layout and set
+  // At full resolution, in place; below clouds.scale 1, the grid, the composite and its fallback.
+  // Per variant: + 1 with the light maps, + 2 with NanoVDB's grids (clouds.layout).
+  VkPipeline clouds[4] = {}, cloudsGrid[4] = {}, cloudsComposite[4] = {}, cloudsFallback[4] = {};
+  VkPipeline cloudsSky[4] = {};  // the clouds' sky map (clouds.sky_map), with the same layout and set
   VkDescriptorSet cloudsSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // set i writes clouds' grid i, reads the other
   PipelineLayout cloudLightLayout;  // the clouds' light maps (shaders/cloud_light_map.comp.glsl)
   VkPipeline cloudLightMap = VK_NULL_HANDLE;
@@ -64,7 +64,7 @@ struct CloudsDispatch {
   int stride = 1;                  // output pixels per cloud ray along each axis
   std::vector<glm::ivec4> grid;    // stride > 1: the grid pixels that cover each rectangle's
   glm::ivec4 gridBounds{0};        //   and all of them (first, size)
-  bool lightMaps = false;
+  int variant = 0;                 // the pipelines' (PassResources)
   uint64_t frame = 0;            // (the steps' jitter)
   bool reuse = false;            // the last frame's grid is this one's history (the camera only turned)
   glm::ivec4 previousGrid{0};    // the last frame's grid bounds: where its grid is this one's history
@@ -72,7 +72,7 @@ struct CloudsDispatch {
 };
 void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, const CloudsDispatch& dispatch);
 // The clouds seen from the camera into their sky map, before the lighting pass reads it.
-void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, bool lightMaps);
+void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, int variant);
 // The clouds' light maps that need building, before the lighting pass reads them.
 void recordCloudLightMapPass(VkCommandBuffer cmd, const PassResources& r, const std::vector<CloudVolumes::LightMapBuild>& builds);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);

@@ -21,6 +21,11 @@ StaticSpirv staticSpirv(StaticShader shader) {
     case StaticShader::cloud_light_map_comp: return {spirv_cloud_light_map_comp, sizeof(spirv_cloud_light_map_comp)};
     case StaticShader::clouds_sky_comp: return {spirv_clouds_sky_comp, sizeof(spirv_clouds_sky_comp)};
     case StaticShader::clouds_fallback_comp: return {spirv_clouds_fallback_comp, sizeof(spirv_clouds_fallback_comp)};
+    case StaticShader::clouds_comp_nanovdb: return {spirv_clouds_comp_nanovdb, sizeof(spirv_clouds_comp_nanovdb)};
+    case StaticShader::clouds_grid_comp_nanovdb: return {spirv_clouds_grid_comp_nanovdb, sizeof(spirv_clouds_grid_comp_nanovdb)};
+    case StaticShader::clouds_composite_comp_nanovdb: return {spirv_clouds_composite_comp_nanovdb, sizeof(spirv_clouds_composite_comp_nanovdb)};
+    case StaticShader::clouds_sky_comp_nanovdb: return {spirv_clouds_sky_comp_nanovdb, sizeof(spirv_clouds_sky_comp_nanovdb)};
+    case StaticShader::clouds_fallback_comp_nanovdb: return {spirv_clouds_fallback_comp_nanovdb, sizeof(spirv_clouds_fallback_comp_nanovdb)};
     default: return {spirv_tonemap_comp, sizeof(spirv_tonemap_comp)};
   }
 }

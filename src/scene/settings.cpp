@@ -79,6 +79,11 @@ const std::vector<Entry>& entries() {
         "scale of the clouds' rays per axis: 1, 0.5 or 0.25 of the output's pixels, upsampled by depth (0 = the "
         "quality's: 1 reference, 0.25 interactive)"},
        &R::cloudScale, 0, 1, {0, 0.25, 0.5, 1}},
+      {{"clouds.layout", "bricks|nanovdb",
+        "the clouds' density on the GPU: the engine's brick volume (8^3 bricks, a cell grid with each empty cell's gap "
+        "to the nearest brick) or NanoVDB's tree read through PNanoVDB (its empty nodes skipped; measured against the "
+        "bricks in docs/clouds.md)"},
+       &R::cloudLayout, 0, 0},
       {{"clouds.light_map", "auto|on|off",
         "each cloud's optical depth toward each sun precomputed on a lattice (rebuilt when a sun or a cloud turns), "
         "so a cloud sample's self-shadow and a surface's cloud shadow are one lookup, not a march (auto = on in "

@@ -41,6 +41,7 @@ struct RenderSettings {
   int cloudSteps = 0;             // clouds.steps: march steps across a cloud's box diagonal (0 = the quality's)
   int cloudLightSteps = 6;        // clouds.light_steps: steps of each sample's march toward a light
   float cloudScale = 0;           // clouds.scale: the clouds' rays' scale (0 = the quality's)
+  std::string cloudLayout = "bricks";   // clouds.layout: bricks | nanovdb
   std::string cloudLightMap = "auto";  // clouds.light_map: auto | on | off (auto: on in interactive)
   std::string cloudSkyMap = "auto";  // clouds.sky_map: auto | on | off (auto: on in interactive)
   int cloudLightMapVoxels = 1;    // clouds.light_map_voxels: the light map's lattice spacing in voxels
