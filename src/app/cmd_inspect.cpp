@@ -1,5 +1,7 @@
 // hybrid inspect FILE [--json]: what a scene file holds, or why it is invalid.
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -104,7 +106,9 @@ int cmdInspect(const std::vector<std::string>& args) {
   for (const std::string& a : args) {
     if (a == "--json") json = true;
     else if (a == "--settings") {
-      for (const SettingInfo& s : settingsTable()) std::printf("%-22s %-16s %s\n", s.key, s.kind, s.help);
+      int width = 0;  // (the longest key's, so that the columns line up)
+      for (const SettingInfo& s : settingsTable()) width = std::max(width, int(std::strlen(s.key)));
+      for (const SettingInfo& s : settingsTable()) std::printf("%-*s %-16s %s\n", width, s.key, s.kind, s.help);
       return kExitOk;
     } else if (!a.empty() && a[0] == '-') return usageError("unknown option " + a);
     else if (path.empty()) path = a;
