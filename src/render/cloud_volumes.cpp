@@ -186,7 +186,7 @@ void CloudVolumes::writeRecords(const Scene& scene) {
 
 std::vector<CloudVolumes::Dispatch> CloudVolumes::dispatches(const Scene& scene, VkExtent2D extent) const {
   CameraBasis cam = cameraBasis(scene.camera, int(extent.width), int(extent.height));
-  std::vector<std::pair<double, Dispatch>> out;
+  std::vector<Dispatch> out;
   for (size_t i = 0; i < volumes_.size() && i < worldFromIndex_.size(); ++i) {
     const BrickVolume& d = volumes_[i].density;
     if (d.cellBrick.empty()) continue;
@@ -211,13 +211,9 @@ std::vector<CloudVolumes::Dispatch> CloudVolumes::dispatches(const Scene& scene,
       last = glm::min(glm::ivec2(glm::ceil(pmax)) + 1, last);
     }
     if (glm::any(glm::lessThan(last, first))) continue;  // off screen
-    glm::dvec3 centre(worldFromIndex_[i] * glm::dvec4(0.5 * (lo + hi), 1.0));
-    out.push_back({glm::length(centre - cam.position), {int(i), first, last - first + 1}});
+    out.push_back({first, last - first + 1});
   }
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-  std::vector<Dispatch> result;
-  for (auto& [distance, d] : out) result.push_back(d);
-  return result;
+  return out;
 }
 
 CloudVolumes::SkyMapView CloudVolumes::skyMapView(const Scene& scene) const {

@@ -30,9 +30,9 @@ class CloudVolumes {
   void writeRecords(const Scene& scene);
 
   // What the clouds pass draws of each volume: the pixels its box covers (conservatively: the whole
-  // output when the camera is near or inside it), farthest volume first; none off screen.
+  // output when the camera is near or inside it); none off screen. (Each ray sorts the boxes it
+  // crosses itself: the rectangles come in no order.)
   struct Dispatch {
-    int volume;
     glm::ivec2 first, size;
   };
   std::vector<Dispatch> dispatches(const Scene& scene, VkExtent2D extent) const;
