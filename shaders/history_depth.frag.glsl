@@ -6,11 +6,10 @@
 #include "shared/bindings.h"
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
 layout(set = 0, binding = BINDING_HISTORY_GEOMETRY) uniform usampler2D geometry;  // lib/packing.glsl
+#include "lib/camera.glsl"
 
 void main() {
   uvec4 g = texelFetch(geometry, ivec2(gl_FragCoord.xy), 0);
   float z = uintBitsToFloat(g.x);
-  float n = frame.cameraUp.w, f = frame.cameraForward.w;
-  // Reversed Z of view depth z: the inverse of linearDepth (lib/camera.glsl); the sky is the far plane.
-  gl_FragDepth = float(g.y) == LAYER_SKY || !(z < 1e30) ? 0.0 : clamp((n * f / z - n) / (f - n), 0.0, 1.0);
+  gl_FragDepth = float(g.y) == LAYER_SKY ? 0.0 : reversedDepth(z);  // (the sky: the far plane)
 }

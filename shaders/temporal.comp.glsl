@@ -2,8 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 // Temporal reconstruction, below render scale 1. Each frame the SDF and lighting passes shade one
 // output pixel of every stride x stride block, at a phase that cycles, so a still view has shaded
-// every output pixel exactly after stride^2 frames. This pass writes every output pixel: a sampled
-// one as shaded; any other from the last frame's output reprojected through the two cameras and
+// every output pixel exactly after stride^2 frames. Until then this pass writes every output pixel
+// (then only the shaded ones, in place): a sampled one as shaded; any other from the last frame's output reprojected through the two cameras and
 // this frame's depth (Karis 2014: rejected by depth, layer and normal, clamped to this frame's
 // neighbouring samples while anything moves), else from the samples around it that see its surface.
 // Its surface: the mesh's exact depth at the pixel, or an SDF sample's tangent plane (depth- and
@@ -17,6 +17,7 @@ layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUnifo
 
 layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
 layout(constant_id = 0) const int HISTORY_MODE = HISTORY_NONE;
+layout(constant_id = 1) const bool SURFACE_DEPTH = false;  // (with clouds: the surfaces' depth, for them to march to)
 layout(set = 0, binding = BINDING_SAMPLED_COLOR, rgba32ui) uniform readonly uimage2D samples;  // lib/packing.glsl
 layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
 layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D meshAlbedo;  // the output's mesh G-buffer
@@ -25,6 +26,12 @@ layout(set = 0, binding = BINDING_HISTORY_COLOR) uniform sampler2D historyColor;
 layout(set = 0, binding = BINDING_HISTORY_GEOMETRY) uniform usampler2D historyGeometry;
 layout(set = 0, binding = BINDING_OUTPUT, rgba16f) uniform writeonly image2D historyOut;
 layout(set = 0, binding = BINDING_GEOMETRY_OUT, rgba32ui) uniform writeonly uimage2D geometryOut;
+layout(set = 0, binding = BINDING_SURFACE_DEPTH_OUT, r32f) uniform writeonly image2D surfaceDepthOut;
+
+void storeGeometry(ivec2 q, uvec4 g) {
+  imageStore(geometryOut, q, g);
+  if (SURFACE_DEPTH) imageStore(surfaceDepthOut, q, vec4(float(g.y) == LAYER_SKY ? 0.0 : reversedDepth(uintBitsToFloat(g.x))));
+}
 
 const float INF = 1.0 / 0.0;
 
@@ -120,26 +127,30 @@ void gather(inout vec4 sum, Surface c, Surface s) {
 }
 
 void main() {
-  ivec2 q = ivec2(gl_GlobalInvocationID.xy);
-  ivec2 size = ivec2(frame.resolution.xy);
-  if (q.x >= size.x || q.y >= size.y) return;
   int k = int(frame.sampling.x);
   ivec2 grid = ivec2(frame.sampledSize.xy);
+  ivec2 size = ivec2(frame.resolution.xy);
+  if (HISTORY_MODE == HISTORY_CONVERGED) {
+    // Every pixel has been shaded in this epoch and nothing moved: the last frame's image is this
+    // one's, written in place at the pixels shaded this frame only (one invocation per sample), as
+    // shaded. Every other pixel stays as it was, untouched: a quarter of the stores (on llvmpipe,
+    // each costs more than the arithmetic here).
+    ivec2 s = ivec2(gl_GlobalInvocationID.xy), q = outputPixel(s);
+    if (any(greaterThanEqual(s, grid)) || any(greaterThanEqual(q, size))) return;
+    uvec4 t = imageLoad(samples, s);
+    vec2 bl = unpackHalf2x16(t.y);
+    bool mesh = bl.y == LAYER_MESH;
+    vec3 color = vec3(unpackHalf2x16(t.x), bl.x) * (mesh ? max(texelFetch(meshAlbedo, q, 0).rgb, vec3(MIN_ALBEDO)) : vec3(1.0)) +
+                 (mesh ? texelFetch(meshEmissive, q, 0).rgb : vec3(0.0));
+    imageStore(historyOut, q, vec4(color, 1.0));
+    imageStore(geometryOut, q, uvec4(t.z, uint(bl.y), t.w, uint(frame.sampledSize.z)));  // (its surface depth is as it was)
+    return;
+  }
+  ivec2 q = ivec2(gl_GlobalInvocationID.xy);
+  if (q.x >= size.x || q.y >= size.y) return;
   ivec2 rel = q - ivec2(frame.sampling.yz);
   ivec2 s0 = ivec2(floor(vec2(rel) / float(k)));
   bool sampled = rel == s0 * k;  // then c0 is q's own sample
-  if (HISTORY_MODE == HISTORY_CONVERGED) {  // the pixel as it was, or its new sample (unpacked no further)
-    uvec4 t = imageLoad(samples, clamp(s0, ivec2(0), grid - 1));
-    vec2 bl = unpackHalf2x16(t.y);
-    bool mesh = bl.y == LAYER_MESH;
-    vec3 own = vec3(unpackHalf2x16(t.x), bl.x) * (mesh ? max(texelFetch(meshAlbedo, q, 0).rgb, vec3(MIN_ALBEDO)) : vec3(1.0)) +
-               (mesh ? texelFetch(meshEmissive, q, 0).rgb : vec3(0.0));
-    vec3 color = sampled ? own : texelFetch(historyColor, q, 0).rgb;
-    uvec4 geometry = sampled ? uvec4(t.z, uint(bl.y), t.w, uint(frame.sampledSize.z)) : texelFetch(historyGeometry, q, 0);
-    imageStore(historyOut, q, vec4(color, 1.0));
-    imageStore(geometryOut, q, geometry);
-    return;
-  }
   vec3 rayQ = pixelRay(vec2(q));
 
   // The candidates: this frame's four samples around q, and the mesh at q itself (exact; with no
@@ -231,5 +242,5 @@ void main() {
   if (sampled) color = c0.color, geometry = packGeometry(c0.z, c0.layer, c0.n, epoch);
   color = color * albedoQ + emissiveQ;
   imageStore(historyOut, q, vec4(color, 1.0));
-  imageStore(geometryOut, q, geometry);
+  storeGeometry(q, geometry);
 }

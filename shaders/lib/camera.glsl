@@ -19,4 +19,10 @@ float linearDepth(float d) {
   float n = frame.cameraUp.w, f = frame.cameraForward.w;
   return n * f / (d * (f - n) + n);
 }
+
+// Its inverse: the reversed-Z depth of view depth z (INF or beyond the far plane: 0, the sky's).
+float reversedDepth(float z) {
+  float n = frame.cameraUp.w, f = frame.cameraForward.w;
+  return z < 1e30 ? clamp((n * f / z - n) / (f - n), 0.0, 1.0) : 0.0;
+}
 #endif

@@ -62,6 +62,7 @@ using mat4 = glm::mat4;
 #define BINDING_CLOUD_GRID_DEPTH_HISTORY 36
 #define BINDING_CLOUD_FALLBACK 37  // storage buffer: the composite's pixels that no grid sample matches, and their dispatch
 #define BINDING_CLOUD_NANOVDB 38   // texel buffer (R32UI): clouds.layout nanovdb, every volume's NanoVDB grid
+#define BINDING_SURFACE_DEPTH_OUT 39  // R32F storage: below render scale 1, the temporal pass's surfaces as reversed-Z depth (what the clouds march to)
 #define CLOUD_RECORD_TEXELS 8
 #define MAX_CLOUD_VOLUMES 16  // a scene's volumes (each ray sorts the boxes it crosses)
 // The temporal pass's variants (a specialisation constant: llvmpipe pays for a branch not taken).

@@ -33,7 +33,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
       {{BINDING_FRAME, ubo}, {BINDING_SAMPLED_COLOR, img}, {BINDING_RASTER_DEPTH, tex}, {BINDING_GALBEDO, tex},
        {BINDING_GEMISSIVE, tex},
        {BINDING_HISTORY_COLOR, tex},
-       {BINDING_HISTORY_GEOMETRY, tex}, {BINDING_OUTPUT, img}, {BINDING_GEOMETRY_OUT, img}},
+       {BINDING_HISTORY_GEOMETRY, tex}, {BINDING_OUTPUT, img}, {BINDING_GEOMETRY_OUT, img}, {BINDING_SURFACE_DEPTH_OUT, img}},
       VK_SHADER_STAGE_COMPUTE_BIT);
   StaticSpirv resolve = staticSpirv(StaticShader::resolve_comp), tonemap = staticSpirv(StaticShader::tonemap_comp),
               resolveSampled = staticSpirv(StaticShader::resolve_sampled_comp);
@@ -116,8 +116,9 @@ Frame::~Frame() {
   vkDestroyDescriptorPool(ctx_.device, passes_.pool, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolve, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.tonemap, nullptr);
-  for (VkPipeline pipeline : passes_.temporal)
-    if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
+  for (auto& variants : passes_.temporal)
+    for (VkPipeline pipeline : variants)
+      if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
   destroyPipelineLayout(ctx_, passes_.historyDepthLayout);
@@ -471,6 +472,7 @@ void Frame::writeDescriptors() {
         .sampled(BINDING_HISTORY_GEOMETRY, history_.geometry[1 - i].view, t.nearest, general)
         .storage(BINDING_OUTPUT, history_.color[i].view)
         .storage(BINDING_GEOMETRY_OUT, history_.geometry[i].view)
+        .storage(BINDING_SURFACE_DEPTH_OUT, history_.surfaceDepth.view)
         .apply(ctx_, passes_.temporalSets[i]);
   for (int i = 0; i < 2; ++i)
     DescriptorWrites()
@@ -488,11 +490,13 @@ void Frame::writeDescriptors() {
       .storage(BINDING_HDR, t.resolved.view)
       .storage(BINDING_OUTPUT, t.ldr.view)
       .apply(ctx_, passes_.tonemapSet);
-  // Clouds set i writes grid i and reads the other as its history.
+  // Clouds set i writes grid i and reads the other as its history. They march to the surfaces'
+  // depth: below render scale 1 the temporal pass's (the depth buffer holds the meshes' only).
+  bool sampled = !sampling_.reference();
   for (int i = 0; i < 2; ++i)
     DescriptorWrites()
         .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
-        .sampled(BINDING_DEPTH, t.depth.view, t.nearest, ro)
+        .sampled(BINDING_DEPTH, sampled ? history_.surfaceDepth.view : t.depth.view, t.nearest, sampled ? general : ro)
         .storage(BINDING_HDR, t.resolved.view)
         .storage(BINDING_TRANSMITTANCE, t.transmittance.view)
         .texelBuffer(BINDING_CLOUD_RECORDS, clouds->recordsView())
@@ -561,6 +565,7 @@ void Frame::updateSampling() {
   historyMode_ = HISTORY_NONE;
   if (sampling_.temporal && historyValid_)
     historyMode_ = !still ? HISTORY_REPROJECT : framesInEpoch_ >= k * k ? HISTORY_CONVERGED : HISTORY_STILL;
+  if (historyMode_ == HISTORY_CONVERGED) historyIndex_ = lastWritten_;  // (updated in place)
   ++framesInEpoch_;
   u.sampling = glm::vec4(float(k), float(phase.x), float(phase.y), 0.0f);
   const MeshFields* fields = meshes_ ? meshes_->fields() : nullptr;
@@ -630,8 +635,10 @@ void Frame::record(VkCommandBuffer cmd) {
   // 5a. Below render scale 1: every output pixel from this frame's samples and the history.
   if (sampled) {
     timestamps_.begin(cmd, "temporal");
-    recordTemporalPass(cmd, targets_, history_, historyIndex_, temporalPipeline(historyMode_), passes_, overHistory());
-    if (overHistory()) recordHistoryDepthPass(cmd, targets_, historyIndex_, passes_);
+    VkExtent2D invocations = historyMode_ == HISTORY_CONVERGED ? sampled_.extent : targets_.extent;
+    recordTemporalPass(cmd, targets_, history_, historyIndex_, temporalPipeline(historyMode_, hasClouds()), passes_,
+                       overHistory(), invocations);
+    if (blends()) recordHistoryDepthPass(cmd, targets_, historyIndex_, passes_);
     timestamps_.end(cmd);
   }
   // 5b. Alpha-blended mesh surfaces, lit forward, back to front.
@@ -656,12 +663,13 @@ void Frame::renderOnce() {
   ctx_.submitNow([&](VkCommandBuffer cmd) { record(cmd); });
 }
 
-// One variant per history mode, made when first needed (most runs need one or two).
-VkPipeline Frame::temporalPipeline(int mode) {
-  VkPipeline& p = passes_.temporal[mode];
+// One variant per history mode and surface-depth output, made when first needed (most runs need
+// one or two).
+VkPipeline Frame::temporalPipeline(int mode, bool surfaceDepth) {
+  VkPipeline& p = passes_.temporal[mode][surfaceDepth];
   if (!p) {
     StaticSpirv temporal = staticSpirv(StaticShader::temporal_comp);
-    p = createComputePipeline(ctx_, passes_.temporalLayout.layout, temporal.code, temporal.bytes, {mode});
+    p = createComputePipeline(ctx_, passes_.temporalLayout.layout, temporal.code, temporal.bytes, {mode, surfaceDepth ? 1 : 0});
   }
   return p;
 }

@@ -80,9 +80,10 @@ History createHistory(Context& ctx, VkExtent2D e) {
     h.color[i] = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, usage);
     h.geometry[i] = createImage(ctx, e, VK_FORMAT_R32G32B32A32_UINT, usage);
   }
+  h.surfaceDepth = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, usage);
   // Always GENERAL: written as storage, read as sampled, never in between.
   ctx.submitNow([&](VkCommandBuffer cmd) {
-    for (Image* i : {&h.color[0], &h.color[1], &h.geometry[0], &h.geometry[1]})
+    for (Image* i : {&h.color[0], &h.color[1], &h.geometry[0], &h.geometry[1], &h.surfaceDepth})
       imageBarrier(cmd, *i, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE, 0,
                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
@@ -92,7 +93,7 @@ History createHistory(Context& ctx, VkExtent2D e) {
 }
 
 void destroyHistory(Context& ctx, History& h) {
-  for (Image* i : {&h.color[0], &h.color[1], &h.geometry[0], &h.geometry[1]}) destroyImage(ctx, *i);
+  for (Image* i : {&h.color[0], &h.color[1], &h.geometry[0], &h.geometry[1], &h.surfaceDepth}) destroyImage(ctx, *i);
   if (h.linear) vkDestroySampler(ctx.device, h.linear, nullptr);
   h = {};
 }

@@ -28,9 +28,10 @@ struct Targets {
 
 // What the temporal pass keeps across frames, at the output size: colour before blended meshes
 // (RGBA16F) and geometry (RGBA32UI, shaders/lib/packing.glsl), twice: one is read
-// while the other is written.
+// while the other is written (once converged, one written in place).
 struct History {
   Image color[2], geometry[2];
+  Image surfaceDepth;  // R32F, reversed Z: what the geometry last written holds, for the clouds (one image)
   VkSampler linear = VK_NULL_HANDLE;  // reprojected colour is filtered
 };
 History createHistory(Context& ctx, VkExtent2D extent);

@@ -3,13 +3,13 @@
 namespace hybrid {
 
 void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const History& history, int write,
-                        VkPipeline pipeline, const PassResources& r, bool forBlend) {
+                        VkPipeline pipeline, const PassResources& r, bool forBlend, VkExtent2D invocations) {
   // (The history it reads was written by this pass in an earlier submission: the barrier covers it.)
   storageWriteBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.temporalLayout.layout, 0, 1, &r.temporalSets[write], 0,
                           nullptr);
-  dispatchFullscreen(cmd, output.extent);
+  dispatchFullscreen(cmd, invocations);
   computeBarrier(cmd);
   imageBarrier(cmd, output.ldr, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
