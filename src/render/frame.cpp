@@ -560,6 +560,8 @@ void Frame::updateSampling() {
   // stand far off: a turn moves them on screen by their direction alone) and nothing changed.
   cloudReuse_ = sampling_.temporal && historyValid_ && !valuesChanged_ && prevCamera_.position == scene_.camera.position &&
                 prevCamera_.fovYDeg == scene_.camera.fovYDeg && cloudGridStride_ == sampling_.cloudStride;
+  cloudSkyStale_ = valuesChanged_ || cloudSkyEye_ != scene_.camera.position;
+  cloudSkyEye_ = scene_.camera.position;
   if (!still) epoch_ = epoch_ % (1u << 20) + 1, framesInEpoch_ = 0;  // (exact in a float; never 0, the reconstructed pixels' mark)
   u.sampledSize = glm::vec4(float(grid.width), float(grid.height), float(epoch_), 0.0f);
   historyMode_ = HISTORY_NONE;
@@ -618,9 +620,10 @@ void Frame::record(VkCommandBuffer cmd) {
       timestamps_.end(cmd);
     }
   }
-  if (hasClouds() && sampling_.cloudSkyMap) {  // (the clouds that reflection rays leaving the scene see)
+  if (hasClouds() && sampling_.cloudSkyMap && cloudSkyStale_) {  // (the clouds that reflection rays leaving the scene see)
     timestamps_.begin(cmd, "cloud_sky");
     recordCloudSkyPass(cmd, passes_, cloudVariant());
+    ++cloudSkyMapsDrawn_;
     timestamps_.end(cmd);
   }
   // 4. Lighting: direct light, soft shadows, AO and reflection rays against the scene.

@@ -67,6 +67,7 @@ class Frame {
 
   // The clouds' light maps built since the frame was made (a sun's or a cloud's turn builds them).
   int cloudLightMapsBuilt() const { return cloudLightMapsBuilt_; }
+  int cloudSkyMapsDrawn() const { return cloudSkyMapsDrawn_; }
 
  private:
   explicit Frame(Context& ctx) : ctx_(ctx) {}
@@ -113,11 +114,11 @@ class Frame {
   bool historyValid_ = false;      // the history holds the last frame of this scene's structure
   bool valuesChanged_ = false;     // scene values changed since the last frame
   uint32_t epoch_ = 0;             // frames since the camera or a value last changed share it
-  int framesInEpoch_ = 0;
-  int historyMode_ = 0;            // HISTORY_*: this frame's variant of the temporal pass          // frames recorded in it: from stride^2 on, every pixel was shaded in it
+  int framesInEpoch_ = 0;          // frames recorded in it: from stride^2 on, every pixel was shaded in it
+  int historyMode_ = 0;            // HISTORY_*: this frame's variant of the temporal pass
   uint64_t frameIndex_ = 0;        // sampled frames recorded: the phase
   int historyIndex_ = 0, lastWritten_ = 0;  // the history image this frame writes, and the last written
-  glm::ivec2 phase_{0}, lastPhase_{0};     // this frame's phase of the sampled grid, and the last frame's  // the history image this frame writes, and the last written
+  glm::ivec2 phase_{0}, lastPhase_{0};     // this frame's phase of the sampled grid, and the last frame's
   PassResources passes_;
   Buffer frameUniforms_, sceneParams_;
   Buffer cullParams_, cullLists_;  // texel buffers: grid header + the parameters, and the grid's lists
@@ -129,11 +130,15 @@ class Frame {
   MeshOperandCache meshOperands_;  // the fields of the SDF tree's mesh shapes
   std::string meshKey_ = "\x01";  // none loaded yet
   std::string volumeKey_;         // the volumes last read (files and grids)
-  int cloudLightMapsBuilt_ = 0;
+  int cloudLightMapsBuilt_ = 0, cloudSkyMapsDrawn_ = 0;
   bool cloudReuse_ = false;          // this frame's clouds' grid takes the last one's as history
   glm::ivec4 cloudPreviousGrid_{0};  // the last frame's grid rectangle
   int cloudGridStride_ = 0, cloudGridIndex_ = 0;
   Image cloudSky_;  // the clouds seen from the camera (clouds.sky_map), always GENERAL
+  // The camera position it was drawn from (none: to be drawn). It holds until the camera moves or a
+  // value changes: it depends on neither the view's direction nor the frame.
+  std::optional<glm::dvec3> cloudSkyEye_;
+  bool cloudSkyStale_ = true;  // this frame draws it
   std::unique_ptr<CloudVolumes> clouds_, noClouds_;  // the scene's clouds (none: null), and an empty set to bind
   std::unique_ptr<ScenePipelines> live_, baked_;
   bool bakedFresh_ = false;  // baked_ holds the current values: draw with it

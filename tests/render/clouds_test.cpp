@@ -438,8 +438,6 @@ TEST_F(RenderTest, ReflectionsThatLeaveTheSceneSeeTheClouds) {
   EXPECT_EQ(wrong, 0);
 }
 
-// Clouds far from the origin (issue 16's rule: every value the GPU sees is relative to the render
-// origin, composed in double): 10 and 1,000 km out, whole render-origin cells away, the cloud's
 // The interactive configuration's reflections of clouds come from the clouds' sky map (one lookup,
 // drawn from the camera) instead of a march per reflected ray. On a mirror floor that reflects a
 // cumulus 50 m away, the map's image of the cloud is where the march's is: the difference between
@@ -481,6 +479,56 @@ TEST_F(RenderTest, TheCloudsSkyMapReflectsCloudsWhereTheMarchDoes) {
   EXPECT_LT(differs / added, 0.2);
 }
 
+// The sky map is drawn again only when the camera moves or a value changes: a turn sees the same
+// clouds from the same point. After a move, the mirror shows what a new frame at the new camera
+// shows (the cloud stands outside the view: only its reflection, through the map, is drawn).
+TEST_F(RenderTest, TheCloudsSkyMapIsDrawnAgainWhenTheCameraMovesNotWhenItTurns) {
+  const std::string cumulus = sourcePath("content/clouds/cumulus.vdb");
+  auto scene = [&](double x, double targetX) {
+    char json[1600];
+    std::snprintf(json, sizeof json, R"({"camera": {"position": [%g, 1.5, 0], "target": [%g, 0, -3], "fov_y_deg": 50, "near": 0.05, "far": 300},
+      "lights": [{"type": "directional", "direction": [0.3, -0.8, -0.5], "intensity": 3}],
+      "materials": {"mirror": {"color": [1, 1, 1], "metallic": 1, "roughness": 0}},
+      "sdf": [{"shape": "plane", "material": "mirror"}],
+      "volumes": [{"file": "%s", "position": [0, 9, -50], "scale": 2, "density": 4, "albedo": 0.95}],
+      "settings": {"quality": "interactive", "clouds.sky_map": "on", "ao.mode": "off", "lighting.ambient": 0}})",
+                  x, targetX, cumulus.c_str());
+    return parse(json);
+  };
+  const int W = 128, H = 80, converged = 4;  // (render scale 0.5: every pixel shaded in 4 frames)
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(scene(0, 0)));
+  for (int i = 0; i < 3; ++i) f->renderOnce();
+  EXPECT_EQ(f->cloudSkyMapsDrawn(), 1) << "a still camera draws the map once";
+  f->setCamera(scene(0, 2).camera);
+  f->renderOnce();
+  EXPECT_EQ(f->cloudSkyMapsDrawn(), 1) << "a turn draws no map";
+  f->setCamera(scene(6, 6).camera);
+  for (int i = 0; i < converged; ++i) f->renderOnce();
+  EXPECT_EQ(f->cloudSkyMapsDrawn(), 2) << "a move draws it again";
+  FrameOutputs moved = f->readback();
+  auto g = frame(W, H);
+  ASSERT_FALSE(g->setScene(scene(6, 6)));
+  for (int i = 0; i < converged; ++i) g->renderOnce();
+  FrameOutputs fresh = g->readback();
+  double differs = 0, reflected = 0;
+  for (size_t k = 0; k < fresh.linear.pixels.size(); ++k)
+    differs = std::max(differs, double(std::abs(moved.linear.pixels[k] - fresh.linear.pixels[k])));
+  for (float t : fresh.transmittance.pixels) EXPECT_EQ(t, 1.0f) << "the cloud should be outside the view";
+  Scene noCloud = scene(6, 6);
+  noCloud.volumes.clear();
+  auto h = frame(W, H);
+  ASSERT_FALSE(h->setScene(noCloud));
+  for (int i = 0; i < converged; ++i) h->renderOnce();
+  FrameOutputs clear = h->readback();
+  for (size_t k = 0; k < fresh.linear.pixels.size(); ++k)
+    reflected = std::max(reflected, double(std::abs(fresh.linear.pixels[k] - clear.linear.pixels[k])));
+  EXPECT_GT(reflected, 0.05) << "the mirror should reflect the cloud";
+  EXPECT_EQ(differs, 0.0) << "the moved frame should draw what a new frame draws";
+}
+
+// Clouds far from the origin (issue 16's rule: every value the GPU sees is relative to the render
+// origin, composed in double): 10 and 1,000 km out, whole render-origin cells away, the cloud's
 // transmittance is the origin's to float rounding.
 TEST_F(RenderTest, CloudsFarFromTheOriginRenderAsAtTheOrigin) {
   const std::string box = cloudFile("uniform_box", "box", "--half 1,0.5,0.75 --voxel 0.02");
