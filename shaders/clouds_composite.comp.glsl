@@ -20,7 +20,6 @@ layout(constant_id = 0) const bool CLOUD_LIGHT_MAP = false;  // (the interactive
 layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
 layout(set = 0, binding = BINDING_HDR, rgba16f) uniform image2D lit;
 layout(set = 0, binding = BINDING_TRANSMITTANCE, r32f) uniform image2D transmittanceOut;
-layout(set = 0, binding = BINDING_CLOUD_READS, r32f) uniform image2D readsOut;
 layout(set = 0, binding = BINDING_CLOUD_GRID_SAMPLED) uniform sampler2D gridLight;       // (linear)
 layout(set = 0, binding = BINDING_CLOUD_GRID_DEPTH_SAMPLED) uniform sampler2D gridDepth;  // (nearest)
 #include "lib/cloud_fallback.glsl"
@@ -67,8 +66,11 @@ void main() {
       }
     }
   }
+  // No cloud here (most of a volume's rectangle, around its puffs): the pixel is left as it is, its
+  // transmittance as cleared, 1. (A whole group that skips skips its image reads and writes, which
+  // on llvmpipe cost more than the arithmetic above.)
+  if (r.transmittance > 0.9999 && max(r.inscattered.r, max(r.inscattered.g, r.inscattered.b)) < 1e-6) return;
   vec4 color = imageLoad(lit, px);
   imageStore(lit, px, vec4(color.rgb * r.transmittance + r.inscattered, color.a));
   imageStore(transmittanceOut, px, vec4(r.transmittance));
-  imageStore(readsOut, px, vec4(imageLoad(readsOut, px).r + float(cloudReads)));  // (the grid's, at a block's first pixel)
 }
