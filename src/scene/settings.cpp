@@ -91,7 +91,8 @@ const std::vector<Entry>& entries() {
        &R::cloudLightMap, 0, 0},
       {{"clouds.sky_map", "auto|on|off",
         "reflection rays that leave the scene read the clouds from a map of them seen from the camera (64 x 32 over "
-        "their bounds, drawn each frame) instead of marching each cloud (auto = on in interactive)"},
+        "their bounds, drawn again when the camera moves or a value changes) instead of marching each cloud (auto = "
+        "on in interactive)"},
        &R::cloudSkyMap, 0, 0},
       {{"clouds.light_map_voxels", "int", "the light map's lattice spacing in the grid's voxels"},
        &R::cloudLightMapVoxels, 1, 8, {1, 2, 4, 8}},
