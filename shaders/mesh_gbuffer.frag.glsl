@@ -16,6 +16,6 @@ void main() {
   outAlbedo = vec4(s.base.rgb, s.metallic);
   outNormal = vec4(s.normal, s.roughness);
   outEmissive = vec4(s.emissive, s.occlusion);
-  outAux = vec4(LAYER_MESH, 0.0, 0.0, 0.0);
+  outAux = vec4(LAYER_MESH, 0.0, 0.0, -1.0);
   outRasterDepth = gl_FragCoord.z;
 }

@@ -59,18 +59,19 @@ void main() {
     outAlbedo = vec4(0.0);
     outNormal = vec4(0.0);
     outEmissive = vec4(0.0);
-    outAux = vec4(LAYER_SKY, float(h.steps), float(sdfEvals), 0.0);
+    outAux = vec4(LAYER_SKY, float(h.steps), float(sdfEvals), -1.0);
     gl_FragDepth = 0.0;  // reversed Z: the far plane
     return;
   }
   vec3 p = origin + dir * h.t;
   vec3 n = sdfNormal(origin + dir * h.tStop, max(0.5 * epsPerMetre * h.t, 1e-5));
-  int m = int(mapMaterial(p).y);
+  vec3 s = mapSurface(p);  // (its material, and its top-level node for per-object motion)
+  int m = int(s.y);
   vec4 colorMetallic = MATERIAL(2 * m);
   vec4 emissiveRoughness = MATERIAL(2 * m + 1);
   outAlbedo = colorMetallic;
   outNormal = vec4(n, emissiveRoughness.w);
   outEmissive = vec4(emissiveRoughness.rgb, 1.0 - float(h.steps) / frame.march.x);
-  outAux = vec4(LAYER_SDF, float(h.steps), float(sdfEvals), 0.0);
+  outAux = vec4(LAYER_SDF, float(h.steps), float(sdfEvals), s.z);
   gl_FragDepth = depth;
 }

@@ -27,6 +27,9 @@ layout(set = 0, binding = BINDING_HISTORY_GEOMETRY) uniform usampler2D historyGe
 layout(set = 0, binding = BINDING_OUTPUT, rgba16f) uniform writeonly image2D historyOut;
 layout(set = 0, binding = BINDING_GEOMETRY_OUT, rgba32ui) uniform writeonly uimage2D geometryOut;
 layout(set = 0, binding = BINDING_SURFACE_DEPTH_OUT, r32f) uniform writeonly image2D surfaceDepthOut;
+// Per top-level SDF node, 3 texels: the rows of the affine map from where a point on it is this
+// frame to where it was in the last (render-origin coordinates; identity for one that stood still).
+layout(set = 0, binding = BINDING_OBJECT_MOTION) uniform samplerBuffer objectMotion;
 
 void storeGeometry(ivec2 q, uvec4 g) {
   imageStore(geometryOut, q, g);
@@ -38,6 +41,7 @@ const float INF = 1.0 / 0.0;
 struct Surface {
   float z;          // linear view depth at the output pixel (INF: sky)
   float layer;
+  float object;     // its top-level SDF node (-1: none, or a mesh: they move with the camera)
   vec3 n;
   vec3 color;       // the sample's own colour
   float distance2;  // from the output pixel to the sample's pixel, squared (output pixels)
@@ -49,7 +53,9 @@ Surface sampleAt(ivec2 s, ivec2 q, vec3 rayQ) {
   vec2 rg = unpackHalf2x16(t.x), bl = unpackHalf2x16(t.y);
   Surface r;
   r.color = vec3(rg, bl.x);
-  r.layer = bl.y;
+  vec2 layerObject = sampleLayerObject(bl.y);
+  r.layer = layerObject.x;
+  r.object = layerObject.y;
   float z = uintBitsToFloat(t.z);
   r.n = unpackNormal(t.w);
   ivec2 o = outputPixel(s);
@@ -75,9 +81,17 @@ void pick(inout Surface best, inout float bestRank, Surface c, float rank) {
 }
 
 // The last frame's pixel of the point at depth z along this frame's ray (a direction for the sky),
-// and that point's depth in the last frame's view.
-vec3 reproject(vec3 rayQ, float z) {
-  vec4 clip = z < INF ? frame.prevViewProjRel * vec4(rayQ * z, 1.0) : frame.prevViewProjRel * vec4(rayQ, 0.0);
+// and that point's depth in the last frame's view: where the point was, on a top-level node that
+// moved, and where the camera saw it from.
+vec3 reproject(vec3 rayQ, float z, float object) {
+  vec3 p = rayQ * z;  // camera-relative
+  if (object >= 0.0 && z < INF) {
+    int b = 3 * int(object);
+    vec4 w = vec4(p + frame.cameraPosition.xyz, 1.0);
+    p = vec3(dot(texelFetch(objectMotion, b), w), dot(texelFetch(objectMotion, b + 1), w), dot(texelFetch(objectMotion, b + 2), w)) -
+        frame.cameraPosition.xyz;
+  }
+  vec4 clip = z < INF ? frame.prevViewProjRel * vec4(p, 1.0) : frame.prevViewProjRel * vec4(rayQ, 0.0);
   vec2 pixel = (clip.xy / clip.w * 0.5 + 0.5) * frame.resolution.xy - 0.5;
   return vec3(pixel, clip.w);
 }
@@ -139,6 +153,7 @@ void main() {
     if (any(greaterThanEqual(s, grid)) || any(greaterThanEqual(q, size))) return;
     uvec4 t = imageLoad(samples, s);
     vec2 bl = unpackHalf2x16(t.y);
+    bl.y = sampleLayerObject(bl.y).x;
     bool mesh = bl.y == LAYER_MESH;
     vec3 color = vec3(unpackHalf2x16(t.x), bl.x) * (mesh ? max(texelFetch(meshAlbedo, q, 0).rgb, vec3(MIN_ALBEDO)) : vec3(1.0)) +
                  (mesh ? texelFetch(meshEmissive, q, 0).rgb : vec3(0.0));
@@ -171,7 +186,7 @@ void main() {
   c1.color = inQ(c1, qMesh, albedoQ, emissiveQ);
   c2.color = inQ(c2, qMesh, albedoQ, emissiveQ);
   c3.color = inQ(c3, qMesh, albedoQ, emissiveQ);
-  Surface m = Surface(zMesh, zMesh < INF ? LAYER_MESH : LAYER_SKY, -normalize(rayQ), vec3(0.0), 0.0);
+  Surface m = Surface(zMesh, zMesh < INF ? LAYER_MESH : LAYER_SKY, -1.0, -normalize(rayQ), vec3(0.0), 0.0);
   // The mesh's normal: the nearest mesh sample's on its plane.
   float nearestMesh = INF;
   for (int i = 0; i < 4; ++i) {
@@ -201,8 +216,8 @@ void main() {
 
   // Where the last frame saw them (nothing moved since: q itself, exact if shaded in this epoch).
   const bool still = HISTORY_MODE == HISTORY_STILL, reprojecting = HISTORY_MODE == HISTORY_REPROJECT;  // (else none)
-  vec3 prevA = still ? vec3(q, 0.0) : reproject(rayQ, a.z);
-  vec3 prevB = reproject(rayQ, b.z);
+  vec3 prevA = still ? vec3(q, 0.0) : reproject(rayQ, a.z, a.object);
+  vec3 prevB = reproject(rayQ, b.z, b.object);
   ivec2 maxPixel = size - 1;
   uvec4 gA = texelFetch(historyGeometry, clamp(ivec2(round(prevA.xy)), ivec2(0), maxPixel), 0);
   uvec4 gB = texelFetch(historyGeometry, clamp(ivec2(round(prevB.xy)), ivec2(0), maxPixel), 0);

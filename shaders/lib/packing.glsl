@@ -17,13 +17,22 @@ vec3 unpackNormal(uint bits) {
   return normalize(n);
 }
 
-// A sample: x colour rg (halves), y colour b and layer (halves), z linear view depth (+inf: sky), w normal.
+// A sample: x colour rg (halves), y colour b and layer (halves; the layer's half also holds the
+// sample's top-level SDF node: layer + 4 (node + 1), exact in a half up to node 510, none past it),
+// z linear view depth (+inf: sky), w normal.
 // A mesh sample's colour is less its emission and divided by its albedo (at least MIN_ALBEDO):
 // textures are detail the full-resolution mesh G-buffer has, and lighting is smooth.
 #define MIN_ALBEDO (1.0 / 64.0)
-uvec4 packSample(vec3 color, float layer, float depth, vec3 n) {
-  return uvec4(packHalf2x16(color.rg), packHalf2x16(vec2(color.b, layer)), floatBitsToUint(depth),
+const float MAX_SAMPLE_OBJECT = 510.0;
+uvec4 packSample(vec3 color, float layer, float object, float depth, vec3 n) {
+  float tagged = layer + 4.0 * (object >= 0.0 && object <= MAX_SAMPLE_OBJECT ? object + 1.0 : 0.0);
+  return uvec4(packHalf2x16(color.rg), packHalf2x16(vec2(color.b, tagged)), floatBitsToUint(depth),
                layer == LAYER_SKY ? 0u : packNormal(n));
+}
+// The layer and the top-level node (-1: none) of a sample's tagged layer.
+vec2 sampleLayerObject(float tagged) {
+  float object = floor(tagged * 0.25);
+  return vec2(tagged - 4.0 * object, object - 1.0);
 }
 // The history's geometry: x linear view depth (+inf: sky), y layer, z normal, w the epoch in
 // which the pixel was shaded (0: reconstructed), so exact pixels are kept as they are while

@@ -25,9 +25,9 @@ layout(set = 0, binding = BINDING_OUTPUT, rgba16f) uniform writeonly image2D hdr
 #endif
 
 // The pixel's colour; packed below render scale 1 with its layer, linear depth and normal.
-void storeResolved(ivec2 px, vec3 color, float layer, float depth, vec3 n) {
+void storeResolved(ivec2 px, vec3 color, float layer, float object, float depth, vec3 n) {
 #ifdef PACKED_SAMPLES
-  imageStore(hdrOut, px, packSample(color, layer, depth, n));
+  imageStore(hdrOut, px, packSample(color, layer, object, depth, n));
 #else
   imageStore(hdrOut, px, vec4(color, 1.0));
 #endif
@@ -48,7 +48,7 @@ void main() {
   if (px.x >= size.x || px.y >= size.y) return;
   vec4 color = imageLoad(hdrIn, px);
   if (texelFetch(gAux, px, 0).x == LAYER_SKY) {
-    storeResolved(px, color.rgb, LAYER_SKY, 1.0 / 0.0, vec3(0.0));
+    storeResolved(px, color.rgb, LAYER_SKY, -1.0, 1.0 / 0.0, vec3(0.0));
     return;
   }
   vec4 albedoMetallic = texelFetch(gAlbedo, px, 0);
@@ -85,7 +85,8 @@ void main() {
   vec3 f0 = mix(vec3(0.04), albedoMetallic.rgb, albedoMetallic.a);
   vec2 ab = envBRDF(roughness, nv);
   color.rgb += reflected * (f0 * ab.x + ab.y);
-  float layer = texelFetch(gAux, px, 0).x;
+  vec4 aux = texelFetch(gAux, px, 0);
+  float layer = aux.x;
 #ifdef PACKED_SAMPLES
   // A mesh sample goes out less its emission and divided by its albedo (lib/packing.glsl): the
   // temporal pass puts back those of the output pixel it lands on, which the mesh G-buffer has at
@@ -93,6 +94,6 @@ void main() {
   if (layer == LAYER_MESH)
     color.rgb = max(color.rgb - texelFetch(gEmissive, px, 0).rgb, vec3(0.0)) / max(albedoMetallic.rgb, vec3(MIN_ALBEDO));
 #endif
-  storeResolved(px, color.rgb, layer, depth, n);
+  storeResolved(px, color.rgb, layer, aux.w, depth, n);
 }
 #endif

@@ -348,6 +348,13 @@ struct Generator {
       if (!isCulled[k]) out << "  { vec2 e = m" << prog.roots[k] << "(p); if (e.x < d.x) d = e; }\n";
     if (!culled.empty()) out << "  { vec2 e = mapMaterialCulled(p); if (e.x < d.x) d = e; }\n";
     out << "  return d;\n}\n";
+    // And which top-level node it is (its index among the roots; -1: one of the culled roots), for
+    // the temporal pass's per-object motion.
+    out << "vec3 mapSurface(vec3 p) {\n  vec3 d = vec3(1e30, 0.0, -1.0);\n";
+    for (size_t k = 0; k < prog.roots.size(); ++k)
+      if (!isCulled[k]) out << "  { vec2 e = m" << prog.roots[k] << "(p); if (e.x < d.x) d = vec3(e, " << k << ".0); }\n";
+    if (!culled.empty()) out << "  { vec2 e = mapMaterialCulled(p); if (e.x < d.x) d = vec3(e, -1.0); }\n";
+    out << "  return d;\n}\n";
     result.glsl = out.str();
   }
 };

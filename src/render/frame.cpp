@@ -5,6 +5,8 @@
 #include <functional>
 #include <set>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "assets/vdb_import.h"
 #include "compile/sdf_cull.h"
 #include "compile/sdf_program.h"
@@ -33,7 +35,8 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
       {{BINDING_FRAME, ubo}, {BINDING_SAMPLED_COLOR, img}, {BINDING_RASTER_DEPTH, tex}, {BINDING_GALBEDO, tex},
        {BINDING_GEMISSIVE, tex},
        {BINDING_HISTORY_COLOR, tex},
-       {BINDING_HISTORY_GEOMETRY, tex}, {BINDING_OUTPUT, img}, {BINDING_GEOMETRY_OUT, img}, {BINDING_SURFACE_DEPTH_OUT, img}},
+       {BINDING_HISTORY_GEOMETRY, tex}, {BINDING_OUTPUT, img}, {BINDING_GEOMETRY_OUT, img}, {BINDING_SURFACE_DEPTH_OUT, img},
+       {BINDING_OBJECT_MOTION, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER}},
       VK_SHADER_STAGE_COMPUTE_BIT);
   StaticSpirv resolve = staticSpirv(StaticShader::resolve_comp), tonemap = staticSpirv(StaticShader::tonemap_comp),
               resolveSampled = staticSpirv(StaticShader::resolve_sampled_comp);
@@ -108,6 +111,7 @@ Frame::~Frame() {
   destroyBuffer(ctx_, frameUniforms_);
   destroyBuffer(ctx_, sceneParams_);
   destroyBuffer(ctx_, cullParams_);
+  destroyBuffer(ctx_, objectMotion_);
   destroyBuffer(ctx_, cullLists_);
   destroySkyTexture(ctx_, sky_);
   meshes_.reset();
@@ -232,12 +236,20 @@ Status Frame::uploadValues(const Scene& scene, const SdfProgram& builtProgram, c
     if (cullParams_.buffer) writeDescriptors();
   }
   std::memcpy(sceneParams_.mapped, program->params.data(), std::min(bytes, program->params.size() * sizeof(glm::vec4)));
+  // Each top-level node's world-from-local, in double (T R S of the scene's own values); its move
+  // since the last frame is written with each frame. (3 texels per node.)
+  rootWorld_.clear();
+  for (const SdfNode& n : scene.sdf)
+    rootWorld_.push_back(glm::translate(glm::dmat4(1.0), n.position) * glm::dmat4(glm::dmat3(rotationFromDegrees(n.rotationDeg))) *
+                         glm::scale(glm::dmat4(1.0), glm::dvec3(double(n.scale))));
+  std::vector<glm::vec4> rows(3 * std::max<size_t>(rootWorld_.size(), 1), glm::vec4(0.0f));
+  bool grown = upload(objectMotion_, rows.data(), rows.size() * sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT);
   // The culling grid follows the values (a moved root changes cells); its code, the structure.
   const std::string& culling = scene.settings.sdfCulling;
   glm::vec3 eye(scene.camera.position - renderOrigin(scene.camera));
   CullGrid grid = buildCullGrid(*program, map, culling == "all", &eye);
   std::vector<glm::vec4> params = cullParamTexels(grid, program->params);
-  bool grown = upload(cullParams_, params.data(), params.size() * sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT);
+  grown = upload(cullParams_, params.data(), params.size() * sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT) || grown;
   grown = upload(cullLists_, grid.lists.data(), grid.lists.size() * sizeof(uint32_t), VK_FORMAT_R32_UINT) || grown;
   if (grown) writeDescriptors();
   if (meshes_ && meshes_->fields()) meshes_->fields()->writeInstances(scene);
@@ -473,6 +485,7 @@ void Frame::writeDescriptors() {
         .storage(BINDING_OUTPUT, history_.color[i].view)
         .storage(BINDING_GEOMETRY_OUT, history_.geometry[i].view)
         .storage(BINDING_SURFACE_DEPTH_OUT, history_.surfaceDepth.view)
+        .texelBuffer(BINDING_OBJECT_MOTION, objectMotion_.view)
         .apply(ctx_, passes_.temporalSets[i]);
   for (int i = 0; i < 2; ++i)
     DescriptorWrites()
@@ -577,6 +590,7 @@ void Frame::updateSampling() {
     u.cloudAmbient.w = float(sky.radius);
     u.cloudSky = glm::vec4(sky.bounds);
   }
+  writeObjectMotion();
   u.prevViewProjRel = historyValid_ ? glm::mat4(previousViewProjection(prevCamera_, scene_.camera, int(targets_.extent.width), int(targets_.extent.height)))
                                     : glm::mat4(1.0f);
   std::memcpy(frameUniforms_.mapped, &u, sizeof u);
@@ -761,7 +775,21 @@ bool Frame::blends() const {
   return false;
 }
 
+// Each top-level node's move since the last frame: the map from where a point on it is now to
+// where it was, in this frame's render-origin coordinates (composed in double; the identity for a
+// node that stood, for a new structure, and with temporal.object_motion off).
+void Frame::writeObjectMotion() {
+  glm::dmat4 toWorld = glm::translate(glm::dmat4(1.0), renderOrigin(scene_.camera)), fromWorld = glm::inverse(toWorld);
+  bool known = scene_.settings.objectMotion && rootWorldLastFrame_.size() == rootWorld_.size();
+  auto* rows = static_cast<glm::vec4*>(objectMotion_.mapped);
+  for (size_t k = 0; k < rootWorld_.size() && 3 * (k + 1) * sizeof(glm::vec4) <= objectMotion_.size; ++k) {
+    glm::dmat4 move = known ? fromWorld * rootWorldLastFrame_[k] * glm::inverse(rootWorld_[k]) * toWorld : glm::dmat4(1.0);
+    for (int r = 0; r < 3; ++r) rows[3 * k + r] = glm::vec4(glm::dvec4(move[0][r], move[1][r], move[2][r], move[3][r]));
+  }
+}
+
 void Frame::finishFrame() {
+  rootWorldLastFrame_ = rootWorld_;
   lastWritten_ = historyIndex_;
   lastPhase_ = phase_;
   if (sampling_.reference()) return;

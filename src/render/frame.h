@@ -90,7 +90,8 @@ class Frame {
   int cloudVariant() const {  // (PassResources' clouds pipelines)
     return (sampling_.cloudLightMap ? 1 : 0) + (scene_.settings.cloudLayout == "nanovdb" ? 2 : 0);
   }
-  bool overHistory() const;  // below render scale 1, something draws over a copy of the history
+  bool overHistory() const;
+  void writeObjectMotion();  // below render scale 1, something draws over a copy of the history
   int meshInstanceCount() const;  // the lighting's mesh-field instances
   void sampledOutputs(FrameOutputs& out);
   void readTransmittance(FrameOutputs& out);
@@ -122,6 +123,10 @@ class Frame {
   PassResources passes_;
   Buffer frameUniforms_, sceneParams_;
   Buffer cullParams_, cullLists_;  // texel buffers: grid header + the parameters, and the grid's lists
+  // Per-object motion: each top-level SDF node's world-from-local now and when the last frame was
+  // recorded, and the texel buffer of their moves (BINDING_OBJECT_MOTION).
+  std::vector<glm::dmat4> rootWorld_, rootWorldLastFrame_;
+  Buffer objectMotion_;
   SkyTexture sky_;
   MeshPipelines meshPipelines_;
   std::unique_ptr<GpuMeshes> meshes_;

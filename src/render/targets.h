@@ -10,7 +10,7 @@ struct Targets {
   Image albedo;      // RGBA16F: rgb albedo, a metallic
   Image normal;      // RGBA16F: xyz normal, w roughness
   Image emissive;    // RGBA16F: rgb emissive, a fast-AO factor
-  Image aux;         // RGBA32F: layer, steps, primitive evaluations (SDF pass), unused
+  Image aux;         // RGBA32F: layer, steps, primitive evaluations (SDF pass), the SDF surface's top-level node (-1: none)
   Image rasterDepth; // R32F: the mesh depth, written by the G-buffer pass, sampled by the SDF pass
   Image hdr;         // RGBA16F: lit colour
   Image reflection;  // RGBA16F: reflected radiance

@@ -190,6 +190,65 @@ TEST_F(TemporalTest, AMovedNodeLeavesNoGhost) {
   EXPECT_LE(worst, 1);
 }
 
+// A tiled panel (one top-level group) moves right by what shifts its tiles by exactly two pixels, the
+// camera standing: through its own move, the history of each panel pixel is found where the panel
+// was, so the first frame after the move shows the panel nearly as the reference does (what is
+// left is at the tiles' edges, where the clamp to this frame's samples cuts a thin line). Through
+// the camera alone (temporal.object_motion off) its history is the tile that stood there before,
+// and edges two pixels wide show the wrong tile.
+TEST_F(TemporalTest, AMovedNodeCarriesItsHistoryWithIt) {
+  const int W = 160, H = 96;
+  std::string tiles;
+  for (int j = -3; j <= 3; ++j)
+    for (int i = -4; i <= 4; ++i)
+      tiles += std::string(tiles.empty() ? "" : ", ") + R"({"shape": "box", "half_size": [0.11, 0.11, 0.02], "position": [)" +
+               std::to_string(0.25 * i) + ", " + std::to_string(0.25 * j) + R"(, 0.06], "material": {"color": )" +
+               ((i + j) % 2 ? "[0.05, 0.2, 0.6]" : "[0.9, 0.8, 0.2]") + R"(, "roughness": 1}})";
+  auto scene = [&](double x, bool motion) {
+    Scene s = parse(R"({"camera": {"position": [0, 0, 5], "target": [0, 0, 0], "fov_y_deg": 40, "near": 0.05, "far": 100},
+      "lights": [{"type": "directional", "direction": [0.2, -0.3, -1], "intensity": 2}],
+      "sdf": [{"shape": "box", "half_size": [8, 6, 0.1], "position": [0, 0, -3], "material": {"color": [0.5, 0.5, 0.5], "roughness": 1}},
+              {"op": "union", "children": [{"shape": "box", "half_size": [1.2, 0.9, 0.05], "material": {"color": [0.4, 0.4, 0.4], "roughness": 1}}, )" +
+                    tiles + R"(]}],
+      "settings": {"shadow.enabled": false, "ao.mode": "off", "reflection.enabled": false, "reflection.blur": 0}})");
+    s.sdf[1].position.x = x;
+    s.settings.objectMotion = motion;
+    return interactive(s);
+  };
+  double step = 2.0 * (2.0 * std::tan(glm::radians(20.0)) * 4.92 / H);  // two pixels at the tiles' faces
+  auto errorAfterTheMove = [&](bool motion, FrameOutputs& reference) {
+    auto f = frame(W, H);
+    EXPECT_FALSE(f->setScene(scene(0, motion)));
+    draw(*f, 8);
+    EXPECT_FALSE(f->setScene(scene(step, motion)));
+    FrameOutputs after = draw(*f, 1);
+    Scene moved = scene(step, motion);
+    moved.settings.quality = "reference";
+    reference = render(moved, W, H);
+    int panel = 0;
+    double error = 0;
+    for (int y = 3; y < H - 3; ++y)
+      for (int x = 3; x < W - 3; ++x) {
+        bool inside = true;  // three pixels clear of the panel's outline
+        for (int d = -3; d <= 3 && inside; ++d)
+          inside = std::abs(reference.depth.at(x + d, y) - 4.94f) < 0.05f && std::abs(reference.depth.at(x, y + d) - 4.94f) < 0.05f;
+        if (!inside) continue;
+        ++panel;
+        for (int c = 0; c < 3; ++c) {
+          size_t k = (size_t(y) * W + x) * 4 + c;
+          error += std::abs(int(after.color.pixels[k]) - int(reference.color.pixels[k]));
+        }
+      }
+    EXPECT_GT(panel, W * H / 16);
+    return error / (3.0 * std::max(panel, 1));
+  };
+  FrameOutputs reference;
+  double carried = errorAfterTheMove(true, reference), cameraOnly = errorAfterTheMove(false, reference);
+  std::printf("the panel's mean error (8-bit levels) in the first frame after its move: %.2f with its own motion, %.2f with the camera's alone\n",
+              carried, cameraOnly);
+  EXPECT_LT(carried, 0.5 * cameraOnly);
+}
+
 // Below render scale 1 a blended mesh behind an SDF sphere stays hidden by it: the depth buffer
 // the blended meshes test against gets the SDF layer from the temporal pass's geometry.
 TEST_F(TemporalTest, BlendedMeshesBehindTheSdfLayerStayHidden) {
