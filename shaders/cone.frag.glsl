@@ -3,6 +3,7 @@
 // far the tile's pixel rays can be from it, so that the distance it reaches is free of surfaces
 // for every one of them: their march starts there. The scene header is prepended at run time.
 #include "lib/camera.glsl"
+#include "lib/march.glsl"
 
 layout(location = 0) out float outStart;
 
@@ -20,7 +21,9 @@ void main() {
   float spread = 2.0 * sqrt(max(0.5 * (1.0 - cosBeta), 0.0)) * 1.001;
   vec3 origin = frame.cameraPosition.xyz;
   float t = frame.cameraUp.w;  // the near plane along the centre ray: no pixel ray starts nearer
-  float tFar = frame.march.z;
+  // (Stopped where the scene ends along its centre ray: what it reached is free for every pixel ray
+  // all the same, and one that starts past its own end misses at once.)
+  float tFar = sceneRayEnd(origin, dir, frame.march.z);
   for (int i = 0; i < int(frame.march.x) && t < tFar; ++i) {
     float d = map(origin + dir * t) - t * spread;
     if (d < 0.01 * t * spread + 1e-5) break;  // the cone touches a surface (or the camera is inside one)

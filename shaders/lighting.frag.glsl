@@ -124,7 +124,7 @@ void main() {
     if (m.hit) h = m, tEnd = m.t, meshHit = i;
   }
 #endif
-  Hit sdfHit = march(origin, r, rayStart, tEnd, steps, frame.tracer.x, epsMin, frame.tracer.z);
+  Hit sdfHit = march(origin, r, rayStart, sceneRayEnd(origin, r, tEnd), steps, frame.tracer.x, epsMin, frame.tracer.z);
   if (sdfHit.hit) h = sdfHit, meshHit = -1;
   if (h.hit) {
     vec3 q = origin + r * h.t;

@@ -38,6 +38,7 @@ void main() {
   // The mesh depth bounds the march: nothing behind it can show (and the depth test composites).
   float raster = texelFetch(rasterDepth, min(px, ivec2(frame.resolution.xy) - 1), 0).r;
   if (raster > 0.0 && frame.options.x > 0.5) tFar = min(tFar, linearDepth(raster) * rayLength);
+  tFar = sceneRayEnd(origin, dir, tFar);
   float epsPerMetre = frame.march.y * frame.march.w;  // the pixel footprint's (normals)
   Hit h = march(origin, dir, tNear, tFar, int(frame.march.x), frame.tracer.x, frame.tracer.y, frame.tracer.z);
 

@@ -32,6 +32,27 @@
 
 const int HIT_REFINE_STEPS = 3;
 
+// Where a ray from o along unit d can last meet the map's surfaces, at most tEnd: where it leaves
+// the sphere that holds every bounded top-level node, or where it meets a top-level plane it heads
+// for (from the plane's open side), whichever is later. Past it a march finds nothing: a ray into
+// the sky ends there instead of stepping on until its step cap or the far plane.
+float sceneRayEnd(vec3 o, vec3 d, float tEnd) {
+  vec4 s = frame.sceneSphere;
+  vec3 oc = o - s.xyz;
+  float b = dot(oc, d), disc = b * b - dot(oc, oc) + s.w * s.w;
+  float end = disc > 0.0 ? max(sqrt(disc) - b, 0.0) : 0.0;
+  for (int i = 0; i < 2; ++i) {
+    vec4 plane = frame.scenePlanes[i];
+    float h = dot(o, plane.xyz) - plane.w, toward = -dot(d, plane.xyz);
+    bool used = dot(plane.xyz, plane.xyz) > 0.0;
+    end = used && h <= 0.0 ? tEnd : used && toward > 0.0 ? max(end, h / toward) : end;  // (inside it: no end)
+  }
+  // (A margin: the march's last step and its hit test reach a little past a surface. No early
+  // return for an unknown extent, w < 0: on llvmpipe one made this pass seven times slower and
+  // leaked memory every frame.)
+  return s.w < 0.0 ? tEnd : min(tEnd, end * 1.001 + 1e-3);
+}
+
 struct Hit {
   bool hit;
   float t;      // on the surface (refined): depth and shading position
@@ -170,7 +191,7 @@ vec3 sdfNormal(vec3 p, float h) {
 // a surface never self-shadows in terraces at grazing light, nor where the light nears a surface.
 // The penumbra factor (0: hard shadow) of one field; softShadow combines the fields'.
 float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, float tEnd, float k, int maxSteps,
-                     bool meshField, int instance) {
+                     bool meshField, int instance, bool lightBeyondEnd) {
   float tLight = tEnd;
   FIELD_BEGIN
   float res = 1.0;
@@ -182,7 +203,7 @@ float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, 
   // loop's last iteration, so that map() has one call site). A mesh's march ends at its box.
   for (int i = 0;; ++i) {
     bool atLight = t >= tEnd;
-    if (atLight ? (meshField || tEnd >= 1e6) : i >= maxSteps) break;
+    if (atLight ? (meshField || tEnd >= 1e6 || lightBeyondEnd) : i >= maxSteps) break;
     // The step's distance (a bound) and the penumbra's (an estimate: a mesh field's bound far from
     // its narrow band is not one).
     vec2 both = FIELD_AT(origin + dir * (atLight ? tLight : t));
@@ -205,14 +226,15 @@ float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, 
 
 // The soft shadow toward a light tMax away: every mesh instance's field inside its box first
 // (short marches, none for a ray that misses the box), then the map unless a mesh already hid
-// the light.
+// the light, up to where the scene ends (sceneRayEnd: the light is then beyond it).
 float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float tMax, float k, int maxSteps) {
   float res = 1.0;
 #ifdef MESH_FIELDS
   for (int i = 0; i < MESH_INSTANCES; ++i)
-    res = min(res, shadowPenumbra(origin, n, offset, dir, tMin, tMax, k, maxSteps, true, i));
+    res = min(res, shadowPenumbra(origin, n, offset, dir, tMin, tMax, k, maxSteps, true, i, false));
 #endif
-  res = min(res, shadowPenumbra(origin, n, offset, dir, tMin, tMax, k, res > 0.0 ? maxSteps : 0, false, 0));
+  float tEnd = sceneRayEnd(origin, dir, tMax);
+  res = min(res, shadowPenumbra(origin, n, offset, dir, tMin, tEnd, k, res > 0.0 ? maxSteps : 0, false, 0, tEnd < tMax));
   return res * res * (3.0 - 2.0 * res);
 }
 

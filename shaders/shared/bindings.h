@@ -125,6 +125,11 @@ struct FrameUniforms {
   vec4 clouds;
   vec4 cloudAmbient;
   vec4 cloudSky;
+  // Where the SDF map's surfaces can be (compile/sdf_program.h, SceneExtent): a sphere holding every
+  // bounded top-level node (xyz centre, w radius; w < 0: unknown, rays march to their end) and the
+  // top-level planes (xyz unit normal, w offset; a zero normal: none). Rays end where the scene does.
+  vec4 sceneSphere;
+  vec4 scenePlanes[2];
   GpuLight lights[MAX_LIGHTS];
 };
 
@@ -149,7 +154,7 @@ struct MeshPush {
 static_assert(sizeof(GpuMaterial) == 15 * 16);
 static_assert(sizeof(MeshPush) == 128);
 static_assert(sizeof(GpuLight) == 32);
-static_assert(sizeof(FrameUniforms) == 2 * 64 + 19 * 16 + MAX_LIGHTS * 32);
+static_assert(sizeof(FrameUniforms) == 2 * 64 + 22 * 16 + MAX_LIGHTS * 32);
 }  // namespace hybrid::gpu
 #endif
 #endif

@@ -264,6 +264,38 @@ struct Builder {
 
 }  // namespace
 
+SceneExtent sceneExtent(const SdfProgram& prog) {
+  SceneExtent e;
+  std::vector<Bound> spheres;
+  int planes = 0;
+  for (int r : prog.roots) {
+    const FlatNode& n = prog.nodes[r];
+    if (prog.bounds[r].finite()) {
+      spheres.push_back(prog.bounds[r]);
+      continue;
+    }
+    if (n.kind != NodeKind::plane || planes == SceneExtent::kMaxPlanes) return {};
+    // The plane's distance is scale (dot(A p + t, n) - h) for its rows (A, t) and its (n, h):
+    // dot(p, scale A^T n) - scale (h - dot(t, n)).
+    glm::vec4 a = prog.params[n.slots.a];
+    glm::vec3 normal(a), at(0.0f), t;
+    for (int row = 0; row < 3; ++row) {
+      glm::vec4 R = prog.params[n.slots.base + row];
+      at += glm::vec3(R) * normal[row];
+      t[row] = R.w;
+    }
+    float scale = prog.params[n.slots.base + 3].x;
+    e.planes[planes++] = glm::vec4(scale * at, scale * (a.w - glm::dot(t, normal)));
+  }
+  glm::vec3 centre(0.0f);
+  for (const Bound& b : spheres) centre += b.centre / float(spheres.size());
+  float radius = 0;
+  for (const Bound& b : spheres) radius = std::max(radius, glm::length(b.centre - centre) + b.radius);
+  e.sphere = glm::vec4(centre, radius);
+  e.bounded = true;
+  return e;
+}
+
 Expected<SdfProgram> buildSdfProgram(const Scene& scene, glm::dvec3 origin) {
   SdfProgram prog;
   prog.origin = origin;

@@ -69,4 +69,16 @@ Expected<SdfProgram> buildSdfProgram(const Scene& scene, glm::dvec3 origin = glm
 // Building is cheap (microseconds for hundreds of nodes): callers rebuild on every edit and compare
 // the generated code to decide whether a new shader is needed.
 
+// Where a ray can meet the program's surfaces, so that it ends where the scene does: a sphere that
+// holds every bounded top-level node, and the top-level planes (dot(p, n) - w = 0). None when a
+// top-level node is unbounded and not a plane (a repeat, a custom function), or for more planes
+// than kMaxPlanes. In the program's coordinates (relative to its origin).
+struct SceneExtent {
+  static constexpr int kMaxPlanes = 2;
+  bool bounded = false;
+  glm::vec4 sphere{0.0f};               // centre, radius (0: no bounded node)
+  glm::vec4 planes[kMaxPlanes] = {};    // unit normal, offset; a zero normal: none
+};
+SceneExtent sceneExtent(const SdfProgram& program);
+
 }  // namespace hybrid

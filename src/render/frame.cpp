@@ -244,6 +244,7 @@ Status Frame::uploadValues(const Scene& scene, const SdfProgram& builtProgram, c
                          glm::scale(glm::dmat4(1.0), glm::dvec3(double(n.scale))));
   std::vector<glm::vec4> rows(3 * std::max<size_t>(rootWorld_.size(), 1), glm::vec4(0.0f));
   bool grown = upload(objectMotion_, rows.data(), rows.size() * sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT);
+  sceneExtent_ = sceneExtent(*program);
   // The culling grid follows the values (a moved root changes cells); its code, the structure.
   const std::string& culling = scene.settings.sdfCulling;
   glm::vec3 eye(scene.camera.position - renderOrigin(scene.camera));
@@ -585,6 +586,8 @@ void Frame::updateSampling() {
   u.sampling = glm::vec4(float(k), float(phase.x), float(phase.y), 0.0f);
   const MeshFields* fields = meshes_ ? meshes_->fields() : nullptr;
   u.meshFields = fields ? fields->header() : glm::vec4(0.0f);
+  u.sceneSphere = sceneExtent_.bounded ? sceneExtent_.sphere : glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
+  for (int i = 0; i < SceneExtent::kMaxPlanes; ++i) u.scenePlanes[i] = sceneExtent_.planes[i];
   if (hasClouds()) {
     CloudVolumes::SkyMapView sky = clouds_->skyMapView(scene_);
     u.cloudAmbient.w = float(sky.radius);

@@ -9,6 +9,7 @@
 #include "core/image_io.h"
 #include "gpu/timestamps.h"
 #include "assets/mesh_operands.h"
+#include "compile/sdf_program.h"
 #include "render/cloud_volumes.h"
 #include "render/gpu_meshes.h"
 #include "render/mesh_passes.h"
@@ -126,6 +127,7 @@ class Frame {
   // Per-object motion: each top-level SDF node's world-from-local now and when the last frame was
   // recorded, and the texel buffer of their moves (BINDING_OBJECT_MOTION).
   std::vector<glm::dmat4> rootWorld_, rootWorldLastFrame_;
+  SceneExtent sceneExtent_;  // where the map's surfaces can be (FrameUniforms.sceneSphere)
   Buffer objectMotion_;
   SkyTexture sky_;
   MeshPipelines meshPipelines_;

@@ -206,7 +206,9 @@ TEST(Cli, BenchSweepMeasuresErrorAgainstTheReference) {
     bool one = p["value"] == 1.0;
     if (one) {
       EXPECT_GT(p["hit_mismatch"].get<double>(), 0.3) << p.dump();
-      EXPECT_EQ(p["steps_per_pixel"].get<double>(), 1.0) << p.dump();
+      // (A ray that can meet nothing, out of the scene's extent at once, takes no step.)
+      EXPECT_LE(p["steps_per_pixel"].get<double>(), 1.0) << p.dump();
+      EXPECT_GT(p["steps_per_pixel"].get<double>(), 0.9) << p.dump();
     } else {
       EXPECT_LT(p["hit_mismatch"].get<double>(), 0.01) << p.dump();
     }
