@@ -222,3 +222,40 @@ TEST(SdfEval, FarFromTheOriginAProgramBuiltNearbyIsExact) {
     }
   }
 }
+
+// Where rays may end (sceneExtent): every surface of the scene lies in its sphere or on a plane of
+// it, the planes are the scene's own (a rotated, scaled, moved one included), and a top-level node
+// that is unbounded and not a plane leaves the extent unknown.
+TEST(SdfEval, SceneExtentHoldsEverySurface) {
+  Scene s = sceneOf(R"([
+      {"shape": "plane", "normal": [0, 1, 0], "offset": -0.5, "rotation_deg": [12, 0, 20], "position": [1, 2, 3], "scale": 2},
+      {"shape": "sphere", "radius": 0.5, "position": [3, 1, -2]},
+      {"op": "union", "position": [-2, 0.5, 1], "children": [
+        {"shape": "box", "half_size": [0.5, 1, 0.25], "rotation_deg": [0, 30, 0]},
+        {"shape": "torus", "major_radius": 0.6, "minor_radius": 0.2, "position": [0, 1.5, 0]}]}])");
+  auto prog = buildSdfProgram(s, glm::dvec3(0.5, 0, 0));
+  ASSERT_TRUE(prog);
+  SceneExtent e = sceneExtent(*prog);
+  ASSERT_TRUE(e.bounded);
+  ASSERT_GT(glm::length(glm::vec3(e.planes[0])), 0.5f);
+  EXPECT_EQ(glm::length(glm::vec3(e.planes[1])), 0.0f) << "one plane";
+  Scene planeOnly = s;
+  planeOnly.sdf.resize(1);
+  auto planeProg = buildSdfProgram(planeOnly, glm::dvec3(0.5, 0, 0));
+  SdfEvaluator all(*prog), plane(*planeProg);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-4, 4);
+  int inside = 0;
+  for (int i = 0; i < 100000; ++i) {
+    glm::dvec3 p(u(rng), u(rng), u(rng));  // (program coordinates: relative to its origin)
+    glm::dvec3 world = p + glm::dvec3(0.5, 0, 0);
+    double toPlane = glm::dot(glm::dvec3(e.planes[0]), p) - e.planes[0].w;
+    ASSERT_NEAR(toPlane, plane.distance(world), 1e-4) << "the plane's distance at " << p.x << " " << p.y << " " << p.z;
+    if (all.distance(world) > 0 || toPlane <= 0) continue;
+    ++inside;  // inside a bounded node: within the sphere
+    EXPECT_LE(glm::length(glm::vec3(p) - glm::vec3(e.sphere)), e.sphere.w) << p.x << " " << p.y << " " << p.z;
+  }
+  EXPECT_GT(inside, 50);
+  Scene repeat = sceneOf(R"([{"op": "repeat", "period": [2, 0, 2], "children": [{"shape": "sphere", "radius": 0.3}]}])");
+  EXPECT_FALSE(sceneExtent(*buildSdfProgram(repeat)).bounded) << "a repeat reaches everywhere";
+}
