@@ -9,6 +9,7 @@ layout(location = 1) out vec4 outNormal;
 layout(location = 2) out vec4 outEmissive;
 layout(location = 3) out vec4 outAux;
 layout(location = 4) out float outRasterDepth;
+layout(location = 6) flat in float inObject;
 
 void main() {
   Surface s = surface();
@@ -16,6 +17,6 @@ void main() {
   outAlbedo = vec4(s.base.rgb, s.metallic);
   outNormal = vec4(s.normal, s.roughness);
   outEmissive = vec4(s.emissive, s.occlusion);
-  outAux = vec4(LAYER_MESH, 0.0, 0.0, -1.0);
+  outAux = vec4(LAYER_MESH, 0.0, 0.0, inObject);
   outRasterDepth = gl_FragCoord.z;
 }

@@ -15,6 +15,7 @@ layout(location = 2) out vec2 outUV0;
 layout(location = 3) out vec2 outUV1;
 layout(location = 4) out vec4 outColor;
 layout(location = 5) out vec3 outRelPosition;  // camera-relative world position (the forward pass)
+layout(location = 6) flat out float outObject;   // the instance's object (per-object motion)
 
 void main() {
   gl_Position = meshClipPosition();
@@ -24,4 +25,5 @@ void main() {
   outUV1 = inUV1;
   outColor = inColor;
   outRelPosition = (draw.world * vec4(inPosition, 1.0)).xyz;
+  outObject = draw.normalMatrix[3][3];
 }

@@ -22,6 +22,7 @@ layout(set = 0, binding = BINDING_SAMPLED_COLOR, rgba32ui) uniform readonly uima
 layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
 layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D meshAlbedo;  // the output's mesh G-buffer
 layout(set = 0, binding = BINDING_GEMISSIVE) uniform sampler2D meshEmissive;
+layout(set = 0, binding = BINDING_GAUX) uniform sampler2D meshAux;  // (w: the mesh instance's object)
 layout(set = 0, binding = BINDING_HISTORY_COLOR) uniform sampler2D historyColor;  // linear filter
 layout(set = 0, binding = BINDING_HISTORY_GEOMETRY) uniform usampler2D historyGeometry;
 layout(set = 0, binding = BINDING_OUTPUT, rgba16f) uniform writeonly image2D historyOut;
@@ -41,7 +42,7 @@ const float INF = 1.0 / 0.0;
 struct Surface {
   float z;          // linear view depth at the output pixel (INF: sky)
   float layer;
-  float object;     // its top-level SDF node (-1: none, or a mesh: they move with the camera)
+  float object;     // its top-level SDF node or mesh instance (BINDING_OBJECT_MOTION; -1: none)
   vec3 n;
   vec3 color;       // the sample's own colour
   float distance2;  // from the output pixel to the sample's pixel, squared (output pixels)
@@ -186,7 +187,8 @@ void main() {
   c1.color = inQ(c1, qMesh, albedoQ, emissiveQ);
   c2.color = inQ(c2, qMesh, albedoQ, emissiveQ);
   c3.color = inQ(c3, qMesh, albedoQ, emissiveQ);
-  Surface m = Surface(zMesh, zMesh < INF ? LAYER_MESH : LAYER_SKY, -1.0, -normalize(rayQ), vec3(0.0), 0.0);
+  Surface m = Surface(zMesh, zMesh < INF ? LAYER_MESH : LAYER_SKY, qMesh ? texelFetch(meshAux, q, 0).w : -1.0, -normalize(rayQ),
+                      vec3(0.0), 0.0);
   // The mesh's normal: the nearest mesh sample's on its plane.
   float nearestMesh = INF;
   for (int i = 0; i < 4; ++i) {

@@ -18,7 +18,8 @@ vec3 unpackNormal(uint bits) {
 }
 
 // A sample: x colour rg (halves), y colour b and layer (halves; the layer's half also holds the
-// sample's top-level SDF node: layer + 4 (node + 1), exact in a half up to node 510, none past it),
+// sample's object, a top-level SDF node or mesh instance: layer + 4 (object + 1), exact in a half up
+// to object 510, none past it),
 // z linear view depth (+inf: sky), w normal.
 // A mesh sample's colour is less its emission and divided by its albedo (at least MIN_ALBEDO):
 // textures are detail the full-resolution mesh G-buffer has, and lighting is smooth.

@@ -26,7 +26,7 @@ using mat4 = glm::mat4;
 #define BINDING_GALBEDO 3      // rgb albedo, a metallic
 #define BINDING_GNORMAL 4      // xyz world normal, w roughness
 #define BINDING_GEMISSIVE 5    // rgb emissive, a fast-AO factor
-#define BINDING_GAUX 6         // x layer, y primary steps, z evaluations, w the top-level SDF node (-1: none)
+#define BINDING_GAUX 6         // x layer, y primary steps, z evaluations, w the object: top-level SDF node, then mesh instance (-1: none)
 #define BINDING_HDR 7          // lit colour (storage)
 #define BINDING_REFLECTION 8   // reflected radiance (storage), a = hit
 #define BINDING_OUTPUT 9       // final colour (storage)
@@ -62,7 +62,7 @@ using mat4 = glm::mat4;
 #define BINDING_CLOUD_GRID_DEPTH_HISTORY 36
 #define BINDING_CLOUD_FALLBACK 37  // storage buffer: the composite's pixels that no grid sample matches, and their dispatch
 #define BINDING_CLOUD_NANOVDB 38   // texel buffer (R32UI): clouds.layout nanovdb, every volume's NanoVDB grid
-#define BINDING_OBJECT_MOTION 40      // texel buffer (RGBA32F): per top-level SDF node, where its points were in the last frame (temporal pass)
+#define BINDING_OBJECT_MOTION 40      // texel buffer (RGBA32F): per top-level SDF node, then mesh instance, where its points were in the last frame (temporal pass)
 #define BINDING_SURFACE_DEPTH_OUT 39  // R32F storage: below render scale 1, the temporal pass's surfaces as reversed-Z depth (what the clouds march to)
 #define CLOUD_RECORD_TEXELS 8
 #define MAX_CLOUD_VOLUMES 16  // a scene's volumes (each ray sorts the boxes it crosses)
@@ -147,7 +147,7 @@ struct GpuMaterial {
 // Per draw: the instance's world matrix and its normal matrix (inverse transpose), camera-relative.
 struct MeshPush {
   mat4 world;        // world-from-local, with the camera position subtracted
-  mat4 normalMatrix;
+  mat4 normalMatrix; // its 3 x 3; [3][3]: the instance's object (the temporal pass's motion: after the top-level SDF nodes)
 };
 
 #ifdef __cplusplus

@@ -33,8 +33,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.temporalLayout = createPipelineLayout(
       ctx,
       {{BINDING_FRAME, ubo}, {BINDING_SAMPLED_COLOR, img}, {BINDING_RASTER_DEPTH, tex}, {BINDING_GALBEDO, tex},
-       {BINDING_GEMISSIVE, tex},
-       {BINDING_HISTORY_COLOR, tex},
+       {BINDING_GEMISSIVE, tex}, {BINDING_GAUX, tex}, {BINDING_HISTORY_COLOR, tex},
        {BINDING_HISTORY_GEOMETRY, tex}, {BINDING_OUTPUT, img}, {BINDING_GEOMETRY_OUT, img}, {BINDING_SURFACE_DEPTH_OUT, img},
        {BINDING_OBJECT_MOTION, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER}},
       VK_SHADER_STAGE_COMPUTE_BIT);
@@ -236,12 +235,16 @@ Status Frame::uploadValues(const Scene& scene, const SdfProgram& builtProgram, c
     if (cullParams_.buffer) writeDescriptors();
   }
   std::memcpy(sceneParams_.mapped, program->params.data(), std::min(bytes, program->params.size() * sizeof(glm::vec4)));
-  // Each top-level node's world-from-local, in double (T R S of the scene's own values); its move
-  // since the last frame is written with each frame. (3 texels per node.)
+  // Each object's world-from-local, in double (T R S of the scene's own values): the top-level
+  // nodes, then the mesh instances; its move since the last frame is written with each frame.
+  // (3 texels per object.)
+  auto trs = [](glm::dvec3 position, glm::vec3 rotationDeg, float scale) {
+    return glm::translate(glm::dmat4(1.0), position) * glm::dmat4(glm::dmat3(rotationFromDegrees(rotationDeg))) *
+           glm::scale(glm::dmat4(1.0), glm::dvec3(double(scale)));
+  };
   rootWorld_.clear();
-  for (const SdfNode& n : scene.sdf)
-    rootWorld_.push_back(glm::translate(glm::dmat4(1.0), n.position) * glm::dmat4(glm::dmat3(rotationFromDegrees(n.rotationDeg))) *
-                         glm::scale(glm::dmat4(1.0), glm::dvec3(double(n.scale))));
+  for (const SdfNode& n : scene.sdf) rootWorld_.push_back(trs(n.position, n.rotationDeg, n.scale));
+  for (const MeshInstance& m : scene.meshes) rootWorld_.push_back(trs(m.position, m.rotationDeg, m.scale));
   std::vector<glm::vec4> rows(3 * std::max<size_t>(rootWorld_.size(), 1), glm::vec4(0.0f));
   bool grown = upload(objectMotion_, rows.data(), rows.size() * sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT);
   sceneExtent_ = sceneExtent(*program);
@@ -481,6 +484,7 @@ void Frame::writeDescriptors() {
         .sampled(BINDING_RASTER_DEPTH, t.rasterDepth.view, t.nearest, ro)
         .sampled(BINDING_GALBEDO, t.albedo.view, t.nearest, ro)
         .sampled(BINDING_GEMISSIVE, t.emissive.view, t.nearest, ro)
+        .sampled(BINDING_GAUX, t.aux.view, t.nearest, ro)
         .sampled(BINDING_HISTORY_COLOR, history_.color[1 - i].view, history_.linear, general)
         .sampled(BINDING_HISTORY_GEOMETRY, history_.geometry[1 - i].view, t.nearest, general)
         .storage(BINDING_OUTPUT, history_.color[i].view)
@@ -778,9 +782,10 @@ bool Frame::blends() const {
   return false;
 }
 
-// Each top-level node's move since the last frame: the map from where a point on it is now to
-// where it was, in this frame's render-origin coordinates (composed in double; the identity for a
-// node that stood, for a new structure, and with temporal.object_motion off).
+// Each object's move since the last frame (a top-level node's, a mesh instance's): the map from
+// where a point on it is now to where it was, in this frame's render-origin coordinates (composed
+// in double; the identity for one that stood, for a new structure, and with
+// temporal.object_motion off).
 void Frame::writeObjectMotion() {
   glm::dmat4 toWorld = glm::translate(glm::dmat4(1.0), renderOrigin(scene_.camera)), fromWorld = glm::inverse(toWorld);
   bool known = scene_.settings.objectMotion && rootWorldLastFrame_.size() == rootWorld_.size();

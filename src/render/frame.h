@@ -124,8 +124,9 @@ class Frame {
   PassResources passes_;
   Buffer frameUniforms_, sceneParams_;
   Buffer cullParams_, cullLists_;  // texel buffers: grid header + the parameters, and the grid's lists
-  // Per-object motion: each top-level SDF node's world-from-local now and when the last frame was
-  // recorded, and the texel buffer of their moves (BINDING_OBJECT_MOTION).
+  // Per-object motion: each object's world-from-local (the top-level SDF nodes, then the mesh
+  // instances) now and when the last frame was recorded, and the texel buffer of their moves
+  // (BINDING_OBJECT_MOTION).
   std::vector<glm::dmat4> rootWorld_, rootWorldLastFrame_;
   SceneExtent sceneExtent_;  // where the map's surfaces can be (FrameUniforms.sceneSphere)
   Buffer objectMotion_;

@@ -253,6 +253,9 @@ gpu::MeshPush meshPush(const Scene& scene, const MeshDraw& draw) {
   gpu::MeshPush push;
   push.world = glm::mat4(world);
   push.normalMatrix = glm::mat4(glm::transpose(glm::inverse(glm::mat3(world))));
+  // (Its unused corner: the instance's object for the temporal pass's per-object motion, after
+  // the top-level SDF nodes.)
+  push.normalMatrix[3][3] = float(scene.sdf.size() + size_t(draw.sceneInstance));
   return push;
 }
 

@@ -249,6 +249,61 @@ TEST_F(TemporalTest, AMovedNodeCarriesItsHistoryWithIt) {
   EXPECT_LT(carried, 0.5 * cameraOnly);
 }
 
+// The same for a mesh instance: a glTF box and a grille of SDF bars that shades it in stripes move
+// right together by two pixels at the box's face. The face's lighting history (the stripes) is found
+// where the face was through the instance's move; through the camera alone it is the stripes that
+// lay there before.
+TEST_F(TemporalTest, AMovedMeshCarriesItsHistoryWithIt) {
+  const int W = 160, H = 96;
+  const std::string box = sourcePath("../shared/assets/gltf/khronos-sample-models/Box/glTF-Embedded/Box.gltf");
+  std::string bars;
+  for (int i = -4; i <= 4; ++i)
+    bars += std::string(bars.empty() ? "" : ", ") + R"({"shape": "box", "half_size": [0.04, 1.6, 0.04], "position": [)" +
+            std::to_string(0.22 * i) + R"(, 0, 1.8], "material": {"color": [0.2, 0.2, 0.2], "roughness": 1}})";
+  auto scene = [&](double x, bool motion) {
+    Scene s = parse(R"({"camera": {"position": [0, 0, 5], "target": [0, 0, 0], "fov_y_deg": 40, "near": 0.05, "far": 100},
+      "lights": [{"type": "directional", "direction": [0.45, 0, -1], "intensity": 2, "radius": 0.002}],
+      "meshes": [{"file": ")" + box + R"(", "scale": 2}],
+      "sdf": [{"op": "union", "children": [)" + bars + R"(]}],
+      "settings": {"ao.mode": "off", "reflection.enabled": false, "reflection.blur": 0, "mesh.distance_fields": false}})");
+    s.sdf[0].position.x = x;
+    s.meshes[0].position.x = x;
+    s.settings.objectMotion = motion;
+    return interactive(s);
+  };
+  double step = 2.0 * (2.0 * std::tan(glm::radians(20.0)) * 4.0 / H);  // two pixels at the box's face
+  auto errorAfterTheMove = [&](bool motion) {
+    auto f = frame(W, H);
+    EXPECT_FALSE(f->setScene(scene(0, motion)));
+    draw(*f, 8);
+    EXPECT_FALSE(f->setScene(scene(step, motion)));
+    FrameOutputs after = draw(*f, 1);
+    Scene moved = scene(step, motion);
+    moved.settings.quality = "reference";
+    FrameOutputs reference = render(moved, W, H);
+    int face = 0;
+    double error = 0;
+    for (int y = 3; y < H - 3; ++y)
+      for (int x = 3; x < W - 3; ++x) {
+        bool inside = true;  // a pixel clear of the bars, three of the face's outline
+        for (int d = -3; d <= 3 && inside; ++d)
+          inside = reference.layer.at(x + std::clamp(d, -1, 1), y) == 1.0f && reference.layer.at(x, y + d) == 1.0f;
+        if (!inside) continue;
+        ++face;
+        for (int c = 0; c < 3; ++c) {
+          size_t k = (size_t(y) * W + x) * 4 + c;
+          error += std::abs(int(after.color.pixels[k]) - int(reference.color.pixels[k]));
+        }
+      }
+    EXPECT_GT(face, 300);
+    return error / (3.0 * std::max(face, 1));
+  };
+  double carried = errorAfterTheMove(true), cameraOnly = errorAfterTheMove(false);
+  std::printf("the box face's mean error (8-bit levels) in the first frame after its move: %.2f with its own motion, %.2f with the camera's alone\n",
+              carried, cameraOnly);
+  EXPECT_LT(carried, 0.5 * cameraOnly);
+}
+
 // Below render scale 1 a blended mesh behind an SDF sphere stays hidden by it: the depth buffer
 // the blended meshes test against gets the SDF layer from the temporal pass's geometry.
 TEST_F(TemporalTest, BlendedMeshesBehindTheSdfLayerStayHidden) {
