@@ -35,8 +35,8 @@ const std::vector<Entry>& entries() {
         "below render scale 1: cycle the sampled pixel and reproject the last frames' (auto = on in interactive)"},
        &R::temporal, 0, 0},
       {{"temporal.object_motion", "bool",
-        "a top-level SDF node that moved since the last frame is reprojected through its move as well as the "
-        "camera's (off: the camera's alone; history where the node was is then rejected)"},
+        "a top-level SDF node or mesh instance that moved since the last frame is reprojected through its move as "
+        "well as the camera's (off: the camera's alone; history where it was is then rejected)"},
        &R::objectMotion, 0, 1},
       {{"sdf.cone_prepass", "auto|on|off",
         "a cone per 8x8 pixels marched first gives their rays a safe start (auto = on in interactive)"},

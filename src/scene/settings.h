@@ -15,7 +15,7 @@ struct RenderSettings {
   std::string quality;
   float renderScale = 0;          // render.scale: the SDF march and lighting rays' scale (0 = the quality's)
   std::string temporal = "auto";  // temporal.reuse: auto (on in interactive) | on | off
-  bool objectMotion = true;       // temporal.object_motion: moved top-level SDF nodes carry their history
+  bool objectMotion = true;       // temporal.object_motion: moved top-level SDF nodes and mesh instances carry their history
   std::string conePrepass = "auto";  // sdf.cone_prepass: auto (on in interactive) | on | off
   std::string mode = "march";     // march (splat comes with the splat pass)
   int sdfMaxSteps = 128;          // sdf.max_steps: primary-ray step cap
