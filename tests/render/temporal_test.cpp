@@ -2,6 +2,7 @@
 // view converges to it, the history moves with the camera by the exact pixel offset, a
 // disocclusion takes no history, and a moved node leaves no ghost.
 #include <cmath>
+#include <functional>
 
 #include "render/render_fixture.h"
 
@@ -63,6 +64,32 @@ class TemporalTest : public RenderTest {
   FrameOutputs draw(Frame& f, int frames) {
     for (int i = 0; i < frames; ++i) f.renderOnce();
     return f.readback();
+  }
+  // Something moved: `before` converged, then one frame of `after`, against the reference render of
+  // `after`. The mean error (8-bit levels) over the pixels that `counted` picks in that reference,
+  // and how many it picked.
+  std::pair<double, int> firstFrameErrorAfterAMove(const Scene& before, const Scene& after, int W, int H,
+                                                   const std::function<bool(const FrameOutputs&, int, int)>& counted) {
+    auto f = frame(W, H);
+    EXPECT_FALSE(f->setScene(before));
+    draw(*f, 8);
+    EXPECT_FALSE(f->setScene(after));
+    FrameOutputs next = draw(*f, 1);
+    Scene reference = after;
+    reference.settings.quality = "reference";
+    FrameOutputs expected = render(reference, W, H);
+    int n = 0;
+    double error = 0;
+    for (int y = 3; y < H - 3; ++y)
+      for (int x = 3; x < W - 3; ++x) {
+        if (!counted(expected, x, y)) continue;
+        ++n;
+        for (int c = 0; c < 3; ++c) {
+          size_t k = (size_t(y) * W + x) * 4 + c;
+          error += std::abs(int(next.color.pixels[k]) - int(expected.color.pixels[k]));
+        }
+      }
+    return {error / (3.0 * std::max(n, 1)), n};
   }
 };
 
@@ -216,34 +243,17 @@ TEST_F(TemporalTest, AMovedNodeCarriesItsHistoryWithIt) {
     return interactive(s);
   };
   double step = 2.0 * (2.0 * std::tan(glm::radians(20.0)) * 4.92 / H);  // two pixels at the tiles' faces
-  auto errorAfterTheMove = [&](bool motion, FrameOutputs& reference) {
-    auto f = frame(W, H);
-    EXPECT_FALSE(f->setScene(scene(0, motion)));
-    draw(*f, 8);
-    EXPECT_FALSE(f->setScene(scene(step, motion)));
-    FrameOutputs after = draw(*f, 1);
-    Scene moved = scene(step, motion);
-    moved.settings.quality = "reference";
-    reference = render(moved, W, H);
-    int panel = 0;
-    double error = 0;
-    for (int y = 3; y < H - 3; ++y)
-      for (int x = 3; x < W - 3; ++x) {
-        bool inside = true;  // three pixels clear of the panel's outline
-        for (int d = -3; d <= 3 && inside; ++d)
-          inside = std::abs(reference.depth.at(x + d, y) - 4.94f) < 0.05f && std::abs(reference.depth.at(x, y + d) - 4.94f) < 0.05f;
-        if (!inside) continue;
-        ++panel;
-        for (int c = 0; c < 3; ++c) {
-          size_t k = (size_t(y) * W + x) * 4 + c;
-          error += std::abs(int(after.color.pixels[k]) - int(reference.color.pixels[k]));
-        }
-      }
+  auto errorAfterTheMove = [&](bool motion) {
+    auto [error, panel] = firstFrameErrorAfterAMove(scene(0, motion), scene(step, motion), W, H, [](const FrameOutputs& r, int x, int y) {
+      bool inside = true;  // three pixels clear of the panel's outline
+      for (int d = -3; d <= 3 && inside; ++d)
+        inside = std::abs(r.depth.at(x + d, y) - 4.94f) < 0.05f && std::abs(r.depth.at(x, y + d) - 4.94f) < 0.05f;
+      return inside;
+    });
     EXPECT_GT(panel, W * H / 16);
-    return error / (3.0 * std::max(panel, 1));
+    return error;
   };
-  FrameOutputs reference;
-  double carried = errorAfterTheMove(true, reference), cameraOnly = errorAfterTheMove(false, reference);
+  double carried = errorAfterTheMove(true), cameraOnly = errorAfterTheMove(false);
   std::printf("the panel's mean error (8-bit levels) in the first frame after its move: %.2f with its own motion, %.2f with the camera's alone\n",
               carried, cameraOnly);
   EXPECT_LT(carried, 0.5 * cameraOnly);
@@ -273,30 +283,13 @@ TEST_F(TemporalTest, AMovedMeshCarriesItsHistoryWithIt) {
   };
   double step = 2.0 * (2.0 * std::tan(glm::radians(20.0)) * 4.0 / H);  // two pixels at the box's face
   auto errorAfterTheMove = [&](bool motion) {
-    auto f = frame(W, H);
-    EXPECT_FALSE(f->setScene(scene(0, motion)));
-    draw(*f, 8);
-    EXPECT_FALSE(f->setScene(scene(step, motion)));
-    FrameOutputs after = draw(*f, 1);
-    Scene moved = scene(step, motion);
-    moved.settings.quality = "reference";
-    FrameOutputs reference = render(moved, W, H);
-    int face = 0;
-    double error = 0;
-    for (int y = 3; y < H - 3; ++y)
-      for (int x = 3; x < W - 3; ++x) {
-        bool inside = true;  // a pixel clear of the bars, three of the face's outline
-        for (int d = -3; d <= 3 && inside; ++d)
-          inside = reference.layer.at(x + std::clamp(d, -1, 1), y) == 1.0f && reference.layer.at(x, y + d) == 1.0f;
-        if (!inside) continue;
-        ++face;
-        for (int c = 0; c < 3; ++c) {
-          size_t k = (size_t(y) * W + x) * 4 + c;
-          error += std::abs(int(after.color.pixels[k]) - int(reference.color.pixels[k]));
-        }
-      }
+    auto [error, face] = firstFrameErrorAfterAMove(scene(0, motion), scene(step, motion), W, H, [](const FrameOutputs& r, int x, int y) {
+      bool inside = true;  // a pixel clear of the bars, three of the face's outline
+      for (int d = -3; d <= 3 && inside; ++d) inside = r.layer.at(x + std::clamp(d, -1, 1), y) == 1.0f && r.layer.at(x, y + d) == 1.0f;
+      return inside;
+    });
     EXPECT_GT(face, 300);
-    return error / (3.0 * std::max(face, 1));
+    return error;
   };
   double carried = errorAfterTheMove(true), cameraOnly = errorAfterTheMove(false);
   std::printf("the box face's mean error (8-bit levels) in the first frame after its move: %.2f with its own motion, %.2f with the camera's alone\n",
