@@ -33,7 +33,9 @@ vec3 toIndexDir(Cloud c, vec3 d) { return vec3(dot(c.row0.xyz, d), dot(c.row1.xy
 
 // The grid's value at index point q, trilinear in a brick (two fetches); x: the value, y: in an
 // empty cell, how far (index units) a ray along unit index direction u goes before a brick can
-// begin: to the cell's exit, then the cell's gap to the nearest brick (0 in a brick's cell).
+// begin: to the cell's exit, then the cell's gap to the nearest brick; in an empty octant of a
+// brick (4^3 voxels whose samples read only zeros: the cell's y holds the brick's mask of them,
+// brickEmptyOctants), to the octant's exit; 0 where the value can be other than 0.
 int cloudReads = 0;  // density lookups of this invocation (bench's cloud_reads_per_pixel)
 vec2 cloudSample(Cloud c, vec3 q, vec3 u) {
   ++cloudReads;
@@ -51,9 +53,15 @@ vec2 cloudSample(Cloud c, vec3 q, vec3 u) {
   vec4 alongX = mix(vec4(z0.xz, z1.xz), vec4(z0.yw, z1.yw), t.x);
   vec2 alongY = mix(alongX.xz, alongX.yw, t.y);
   float value = mix(alongY.x, alongY.y, t.z);
-  vec3 toExit = (mix(vec3(-0.5), vec3(7.5), greaterThan(u, vec3(0.0))) - inCell) / mix(u, vec3(1e-20), lessThan(abs(u), vec3(1e-20)));
+  // The box the ray leaves: the cell's, or in a brick the octant's.
+  vec3 octant = vec3(greaterThanEqual(inCell, vec3(3.5)));
+  bool brick = entry.x >= 0.0;
+  vec3 lo = brick ? octant * 4.0 - 0.5 : vec3(-0.5);
+  vec3 toExit = (mix(lo, lo + (brick ? 4.0 : 8.0), greaterThan(u, vec3(0.0))) - inCell) /
+                mix(u, vec3(1e-20), lessThan(abs(u), vec3(1e-20)));
   float leave = max(min(toExit.x, min(toExit.y, toExit.z)), 0.0);
-  return entry.x >= 0.0 ? vec2(value, 0.0) : vec2(0.0, leave + entry.y + 1e-3);
+  bool emptyOctant = ((int(entry.y) >> int(dot(octant, vec3(1.0, 2.0, 4.0)))) & 1) != 0;
+  return brick ? (emptyOctant ? vec2(0.0, leave + 1e-3) : vec2(value, 0.0)) : vec2(0.0, leave + entry.y + 1e-3);
 }
 
 // The density lookup of the clouds' march: the bricks', or with CLOUD_NANOVDB_LIB (the static

@@ -109,6 +109,22 @@ float sampleBrickVolume(const BrickVolume& v, glm::vec3 local) {
   return std::sqrt(o2 + std::max(d, 0.0f) * std::max(d, 0.0f));  // outside the box is outside the surface
 }
 
+uint32_t brickEmptyOctants(const BrickVolume& v, size_t brick) {
+  const float* b = &v.values[brick * kS * kS * kS];
+  uint32_t mask = 0;
+  for (int o = 0; o < 8; ++o) {
+    // A sample in the lower half of an axis (voxels -0.5 to 3.5 of the brick) reads stored values
+    // 0 to 5 along it; in the upper half, 4 to 9.
+    glm::ivec3 lo((o & 1) * 4, (o >> 1 & 1) * 4, (o >> 2 & 1) * 4);
+    bool empty = true;
+    for (int z = lo.z; z <= lo.z + 5 && empty; ++z)
+      for (int y = lo.y; y <= lo.y + 5 && empty; ++y)
+        for (int x = lo.x; x <= lo.x + 5 && empty; ++x) empty = b[(size_t(z) * kS + y) * kS + x] == 0.0f;
+    if (empty) mask |= 1u << o;
+  }
+  return mask;
+}
+
 // Eigenvalues of the symmetric a^T a by the trigonometric method (Smith 1961).
 double smallestSingularValue(const glm::dmat3& a) {
   glm::dmat3 m = glm::transpose(a) * a;  // symmetric; eigenvalues by the trigonometric method

@@ -48,6 +48,12 @@ BrickVolume packBricks(const std::vector<glm::ivec3>& leafOrigins, const VoxelSa
 // there (Pythagoras: the surface is inside).
 float sampleBrickVolume(const BrickVolume& v, glm::vec3 local);
 
+// Which octants of a brick (4^3 voxels each; bit x + 2y + 4z, 1 for the upper half of an axis) a
+// trilinear sample reads only zeros in: every stored value that a sample in the octant reads (its
+// voxels and their +1 neighbours, the apron included) is 0. A density volume's ray crosses such an
+// octant at once, as it crosses an empty cell.
+uint32_t brickEmptyOctants(const BrickVolume& v, size_t brick);
+
 // The smallest singular value of a linear map: a field's local distances times it never exceed
 // the distances after the map (a non-uniform scale's conservative bound).
 double smallestSingularValue(const glm::dmat3& a);

@@ -58,7 +58,9 @@ void CloudVolumes::upload() {
     cellBase_.push_back(int(cells.size()));
     for (size_t k = 0; k < v.density.cellBrick.size(); ++k) {
       int32_t b = v.density.cellBrick[k];
-      cells.emplace_back(b < 0 ? -1.0f : float(bricks + size_t(b)), v.density.cellDistance[k]);
+      // (A brick's cell: its empty octants, crossed at once as an empty cell is.)
+      cells.emplace_back(b < 0 ? -1.0f : float(bricks + size_t(b)),
+                         b < 0 ? v.density.cellDistance[k] : float(brickEmptyOctants(v.density, size_t(b))));
     }
     bricks += v.density.brickCount();
   }

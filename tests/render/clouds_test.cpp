@@ -371,6 +371,26 @@ TEST_F(RenderTest, NanoVdbGridsDrawWhatTheBricksDraw) {
   EXPECT_LT(rmse, 0.01);
 }
 
+// Empty space skipped (clouds.skip_empty, on: the cells without a brick and the bricks' empty
+// octants crossed at once) draws the cumulus the dense march of its box draws, with fewer density
+// lookups: only the samples' places change (a skip restarts the steps where it lands).
+TEST_F(RenderTest, SkippingEmptySpaceDrawsWhatTheDenseMarchDrawsWithFewerLookups) {
+  const int W = 128, H = 72;
+  FrameOutputs sparse = render(cumulusScene(R"("quality": "reference", "clouds.light_map": "on")"), W, H);
+  FrameOutputs dense = render(cumulusScene(R"("quality": "reference", "clouds.light_map": "on", "clouds.skip_empty": false)"), W, H);
+  double sum = 0, readsSparse = 0, readsDense = 0, cloud = 0;
+  for (size_t k = 0; k < sparse.linear.pixels.size(); ++k) sum += std::pow(double(dense.linear.pixels[k] - sparse.linear.pixels[k]), 2);
+  for (size_t k = 0; k < sparse.cloudReads.pixels.size(); ++k)
+    readsSparse += sparse.cloudReads.pixels[k], readsDense += dense.cloudReads.pixels[k];
+  for (float t : sparse.transmittance.pixels) cloud += t < 0.5;
+  double rmse = std::sqrt(sum / double(sparse.linear.pixels.size()));
+  std::printf("sparse against dense: linear RMSE %.5f over %g cloud pixels; lookups %.0f against %.0f (%.2fx)\n", rmse, cloud,
+              readsSparse, readsDense, readsDense / readsSparse);
+  EXPECT_GT(cloud, 500);
+  EXPECT_LT(rmse, 0.002);
+  EXPECT_LT(readsSparse, 0.65 * readsDense);
+}
+
 // Temporal reuse of the clouds' grid: each frame's steps start at a new offset and the grid is
 // blended with the last frame's, so a still view of a cumulus marched in 16 steps comes nearer a
 // march of 512 steps frame by frame than its first frame is.
