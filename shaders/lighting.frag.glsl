@@ -75,6 +75,11 @@ void main() {
   vec4 albedoMetallic = texelFetch(gAlbedo, px, 0);
   vec4 normalRoughness = texelFetch(gNormal, px, 0);
   vec4 emissiveAO = texelFetch(gEmissive, px, 0);
+  if (dot(normalRoughness.xyz, normalRoughness.xyz) == 0.0) {  // unlit (a glTF line): its colour is its emission
+    imageStore(hdrOut, px, vec4(emissiveAO.rgb, 1.0));
+    imageStore(reflectionOut, px, vec4(0.0));
+    return;
+  }
   vec3 n = normalize(normalRoughness.xyz);
   vec3 albedo = albedoMetallic.rgb;
   float metallic = albedoMetallic.a, roughness = normalRoughness.w;

@@ -29,6 +29,6 @@ void main() {
   }
   color += s.base.rgb * (1.0 - s.metallic) * skyColor(n) * frame.ambientOcclusion.z * s.occlusion;
   color += fresnelSchlick(mix(vec3(0.04), s.base.rgb, s.metallic), max(dot(n, v), 0.0)) * skyColor(reflect(-v, n)) * s.occlusion;
-  color += s.emissive;
+  color = unlit(s) ? s.base.rgb + s.emissive : color + s.emissive;
   outColor = vec4(color * s.base.a, s.base.a);  // premultiplied: blend ONE, ONE_MINUS_SRC_ALPHA
 }

@@ -14,9 +14,12 @@ layout(location = 6) flat in float inObject;
 void main() {
   Surface s = surface();
   if (int(material.options.y) == ALPHA_MASK && s.base.a < material.emissive.a) discard;  // (blended: the forward pass)
-  outAlbedo = vec4(s.base.rgb, s.metallic);
+  // (Unlit: no albedo and a zero normal, which the lighting pass takes as the mark, and the colour
+  // as emission.)
+  bool noLight = unlit(s);
+  outAlbedo = noLight ? vec4(0.0) : vec4(s.base.rgb, s.metallic);
   outNormal = vec4(s.normal, s.roughness);
-  outEmissive = vec4(s.emissive, s.occlusion);
+  outEmissive = noLight ? vec4(s.base.rgb + s.emissive, 1.0) : vec4(s.emissive, s.occlusion);
   outAux = vec4(LAYER_MESH, 0.0, 0.0, inObject);
   outRasterDepth = gl_FragCoord.z;
 }

@@ -31,9 +31,11 @@ Surface surface() {
   vec4 mr = texture(metalRoughTex, uvFor(1, material.texCoords.y));
   s.metallic = clamp(material.factors.x * mr.b, 0.0, 1.0);
   s.roughness = clamp(material.factors.y * mr.g, 0.0, 1.0);
-  vec3 n = normalize(inNormal);
+  // (Points and lines without normals have zero ones: unlit, s.normal stays 0; see unlit().)
+  bool lit = dot(inNormal, inNormal) > 0.0;
+  vec3 n = lit ? normalize(inNormal) : vec3(0.0);
   if (!gl_FrontFacing) n = -n;  // double-sided: the back face's own normal
-  if (dot(inTangent.xyz, inTangent.xyz) > 1e-12) {
+  if (lit && dot(inTangent.xyz, inTangent.xyz) > 1e-12) {
     vec3 t = normalize(inTangent.xyz - n * dot(n, inTangent.xyz));
     vec3 b = cross(n, t) * (inTangent.w < 0.0 ? -1.0 : 1.0);
     vec3 tn = texture(normalTex, uvFor(2, material.texCoords.z)).xyz * 2.0 - 1.0;
@@ -45,3 +47,6 @@ Surface surface() {
   s.emissive = texture(emissiveTex, uvFor(4, material.options.x)).rgb * material.emissive.rgb;
   return s;
 }
+
+// glTF's points and lines without normals are drawn without lighting: base colour plus emissive.
+bool unlit(Surface s) { return dot(s.normal, s.normal) == 0.0; }

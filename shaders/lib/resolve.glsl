@@ -80,7 +80,7 @@ void main() {
   vec3 reflected = sum / weight;
 
   vec3 dir = normalize(pixelRay(vec2(outputPixel(px))));
-  vec3 n = normalize(normalRoughness.xyz);
+  vec3 n = dot(normalRoughness.xyz, normalRoughness.xyz) > 0.0 ? normalize(normalRoughness.xyz) : -dir;  // (unlit: none)
   float nv = clamp(dot(n, -dir), 0.0, 1.0);
   vec3 f0 = mix(vec3(0.04), albedoMetallic.rgb, albedoMetallic.a);
   vec2 ab = envBRDF(roughness, nv);

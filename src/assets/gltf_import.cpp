@@ -403,8 +403,15 @@ class Importer {
         if (mode == TINYGLTF_MODE_TRIANGLES) p.indices = std::vector<uint32_t>(idx.begin(), idx.end() - idx.size() % 3);
         else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) p.indices = stripToList(idx);
         else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) p.indices = fanToList(idx);
+        else if (mode == TINYGLTF_MODE_LINE) p.lineIndices = std::vector<uint32_t>(idx.begin(), idx.end() - idx.size() % 2);
+        else if (mode == TINYGLTF_MODE_LINE_STRIP || mode == TINYGLTF_MODE_LINE_LOOP)
+          p.lineIndices = stripToLines(idx, mode == TINYGLTF_MODE_LINE_LOOP);
 
-        if (p.normals.empty()) {
+        bool pointsOrLines = mode < TINYGLTF_MODE_TRIANGLES;
+        if (p.normals.empty() && pointsOrLines) {
+          p.normals.assign(n, glm::vec3(0));
+          p.unlit = true;
+        } else if (p.normals.empty()) {
           computeNormals(p, false);
           p.normalsComputed = true;
         } else if (size_t bad = computeNormals(p, true)) {

@@ -19,6 +19,13 @@ std::vector<uint32_t> fanToList(const std::vector<uint32_t>& f) {
   return out;
 }
 
+std::vector<uint32_t> stripToLines(const std::vector<uint32_t>& s, bool loop) {
+  std::vector<uint32_t> out;
+  for (size_t i = 1; i < s.size(); ++i) out.insert(out.end(), {s[i - 1], s[i]});
+  if (loop && s.size() > 2) out.insert(out.end(), {s.back(), s.front()});
+  return out;
+}
+
 static bool usable(const glm::vec3& n) {
   return std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && glm::dot(n, n) > 1e-12f;
 }

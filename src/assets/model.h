@@ -47,8 +47,12 @@ struct Primitive {
   std::vector<glm::vec3> positions, normals;
   std::vector<glm::vec4> tangents, colors;
   std::vector<glm::vec2> uv0, uv1;
-  std::vector<uint32_t> indices;  // triangle list (empty for points and lines)
+  std::vector<uint32_t> indices;      // triangle list (empty for points and lines)
+  std::vector<uint32_t> lineIndices;  // line list, of lines, line strips and line loops
   bool normalsComputed = false, tangentsComputed = false;
+  // Points and lines without normals are drawn without lighting, as glTF asks: base colour plus
+  // emissive (their normals are left 0, which the mesh passes take as the mark).
+  bool unlit = false;
 };
 
 struct ModelMesh {

@@ -37,7 +37,7 @@ VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const st
 VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const uint32_t* spirv, size_t bytes,
                                  const std::vector<int32_t>& specialization = {});
 
-// A graphics pipeline for dynamic rendering: triangle lists, viewport and scissor dynamic (and
+// A graphics pipeline for dynamic rendering: triangle (or line) lists, viewport and scissor dynamic (and
 // the cull mode, when `dynamicCull`), one blend state for every colour attachment.
 struct GraphicsPipelineDesc {
   VkPipelineLayout layout;
@@ -53,6 +53,7 @@ struct GraphicsPipelineDesc {
   VkCompareOp depthCompare = VK_COMPARE_OP_GREATER_OR_EQUAL;  // reversed Z
   bool dynamicCull = false;
   bool premultipliedBlend = false;  // src ONE, dst ONE_MINUS_SRC_ALPHA, destination alpha kept
+  VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
 };
 VkPipeline createGraphicsPipeline(Context& ctx, const GraphicsPipelineDesc& desc);
 

@@ -191,7 +191,10 @@ Expected<std::unique_ptr<GpuMeshes>> GpuMeshes::create(Context& ctx, const Scene
     for (const ModelInstance& inst : model.instances)
       for (size_t p = 0; p < model.meshes[inst.mesh].primitives.size(); ++p) {
         const Primitive& prim = model.meshes[inst.mesh].primitives[p];
-        if (prim.indices.empty()) continue;  // points and lines are not drawn
+        // Triangles, or lines (points go to the splat pass; not drawn yet).
+        bool lines = prim.indices.empty();
+        const std::vector<uint32_t>& indices = lines ? prim.lineIndices : prim.indices;
+        if (indices.empty()) continue;
         auto key = std::make_tuple(mi, inst.mesh, p);
         if (!uploaded.count(key)) {
           std::vector<MeshVertex> v(prim.positions.size());
@@ -204,14 +207,15 @@ Expected<std::unique_ptr<GpuMeshes>> GpuMeshes::create(Context& ctx, const Scene
             v[k].color = prim.colors.empty() ? glm::vec4(1) : prim.colors[k];
           }
           uploaded[key] = {upload(ctx, v.data(), v.size() * sizeof(MeshVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT),
-                           upload(ctx, prim.indices.data(), prim.indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT)};
+                           upload(ctx, indices.data(), indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT)};
         }
         MeshDraw d;
         d.sceneInstance = int(i);
         d.modelWorld = inst.world;
         d.vertices = uploaded[key].first;
         d.indices = uploaded[key].second;
-        d.indexCount = uint32_t(prim.indices.size());
+        d.indexCount = uint32_t(indices.size());
+        d.lines = lines;
         d.material = prim.material >= 0 ? materialBase[mi] + prim.material : 0;
         d.doubleSided = prim.material >= 0 && model.materials[prim.material].doubleSided;
         d.blend = prim.material >= 0 && model.materials[prim.material].alpha == ModelMaterial::Alpha::blend;

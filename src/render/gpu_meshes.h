@@ -35,6 +35,7 @@ struct MeshDraw {
   int material;           // index into GpuMeshes::materials (a default one when the file has none)
   bool doubleSided;
   bool blend;             // alpha mode BLEND: drawn by the forward pass, not the deferred ones
+  bool lines;             // a line list (glTF lines, line strips and loops), not triangles
 };
 
 struct GpuMaterialSet {

@@ -10,8 +10,10 @@ namespace {
 
 enum class MeshPass { depth, gbuffer, forward };
 
-VkPipeline createMeshPipeline(Context& ctx, VkPipelineLayout layout, StaticSpirv vs, StaticSpirv fs, MeshPass pass) {
+VkPipeline createMeshPipeline(Context& ctx, VkPipelineLayout layout, StaticSpirv vs, StaticSpirv fs, MeshPass pass,
+                              bool lines) {
   GraphicsPipelineDesc d{layout, vs.code, vs.bytes, fs.code, fs.bytes};
+  if (lines) d.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
   d.bindings = {{0, sizeof(MeshVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
   const VkVertexInputAttributeDescription attributes[] = {
       {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, position)},
@@ -34,7 +36,9 @@ VkPipeline createMeshPipeline(Context& ctx, VkPipelineLayout layout, StaticSpirv
   return createGraphicsPipeline(ctx, d);
 }
 
-void drawAll(VkCommandBuffer cmd, const MeshPipelines& p, const GpuMeshes* meshes, const Scene& scene, bool blended) {
+// The draws of one kind (blended or not), each with the pipeline of its topology.
+void drawAll(VkCommandBuffer cmd, const MeshPipelines& p, VkPipeline triangles, VkPipeline lines, const GpuMeshes* meshes,
+             const Scene& scene, bool blended) {
   if (!meshes) return;
   std::vector<const MeshDraw*> draws;
   for (const MeshDraw& d : meshes->draws())
@@ -43,8 +47,11 @@ void drawAll(VkCommandBuffer cmd, const MeshPipelines& p, const GpuMeshes* meshe
     auto distance = [&](const MeshDraw* d) { return glm::length(glm::vec3(meshPush(scene, *d).world[3])); };
     std::stable_sort(draws.begin(), draws.end(), [&](auto* a, auto* b) { return distance(a) > distance(b); });
   }
+  VkPipeline bound = VK_NULL_HANDLE;
   for (const MeshDraw* dp : draws) {
     const MeshDraw& d = *dp;
+    VkPipeline pipeline = d.lines ? lines : triangles;
+    if (pipeline != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bound = pipeline);
     gpu::MeshPush push = meshPush(scene, d);
     vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout, 0, 1, &meshes->materials()[d.material].set, 0, nullptr);
@@ -76,19 +83,22 @@ MeshPipelines createMeshPipelines(Context& ctx) {
   pi.pushConstantRangeCount = 1;
   pi.pPushConstantRanges = &range;
   VK_CHECK(vkCreatePipelineLayout(ctx.device, &pi, nullptr, &p.layout));
-  p.depth = createMeshPipeline(ctx, p.layout, staticSpirv(StaticShader::mesh_depth_vert),
-                               staticSpirv(StaticShader::mesh_depth_frag), MeshPass::depth);
-  p.gbuffer = createMeshPipeline(ctx, p.layout, staticSpirv(StaticShader::mesh_gbuffer_vert),
-                                 staticSpirv(StaticShader::mesh_gbuffer_frag), MeshPass::gbuffer);
-  p.forward = createMeshPipeline(ctx, p.layout, staticSpirv(StaticShader::mesh_gbuffer_vert),
-                                 staticSpirv(StaticShader::mesh_forward_frag), MeshPass::forward);
+  for (bool lines : {false, true}) {
+    (lines ? p.depthLines : p.depth) = createMeshPipeline(ctx, p.layout, staticSpirv(StaticShader::mesh_depth_vert),
+                                                          staticSpirv(StaticShader::mesh_depth_frag), MeshPass::depth, lines);
+    (lines ? p.gbufferLines : p.gbuffer) =
+        createMeshPipeline(ctx, p.layout, staticSpirv(StaticShader::mesh_gbuffer_vert),
+                           staticSpirv(StaticShader::mesh_gbuffer_frag), MeshPass::gbuffer, lines);
+    (lines ? p.forwardLines : p.forward) =
+        createMeshPipeline(ctx, p.layout, staticSpirv(StaticShader::mesh_gbuffer_vert),
+                           staticSpirv(StaticShader::mesh_forward_frag), MeshPass::forward, lines);
+  }
   return p;
 }
 
 void destroyMeshPipelines(Context& ctx, MeshPipelines& p) {
-  if (p.depth) vkDestroyPipeline(ctx.device, p.depth, nullptr);
-  if (p.gbuffer) vkDestroyPipeline(ctx.device, p.gbuffer, nullptr);
-  if (p.forward) vkDestroyPipeline(ctx.device, p.forward, nullptr);
+  for (VkPipeline pipeline : {p.depth, p.gbuffer, p.forward, p.depthLines, p.gbufferLines, p.forwardLines})
+    if (pipeline) vkDestroyPipeline(ctx.device, pipeline, nullptr);
   if (p.layout) vkDestroyPipelineLayout(ctx.device, p.layout, nullptr);
   if (p.setLayout) vkDestroyDescriptorSetLayout(ctx.device, p.setLayout, nullptr);
   p = {};
@@ -108,8 +118,7 @@ void recordDepthPrepass(VkCommandBuffer cmd, const Targets& t, const MeshPipelin
   ri.pDepthAttachment = &depth;
   vkCmdBeginRendering(cmd, &ri);
   setViewport(cmd, t.extent);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.depth);
-  drawAll(cmd, p, meshes, scene, false);
+  drawAll(cmd, p, p.depth, p.depthLines, meshes, scene, false);
   vkCmdEndRendering(cmd);
   imageBarrier(cmd, t.depth, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
@@ -141,8 +150,7 @@ void recordMeshGBufferPass(VkCommandBuffer cmd, const Targets& t, const MeshPipe
   ri.pDepthAttachment = &depth;
   vkCmdBeginRendering(cmd, &ri);
   setViewport(cmd, t.extent);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.gbuffer);
-  drawAll(cmd, p, meshes, scene, false);
+  drawAll(cmd, p, p.gbuffer, p.gbufferLines, meshes, scene, false);
   vkCmdEndRendering(cmd);
   // The SDF pass keeps writing the G-buffer and samples the raster depth as its march bound.
   for (int i = 0; i < 4; ++i)
@@ -180,8 +188,7 @@ void recordForwardBlendPass(VkCommandBuffer cmd, const Targets& t, const MeshPip
   ri.pDepthAttachment = &depth;
   vkCmdBeginRendering(cmd, &ri);
   setViewport(cmd, t.extent);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.forward);
-  drawAll(cmd, p, meshes, scene, true);
+  drawAll(cmd, p, p.forward, p.forwardLines, meshes, scene, true);
   vkCmdEndRendering(cmd);
   imageBarrier(cmd, t.resolved, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL,
                VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,

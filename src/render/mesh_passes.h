@@ -11,6 +11,7 @@ struct MeshPipelines {
   VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
   VkPipelineLayout layout = VK_NULL_HANDLE;
   VkPipeline depth = VK_NULL_HANDLE, gbuffer = VK_NULL_HANDLE, forward = VK_NULL_HANDLE;
+  VkPipeline depthLines = VK_NULL_HANDLE, gbufferLines = VK_NULL_HANDLE, forwardLines = VK_NULL_HANDLE;  // line lists
 };
 
 MeshPipelines createMeshPipelines(Context& ctx);

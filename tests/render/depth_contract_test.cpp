@@ -218,3 +218,64 @@ TEST_F(RenderTest, CoincidentMeshAndSdfSurfacesAgree) {
 }
 
 }  // namespace hybrid::test
+
+namespace hybrid::test {
+
+// glTF lines (glTF-Asset-Generator's Mesh_PrimitiveMode_01: a quadrilateral's four edges, no
+// normals, the default white material) are drawn by the mesh passes, unlit as glTF asks (their
+// base colour exactly, though a sun shines on them), composited by depth like any mesh: in front
+// of an SDF plane behind them, hidden by an SDF sphere in front of their lower left corner. The
+// same in the interactive configuration once the view has converged.
+TEST_F(RenderTest, GltfLinesDrawUnlitAndCompositeByDepth) {
+  const std::string lines = std::string(HYBRID_SOURCE_DIR) +
+                            "/../shared/assets/gltf/assimp-glTF2/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_01.gltf";
+  if (!std::filesystem::exists(lines)) GTEST_SKIP() << "no ../shared/assets";
+  auto scene = [&](const std::string& quality) {
+    return parse(R"({"camera": {"position": [0, 0, 2], "target": [0, 0, 0], "fov_y_deg": 45, "near": 0.05, "far": 100},
+        "lights": [{"type": "directional", "direction": [0.2, -0.3, -1], "intensity": 3}],
+        "sdf": [{"shape": "plane", "normal": [0, 0, 1], "offset": -0.3, "material": {"color": [0.3, 0.3, 0.3]}},
+                {"shape": "sphere", "radius": 0.15, "position": [-0.5, -0.5, 0.3]}],
+        "meshes": [{"file": ")" + lines + R"("}], "settings": {"quality": ")" + quality + R"("}})");
+  };
+  const int W = 192, H = 192;
+  FrameOutputs ref = render(scene("reference"), W, H);
+  int linePixels = 0;
+  double worst = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      if (ref.layer.at(i, j) != 1) continue;
+      ++linePixels;
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(ref.linear.at(i, j, c)) - 1.0));
+    }
+  // Four edges about 50 to 60 pixels long each, less the corner the sphere hides.
+  EXPECT_GT(linePixels, 150);
+  EXPECT_LT(worst, 2e-3) << "unlit: the base colour exactly";
+  // The corner (-0.5, -0.5, 0) projects to pixel (38.05, 153.95); the sphere in front covers it.
+  const double t = std::tan(glm::radians(22.5));
+  double ci = (1 - 0.25 / t) * W / 2, cj = (1 + 0.25 / t) * H / 2;
+  EXPECT_NEAR(ci, 38.05, 0.01);
+  for (int dj = -3; dj <= 3; ++dj)
+    for (int di = -3; di <= 3; ++di)
+      EXPECT_EQ(ref.layer.at(int(ci) + di, int(cj) + dj), 2) << "the sphere hides the corner at " << di << ", " << dj;
+  // The edges' middles are in front of the plane: mesh pixels there (the left edge at x = -0.5).
+  double li = (1 - 0.25 / t) * W / 2;
+  bool seen = false;
+  for (int di = -1; di <= 1; ++di) seen |= ref.layer.at(int(std::lround(li)) + di, H / 2) == 1;
+  EXPECT_TRUE(seen) << "the left edge's middle";
+
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(scene("interactive")));
+  for (int k = 0; k < 8; ++k) f->renderOnce();
+  FrameOutputs inter = f->readback();
+  int differing = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i)
+      if (ref.layer.at(i, j) == 1)
+        for (int c = 0; c < 3; ++c) {
+          size_t k = (size_t(j) * W + i) * 4 + c;
+          differing += std::abs(int(inter.color.pixels[k]) - int(ref.color.pixels[k])) > 2;
+        }
+  EXPECT_EQ(differing, 0) << "the converged interactive view's lines";
+}
+
+}  // namespace hybrid::test

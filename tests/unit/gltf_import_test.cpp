@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "assets/gltf_import.h"
@@ -136,6 +137,43 @@ TEST(MeshProcessing, StripsAndFansKeepTheirWinding) {
     return glm::cross(q[p.indices[3 * t + 1]] - q[p.indices[3 * t]], q[p.indices[3 * t + 2]] - q[p.indices[3 * t]]);
   };
   EXPECT_GT(glm::dot(normal(0), normal(1)), 0.0f);
+}
+
+// glTF-Asset-Generator's line files (Mesh_PrimitiveMode 01-03: lines, loop, strip without indices;
+// 08-10 the same with indices) all draw the square's four edges: the same segments as a line list,
+// without lighting (they have no normals).
+TEST(GltfImport, LinesStripsAndLoopsBecomeTheSameLineList) {
+  EXPECT_EQ(stripToLines({0, 3, 2, 1}, false), (std::vector<uint32_t>{0, 3, 3, 2, 2, 1}));
+  EXPECT_EQ(stripToLines({0, 3, 2, 1}, true), (std::vector<uint32_t>{0, 3, 3, 2, 2, 1, 1, 0}));
+  if (!std::filesystem::exists(assets())) GTEST_SKIP() << "no ../shared/assets";
+  const std::string dir = assets() + "gltf/assimp-glTF2/glTF-Asset-Generator/Mesh_PrimitiveMode/";
+  auto edges = [&](const std::string& name) {
+    auto m = importGltf(dir + name);
+    EXPECT_TRUE(m) << (m ? "" : m.error().message());
+    std::set<std::pair<glm::vec2, glm::vec2>, bool (*)(const std::pair<glm::vec2, glm::vec2>&, const std::pair<glm::vec2, glm::vec2>&)>
+        out([](const auto& a, const auto& b) {
+          auto key = [](const std::pair<glm::vec2, glm::vec2>& e) {
+            return std::make_tuple(e.first.x, e.first.y, e.second.x, e.second.y);
+          };
+          return key(a) < key(b);
+        });
+    if (!m) return out;
+    const Primitive& p = m->meshes.at(0).primitives.at(0);
+    EXPECT_TRUE(p.indices.empty()) << name;
+    EXPECT_TRUE(p.unlit) << name;
+    EXPECT_EQ(p.lineIndices.size(), 8u) << name;
+    for (size_t i = 0; i + 1 < p.lineIndices.size(); i += 2) {
+      glm::vec2 a(p.positions[p.lineIndices[i]]), b(p.positions[p.lineIndices[i + 1]]);
+      if (std::make_pair(b.x, b.y) < std::make_pair(a.x, a.y)) std::swap(a, b);  // undirected
+      out.insert({a, b});
+    }
+    return out;
+  };
+  auto square = edges("Mesh_PrimitiveMode_01.gltf");
+  EXPECT_EQ(square.size(), 4u);
+  for (const char* name : {"Mesh_PrimitiveMode_02.gltf", "Mesh_PrimitiveMode_03.gltf", "Mesh_PrimitiveMode_08.gltf",
+                           "Mesh_PrimitiveMode_09.gltf", "Mesh_PrimitiveMode_10.gltf"})
+    EXPECT_TRUE(edges(name) == square) << name;
 }
 
 // Inputs the fuzzer once crashed on (tools/fuzz.sh), replayed: refused or imported, never a crash.
