@@ -60,6 +60,8 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/mesh_gbuffer.frag.glsl
   shaders/mesh_forward.frag.glsl
   shaders/cloud_light_map.comp.glsl
+  shaders/splat.comp.glsl
+  shaders/splat_args.comp.glsl
   NANOVDB  # (each cloud shader also with CLOUD_NANOVDB_LIB: clouds.layout nanovdb)
   shaders/clouds.comp.glsl
   shaders/clouds_grid.comp.glsl
@@ -80,6 +82,7 @@ hybrid_embed_sources(hybrid_shader_sources
   shaders/lib/clouds.glsl
   shaders/sdf.frag.glsl
   shaders/cone.frag.glsl
+  shaders/splat_sample.comp.glsl
   shaders/lighting.frag.glsl)
 
 add_library(hybrid_core STATIC
@@ -143,6 +146,8 @@ add_library(hybrid_render STATIC
   src/render/tonemap_pass.cpp
   src/render/temporal_pass.cpp
   src/render/cone_pass.cpp
+  src/render/splat_pass.cpp
+  src/render/splat_points.cpp
   src/render/history_depth_pass.cpp
   src/render/clouds_pass.cpp
   src/render/cloud_volumes.cpp

@@ -1,5 +1,7 @@
 // SDF pass: sphere-trace each pixel from the near plane and write the G-buffer and the depth, which
-// goes through the same projection matrix as the meshes (DESIGN.md's depth contract).
+// goes through the same projection matrix as the meshes (DESIGN.md's depth contract). In splat
+// mode (SPLAT_MODE), the nearest point of the visibility buffer (splat.comp.glsl) instead: where
+// the pixel's ray meets its disc, with its normal and material.
 // The scene header (bindings, P[], map(), mapMaterial()) is prepended at run time.
 #include "lib/camera.glsl"
 #include "lib/march.glsl"
@@ -15,6 +17,12 @@ layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D meshAlbedo;
 layout(set = 0, binding = BINDING_GNORMAL) uniform sampler2D meshNormal;
 layout(set = 0, binding = BINDING_GEMISSIVE) uniform sampler2D meshEmissive;
 layout(set = 0, binding = BINDING_GAUX) uniform sampler2D meshAux;
+#endif
+
+#ifdef SPLAT_MODE
+layout(std430, set = 0, binding = BINDING_SPLAT_POINTS) readonly buffer Points { vec4 points[]; };
+// (A 64-bit key read as its two words, little-endian: the point's index, then its depth's bits.)
+layout(std430, set = 0, binding = BINDING_SPLAT_VISIBILITY) readonly buffer Visibility { uvec2 visibility[]; };
 #endif
 
 layout(location = 0) out vec4 outAlbedo;
@@ -40,7 +48,20 @@ void main() {
   if (raster > 0.0 && frame.options.x > 0.5) tFar = min(tFar, linearDepth(raster) * rayLength);
   tFar = sceneRayEnd(origin, dir, tFar);
   float epsPerMetre = frame.march.y * frame.march.w;  // the pixel footprint's (normals)
+#ifdef SPLAT_MODE
+  Hit h = Hit(false, tFar, tFar, 0);
+  vec4 splatNormal = vec4(0.0);
+  bool inside = px.x < int(frame.resolution.x) && px.y < int(frame.resolution.y);
+  uvec2 key = inside ? visibility[px.y * int(frame.resolution.x) + px.x] : uvec2(0xffffffffu);
+  if (key.y != 0xffffffffu) {
+    vec4 centre = points[2 * key.x];
+    splatNormal = points[2 * key.x + 1];
+    float t = dot(centre.xyz - origin, splatNormal.xyz) / dot(dir, splatNormal.xyz);  // on the disc's plane
+    h = Hit(t > 0.0, t, t, 0);
+  }
+#else
   Hit h = march(origin, dir, tNear, tFar, int(frame.march.x), frame.tracer.x, frame.tracer.y, frame.tracer.z);
+#endif
 
   // Through the same projection as the meshes (a hit at the far plane rounds to depth 0: a miss).
   vec4 clip = frame.viewProjRel * vec4(dir * h.t, 1.0);
@@ -64,15 +85,22 @@ void main() {
     gl_FragDepth = 0.0;  // reversed Z: the far plane
     return;
   }
+#ifdef SPLAT_MODE
+  vec3 n = splatNormal.xyz;
+  vec3 s = vec3(0.0, floor(splatNormal.w / 1024.0), mod(splatNormal.w, 1024.0) - 1.0);  // (material, node)
+  const float layer = LAYER_SPLAT;
+#else
   vec3 p = origin + dir * h.t;
   vec3 n = sdfNormal(origin + dir * h.tStop, max(0.5 * epsPerMetre * h.t, 1e-5));
   vec3 s = mapSurface(p);  // (its material, and its top-level node for per-object motion)
+  const float layer = LAYER_SDF;
+#endif
   int m = int(s.y);
   vec4 colorMetallic = MATERIAL(2 * m);
   vec4 emissiveRoughness = MATERIAL(2 * m + 1);
   outAlbedo = colorMetallic;
   outNormal = vec4(n, emissiveRoughness.w);
   outEmissive = vec4(emissiveRoughness.rgb, 1.0 - float(h.steps) / frame.march.x);
-  outAux = vec4(LAYER_SDF, float(h.steps), float(sdfEvals), s.z);
+  outAux = vec4(layer, float(h.steps), float(sdfEvals), s.z);
   gl_FragDepth = depth;
 }

@@ -24,7 +24,8 @@ add_executable(render_tests
   render/hard_cases_test.cpp
   render/culling_test.cpp
   render/temporal_test.cpp
-  render/clouds_test.cpp)
+  render/clouds_test.cpp
+  render/splat_test.cpp)
 target_link_libraries(render_tests PRIVATE hybrid_render GTest::gtest_main)
 target_compile_definitions(render_tests PRIVATE HYBRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HYBRID_BINARY_DIR="${CMAKE_BINARY_DIR}"
                            HYBRID_MAKE_CLOUD="$<TARGET_FILE:hybrid_make_cloud>")

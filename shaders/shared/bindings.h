@@ -7,6 +7,8 @@
 namespace hybrid::gpu {
 using vec4 = glm::vec4;
 using mat4 = glm::mat4;
+using uint = uint32_t;
+using uvec4 = glm::uvec4;
 #endif
 
 #define MAX_LIGHTS 8
@@ -63,6 +65,10 @@ using mat4 = glm::mat4;
 #define BINDING_CLOUD_FALLBACK 37  // storage buffer: the composite's pixels that no grid sample matches, and their dispatch
 #define BINDING_CLOUD_NANOVDB 38   // texel buffer (R32UI): clouds.layout nanovdb, every volume's NanoVDB grid
 #define BINDING_OBJECT_MOTION 40      // texel buffer (RGBA32F): per top-level SDF node, then mesh instance, where its points were in the last frame (temporal pass)
+#define BINDING_SPLAT_POINTS 41       // storage buffer: splat mode's points, two vec4 each (render/splat_points.h)
+#define BINDING_SPLAT_VISIBILITY 42   // storage buffer (uint64 per output pixel): the nearest point's view depth bits and index
+#define BINDING_SPLAT_CELLS 43        // storage buffer (vec4): the sampler's cells of two levels, centre and half size
+#define BINDING_SPLAT_COUNTERS 44     // storage buffer: the sampler's counts and dispatches (SplatCounters)
 #define BINDING_SURFACE_DEPTH_OUT 39  // R32F storage: below render scale 1, the temporal pass's surfaces as reversed-Z depth (what the clouds march to)
 #define CLOUD_RECORD_TEXELS 8
 #define MAX_CLOUD_VOLUMES 16  // a scene's volumes (each ray sorts the boxes it crosses)
@@ -150,7 +156,22 @@ struct MeshPush {
   mat4 normalMatrix; // its 3 x 3; [3][3]: the instance's object (the temporal pass's motion: after the top-level SDF nodes)
 };
 
+// Splat mode's sampler and splat pass (render/splat_pass.cpp): the cells listed per level (two
+// lists, in turn), the points, what did not fit, and the indirect dispatches of the next level and
+// of the splat.
+#define SPLAT_GROUP 64
+struct SplatCounters {
+  uint cells[2];
+  uint points;
+  uint droppedCells;  // cells not split for want of room (their surface has no points)
+  uint droppedPoints; // beyond splat.budget
+  uint pad0, pad1, pad2;
+  uvec4 sampleDispatch;  // groups of SPLAT_GROUP cells of the next level
+  uvec4 splatDispatch;   // groups of SPLAT_GROUP points
+};
+
 #ifdef __cplusplus
+static_assert(sizeof(SplatCounters) == 64);
 static_assert(sizeof(GpuMaterial) == 15 * 16);
 static_assert(sizeof(MeshPush) == 128);
 static_assert(sizeof(GpuLight) == 32);

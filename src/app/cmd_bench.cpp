@@ -365,6 +365,9 @@ int cmdBench(const std::vector<std::string>& args) {
   j["steps_per_pixel"] = steps;
   j["evals_per_pixel"] = evals;
   if (!scene->volumes.empty()) j["cloud_reads_per_pixel"] = meanOf(out.cloudReads);
+  if (scene->settings.mode == "splat")
+    j["splat"] = {{"points", (*frame)->splatPoints()}, {"dropped_points", (*frame)->splatPointsDropped()},
+                  {"samplings", (*frame)->splatSamplings()}};
   j["pipeline_compile_ms"] = (*frame)->lastCompileMs();
   j["quality"] = {{"config", scene->settings.quality}, {"render_scale", 1.0 / sampling.stride}, {"temporal", sampling.temporal}};
   j["path"] = path.kind == CameraPath::Kind::still ? "still" : path.text;
@@ -408,6 +411,9 @@ int cmdBench(const std::vector<std::string>& args) {
                 timing.totalMs, steps, evals);
     if (j.contains("cloud_reads_per_pixel"))
       std::printf("  cloud density lookups/pixel %.1f\n", j["cloud_reads_per_pixel"].get<double>());
+    if (j.contains("splat"))
+      std::printf("  splat points %zu (%zu beyond the budget), sampled %d times\n", j["splat"]["points"].get<size_t>(),
+                  j["splat"]["dropped_points"].get<size_t>(), j["splat"]["samplings"].get<int>());
     std::printf("  configuration %s (render scale %g, temporal %s), camera %s\n", scene->settings.quality.c_str(),
                 1.0 / sampling.stride, sampling.temporal ? "on" : "off", j["path"].get<std::string>().c_str());
     if (j.contains("psnr_db"))

@@ -164,9 +164,19 @@ Expected<Context*> Context::create(const ContextOptions& options) {
     delete ctx;
     return Error{"", "", "the Vulkan device cannot store to images from fragment shaders (fragmentStoresAndAtomics)"};
   }
+  // Splat mode's visibility buffer: 64-bit atomicMin of (depth, point) per pixel, where the device has it.
+  VkPhysicalDeviceVulkan12Features s12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  VkPhysicalDeviceFeatures2 query{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+  query.pNext = &s12;
+  vkGetPhysicalDeviceFeatures2(ctx->physical, &query);
+  ctx->int64Atomics = query.features.shaderInt64 && s12.shaderBufferInt64Atomics;
+  VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  f12.shaderBufferInt64Atomics = ctx->int64Atomics ? VK_TRUE : VK_FALSE;
+  f12.pNext = &f13;
   VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
   features.features.fragmentStoresAndAtomics = VK_TRUE;
-  features.pNext = &f13;
+  features.features.shaderInt64 = ctx->int64Atomics ? VK_TRUE : VK_FALSE;
+  features.pNext = &f12;
   VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   dci.pNext = &features;
   dci.queueCreateInfoCount = 1;

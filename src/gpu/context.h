@@ -29,6 +29,7 @@ struct Context {
   VkPhysicalDeviceMemoryProperties memory{};
   std::string deviceName;
   bool validation = false;
+  bool int64Atomics = false;  // shaderInt64 and shaderBufferInt64Atomics, enabled (splat mode needs them)
 
   static Expected<Context*> create(const ContextOptions& options);
   ~Context();

@@ -69,11 +69,21 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
                                              {BINDING_CLOUD_LIGHT_MAP, texel}, {BINDING_CLOUD_LIGHT_SCRATCH, ssbo},
                                              {BINDING_CLOUD_LIGHT_OUT, ssbo}},
                                             VK_SHADER_STAGE_COMPUTE_BIT, 32);
+  p.splatLayout = createPipelineLayout(ctx,
+                                       {{BINDING_FRAME, ubo}, {BINDING_RASTER_DEPTH, tex}, {BINDING_SPLAT_COUNTERS, ssbo},
+                                        {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_VISIBILITY, ssbo}},
+                                       VK_SHADER_STAGE_COMPUTE_BIT, 4);
+  p.splatArgsLayout = createPipelineLayout(ctx, {{BINDING_SPLAT_COUNTERS, ssbo}}, VK_SHADER_STAGE_COMPUTE_BIT, 8);
+  if (ctx.int64Atomics) {  // (the splat's atomicMin is 64-bit)
+    StaticSpirv splat = staticSpirv(StaticShader::splat_comp), args = staticSpirv(StaticShader::splat_args_comp);
+    p.splat = createComputePipeline(ctx, p.splatLayout.layout, splat.code, splat.bytes);
+    p.splatArgs = createComputePipeline(ctx, p.splatArgsLayout.layout, args.code, args.bytes);
+  }
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
   for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout, &p.historyDepthLayout,
-                  &p.cloudsLayout, &p.cloudLightLayout})
+                  &p.cloudsLayout, &p.cloudLightLayout, &p.sceneLayouts.splatSample, &p.splatLayout, &p.splatArgsLayout})
     all.insert(all.end(), l->bindings.begin(), l->bindings.end());
-  p.pool = createDescriptorPool(ctx, all, 15);  // (the sets allocated below)
+  p.pool = createDescriptorPool(ctx, all, 18);  // (the sets allocated below)
   p.sdfSet = allocateSet(ctx, p.pool, p.sceneLayouts.sdf.setLayout);
   p.lightingSet = allocateSet(ctx, p.pool, p.sceneLayouts.lighting.setLayout);
   p.resolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
@@ -85,6 +95,10 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   for (VkDescriptorSet& set : p.historyDepthSets) set = allocateSet(ctx, p.pool, p.historyDepthLayout.setLayout);
   for (VkDescriptorSet& set : p.cloudsSets) set = allocateSet(ctx, p.pool, p.cloudsLayout.setLayout);
   p.cloudLightSet = allocateSet(ctx, p.pool, p.cloudLightLayout.setLayout);
+  p.splatSampleSet = allocateSet(ctx, p.pool, p.sceneLayouts.splatSample.setLayout);
+  p.splatSet = allocateSet(ctx, p.pool, p.splatLayout.setLayout);
+  p.splatArgsSet = allocateSet(ctx, p.pool, p.splatArgsLayout.setLayout);
+  f->splat_ = std::make_unique<SplatPoints>(ctx, 0, extent);
   f->noClouds_ = CloudVolumes::empty(ctx);
   f->cloudSky_ = createImage(ctx, {CLOUD_SKY_WIDTH, CLOUD_SKY_HEIGHT}, VK_FORMAT_R16G16B16A16_SFLOAT,
                              VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
@@ -132,6 +146,11 @@ Frame::~Frame() {
   destroyPipelineLayout(ctx_, passes_.cloudsLayout);
   if (passes_.cloudLightMap) vkDestroyPipeline(ctx_.device, passes_.cloudLightMap, nullptr);
   destroyPipelineLayout(ctx_, passes_.cloudLightLayout);
+  for (VkPipeline pipeline : {passes_.splat, passes_.splatArgs})
+    if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
+  destroyPipelineLayout(ctx_, passes_.splatLayout);
+  destroyPipelineLayout(ctx_, passes_.splatArgsLayout);
+  splat_.reset();
   clouds_.reset();
   noClouds_.reset();
   destroyImage(ctx_, cloudSky_);
@@ -261,6 +280,7 @@ Status Frame::uploadValues(const Scene& scene, const SdfProgram& builtProgram, c
   prepareSampling();
   uniforms_ = frameUniforms(scene_, targets_.extent);
   valuesChanged_ = true;  // what the history holds may have moved
+  splatStale_ = true;     // and the surfaces the points were sampled on
   return std::nullopt;
 }
 
@@ -275,6 +295,14 @@ void Frame::prepareSampling() {
   }
   if (sampling.stride != sampling_.stride || sampling.temporal != sampling_.temporal) historyValid_ = false;
   sampling_ = sampling;
+  // Splat mode's buffers follow its budget and the output's size (placeholders in march mode).
+  int budget = scene_.settings.mode == "splat" ? scene_.settings.splatBudget : 0;
+  if (!splat_ || splat_->budget() != budget || splat_->extent().width != e.width || splat_->extent().height != e.height) {
+    vkDeviceWaitIdle(ctx_.device);
+    splat_ = std::make_unique<SplatPoints>(ctx_, budget, e);
+    splatStale_ = true;
+    if (sceneParams_.buffer) writeDescriptors();
+  }
   if (grid.width == sampled_.extent.width && grid.height == sampled_.extent.height &&
       history.width == history_.color[0].extent.width && history.height == history_.color[0].extent.height)
     return;
@@ -319,6 +347,8 @@ void Frame::waitPending() {
 
 Status Frame::setScene(const Scene& given, bool bake) {
   waitPending();
+  if (given.settings.mode == "splat" && !passes_.splat)
+    return Error{given.path, "/settings/mode", "splat mode needs 64-bit buffer atomics, which this Vulkan device lacks"};
   auto resolved = meshOperands_.resolve(given, &models_);  // mesh shapes get their fields
   if (!resolved) return resolved.error();
   const Scene& scene = *resolved;
@@ -437,7 +467,29 @@ void Frame::writeDescriptors() {
       .texelBuffer(BINDING_MESH_INSTANCES, fields ? fields->instancesView() : noMeshFields_.instances.view)
       .texelBuffer(BINDING_MESH_CELLS, fields ? fields->cellsView() : noMeshFields_.cells.view)
       .texelBuffer(BINDING_MESH_BRICKS, fields ? fields->bricksView() : noMeshFields_.bricks.view)
+      .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
+      .storageBuffer(BINDING_SPLAT_VISIBILITY, splat_->visibility().buffer)
       .apply(ctx_, passes_.sdfSet);
+  DescriptorWrites()
+      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+      .buffer(BINDING_SCENE, sceneParams_.buffer, sceneParams_.size)
+      .texelBuffer(BINDING_CULL_PARAMS, cullParams_.view)
+      .texelBuffer(BINDING_CULL_LISTS, cullLists_.view)
+      .texelBuffer(BINDING_MESH_INSTANCES, fields ? fields->instancesView() : noMeshFields_.instances.view)
+      .texelBuffer(BINDING_MESH_CELLS, fields ? fields->cellsView() : noMeshFields_.cells.view)
+      .texelBuffer(BINDING_MESH_BRICKS, fields ? fields->bricksView() : noMeshFields_.bricks.view)
+      .storageBuffer(BINDING_SPLAT_CELLS, splat_->cells().buffer)
+      .storageBuffer(BINDING_SPLAT_COUNTERS, splat_->counterBuffer().buffer)
+      .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
+      .apply(ctx_, passes_.splatSampleSet);
+  DescriptorWrites()
+      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+      .sampled(BINDING_RASTER_DEPTH, t.rasterDepth.view, t.nearest, ro)
+      .storageBuffer(BINDING_SPLAT_COUNTERS, splat_->counterBuffer().buffer)
+      .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
+      .storageBuffer(BINDING_SPLAT_VISIBILITY, splat_->visibility().buffer)
+      .apply(ctx_, passes_.splatSet);
+  DescriptorWrites().storageBuffer(BINDING_SPLAT_COUNTERS, splat_->counterBuffer().buffer).apply(ctx_, passes_.splatArgsSet);
   // The lighting and resolve passes, on the output's targets or the sampled grid's.
   const CloudVolumes* clouds = clouds_ ? clouds_.get() : noClouds_.get();
   for (const Targets* g : {&targets_, &sampled_}) {
@@ -626,6 +678,21 @@ void Frame::record(VkCommandBuffer cmd) {
     recordConePass(cmd, targets_, *scene, passes_);
     timestamps_.end(cmd);
   }
+  // 3 in splat mode: the points sampled again when the camera or the scene changed, then splatted
+  //    into the visibility buffer, which the SDF pass resolves.
+  if (scene->splatSample) {
+    if (splatStale_ || !sameCamera(splatCamera_, scene_.camera)) {
+      timestamps_.begin(cmd, "splat_sample");
+      recordSplatSamplePass(cmd, *scene, passes_, *splat_, splatRoot(), scene_.settings.splatLod);
+      timestamps_.end(cmd);
+      splatStale_ = false;
+      splatCamera_ = scene_.camera;
+      ++splatSamplings_;
+    }
+    timestamps_.begin(cmd, "splat");
+    recordSplatPass(cmd, passes_, *splat_);
+    timestamps_.end(cmd);
+  }
   timestamps_.begin(cmd, "sdf");
   if (sampled) recordSampledSdfPass(cmd, targets_, sampled_, *scene, passes_);
   else recordSdfPass(cmd, targets_, *scene, passes_);
@@ -774,6 +841,16 @@ CloudsDispatch Frame::cloudsDispatch() {
   return d;
 }
 bool Frame::overHistory() const { return blends() || hasClouds(); }
+
+// The sampler's root cell: the cube around the sphere of the bounded top-level nodes when nothing
+// else is at the top; else (planes, unbounded nodes) the cube of the march's reach around the camera.
+glm::vec4 Frame::splatRoot() const {
+  bool planes = false;
+  for (const glm::vec4& p : sceneExtent_.planes) planes |= glm::dot(glm::vec3(p), glm::vec3(p)) > 0.0f;
+  if (sceneExtent_.bounded && !planes && sceneExtent_.sphere.w > 0.0f) return sceneExtent_.sphere;
+  glm::vec3 eye(scene_.camera.position - renderOrigin(scene_.camera));
+  return glm::vec4(eye, uniforms_.march.z);
+}
 
 bool Frame::blends() const {
   if (meshes_)

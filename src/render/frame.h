@@ -69,6 +69,11 @@ class Frame {
   // The clouds' light maps built since the frame was made (a sun's or a cloud's turn builds them).
   int cloudLightMapsBuilt() const { return cloudLightMapsBuilt_; }
   int cloudSkyMapsDrawn() const { return cloudSkyMapsDrawn_; }
+  // Splat mode: the points of the last sampling (after the frame that sampled them finished), how
+  // many did not fit the budget, and how many samplings the frame has run.
+  size_t splatPoints() const { return splat_ ? splat_->points() : 0; }
+  size_t splatPointsDropped() const { return splat_ ? splat_->counters().droppedPoints : 0; }
+  int splatSamplings() const { return splatSamplings_; }
 
  private:
   explicit Frame(Context& ctx) : ctx_(ctx) {}
@@ -103,6 +108,7 @@ class Frame {
   void waitPending();
   void replace(std::unique_ptr<ScenePipelines>& slot, std::unique_ptr<ScenePipelines> pipelines);
   void writeDescriptors();
+  glm::vec4 splatRoot() const;  // the sampler's root cell
   bool upload(Buffer& buffer, const void* data, size_t bytes, VkFormat format);
   const ScenePipelines* active() const;
 
@@ -147,7 +153,12 @@ class Frame {
   // value changes: it depends on neither the view's direction nor the frame.
   std::optional<glm::dvec3> cloudSkyEye_;
   bool cloudSkyStale_ = true;  // this frame draws it
-  std::unique_ptr<CloudVolumes> clouds_, noClouds_;  // the scene's clouds (none: null), and an empty set to bind
+  std::unique_ptr<CloudVolumes> clouds_, noClouds_;
+  // Splat mode's points (placeholders in march mode), kept until the camera or a value changes.
+  std::unique_ptr<SplatPoints> splat_;
+  bool splatStale_ = true;
+  Camera splatCamera_;  // the camera they were sampled for
+  int splatSamplings_ = 0;  // the scene's clouds (none: null), and an empty set to bind
   std::unique_ptr<ScenePipelines> live_, baked_;
   bool bakedFresh_ = false;  // baked_ holds the current values: draw with it
   std::optional<Pending> pending_;

@@ -31,6 +31,7 @@ std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgr
   std::ostringstream out;
   out << "#version 460\n" << pass;
   if (s.sdfMethod == "plain") out << "#define MARCH_PLAIN\n";
+  if (s.mode == "splat") out << "#define SPLAT_MODE\n";
   if (!samplingOf(s).reference()) out << "#define SAMPLED_PIXELS\n";
   if (samplingOf(s).conePrepass) out << "#define CONE_START\n";
   if (s.lighting == "phong") out << "#define LIGHTING_PHONG\n";
@@ -126,20 +127,34 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
     if (!cone) return cone.error();
     out.cone = *cone;
   }
+  if (scene.settings.mode == "splat") {
+    auto sample = expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes) + entrySource("splat_sample.comp.glsl"));
+    if (!sample) return sample.error();
+    out.splatSample = *sample;
+  }
   return out;
 }
 
 SceneLayouts createSceneLayouts(Context& ctx) {
   const VkDescriptorType ubo = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, tex = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                         img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, texel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+                         img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, texel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                         ssbo = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   SceneLayouts l;
   l.sdf = createPipelineLayout(ctx,
                                {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_RASTER_DEPTH, tex},
                                 {BINDING_GALBEDO, tex}, {BINDING_GNORMAL, tex}, {BINDING_GEMISSIVE, tex}, {BINDING_GAUX, tex},
                                 {BINDING_CONE_START, tex},
                                 {BINDING_CULL_PARAMS, texel}, {BINDING_CULL_LISTS, texel},
-                                {BINDING_MESH_INSTANCES, texel}, {BINDING_MESH_CELLS, texel}, {BINDING_MESH_BRICKS, texel}},
+                                {BINDING_MESH_INSTANCES, texel}, {BINDING_MESH_CELLS, texel}, {BINDING_MESH_BRICKS, texel},
+                                {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_VISIBILITY, ssbo}},
                                VK_SHADER_STAGE_FRAGMENT_BIT);
+  l.splatSample = createPipelineLayout(ctx,
+                                       {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_CULL_PARAMS, texel},
+                                        {BINDING_CULL_LISTS, texel}, {BINDING_MESH_INSTANCES, texel},
+                                        {BINDING_MESH_CELLS, texel}, {BINDING_MESH_BRICKS, texel},
+                                        {BINDING_SPLAT_CELLS, ssbo}, {BINDING_SPLAT_COUNTERS, ssbo},
+                                        {BINDING_SPLAT_POINTS, ssbo}},
+                                       VK_SHADER_STAGE_COMPUTE_BIT, 5 * 4);
   l.lighting = createPipelineLayout(ctx,
                                     {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_CULL_PARAMS, texel},
                                      {BINDING_CULL_LISTS, texel}, {BINDING_DEPTH, tex},
@@ -156,6 +171,7 @@ SceneLayouts createSceneLayouts(Context& ctx) {
 void destroySceneLayouts(Context& ctx, SceneLayouts& l) {
   destroyPipelineLayout(ctx, l.sdf);
   destroyPipelineLayout(ctx, l.lighting);
+  destroyPipelineLayout(ctx, l.splatSample);
 }
 
 Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, const Scene& scene,
@@ -165,7 +181,7 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   // A developer's look at what the scene compiled to (HYBRID_DUMP_SHADERS=DIR).
   if (const char* dir = std::getenv("HYBRID_DUMP_SHADERS")) {
     for (auto [name, text] : {std::pair{"/sdf.frag", &sources.sdfFragment}, {"/lighting.frag", &sources.lighting},
-                              {"/cone.frag", &sources.cone}})
+                              {"/cone.frag", &sources.cone}, {"/splat_sample.comp", &sources.splatSample}})
       if (Status e = writeFileAtomic(dir + std::string(name), text->data(), text->size()))
         HYBRID_WARN("%s", e->message().c_str());
   }
@@ -194,6 +210,11 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
     c.colorFormats = {kConeStartFormat};
     p->cone = createGraphicsPipeline(ctx, c);
   }
+  if (!sources.splatSample.empty()) {
+    auto sample = compileGlsl(ShaderStage::compute, sources.splatSample, "splat_sample.comp", &errors);
+    if (!sample) return describe(scene, sources.map, sample.error(), errors);
+    p->splatSample = createComputePipeline(ctx, layouts.splatSample.layout, sample->spirv);
+  }
   p->compileMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return p;
 }
@@ -202,6 +223,7 @@ void destroyScenePipelines(Context& ctx, ScenePipelines& p) {
   if (p.sdf) vkDestroyPipeline(ctx.device, p.sdf, nullptr);
   if (p.lighting) vkDestroyPipeline(ctx.device, p.lighting, nullptr);
   if (p.cone) vkDestroyPipeline(ctx.device, p.cone, nullptr);
+  if (p.splatSample) vkDestroyPipeline(ctx.device, p.splatSample, nullptr);
 }
 
 // The radiance a cloud scatters from the sky: the gradient's mean over the sphere (its upper half

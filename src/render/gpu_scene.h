@@ -17,6 +17,7 @@ struct ScenePipelines {
   std::string structureKey;  // the generated source of both shaders: equal key, same pipelines
   VkPipeline sdf = VK_NULL_HANDLE, lighting = VK_NULL_HANDLE;
   VkPipeline cone = VK_NULL_HANDLE;  // the cone prepass, when the settings ask for it
+  VkPipeline splatSample = VK_NULL_HANDLE;  // splat mode's sampler (compute)
   double compileMs = 0;  // glslang + pipeline creation
 };
 
@@ -25,8 +26,9 @@ struct ScenePipelines {
 // ones hold the values as constants, 5-6x faster on lavapipe, and change with every edit.
 struct SceneShaderSources {
   std::string sdfFragment, lighting, cone;  // (cone: empty without the prepass)
+  std::string splatSample;                  // (empty in march mode)
   GeneratedMap map;
-  std::string key() const { return sdfFragment + lighting + cone; }
+  std::string key() const { return sdfFragment + lighting + cone + splatSample; }
 };
 // `meshInstances`: the lighting's mesh-field instances (structure: the loop over them is unrolled).
 Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake,
@@ -35,6 +37,7 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
 // The layouts every scene pipeline uses (they never change, so Frame owns them).
 struct SceneLayouts {
   PipelineLayout sdf, lighting;  // (the cone prepass uses the SDF pass's)
+  PipelineLayout splatSample;    // push constants: its level (shaders/splat_sample.comp.glsl)
 };
 SceneLayouts createSceneLayouts(Context& ctx);
 void destroySceneLayouts(Context& ctx, SceneLayouts& layouts);

@@ -5,6 +5,7 @@
 #include "gpu/timestamps.h"
 #include "render/cloud_volumes.h"
 #include "render/gpu_scene.h"
+#include "render/splat_points.h"
 #include "render/targets.h"
 
 namespace hybrid {
@@ -25,6 +26,11 @@ struct PassResources {
   VkPipeline clouds[4] = {}, cloudsGrid[4] = {}, cloudsComposite[4] = {}, cloudsFallback[4] = {};
   VkPipeline cloudsSky[4] = {};  // the clouds' sky map (clouds.sky_map), with the same layout and set
   VkDescriptorSet cloudsSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // set i writes clouds' grid i, reads the other
+  // Splat mode (null without 64-bit buffer atomics): the splat into the visibility buffer, and the
+  // sampler's dispatches between its levels.
+  PipelineLayout splatLayout, splatArgsLayout;
+  VkPipeline splat = VK_NULL_HANDLE, splatArgs = VK_NULL_HANDLE;
+  VkDescriptorSet splatSampleSet = VK_NULL_HANDLE, splatSet = VK_NULL_HANDLE, splatArgsSet = VK_NULL_HANDLE;
   PipelineLayout cloudLightLayout;  // the clouds' light maps (shaders/cloud_light_map.comp.glsl)
   VkPipeline cloudLightMap = VK_NULL_HANDLE;
   VkDescriptorSet cloudLightSet = VK_NULL_HANDLE;
@@ -77,6 +83,12 @@ void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, int variant
 // The clouds' light maps that need building, before the lighting pass reads them.
 void recordCloudLightMapPass(VkCommandBuffer cmd, const PassResources& r, const std::vector<CloudVolumes::LightMapBuild>& builds);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
+// Splat mode: the points sampled afresh from the scene's surfaces, level by level from the `root`
+// cell (centre, half size; render-origin relative); then, every frame, splatted into the visibility
+// buffer that the SDF pass (SPLAT_MODE) resolves.
+void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, const PassResources& r, const SplatPoints& points,
+                           glm::vec4 root, float lod);
+void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points);
 
 // One global memory barrier: what `srcStage` did with `srcAccess` before what `dstStage` does after.
 void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,

@@ -41,8 +41,12 @@ const std::vector<Entry>& entries() {
       {{"sdf.cone_prepass", "auto|on|off",
         "a cone per 8x8 pixels marched first gives their rays a safe start (auto = on in interactive)"},
        &R::conePrepass, 0, 0},
-      // (splat joins the choices with the splat pass)
-      {{"mode", "march", "primary visibility: sphere tracing"}, &R::mode, 0, 0},
+      {{"mode", "march|splat",
+        "primary visibility of the SDF layer: march (sphere tracing per pixel) or splat (points sampled on the surfaces, "
+        "kept while the camera and the scene stand, splatted per pixel)"},
+       &R::mode, 0, 0},
+      {{"splat.budget", "int", "splat mode: the most points sampled"}, &R::splatBudget, 1024, 1 << 24},
+      {{"splat.lod", "float", "splat mode: a point's cell in pixels at its distance (1: a point per pixel)"}, &R::splatLod, 0.25, 16},
       {{"sdf.max_steps", "int", "primary-ray step cap"}, &R::sdfMaxSteps, 1, 4096},
       {{"sdf.method", "enhanced|plain",
         "enhanced: over-relaxed with fallback, footprint epsilon, refined; plain: fixed epsilon, unit steps"},
@@ -125,7 +129,8 @@ Sampling samplingOf(const RenderSettings& s) {
   Sampling out;
   out.stride = int(std::lround(1.0 / scale));
   out.temporal = out.stride > 1 && (s.temporal == "on" || (s.temporal == "auto" && interactive));
-  out.conePrepass = s.conePrepass == "on" || (s.conePrepass == "auto" && interactive);
+  // (Splat mode marches no primary ray: no start to find.)
+  out.conePrepass = s.mode == "march" && (s.conePrepass == "on" || (s.conePrepass == "auto" && interactive));
   float clouds = s.cloudScale > 0 ? s.cloudScale : interactive ? 0.25f : 1.0f;
   out.cloudStride = int(std::lround(1.0 / clouds));
   out.cloudSteps = s.cloudSteps > 0 ? s.cloudSteps : interactive ? 32 : 64;

@@ -17,7 +17,9 @@ struct RenderSettings {
   std::string temporal = "auto";  // temporal.reuse: auto (on in interactive) | on | off
   bool objectMotion = true;       // temporal.object_motion: moved top-level SDF nodes and mesh instances carry their history
   std::string conePrepass = "auto";  // sdf.cone_prepass: auto (on in interactive) | on | off
-  std::string mode = "march";     // march (splat comes with the splat pass)
+  std::string mode = "march";     // march | splat
+  int splatBudget = 1 << 21;      // splat.budget: the most points
+  float splatLod = 1;             // splat.lod: a point's cell in pixels at its distance
   int sdfMaxSteps = 128;          // sdf.max_steps: primary-ray step cap
   std::string sdfMethod = "enhanced";  // sdf.method: enhanced (Keinert 2014) | plain (Hart 1996, the baseline)
   float sdfRelaxation = 1.6f;     // sdf.relaxation: over-relaxation omega of the enhanced method

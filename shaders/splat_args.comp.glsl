@@ -1,0 +1,15 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Splat mode, between two of the sampler's levels: the list this level read is emptied for the
+// level after next, and the next level's dispatch (and the splat's) sized from the counts.
+#include "shared/bindings.h"
+layout(local_size_x = 1) in;
+layout(push_constant) uniform Args { int level, budget; } pc;
+layout(std430, set = 0, binding = BINDING_SPLAT_COUNTERS) buffer Counters { SplatCounters counters; };
+
+void main() {
+  int consumed = pc.level & 1;
+  counters.cells[consumed] = 0u;
+  counters.sampleDispatch = uvec4((counters.cells[1 - consumed] + uint(SPLAT_GROUP) - 1u) / uint(SPLAT_GROUP), 1u, 1u, 0u);
+  counters.splatDispatch = uvec4((min(counters.points, uint(pc.budget)) + uint(SPLAT_GROUP) - 1u) / uint(SPLAT_GROUP), 1u, 1u, 0u);
+}

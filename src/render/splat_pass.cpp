@@ -1,0 +1,70 @@
+#include <cstddef>
+
+#include "render/passes.h"
+
+namespace hybrid {
+
+namespace {
+// Levels of the sampler's subdivision: a root 2^23 times a point's cell is more than a view needs
+// (a 400 m root down to 0.05 mm).
+constexpr int kSplatLevels = 24;
+
+struct SampleLevel {
+  int32_t level, lastLevel, capacity, budget;
+  float lod;
+};
+}  // namespace
+
+void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, const PassResources& r, const SplatPoints& points,
+                           glm::vec4 root, float lod) {
+  // The root cell, no points yet, one group for level 0. (The last frame's splat read the points.)
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  gpu::SplatCounters start{};
+  start.cells[0] = 1;
+  start.sampleDispatch = glm::uvec4(1, 1, 1, 0);
+  vkCmdUpdateBuffer(cmd, points.cells().buffer, 0, sizeof root, &root);
+  vkCmdUpdateBuffer(cmd, points.counterBuffer().buffer, 0, sizeof start, &start);
+  const VkAccessFlags2 readWrite = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
+                readWrite | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
+  for (int level = 0; level < kSplatLevels; ++level) {
+    SampleLevel push{level, kSplatLevels - 1, points.capacity(), points.budget(), lod};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, scene.splatSample);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.sceneLayouts.splatSample.layout, 0, 1, &r.splatSampleSet, 0,
+                            nullptr);
+    vkCmdPushConstants(cmd, r.sceneLayouts.splatSample.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+    vkCmdDispatchIndirect(cmd, points.counterBuffer().buffer, offsetof(gpu::SplatCounters, sampleDispatch));
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, readWrite);
+    int32_t args[2] = {level, points.budget()};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatArgs);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatArgsLayout.layout, 0, 1, &r.splatArgsSet, 0, nullptr);
+    vkCmdPushConstants(cmd, r.splatArgsLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof args, args);
+    vkCmdDispatch(cmd, 1, 1, 1);
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
+                  readWrite | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
+  }
+}
+
+void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points) {
+  // Nothing yet at any pixel (all ones: the largest key); the last frame's SDF pass read it.
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  vkCmdFillBuffer(cmd, points.visibility().buffer, 0, VK_WHOLE_SIZE, 0xffffffffu);
+  // (The raster depth comes from the mesh G-buffer pass's attachment.)
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  int32_t budget = points.budget();
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splat);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatLayout.layout, 0, 1, &r.splatSet, 0, nullptr);
+  vkCmdPushConstants(cmd, r.splatLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof budget, &budget);
+  vkCmdDispatchIndirect(cmd, points.counterBuffer().buffer, offsetof(gpu::SplatCounters, splatDispatch));
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+}
+
+}  // namespace hybrid

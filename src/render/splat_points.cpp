@@ -1,0 +1,23 @@
+#include "render/splat_points.h"
+
+#include <algorithm>
+
+namespace hybrid {
+
+SplatPoints::SplatPoints(Context& ctx, int budget, VkExtent2D extent) : ctx_(ctx), budget_(budget), extent_(extent) {
+  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  // A level's list holds as many cells as there may be points, at least 64 k (the coarse levels).
+  capacity_ = budget > 0 ? std::max(budget, 1 << 16) : 1;
+  cells_ = createBuffer(ctx, 2 * size_t(capacity_) * sizeof(glm::vec4), storage, false);
+  counters_ = createBuffer(ctx, sizeof(gpu::SplatCounters), storage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, true);
+  *static_cast<gpu::SplatCounters*>(counters_.mapped) = {};
+  points_ = createBuffer(ctx, 2 * size_t(std::max(budget, 1)) * sizeof(glm::vec4), storage, false);
+  size_t pixels = budget > 0 ? size_t(extent.width) * extent.height : 1;
+  visibility_ = createBuffer(ctx, pixels * sizeof(uint64_t), storage, false);
+}
+
+SplatPoints::~SplatPoints() {
+  for (Buffer* b : {&cells_, &counters_, &points_, &visibility_}) destroyBuffer(ctx_, *b);
+}
+
+}  // namespace hybrid
