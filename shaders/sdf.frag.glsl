@@ -49,16 +49,30 @@ void main() {
   tFar = sceneRayEnd(origin, dir, tFar);
   float epsPerMetre = frame.march.y * frame.march.w;  // the pixel footprint's (normals)
 #ifdef SPLAT_MODE
+  // The nearest of this pixel's point (splat.comp.glsl: the one whose tangent plane is nearest
+  // along the pixel's ray, at that depth) and the discs of its eight neighbours' points that the ray
+  // meets, up to the raster depth. None: the neighbour's disc that comes nearest the ray, within
+  // twice its radius, its plane extended to the ray (a gap between points is no hole).
   Hit h = Hit(false, tFar, tFar, 0);
-  vec4 splatNormal = vec4(0.0);
-  bool inside = px.x < int(frame.resolution.x) && px.y < int(frame.resolution.y);
-  uvec2 key = inside ? visibility[px.y * int(frame.resolution.x) + px.x] : uvec2(0xffffffffu);
-  if (key.y != 0xffffffffu) {
-    vec4 centre = points[2 * key.x];
-    splatNormal = points[2 * key.x + 1];
-    float t = dot(centre.xyz - origin, splatNormal.xyz) / dot(dir, splatNormal.xyz);  // on the disc's plane
-    h = Hit(t > 0.0, t, t, 0);
+  vec4 splatNormal = vec4(0.0), nearNormal = vec4(0.0);
+  float nearT = tFar, nearOff = 4.0;  // (how far off its disc the ray passes, in radii squared)
+  ivec2 size = ivec2(frame.resolution.xy);
+  for (int k = 0; k < 9; ++k) {
+    ivec2 q = px + ivec2(k % 3 - 1, k / 3 - 1);
+    bool inside = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
+    uvec2 key = inside ? visibility[q.y * size.x + q.x] : uvec2(0xffffffffu);
+    if (key.y == 0xffffffffu) continue;
+    vec4 centre = points[2 * key.x], normal = points[2 * key.x + 1];
+    vec3 toCentre = centre.xyz - origin;
+    float rn = dot(dir, normal.xyz), t = dot(toCentre, normal.xyz) / rn;  // on the disc's plane
+    vec3 off = dir * t - toCentre;
+    float offDisc = dot(off, off) / (centre.w * centre.w);
+    bool facing = abs(rn) > 1e-4 && t > 0.0 && t <= tFar;
+    if (k == 4) t = uintBitsToFloat(key.y) * rayLength, offDisc = 0.0, facing = t <= tFar;  // (the key's view depth, along the unit ray)
+    if (facing && offDisc <= 1.0 && t < h.t) h = Hit(true, t, t, 0), splatNormal = normal;
+    if (facing && offDisc < nearOff) nearOff = offDisc, nearT = t, nearNormal = normal;
   }
+  if (!h.hit && nearOff < 4.0) h = Hit(true, nearT, nearT, 0), splatNormal = nearNormal;
 #else
   Hit h = march(origin, dir, tNear, tFar, int(frame.march.x), frame.tracer.x, frame.tracer.y, frame.tracer.z);
 #endif

@@ -73,6 +73,10 @@ void main() {
   vec3 n = sdfNormal(p, e);
   vec3 s = mapSurface(p);
   if (abs(s.x) > h) return;
+  // Facing away: an SDF surface bounds a solid, whose side toward the camera is nearer. (Those just
+  // past a silhouette are kept: they cover it.)
+  vec3 fromEye = p - frame.cameraPosition.xyz;
+  if (dot(n, fromEye) > 0.3 * length(fromEye)) return;
   uint k = atomicAdd(counters.points, 1u);
   if (k >= uint(pc.budget)) {
     atomicAdd(counters.droppedPoints, 1u);

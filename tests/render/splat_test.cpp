@@ -56,8 +56,8 @@ double pixelAngle(const Scene& s, int h) { return 2.0 * std::tan(glm::radians(do
 // empty (silhouettes included), and the depth within one cell of the marched one almost everywhere.
 // The bounds are issue 14's (0.5 % holes) but where this first sampler falls short, said so:
 // - CSG creases (a box less a sphere): each side's points near the crease land on one side, so a
-//   line of pixels along it gets a disc of the other's plane or none (measured 0.57 % holes, 2.5 %
-//   of the depths beyond a cell);
+//   line of pixels along it gets a disc of the other's plane (measured 1.6 % of the depths beyond
+//   a cell);
 // - a fractal's points lie where its distance estimate is 0; the march stops where it is below the
 //   pixel's footprint, another surface of a rough field: depths differ by many cells (not checked).
 TEST_F(RenderTest, SplatModeDrawsTheMarchedSurfaces) {
@@ -71,7 +71,7 @@ TEST_F(RenderTest, SplatModeDrawsTheMarchedSurfaces) {
                   {"shape": "box", "half_size": [0.3, 0.3, 0.3], "position": [1, 0.3, -0.5], "rotation_deg": [0, 30, 0]},
                   {"op": "subtract", "position": [-1, 0.3, 0], "children": [{"shape": "box", "half_size": [0.3, 0.3, 0.3]},
                                                                             {"shape": "sphere", "radius": 0.38}]}]})",
-       0.01, 0.03},
+       0.005, 0.03},
       {R"({"camera": {"position": [0.5, 1.5, 2.5], "target": [0, 0.4, 0], "fov_y_deg": 45, "near": 0.05, "far": 50},
           "sdf": [{"shape": "plane", "normal": [0, 1, 0], "offset": 0},
                   {"op": "twist", "rate": 2, "position": [0, 0.6, 0], "children": [{"shape": "box", "half_size": [0.3, 0.6, 0.3]}]}]})",
