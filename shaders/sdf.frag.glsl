@@ -20,9 +20,10 @@ layout(set = 0, binding = BINDING_GAUX) uniform sampler2D meshAux;
 #endif
 
 #ifdef SPLAT_MODE
-layout(std430, set = 0, binding = BINDING_SPLAT_POINTS) readonly buffer Points { vec4 points[]; };
-// (A 64-bit key read as its two words, little-endian: the point's index, then its depth's bits.)
-layout(std430, set = 0, binding = BINDING_SPLAT_VISIBILITY) readonly buffer Visibility { uvec2 visibility[]; };
+// (Texel buffers: gathered, where a storage buffer is read lane by lane on llvmpipe. A 64-bit key
+// is read as its two words, little-endian: the point's index, then its depth's bits.)
+layout(set = 0, binding = BINDING_SPLAT_POINTS) uniform samplerBuffer points;
+layout(set = 0, binding = BINDING_SPLAT_VISIBILITY) uniform usamplerBuffer visibility;
 #endif
 
 layout(location = 0) out vec4 outAlbedo;
@@ -57,12 +58,18 @@ void main() {
   vec4 splatNormal = vec4(0.0), nearNormal = vec4(0.0);
   float nearT = tFar, nearOff = 4.0;  // (how far off its disc the ray passes, in radii squared)
   ivec2 size = ivec2(frame.resolution.xy);
+  // A neighbour's disc matters only where it is nearer than this pixel's point by more than about
+  // a point's cell (a silhouette, a crease), or where this pixel has none: elsewhere its plane and
+  // this pixel's are the same surface's, and only this pixel's point is read.
+  uvec2 own = all(lessThan(px, size)) ? texelFetch(visibility, px.y * size.x + px.x).xy : uvec2(0xffffffffu);
+  float ownDepth = own.y == 0xffffffffu ? 3.4e38 : uintBitsToFloat(own.y);
+  float nearer = ownDepth * (1.0 - 2.0 * frame.march.w);
   for (int k = 0; k < 9; ++k) {
     ivec2 q = px + ivec2(k % 3 - 1, k / 3 - 1);
     bool inside = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
-    uvec2 key = inside ? visibility[q.y * size.x + q.x] : uvec2(0xffffffffu);
-    if (key.y == 0xffffffffu) continue;
-    vec4 centre = points[2 * key.x], normal = points[2 * key.x + 1];
+    uvec2 key = k == 4 ? own : inside ? texelFetch(visibility, q.y * size.x + q.x).xy : uvec2(0xffffffffu);
+    if (key.y == 0xffffffffu || (k != 4 && !(uintBitsToFloat(key.y) < nearer))) continue;
+    vec4 centre = texelFetch(points, 2 * int(key.x)), normal = texelFetch(points, 2 * int(key.x) + 1);
     vec3 toCentre = centre.xyz - origin;
     float rn = dot(dir, normal.xyz), t = dot(toCentre, normal.xyz) / rn;  // on the disc's plane
     vec3 off = dir * t - toCentre;

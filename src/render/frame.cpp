@@ -467,8 +467,8 @@ void Frame::writeDescriptors() {
       .texelBuffer(BINDING_MESH_INSTANCES, fields ? fields->instancesView() : noMeshFields_.instances.view)
       .texelBuffer(BINDING_MESH_CELLS, fields ? fields->cellsView() : noMeshFields_.cells.view)
       .texelBuffer(BINDING_MESH_BRICKS, fields ? fields->bricksView() : noMeshFields_.bricks.view)
-      .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
-      .storageBuffer(BINDING_SPLAT_VISIBILITY, splat_->visibility().buffer)
+      .texelBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().view)
+      .texelBuffer(BINDING_SPLAT_VISIBILITY, splat_->visibility().view)
       .apply(ctx_, passes_.sdfSet);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)

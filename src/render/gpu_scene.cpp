@@ -138,7 +138,7 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
 SceneLayouts createSceneLayouts(Context& ctx) {
   const VkDescriptorType ubo = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, tex = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                          img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, texel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
-                         ssbo = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+                         ssbo = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, utexel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
   SceneLayouts l;
   l.sdf = createPipelineLayout(ctx,
                                {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_RASTER_DEPTH, tex},
@@ -146,7 +146,7 @@ SceneLayouts createSceneLayouts(Context& ctx) {
                                 {BINDING_CONE_START, tex},
                                 {BINDING_CULL_PARAMS, texel}, {BINDING_CULL_LISTS, texel},
                                 {BINDING_MESH_INSTANCES, texel}, {BINDING_MESH_CELLS, texel}, {BINDING_MESH_BRICKS, texel},
-                                {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_VISIBILITY, ssbo}},
+                                {BINDING_SPLAT_POINTS, texel}, {BINDING_SPLAT_VISIBILITY, utexel}},
                                VK_SHADER_STAGE_FRAGMENT_BIT);
   l.splatSample = createPipelineLayout(ctx,
                                        {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_CULL_PARAMS, texel},

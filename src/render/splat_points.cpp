@@ -11,9 +11,14 @@ SplatPoints::SplatPoints(Context& ctx, int budget, VkExtent2D extent) : ctx_(ctx
   cells_ = createBuffer(ctx, 2 * size_t(capacity_) * sizeof(glm::vec4), storage, false);
   counters_ = createBuffer(ctx, sizeof(gpu::SplatCounters), storage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, true);
   *static_cast<gpu::SplatCounters*>(counters_.mapped) = {};
-  points_ = createBuffer(ctx, 2 * size_t(std::max(budget, 1)) * sizeof(glm::vec4), storage, false);
+  // (The SDF pass reads the points and the visibility as texel buffers: on llvmpipe a storage
+  // buffer is read lane by lane, a texel fetch as a gather.)
+  const VkBufferUsageFlags read = storage | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+  points_ = createBuffer(ctx, 2 * size_t(std::max(budget, 1)) * sizeof(glm::vec4), read, false);
+  points_.view = createBufferView(ctx, points_, VK_FORMAT_R32G32B32A32_SFLOAT);
   size_t pixels = budget > 0 ? size_t(extent.width) * extent.height : 1;
-  visibility_ = createBuffer(ctx, pixels * sizeof(uint64_t), storage, false);
+  visibility_ = createBuffer(ctx, pixels * sizeof(uint64_t), read, false);
+  visibility_.view = createBufferView(ctx, visibility_, VK_FORMAT_R32G32_UINT);
 }
 
 SplatPoints::~SplatPoints() {
