@@ -31,6 +31,7 @@ struct Errors {
   double depthMean = 0, depthMax = 0;  // metres of view depth, pixels both hit, off silhouettes
   double depthRelMax = 0;      // the same, relative to the depth
   double hitMismatch = 0;      // fraction of the pixels off silhouettes whose hit or miss differs
+  double holes = 0;            // fraction of the reference's SDF-layer pixels (silhouettes too) that show the sky
   DisplayError display;        // of the tonemapped 8-bit images: what a viewer sees (linear error is
                                // dominated by a few specular glints)
 };
@@ -90,6 +91,14 @@ Errors compare(const FrameOutputs& ref, const FrameOutputs& out) {
     e.depthMax = std::max(e.depthMax, err);
     e.depthRelMax = std::max(e.depthRelMax, err / z);
   }
+  size_t sdf = 0, empty = 0;
+  for (size_t i = 0; i < edge.size(); ++i) {
+    float lr = ref.layer.pixels[i];
+    if (lr != 2.0f && lr != 3.0f) continue;  // (march's layer, or splat's)
+    ++sdf;
+    empty += out.layer.pixels[i] == 0.0f;
+  }
+  e.holes = sdf ? double(empty) / double(sdf) : 0;
   e.depthMean = both ? sum / double(both) : 0;
   e.hitMismatch = off ? double(mismatched) / double(off) : 0;
   e.display = displayError(ref.color, out.color);
@@ -105,7 +114,8 @@ nlohmann::ordered_json errorsJson(const Errors& e) {
           {"depth_err_mean", e.depthMean},
           {"depth_err_max", e.depthMax},
           {"depth_rel_err_max", e.depthRelMax},
-          {"hit_mismatch", e.hitMismatch}};
+          {"hit_mismatch", e.hitMismatch},
+          {"holes", e.holes}};
 }
 
 Status setOrFail(Scene& scene, const std::string& key, const std::string& value) {

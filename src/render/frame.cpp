@@ -281,6 +281,7 @@ Status Frame::uploadValues(const Scene& scene, const SdfProgram& builtProgram, c
   uniforms_ = frameUniforms(scene_, targets_.extent);
   valuesChanged_ = true;  // what the history holds may have moved
   splatStale_ = true;     // and the surfaces the points were sampled on
+  splatLodScale_ = 1;
   return std::nullopt;
 }
 
@@ -681,11 +682,12 @@ void Frame::record(VkCommandBuffer cmd) {
   // 3 in splat mode: the points sampled again when the camera or the scene changed, then splatted
   //    into the visibility buffer, which the SDF pass resolves.
   if (scene->splatSample) {
-    if (splatStale_ || !sameCamera(splatCamera_, scene_.camera)) {
+    if (splatOverflowed() || splatStale_ || !sameCamera(splatCamera_, scene_.camera)) {
       timestamps_.begin(cmd, "splat_sample");
-      recordSplatSamplePass(cmd, *scene, passes_, *splat_, splatRoot(), scene_.settings.splatLod);
+      recordSplatSamplePass(cmd, *scene, passes_, *splat_, splatRoot(), scene_.settings.splatLod * splatLodScale_);
       timestamps_.end(cmd);
       splatStale_ = false;
+      splatSampled_ = true;
       splatCamera_ = scene_.camera;
       ++splatSamplings_;
     }
@@ -752,6 +754,19 @@ void Frame::record(VkCommandBuffer cmd) {
 
 void Frame::renderOnce() {
   ctx_.submitNow([&](VkCommandBuffer cmd) { record(cmd); });
+  // (A sampling that overflowed splat.budget drew holes: again at the coarser level of detail.)
+  for (int again = 0; again < 3 && splatSampled_ && splat_->counters().droppedPoints > 0; ++again)
+    ctx_.submitNow([&](VkCommandBuffer cmd) { record(cmd); });
+}
+
+bool Frame::splatOverflowed() {
+  if (!splatSampled_) return false;
+  splatSampled_ = false;
+  const gpu::SplatCounters& c = splat_->counters();  // (every point tried: those kept and those beyond the budget)
+  if (c.droppedPoints == 0) return false;
+  // Points go as the inverse square of the cell size: a coarser level by the root of the excess.
+  splatLodScale_ *= float(std::sqrt(double(c.points) / double(splat_->budget())) * 1.05);
+  return true;
 }
 
 // One variant per history mode and surface-depth output, made when first needed (most runs need

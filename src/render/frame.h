@@ -158,7 +158,13 @@ class Frame {
   std::unique_ptr<SplatPoints> splat_;
   bool splatStale_ = true;
   Camera splatCamera_;  // the camera they were sampled for
-  int splatSamplings_ = 0;  // the scene's clouds (none: null), and an empty set to bind
+  int splatSamplings_ = 0;
+  // The budget holds the view: a sampling whose points did not all fit makes the level of detail
+  // coarser for the next (splat.lod times this), which follows at once (a frame with holes is
+  // drawn again in renderOnce). Back to 1 when a value changes.
+  float splatLodScale_ = 1;
+  bool splatSampled_ = false;  // the last recorded frame sampled the points
+  bool splatOverflowed();      // that sampling's points did not fit; coarsens the level of detail  // the scene's clouds (none: null), and an empty set to bind
   std::unique_ptr<ScenePipelines> live_, baked_;
   bool bakedFresh_ = false;  // baked_ holds the current values: draw with it
   std::optional<Pending> pending_;

@@ -147,3 +147,34 @@ TEST_F(RenderTest, SplatPointsAreKeptWhileTheCameraStands) {
 }
 
 }  // namespace hybrid::test
+
+namespace hybrid::test {
+
+// splat.budget holds the view: points beyond it make the level of detail coarser (the frame drawn
+// again), so that every point sampled fits and the surfaces stay covered, with fewer points.
+TEST_F(RenderTest, SplatBudgetCoarsensTheLevelOfDetail) {
+  Scene scene = parse(R"({"camera": {"position": [0, 1.2, 3], "target": [0, 0.5, 0], "near": 0.05, "far": 50},
+      "sdf": [{"shape": "plane", "normal": [0, 1, 0], "offset": 0},
+              {"shape": "sphere", "radius": 0.5, "position": [0, 0.5, 0]}], "settings": {"mode": "splat"}})");
+  const int W = 160, H = 120;
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(scene));
+  f->renderOnce();
+  size_t free = f->splatPoints();
+  FrameOutputs full = f->readback();
+  scene.settings.splatBudget = int(free / 4);
+  auto g = frame(W, H);
+  ASSERT_FALSE(g->setScene(scene));
+  g->renderOnce();
+  FrameOutputs tight = g->readback();
+  std::printf("%zu points unbounded; within a budget of %d: %zu\n", free, scene.settings.splatBudget, g->splatPoints());
+  EXPECT_EQ(g->splatPointsDropped(), 0u);
+  EXPECT_LE(g->splatPoints(), size_t(scene.settings.splatBudget));
+  EXPECT_GT(g->splatPoints(), size_t(scene.settings.splatBudget) / 2);
+  int sdf = 0, holes = 0;
+  for (size_t i = 0; i < full.layer.pixels.size(); ++i)
+    if (full.layer.pixels[i] == 3) ++sdf, holes += tight.layer.pixels[i] == 0;
+  EXPECT_LE(holes, 0.01 * sdf);
+}
+
+}  // namespace hybrid::test
