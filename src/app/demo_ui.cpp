@@ -119,6 +119,8 @@ DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoSta
   ImGui::Text("  %-10s %6.2f ms  (%s)", "GPU total", gpu, stats.baked ? "values baked in" : "live values");
   ImGui::TextWrapped("%s", stats.configuration.c_str());
   act.compareWithReference = ImGui::Button("Compare with the reference (P)");
+  ImGui::SameLine();
+  act.switchMode = ImGui::Button(scene.settings.mode == "splat" ? "March (M)" : "Splat (M)");
   if (stats.referencePsnrDb >= 0) {
     ImGui::SameLine();
     if (std::isfinite(stats.referencePsnrDb))
@@ -136,7 +138,7 @@ DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoSta
   ImGui::SameLine();
   act.save = ImGui::Button("Save");
   ImGui::SliderFloat("output scale", &renderScale, 0.25f, 1.0f, "%.2f");  // (of the window; render.scale is a setting)
-  ImGui::TextDisabled("WASD/QE move, Shift faster, right mouse looks, P compares with the reference");
+  ImGui::TextDisabled("WASD/QE move, Shift faster, right mouse looks, P compares with the reference, M marches or splats");
 
   if (ImGui::CollapsingHeader("Settings")) act.edited |= editSettings(scene.settings);
   if (ImGui::CollapsingHeader("Lights")) {

@@ -30,6 +30,7 @@ struct DemoActions {
   bool reload = false;  // re-read the scene file
   bool save = false;    // write the scene file
   bool compareWithReference = false;  // render the reference at this camera once and measure the difference
+  bool switchMode = false;            // march <-> splat (M)
 };
 
 DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoStats& stats,

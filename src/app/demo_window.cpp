@@ -236,6 +236,12 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
     }
     ImGui::Render();
     if (moved) scene.camera = camera.camera();
+    // M: the SDF layer's primary visibility, marched or splatted (a structural change: compiled on
+    // the worker while the current mode keeps drawing).
+    if (act.switchMode || (!io.WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_M))) {
+      scene.settings.mode = scene.settings.mode == "splat" ? "march" : "splat";
+      act.edited = true;
+    }
     if (act.reload || (!io.WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_F5))) {
       auto loaded = loadScene(scenePath);
       if (!loaded) error = loaded.error().message();  // the last good scene keeps drawing
@@ -292,9 +298,12 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
     {
       Sampling s = frame->sampling();
       char text[200];
-      std::snprintf(text, sizeof text, "%s: render scale %g, temporal reuse %s, cone prepass %s",
-                    frame->scene().settings.quality.c_str(), 1.0 / s.stride, s.temporal ? "on" : "off",
-                    s.conePrepass ? "on" : "off");
+      const RenderSettings& rs = frame->scene().settings;
+      int n = std::snprintf(text, sizeof text, "%s: render scale %g, temporal reuse %s, cone prepass %s; mode %s",
+                            rs.quality.c_str(), 1.0 / s.stride, s.temporal ? "on" : "off", s.conePrepass ? "on" : "off",
+                            rs.mode.c_str());
+      if (rs.mode == "splat" && n > 0 && n < int(sizeof text))
+        std::snprintf(text + n, sizeof text - n, " (%zu points)", frame->splatPoints());
       stats.configuration = text;
     }
     if (measuring && !frame->compiling()) {

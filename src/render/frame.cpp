@@ -385,6 +385,8 @@ void Frame::startBuild(const Scene& scene, SceneShaderSources sources, bool bake
 }
 
 Status Frame::requestScene(const Scene& given) {
+  if (given.settings.mode == "splat" && !passes_.splat)
+    return Error{given.path, "/settings/mode", "splat mode needs 64-bit buffer atomics, which this Vulkan device lacks"};
   auto resolved = meshOperands_.resolve(given, &models_);
   if (!resolved) return resolved.error();
   const Scene& scene = *resolved;
@@ -763,7 +765,7 @@ bool Frame::splatOverflowed() {
   if (!splatSampled_) return false;
   splatSampled_ = false;
   const gpu::SplatCounters& c = splat_->counters();  // (every point tried: those kept and those beyond the budget)
-  if (c.droppedPoints == 0) return false;
+  if (c.droppedPoints == 0 || splat_->budget() == 0) return false;  // (0: march mode's placeholders)
   // Points go as the inverse square of the cell size: a coarser level by the root of the excess.
   splatLodScale_ *= float(std::sqrt(double(c.points) / double(splat_->budget())) * 1.05);
   return true;
