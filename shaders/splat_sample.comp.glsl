@@ -43,9 +43,11 @@ void main() {
   // cell may be 1 / sqrt(cos) larger (up to 2x: the larger a disc, the more it overhangs a
   // silhouette), so that a point still covers about a pixel.
   bool fine = 2.0 * h <= target;
+  float e = max(0.25 * h, 1e-5);
+  vec3 n = vec3(0.0);  // (the gradient at the centre, where it was needed)
   if (!fine && 2.0 * h <= 2.0 * target) {
-    float facing = abs(dot(sdfNormal(c, 0.25 * h), q)) / max(length(q), 1e-20);
-    fine = 2.0 * h * sqrt(max(facing, 0.25)) <= target;
+    n = sdfNormal(c, e);
+    fine = 2.0 * h * sqrt(max(abs(dot(n, q)) / max(length(q), 1e-20), 0.25)) <= target;
   }
   if (!fine && pc.level < pc.lastLevel) {
     uint at = atomicAdd(counters.cells[1 - in_], 8u);
@@ -59,18 +61,18 @@ void main() {
     }
     return;
   }
-  // Onto the surface: Newton steps along the gradient (a distance field's has length 1).
-  vec3 p = c;
-  float e = max(0.25 * h, 1e-5);
-  for (int k = 0; k < 6; ++k) {
-    vec3 n = sdfNormal(p, e);
+  // Onto the surface: Newton steps along the gradient (a distance field's has length 1), the first
+  // from the centre's distance and gradient; the point's normal is the last step's gradient.
+  if (dot(n, n) == 0.0) n = sdfNormal(c, e);
+  vec3 p = c - d * n;
+  for (int k = 0; k < 2; ++k) {
+    n = sdfNormal(p, e);
     p -= map(p) * n;
   }
   // A point far outside its cell belongs to another's; one that did not reach the surface (a fold,
   // the edge of a CSG cut) is left out.
   vec3 off = abs(p - c);
   if (max(off.x, max(off.y, off.z)) > 2.0 * h) return;
-  vec3 n = sdfNormal(p, e);
   vec3 s = mapSurface(p);
   if (abs(s.x) > h) return;
   // Facing away: an SDF surface bounds a solid, whose side toward the camera is nearer. (Those just
