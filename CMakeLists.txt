@@ -80,6 +80,7 @@ hybrid_embed_sources(hybrid_shader_sources
   shaders/lib/brick_field.glsl
   shaders/lib/mesh_field.glsl
   shaders/lib/clouds.glsl
+  shaders/lib/splat.glsl
   shaders/sdf.frag.glsl
   shaders/cone.frag.glsl
   shaders/splat_sample.comp.glsl

@@ -20,6 +20,7 @@ layout(set = 0, binding = BINDING_GAUX) uniform sampler2D meshAux;
 #endif
 
 #ifdef SPLAT_MODE
+#include "lib/splat.glsl"
 // (Texel buffers: gathered, where a storage buffer is read lane by lane on llvmpipe. A 64-bit key
 // is read as its two words, little-endian: the point's index, then its depth's bits.)
 layout(set = 0, binding = BINDING_SPLAT_POINTS) uniform samplerBuffer points;
@@ -63,20 +64,33 @@ void main() {
   // this pixel's are the same surface's, and only this pixel's point is read.
   uvec2 own = all(lessThan(px, size)) ? texelFetch(visibility, px.y * size.x + px.x).xy : uvec2(0xffffffffu);
   float ownDepth = own.y == 0xffffffffu ? 3.4e38 : uintBitsToFloat(own.y);
+#ifdef SPLAT_BRUSH
+  // (Strokes overlap one another on purpose: every neighbour's counts, two pixels out.)
+  const int REACH = 2;
+  float nearer = 3.4e38;
+#else
+  const int REACH = 1;
   float nearer = ownDepth * (1.0 - 2.0 * frame.march.w);
-  for (int k = 0; k < 9; ++k) {
-    ivec2 q = px + ivec2(k % 3 - 1, k / 3 - 1);
+#endif
+  const int SIDE = 2 * REACH + 1, OWN = SIDE * SIDE / 2;
+  uint splatPoint = 0u;  // the winner's seed (a stroke's colour varies with it)
+  for (int k = 0; k < SIDE * SIDE; ++k) {
+    ivec2 q = px + ivec2(k % SIDE - REACH, k / SIDE - REACH);
     bool inside = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
-    uvec2 key = k == 4 ? own : inside ? texelFetch(visibility, q.y * size.x + q.x).xy : uvec2(0xffffffffu);
-    if (key.y == 0xffffffffu || (k != 4 && !(uintBitsToFloat(key.y) < nearer))) continue;
+    uvec2 key = k == OWN ? own : inside ? texelFetch(visibility, q.y * size.x + q.x).xy : uvec2(0xffffffffu);
+    if (key.y == 0xffffffffu || (k != OWN && !(uintBitsToFloat(key.y) < nearer))) continue;
     vec4 centre = texelFetch(points, 2 * int(key.x)), normal = texelFetch(points, 2 * int(key.x) + 1);
     vec3 toCentre = centre.xyz - origin;
     float rn = dot(dir, normal.xyz), t = dot(toCentre, normal.xyz) / rn;  // on the disc's plane
     vec3 off = dir * t - toCentre;
+#ifdef SPLAT_BRUSH
+    float offDisc = splatStroke(off, normal.xyz, centre.w, splatSeed(centre.xyz), uvec2(px));
+#else
     float offDisc = dot(off, off) / (centre.w * centre.w);
+#endif
     bool facing = abs(rn) > 1e-4 && t > 0.0 && t <= tFar;
-    if (k == 4) t = uintBitsToFloat(key.y) * rayLength, offDisc = 0.0, facing = t <= tFar;  // (the key's view depth, along the unit ray)
-    if (facing && offDisc <= 1.0 && t < h.t) h = Hit(true, t, t, 0), splatNormal = normal;
+    if (k == OWN) t = uintBitsToFloat(key.y) * rayLength, offDisc = 0.0, facing = t <= tFar;  // (the key's view depth, along the unit ray)
+    if (facing && offDisc <= 1.0 && t < h.t) h = Hit(true, t, t, 0), splatNormal = normal, splatPoint = splatSeed(centre.xyz);
     if (facing && offDisc < nearOff) nearOff = offDisc, nearT = t, nearNormal = normal;
   }
   if (!h.hit && nearOff < 4.0) h = Hit(true, nearT, nearT, 0), splatNormal = nearNormal;
@@ -119,6 +133,9 @@ void main() {
   int m = int(s.y);
   vec4 colorMetallic = MATERIAL(2 * m);
   vec4 emissiveRoughness = MATERIAL(2 * m + 1);
+#ifdef SPLAT_BRUSH
+  colorMetallic.rgb *= splatStrokeTint(splatPoint);
+#endif
   outAlbedo = colorMetallic;
   outNormal = vec4(n, emissiveRoughness.w);
   outEmissive = vec4(emissiveRoughness.rgb, 1.0 - float(h.steps) / frame.march.x);

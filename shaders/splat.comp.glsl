@@ -35,5 +35,8 @@ void main() {
   if (any(lessThan(px, ivec2(0))) || any(greaterThanEqual(px, size))) return;
   float depth = splatPixelDepth(q, n, pr.w, pixelRay(vec2(px)), z);
   if (reversedDepth(depth) < texelFetch(rasterDepth, px, 0).r) return;  // behind a mesh
-  atomicMin(visibility[px.y * size.x + px.x], (uint64_t(floatBitsToUint(depth)) << 32) | uint64_t(i));
+  // (Points equally near, as a plane's are, are ordered by their positions' hash in the depth's 8
+  // lowest bits, 1.5e-5 of it: not by their numbers, which vary from run to run.)
+  uint bits = (floatBitsToUint(depth) & 0xffffff00u) | (splatSeed(pr.xyz) & 0xffu);
+  atomicMin(visibility[px.y * size.x + px.x], (uint64_t(bits) << 32) | uint64_t(i));
 }

@@ -39,6 +39,10 @@ for budget in 131072 524288; do
   echo "make_splat_docs: splat.budget $budget" >&2
   bench "$out/budget_$budget.json" "$here/content/scenes/default.json" --set splat.budget=$budget
 done
+for lod in 1 3; do
+  echo "make_splat_docs: brush, splat.lod $lod" >&2
+  bench "$out/brush_$lod.json" "$here/content/scenes/default.json" --set splat.style=brush --set splat.lod=$lod
+done
 for scene in csg domain fractals; do
   echo "make_splat_docs: $scene" >&2
   bench "$out/scene_$scene.json" "$here/content/scenes/$scene.json"
@@ -82,6 +86,12 @@ print(head)
 for budget in ["131072", "524288"]:
     print(row(f"splat.budget {budget}", load(f"budget_{budget}")))
 print(row("splat.budget 2097152 (default)", load("lod_1")))
+print("\n## Brush strokes (`splat.style brush`), `content/scenes/default.json`\n")
+print("Strokes are longer than a cell and overlap (every neighbour two pixels out is gathered), so their "
+      "error against march mode is the style's, not the sampling's.\n")
+print(head)
+for lod in ["1", "3"]:
+    print(row(f"brush, splat.lod {lod}", load(f"brush_{lod}")))
 print("\n## Other scenes, `splat.lod` 1\n")
 print(head)
 for scene in ["csg", "domain", "fractals"]:

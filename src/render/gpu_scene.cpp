@@ -32,6 +32,7 @@ std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgr
   out << "#version 460\n" << pass;
   if (s.sdfMethod == "plain") out << "#define MARCH_PLAIN\n";
   if (s.mode == "splat") out << "#define SPLAT_MODE\n";
+  if (s.mode == "splat" && s.splatStyle == "brush") out << "#define SPLAT_BRUSH\n";
   if (!samplingOf(s).reference()) out << "#define SAMPLED_PIXELS\n";
   if (samplingOf(s).conePrepass) out << "#define CONE_START\n";
   if (s.lighting == "phong") out << "#define LIGHTING_PHONG\n";

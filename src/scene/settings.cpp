@@ -46,6 +46,10 @@ const std::vector<Entry>& entries() {
         "kept while the camera and the scene stand, splatted per pixel)"},
        &R::mode, 0, 0},
       {{"splat.budget", "int", "splat mode: the most points sampled"}, &R::splatBudget, 1024, 1 << 24},
+      {{"splat.style", "disc|brush",
+        "splat mode: disc (each point its cell's disc, the accurate style) or brush (painterly strokes after Dreams: "
+        "oriented, jittered, longer than a cell, soft-edged by dithering, their colours varied)"},
+       &R::splatStyle, 0, 0},
       {{"splat.lod", "float", "splat mode: a point's cell in pixels at its distance (1: a point per pixel)"}, &R::splatLod, 0.25, 16},
       {{"sdf.max_steps", "int", "primary-ray step cap"}, &R::sdfMaxSteps, 1, 4096},
       {{"sdf.method", "enhanced|plain",

@@ -71,7 +71,9 @@ INSTANTIATE_TEST_SUITE_P(
                       GoldenCase{"cornell3_rough_metals", "content/scenes/cornell3.json", {}},
                       GoldenCase{"fractals", "content/scenes/fractals.json", {}},
                       GoldenCase{"csg", "content/scenes/csg.json", {}},
-                      GoldenCase{"domain", "content/scenes/domain.json", {}}),
+                      GoldenCase{"domain", "content/scenes/domain.json", {}},
+                      GoldenCase{"csg_splat_disc", "content/scenes/csg.json", {"mode=splat"}},
+                      GoldenCase{"csg_splat_brush", "content/scenes/csg.json", {"mode=splat", "splat.style=brush"}}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace hybrid::test

@@ -178,3 +178,42 @@ TEST_F(RenderTest, SplatBudgetCoarsensTheLevelOfDetail) {
 }
 
 }  // namespace hybrid::test
+
+namespace hybrid::test {
+
+// splat.style brush: strokes still cover the surfaces (no more holes than the discs' bound), reach
+// past the silhouettes by no more than their length (a band of a few pixels), and a wall of one
+// colour under one light is painted in strokes of varied colour, where the discs draw it even.
+TEST_F(RenderTest, BrushStrokesCoverTheSurfacesInVariedColours) {
+  Scene scene = parse(R"({"camera": {"position": [0, 0, 3], "target": [0, 0, 0], "fov_y_deg": 45, "near": 0.05, "far": 50},
+      "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": 2}], "sky": {"intensity": 0},
+      "sdf": [{"shape": "box", "half_size": [1, 0.6, 0.1], "material": {"color": [0.6, 0.5, 0.4], "roughness": 1}}],
+      "settings": {"shadow.enabled": false, "ao.mode": "off", "reflection.enabled": false}})");
+  const int W = 160, H = 120;
+  FrameOutputs march = render(scene, W, H);
+  scene.settings.mode = "splat";
+  FrameOutputs disc = render(scene, W, H);
+  scene.settings.splatStyle = "brush";
+  FrameOutputs brush = render(scene, W, H);
+  Agreement a = agree(march, brush, pixelAngle(scene, H));
+  auto spread = [&](const FrameOutputs& o) {  // the linear colour's deviation over the wall's inner half
+    double sum = 0, sq = 0;
+    int n = 0;
+    for (int j = H / 4; j < 3 * H / 4; ++j)
+      for (int i = W / 4; i < 3 * W / 4; ++i) {
+        double v = o.linear.at(i, j, 0);
+        sum += v, sq += v * v, ++n;
+      }
+    double mean = sum / n;
+    return std::sqrt(std::max(sq / n - mean * mean, 0.0)) / mean;
+  };
+  std::printf("brush: %d holes of %d, %d extra; colour spread %.4f (discs %.4f)\n", a.holes, a.sdfPixels, a.extra,
+              spread(brush), spread(disc));
+  EXPECT_GT(a.sdfPixels, 5000);
+  EXPECT_LE(a.holes, 0.005 * a.sdfPixels);
+  EXPECT_LE(a.extra, 0.03 * a.sdfPixels);
+  EXPECT_LT(spread(disc), 0.01);
+  EXPECT_GT(spread(brush), 0.04);
+}
+
+}  // namespace hybrid::test
