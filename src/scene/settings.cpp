@@ -157,7 +157,7 @@ Status setSetting(RenderSettings& s, const std::string& key, const std::string& 
   if (!e) return Error{"", key, "unknown setting"};
   auto number = [](double v) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
+    std::snprintf(buf, sizeof buf, "%.10g", v);  // (an integer range in full: 16777216, not 1.67772e+07)
     return std::string(buf);
   };
   auto range = [&] { return " in [" + number(e->min) + ", " + number(e->max) + "]"; };

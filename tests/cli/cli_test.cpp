@@ -88,6 +88,9 @@ TEST(Cli, BadArgumentsExitTwo) {
       {"bench " + scene + " --path /no/such/path.json", "error: /no/such/path.json: No such file or directory\n"},
       {"bench " + scene + " --set render.scale=0.3", "error: --set: render.scale: must be one of 0, 0.25, 0.5, 1\n"},
       {"bench " + scene + " --set quality=fast", "error: --set: quality: must be one of reference|interactive\n"},
+      {"render " + scene + " --out x.png --set mode=raster", "error: --set: mode: must be one of march|splat\n"},
+      {"render " + scene + " --out x.png --set splat.style=paint", "error: --set: splat.style: must be one of disc|brush\n"},
+      {"render " + scene + " --out x.png --set splat.budget=10", "error: --set: splat.budget: must be in [1024, 16777216]\n"},
       {"frobnicate", "error: unknown command \"frobnicate\" (see `hybrid --help`)\n"},
   };
   for (const Case& c : cases) {
@@ -190,6 +193,28 @@ TEST(Cli, RenderWritesPngAndAovs) {
   auto n = hybrid::readPfm(normal);
   ASSERT_TRUE(n);
   EXPECT_NEAR(n->at(24, 31, 1), 1.0f, 1e-2f) << "the floor faces up";
+}
+
+// Splat mode from the command line: the layer AOV holds splats (3) where the SDF layer is, and the
+// bench reports the points.
+TEST(Cli, RenderAndBenchInSplatMode) {
+  std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/csg.json";
+  std::string png = tmp("splat.png"), layer = tmp("splat_layer.pfm");
+  Result r = run("render " + scene + " --size 64x36 --set mode=splat --out " + png + " --aov layer=" + layer);
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto l = hybrid::readPfm(layer);
+  ASSERT_TRUE(l) << l.error().message();
+  int splats = 0, sdf = 0;
+  for (float v : l->pixels) splats += v == 3.0f, sdf += v == 2.0f;
+  EXPECT_GT(splats, 64 * 36 / 3);
+  EXPECT_EQ(sdf, 0);
+  Result b = run("bench " + scene + " --size 64x36 --frames 2 --set mode=splat --json");
+  ASSERT_EQ(b.code, 0) << b.output;
+  auto j = nlohmann::json::parse(b.output, nullptr, false);
+  ASSERT_TRUE(j.is_object()) << b.output;
+  EXPECT_GT(j["splat"]["points"].get<int>(), 1000);
+  EXPECT_EQ(j["splat"]["dropped_points"].get<int>(), 0);
+  EXPECT_TRUE(j["passes"].contains("splat"));
 }
 
 // The sweep's error measures move the way they must: one step per ray finds almost nothing the
