@@ -84,13 +84,19 @@ void main() {
     float rn = dot(dir, normal.xyz), t = dot(toCentre, normal.xyz) / rn;  // on the disc's plane
     vec3 off = dir * t - toCentre;
 #ifdef SPLAT_BRUSH
-    float offDisc = splatStroke(off, normal.xyz, centre.w, splatSeed(centre.xyz), uvec2(px));
+    uint seed = splatSeed(centre.xyz);
+    float offDisc = splatStroke(off, normal.xyz, centre.w, seed, uvec2(px));
 #else
     float offDisc = dot(off, off) / (centre.w * centre.w);
 #endif
     bool facing = abs(rn) > 1e-4 && t > 0.0 && t <= tFar;
     if (k == OWN) t = uintBitsToFloat(key.y) * rayLength, offDisc = 0.0, facing = t <= tFar;  // (the key's view depth, along the unit ray)
-    if (facing && offDisc <= 1.0 && t < h.t) h = Hit(true, t, t, 0), splatNormal = normal, splatPoint = splatSeed(centre.xyz);
+    if (facing && offDisc <= 1.0 && t < h.t) {
+      h = Hit(true, t, t, 0), splatNormal = normal;
+#ifdef SPLAT_BRUSH
+      splatPoint = seed;
+#endif
+    }
     if (facing && offDisc < nearOff) nearOff = offDisc, nearT = t, nearNormal = normal;
   }
   if (!h.hit && nearOff < 4.0) h = Hit(true, nearT, nearT, 0), splatNormal = nearNormal;

@@ -65,8 +65,8 @@ using uvec4 = glm::uvec4;
 #define BINDING_CLOUD_FALLBACK 37  // storage buffer: the composite's pixels that no grid sample matches, and their dispatch
 #define BINDING_CLOUD_NANOVDB 38   // texel buffer (R32UI): clouds.layout nanovdb, every volume's NanoVDB grid
 #define BINDING_OBJECT_MOTION 40      // texel buffer (RGBA32F): per top-level SDF node, then mesh instance, where its points were in the last frame (temporal pass)
-#define BINDING_SPLAT_POINTS 41       // storage buffer: splat mode's points, two vec4 each (render/splat_points.h)
-#define BINDING_SPLAT_VISIBILITY 42   // storage buffer (uint64 per output pixel): the nearest point's view depth bits and index
+#define BINDING_SPLAT_POINTS 41       // storage buffer (the SDF pass: texel buffer): splat mode's points, two vec4 each (render/splat_points.h)
+#define BINDING_SPLAT_VISIBILITY 42   // storage buffer (the SDF pass: RG32UI texel buffer), a uint64 per output pixel: the nearest point's depth bits and index
 #define BINDING_SPLAT_CELLS 43        // storage buffer (vec4): the sampler's cells of two levels, centre and half size
 #define BINDING_SPLAT_COUNTERS 44     // storage buffer: the sampler's counts and dispatches (SplatCounters)
 #define BINDING_SURFACE_DEPTH_OUT 39  // R32F storage: below render scale 1, the temporal pass's surfaces as reversed-Z depth (what the clouds march to)

@@ -348,8 +348,7 @@ void Frame::waitPending() {
 
 Status Frame::setScene(const Scene& given, bool bake) {
   waitPending();
-  if (given.settings.mode == "splat" && !passes_.splat)
-    return Error{given.path, "/settings/mode", "splat mode needs 64-bit buffer atomics, which this Vulkan device lacks"};
+  if (Status e = modeSupported(given)) return e;
   auto resolved = meshOperands_.resolve(given, &models_);  // mesh shapes get their fields
   if (!resolved) return resolved.error();
   const Scene& scene = *resolved;
@@ -385,8 +384,7 @@ void Frame::startBuild(const Scene& scene, SceneShaderSources sources, bool bake
 }
 
 Status Frame::requestScene(const Scene& given) {
-  if (given.settings.mode == "splat" && !passes_.splat)
-    return Error{given.path, "/settings/mode", "splat mode needs 64-bit buffer atomics, which this Vulkan device lacks"};
+  if (Status e = modeSupported(given)) return e;
   auto resolved = meshOperands_.resolve(given, &models_);
   if (!resolved) return resolved.error();
   const Scene& scene = *resolved;
@@ -858,6 +856,13 @@ CloudsDispatch Frame::cloudsDispatch() {
   return d;
 }
 bool Frame::overHistory() const { return blends() || hasClouds(); }
+
+// Splat mode needs the splat pipeline, made only where the device has 64-bit buffer atomics.
+Status Frame::modeSupported(const Scene& scene) const {
+  if (scene.settings.mode == "splat" && !passes_.splat)
+    return Error{scene.path, "/settings/mode", "splat mode needs 64-bit buffer atomics, which this Vulkan device lacks"};
+  return std::nullopt;
+}
 
 // The sampler's root cell: the cube around the sphere of the bounded top-level nodes when nothing
 // else is at the top; else (planes, unbounded nodes) the cube of the march's reach around the camera.

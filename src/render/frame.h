@@ -73,6 +73,7 @@ class Frame {
   // many did not fit the budget, and how many samplings the frame has run.
   size_t splatPoints() const { return splat_ ? splat_->points() : 0; }
   size_t splatPointsDropped() const { return splat_ ? splat_->counters().droppedPoints : 0; }
+  size_t splatCellsDropped() const { return splat_ ? splat_->counters().droppedCells : 0; }  // (a level's list full)
   int splatSamplings() const { return splatSamplings_; }
 
  private:
@@ -109,6 +110,7 @@ class Frame {
   void replace(std::unique_ptr<ScenePipelines>& slot, std::unique_ptr<ScenePipelines> pipelines);
   void writeDescriptors();
   glm::vec4 splatRoot() const;  // the sampler's root cell
+  Status modeSupported(const Scene& scene) const;
   bool upload(Buffer& buffer, const void* data, size_t bytes, VkFormat format);
   const ScenePipelines* active() const;
 
