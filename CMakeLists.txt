@@ -62,6 +62,7 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/cloud_light_map.comp.glsl
   shaders/splat.comp.glsl
   shaders/splat_args.comp.glsl
+  shaders/splat_keep.comp.glsl
   NANOVDB  # (each cloud shader also with CLOUD_NANOVDB_LIB: clouds.layout nanovdb)
   shaders/clouds.comp.glsl
   shaders/clouds_grid.comp.glsl
@@ -81,6 +82,7 @@ hybrid_embed_sources(hybrid_shader_sources
   shaders/lib/mesh_field.glsl
   shaders/lib/clouds.glsl
   shaders/lib/splat.glsl
+  shaders/lib/splat_dirty.glsl
   shaders/sdf.frag.glsl
   shaders/cone.frag.glsl
   shaders/splat_sample.comp.glsl
@@ -148,6 +150,7 @@ add_library(hybrid_render STATIC
   src/render/temporal_pass.cpp
   src/render/cone_pass.cpp
   src/render/splat_pass.cpp
+  src/render/splat_edits.cpp
   src/render/splat_points.cpp
   src/render/history_depth_pass.cpp
   src/render/clouds_pass.cpp

@@ -54,10 +54,11 @@ void main() {
   // The nearest of this pixel's point (splat.comp.glsl: the one whose tangent plane is nearest
   // along the pixel's ray, at that depth) and the discs of its eight neighbours' points that the ray
   // meets, up to the raster depth. None: the neighbour's disc that comes nearest the ray, within
-  // twice its radius, its plane extended to the ray (a gap between points is no hole).
+  // 1.5 times its radius, its plane extended to the ray (a gap between points is no hole; twice
+  // the radius drew the sky seen through a CSG cut as surface, two pixels past its silhouette).
   Hit h = Hit(false, tFar, tFar, 0);
   vec4 splatNormal = vec4(0.0), nearNormal = vec4(0.0);
-  float nearT = tFar, nearOff = 4.0;  // (how far off its disc the ray passes, in radii squared)
+  float nearT = tFar, nearOff = 2.25;  // (how far off its disc the ray passes, in radii squared)
   ivec2 size = ivec2(frame.resolution.xy);
   // A neighbour's disc matters only where it is nearer than this pixel's point by more than about
   // a point's cell (a silhouette, a crease), or where this pixel has none: elsewhere its plane and
@@ -99,7 +100,7 @@ void main() {
     }
     if (facing && offDisc < nearOff) nearOff = offDisc, nearT = t, nearNormal = normal;
   }
-  if (!h.hit && nearOff < 4.0) h = Hit(true, nearT, nearT, 0), splatNormal = nearNormal;
+  if (!h.hit && nearOff < 2.25) h = Hit(true, nearT, nearT, 0), splatNormal = nearNormal;
 #else
   Hit h = march(origin, dir, tNear, tFar, int(frame.march.x), frame.tracer.x, frame.tracer.y, frame.tracer.z);
 #endif

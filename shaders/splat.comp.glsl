@@ -20,11 +20,12 @@ layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
 layout(std430, set = 0, binding = BINDING_SPLAT_COUNTERS) readonly buffer Counters { SplatCounters counters; };
 layout(std430, set = 0, binding = BINDING_SPLAT_POINTS) readonly buffer Points { vec4 points[]; };
 layout(std430, set = 0, binding = BINDING_SPLAT_VISIBILITY) buffer Visibility { uint64_t visibility[]; };
-layout(push_constant) uniform Splat { int budget; } pc;
+layout(push_constant) uniform Splat { int budget, pointBase; } pc;  // (the half that holds the points)
 
 void main() {
   uint i = gl_GlobalInvocationID.x;
   if (i >= min(counters.points, uint(pc.budget))) return;
+  i += uint(pc.pointBase);
   vec4 pr = points[2 * i];
   vec3 q = pr.xyz - frame.cameraPosition.xyz, n = points[2 * i + 1].xyz;
   float z = dot(q, frame.cameraForward.xyz);

@@ -3,6 +3,8 @@
 // (|map(centre)| within its half diagonal, the Lipschitz bound) is either fine enough, its size at
 // most splat.lod pixels at its distance (level of detail by distance), and becomes a point moved
 // onto the surface by Newton steps along the gradient; or it is split into eight for the next level.
+// After an edit, only the cells near the box of the nodes it touched are read (`dirty`): the
+// points of the others were kept (splat_keep.comp.glsl), and those cells would decide as before.
 // The scene header (bindings, P[], map(), mapSurface()) is prepended at run time.
 #include "lib/camera.glsl"
 #include "lib/march.glsl"
@@ -12,10 +14,14 @@ layout(push_constant) uniform SplatLevel {
   int level, lastLevel;  // a cell of the last level is a point whatever its size
   int capacity, budget;  // cells per level's list; points
   float lod;             // splat.lod
+  int pointBase;         // the half of the points this sampling fills
+  vec4 boxMin, boxMax;   // what an edit touched (everything: a sampling afresh)
 } pc;
 layout(std430, set = 0, binding = BINDING_SPLAT_CELLS) buffer Cells { vec4 cells[]; };  // two lists of `capacity`
 layout(std430, set = 0, binding = BINDING_SPLAT_COUNTERS) buffer Counters { SplatCounters counters; };
 layout(std430, set = 0, binding = BINDING_SPLAT_POINTS) writeonly buffer Points { vec4 points[]; };
+layout(std430, set = 0, binding = BINDING_SPLAT_POINT_CELLS) writeonly buffer PointCells { vec4 pointCells[]; };
+#include "lib/splat_dirty.glsl"
 
 // The sphere (centre relative to the camera, radius) meets the view's frustum, nearer than the far plane.
 bool inView(vec3 q, float r) {
@@ -33,7 +39,8 @@ void main() {
   vec3 c = cell.xyz;
   float h = cell.w, r = h * 1.7320508;
   vec3 q = c - frame.cameraPosition.xyz;
-  if (!inView(q, r)) return;
+  if (!inView(q, r) || !splatCellDirty(c, h, pc.boxMin.xyz, pc.boxMax.xyz)) return;
+  atomicAdd(counters.sampledCells, 1u);
   float d = map(c);
   if (abs(d) > r) return;  // no surface in the cell
   float pixel = frame.march.w;  // a pixel's size per metre of distance
@@ -84,6 +91,8 @@ void main() {
     atomicAdd(counters.droppedPoints, 1u);
     return;
   }
+  pointCells[pc.pointBase + int(k)] = cell;
+  k += uint(pc.pointBase);
   // The disc that covers the surface's part of the cell and half the way into its neighbours': 1.5 times the
   // cell's half diagonal (a crease between two surfaces draws each side's points on one of them).
   points[2 * k] = vec4(p, 1.5 * r);

@@ -69,6 +69,7 @@ using uvec4 = glm::uvec4;
 #define BINDING_SPLAT_VISIBILITY 42   // storage buffer (the SDF pass: RG32UI texel buffer), a uint64 per output pixel: the nearest point's depth bits and index
 #define BINDING_SPLAT_CELLS 43        // storage buffer (vec4): the sampler's cells of two levels, centre and half size
 #define BINDING_SPLAT_COUNTERS 44     // storage buffer: the sampler's counts and dispatches (SplatCounters)
+#define BINDING_SPLAT_POINT_CELLS 45  // storage buffer (vec4): the cell each point was sampled in, centre and half size (an edit's resampling keeps the points of the cells it did not touch)
 #define BINDING_SURFACE_DEPTH_OUT 39  // R32F storage: below render scale 1, the temporal pass's surfaces as reversed-Z depth (what the clouds march to)
 #define CLOUD_RECORD_TEXELS 8
 #define MAX_CLOUD_VOLUMES 16  // a scene's volumes (each ray sorts the boxes it crosses)
@@ -165,7 +166,9 @@ struct SplatCounters {
   uint points;
   uint droppedCells;  // cells not split for want of room (their surface has no points)
   uint droppedPoints; // beyond splat.budget
-  uint pad0, pad1, pad2;
+  uint previousPoints; // the points before this sampling (those an edit's resampling keeps are copied from them)
+  uint sampledCells;   // cells the sampler read (a resampling after an edit: only those near the nodes it touched)
+  uint keptPoints;     // points copied from the last sampling
   uvec4 sampleDispatch;  // groups of SPLAT_GROUP cells of the next level
   uvec4 splatDispatch;   // groups of SPLAT_GROUP points
 };

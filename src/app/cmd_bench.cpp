@@ -367,7 +367,8 @@ int cmdBench(const std::vector<std::string>& args) {
   if (!scene->volumes.empty()) j["cloud_reads_per_pixel"] = meanOf(out.cloudReads);
   if (scene->settings.mode == "splat")
     j["splat"] = {{"points", (*frame)->splatPoints()}, {"dropped_points", (*frame)->splatPointsDropped()},
-                  {"dropped_cells", (*frame)->splatCellsDropped()}, {"samplings", (*frame)->splatSamplings()}};
+                  {"dropped_cells", (*frame)->splatCellsDropped()}, {"samplings", (*frame)->splatSamplings()},
+                  {"sampled_cells", (*frame)->splatSampledCells()}, {"kept_points", (*frame)->splatKeptPoints()}};
   j["pipeline_compile_ms"] = (*frame)->lastCompileMs();
   j["quality"] = {{"config", scene->settings.quality}, {"render_scale", 1.0 / sampling.stride}, {"temporal", sampling.temporal}};
   j["path"] = path.kind == CameraPath::Kind::still ? "still" : path.text;

@@ -1,6 +1,7 @@
 #include "render/frame.h"
 
 #include <climits>
+#include <cmath>
 #include <cstring>
 #include <functional>
 #include <set>
@@ -72,18 +73,24 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.splatLayout = createPipelineLayout(ctx,
                                        {{BINDING_FRAME, ubo}, {BINDING_RASTER_DEPTH, tex}, {BINDING_SPLAT_COUNTERS, ssbo},
                                         {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_VISIBILITY, ssbo}},
-                                       VK_SHADER_STAGE_COMPUTE_BIT, 4);
+                                       VK_SHADER_STAGE_COMPUTE_BIT, 8);
   p.splatArgsLayout = createPipelineLayout(ctx, {{BINDING_SPLAT_COUNTERS, ssbo}}, VK_SHADER_STAGE_COMPUTE_BIT, 8);
+  p.splatKeepLayout = createPipelineLayout(
+      ctx, {{BINDING_SPLAT_COUNTERS, ssbo}, {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_POINT_CELLS, ssbo}},
+      VK_SHADER_STAGE_COMPUTE_BIT, 48);
   if (ctx.int64Atomics) {  // (the splat's atomicMin is 64-bit)
     StaticSpirv splat = staticSpirv(StaticShader::splat_comp), args = staticSpirv(StaticShader::splat_args_comp);
+    StaticSpirv keep = staticSpirv(StaticShader::splat_keep_comp);
     p.splat = createComputePipeline(ctx, p.splatLayout.layout, splat.code, splat.bytes);
     p.splatArgs = createComputePipeline(ctx, p.splatArgsLayout.layout, args.code, args.bytes);
+    p.splatKeep = createComputePipeline(ctx, p.splatKeepLayout.layout, keep.code, keep.bytes);
   }
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
   for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout, &p.historyDepthLayout,
-                  &p.cloudsLayout, &p.cloudLightLayout, &p.sceneLayouts.splatSample, &p.splatLayout, &p.splatArgsLayout})
+                  &p.cloudsLayout, &p.cloudLightLayout, &p.sceneLayouts.splatSample, &p.splatLayout, &p.splatArgsLayout,
+                  &p.splatKeepLayout})
     all.insert(all.end(), l->bindings.begin(), l->bindings.end());
-  p.pool = createDescriptorPool(ctx, all, 18);  // (the sets allocated below)
+  p.pool = createDescriptorPool(ctx, all, 19);  // (the sets allocated below)
   p.sdfSet = allocateSet(ctx, p.pool, p.sceneLayouts.sdf.setLayout);
   p.lightingSet = allocateSet(ctx, p.pool, p.sceneLayouts.lighting.setLayout);
   p.resolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
@@ -98,6 +105,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.splatSampleSet = allocateSet(ctx, p.pool, p.sceneLayouts.splatSample.setLayout);
   p.splatSet = allocateSet(ctx, p.pool, p.splatLayout.setLayout);
   p.splatArgsSet = allocateSet(ctx, p.pool, p.splatArgsLayout.setLayout);
+  p.splatKeepSet = allocateSet(ctx, p.pool, p.splatKeepLayout.setLayout);
   f->splat_ = std::make_unique<SplatPoints>(ctx, 0, extent);
   f->noClouds_ = CloudVolumes::empty(ctx);
   f->cloudSky_ = createImage(ctx, {CLOUD_SKY_WIDTH, CLOUD_SKY_HEIGHT}, VK_FORMAT_R16G16B16A16_SFLOAT,
@@ -146,10 +154,11 @@ Frame::~Frame() {
   destroyPipelineLayout(ctx_, passes_.cloudsLayout);
   if (passes_.cloudLightMap) vkDestroyPipeline(ctx_.device, passes_.cloudLightMap, nullptr);
   destroyPipelineLayout(ctx_, passes_.cloudLightLayout);
-  for (VkPipeline pipeline : {passes_.splat, passes_.splatArgs})
+  for (VkPipeline pipeline : {passes_.splat, passes_.splatArgs, passes_.splatKeep})
     if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyPipelineLayout(ctx_, passes_.splatLayout);
   destroyPipelineLayout(ctx_, passes_.splatArgsLayout);
+  destroyPipelineLayout(ctx_, passes_.splatKeepLayout);
   splat_.reset();
   clouds_.reset();
   noClouds_.reset();
@@ -280,9 +289,25 @@ Status Frame::uploadValues(const Scene& scene, const SdfProgram& builtProgram, c
   prepareSampling();
   uniforms_ = frameUniforms(scene_, targets_.extent);
   valuesChanged_ = true;  // what the history holds may have moved
-  splatStale_ = true;     // and the surfaces the points were sampled on
-  splatLodScale_ = 1;
+  noteSplatEdit(*program, map);  // and the surfaces the points were sampled on
   return std::nullopt;
+}
+
+// Splat mode's points after new values: sampled afresh (at the finest level of detail the budget
+// allows) when more than top-level nodes' values changed, else again only near the nodes that did.
+void Frame::noteSplatEdit(const SdfProgram& program, const GeneratedMap& map) {
+  SplatSource source = splatSource(program, map, scene_.settings);
+  SplatEdit edit = splatEdit(splatSource_, source);
+  splatSource_ = std::move(source);
+  if (edit.fresh || splatStale_) {
+    splatStale_ = true;
+    splatDirty_.reset();
+    splatLodScale_ = 1;
+    return;
+  }
+  if (!edit.box) return;
+  if (splatDirty_) edit.box = SplatDirtyBox{glm::min(splatDirty_->min, edit.box->min), glm::max(splatDirty_->max, edit.box->max)};
+  splatDirty_ = edit.box;
 }
 
 // The sampled grid's targets and the history follow the render scale and the output size.
@@ -482,7 +507,13 @@ void Frame::writeDescriptors() {
       .storageBuffer(BINDING_SPLAT_CELLS, splat_->cells().buffer)
       .storageBuffer(BINDING_SPLAT_COUNTERS, splat_->counterBuffer().buffer)
       .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
+      .storageBuffer(BINDING_SPLAT_POINT_CELLS, splat_->pointCells().buffer)
       .apply(ctx_, passes_.splatSampleSet);
+  DescriptorWrites()
+      .storageBuffer(BINDING_SPLAT_COUNTERS, splat_->counterBuffer().buffer)
+      .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
+      .storageBuffer(BINDING_SPLAT_POINT_CELLS, splat_->pointCells().buffer)
+      .apply(ctx_, passes_.splatKeepSet);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
       .sampled(BINDING_RASTER_DEPTH, t.rasterDepth.view, t.nearest, ro)
@@ -682,11 +713,17 @@ void Frame::record(VkCommandBuffer cmd) {
   // 3 in splat mode: the points sampled again when the camera or the scene changed, then splatted
   //    into the visibility buffer, which the SDF pass resolves.
   if (scene->splatSample) {
-    if (splatOverflowed() || splatStale_ || !sameCamera(splatCamera_, scene_.camera)) {
+    glm::vec4 root = splatRoot();
+    bool fresh = splatOverflowed() || splatStale_ || !sameCamera(splatCamera_, scene_.camera) || root != splatSampledRoot_;
+    if (fresh || splatDirty_) {
       timestamps_.begin(cmd, "splat_sample");
-      recordSplatSamplePass(cmd, *scene, passes_, *splat_, splatRoot(), scene_.settings.splatLod * splatLodScale_);
+      recordSplatSamplePass(cmd, *scene, passes_, *splat_, root, scene_.settings.splatLod * splatLodScale_,
+                            fresh ? std::nullopt : splatDirty_);
       timestamps_.end(cmd);
+      splat_->flip();  // (the splat reads the half just filled)
       splatStale_ = false;
+      splatDirty_.reset();
+      splatSampledRoot_ = root;
       splatSampled_ = true;
       splatCamera_ = scene_.camera;
       ++splatSamplings_;
@@ -861,6 +898,13 @@ bool Frame::overHistory() const { return blends() || hasClouds(); }
 Status Frame::modeSupported(const Scene& scene) const {
   if (scene.settings.mode == "splat" && !passes_.splat)
     return Error{scene.path, "/settings/mode", "splat mode needs 64-bit buffer atomics, which this Vulkan device lacks"};
+  // (The points, two halves of two vec4 each, are one storage buffer.)
+  size_t bytes = 4 * size_t(scene.settings.splatBudget) * sizeof(glm::vec4);
+  if (scene.settings.mode == "splat" && bytes > ctx_.properties.limits.maxStorageBufferRange)
+    return Error{scene.path, "/settings/splat.budget",
+                 "splat.budget " + std::to_string(scene.settings.splatBudget) + " needs " + std::to_string(bytes) +
+                     " bytes of points; this Vulkan device allows " + std::to_string(ctx_.properties.limits.maxStorageBufferRange) +
+                     " (at most " + std::to_string(ctx_.properties.limits.maxStorageBufferRange / (4 * sizeof(glm::vec4))) + ")"};
   return std::nullopt;
 }
 
@@ -869,7 +913,14 @@ Status Frame::modeSupported(const Scene& scene) const {
 glm::vec4 Frame::splatRoot() const {
   bool planes = false;
   for (const glm::vec4& p : sceneExtent_.planes) planes |= glm::dot(glm::vec3(p), glm::vec3(p)) > 0.0f;
-  if (sceneExtent_.bounded && !planes && sceneExtent_.sphere.w > 0.0f) return sceneExtent_.sphere;
+  if (sceneExtent_.bounded && !planes && sceneExtent_.sphere.w > 0.0f) {
+    // Rounded, so that an edit within the scene keeps it (and the cells, and the points it did not
+    // touch): its size to the power of two above the sphere's radius R, its centre to a lattice of
+    // R / 2; then the cube holds the sphere (by R / 4 to spare).
+    glm::vec4 s = sceneExtent_.sphere;
+    float r = std::exp2(std::ceil(std::log2(s.w))), step = 0.5f * r;
+    return glm::vec4(glm::round(glm::vec3(s) / step) * step, 1.25f * r);
+  }
   glm::vec3 eye(scene_.camera.position - renderOrigin(scene_.camera));
   return glm::vec4(eye, uniforms_.march.z);
 }

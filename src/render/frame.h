@@ -15,6 +15,7 @@
 #include "render/mesh_passes.h"
 #include "render/passes.h"
 #include "render/sky_texture.h"
+#include "render/splat_edits.h"
 #include "scene/scene.h"
 
 namespace hybrid {
@@ -75,6 +76,10 @@ class Frame {
   size_t splatPointsDropped() const { return splat_ ? splat_->counters().droppedPoints : 0; }
   size_t splatCellsDropped() const { return splat_ ? splat_->counters().droppedCells : 0; }  // (a level's list full)
   int splatSamplings() const { return splatSamplings_; }
+  // The cells the last sampling read, and the points it kept from the one before (an edit's
+  // resampling reads only the cells near what it touched and keeps the other points).
+  size_t splatSampledCells() const { return splat_ ? splat_->counters().sampledCells : 0; }
+  size_t splatKeptPoints() const { return splat_ ? splat_->counters().keptPoints : 0; }
 
  private:
   explicit Frame(Context& ctx) : ctx_(ctx) {}
@@ -158,8 +163,12 @@ class Frame {
   std::unique_ptr<CloudVolumes> clouds_, noClouds_;
   // Splat mode's points (placeholders in march mode), kept until the camera or a value changes.
   std::unique_ptr<SplatPoints> splat_;
-  bool splatStale_ = true;
+  bool splatStale_ = true;  // to be sampled afresh
   Camera splatCamera_;  // the camera they were sampled for
+  glm::vec4 splatSampledRoot_{0.0f};  // and the root cell
+  SplatSource splatSource_;                  // the scene they were sampled from (its last values)
+  std::optional<SplatDirtyBox> splatDirty_;  // edits since: the box to sample again
+  void noteSplatEdit(const SdfProgram& program, const GeneratedMap& map);
   int splatSamplings_ = 0;
   // The budget holds the view: a sampling whose points did not all fit makes the level of detail
   // coarser for the next (splat.lod times this), which follows at once (a frame with holes is

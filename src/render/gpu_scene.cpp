@@ -154,8 +154,8 @@ SceneLayouts createSceneLayouts(Context& ctx) {
                                         {BINDING_CULL_LISTS, texel}, {BINDING_MESH_INSTANCES, texel},
                                         {BINDING_MESH_CELLS, texel}, {BINDING_MESH_BRICKS, texel},
                                         {BINDING_SPLAT_CELLS, ssbo}, {BINDING_SPLAT_COUNTERS, ssbo},
-                                        {BINDING_SPLAT_POINTS, ssbo}},
-                                       VK_SHADER_STAGE_COMPUTE_BIT, 5 * 4);
+                                        {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_POINT_CELLS, ssbo}},
+                                       VK_SHADER_STAGE_COMPUTE_BIT, 64);
   l.lighting = createPipelineLayout(ctx,
                                     {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_CULL_PARAMS, texel},
                                      {BINDING_CULL_LISTS, texel}, {BINDING_DEPTH, tex},

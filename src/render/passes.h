@@ -27,10 +27,11 @@ struct PassResources {
   VkPipeline cloudsSky[4] = {};  // the clouds' sky map (clouds.sky_map), with the same layout and set
   VkDescriptorSet cloudsSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // set i writes clouds' grid i, reads the other
   // Splat mode (null without 64-bit buffer atomics): the splat into the visibility buffer, and the
-  // sampler's dispatches between its levels.
-  PipelineLayout splatLayout, splatArgsLayout;
-  VkPipeline splat = VK_NULL_HANDLE, splatArgs = VK_NULL_HANDLE;
+  // sampler's dispatches between its levels, the points an edit's resampling keeps.
+  PipelineLayout splatLayout, splatArgsLayout, splatKeepLayout;
+  VkPipeline splat = VK_NULL_HANDLE, splatArgs = VK_NULL_HANDLE, splatKeep = VK_NULL_HANDLE;
   VkDescriptorSet splatSampleSet = VK_NULL_HANDLE, splatSet = VK_NULL_HANDLE, splatArgsSet = VK_NULL_HANDLE;
+  VkDescriptorSet splatKeepSet = VK_NULL_HANDLE;
   PipelineLayout cloudLightLayout;  // the clouds' light maps (shaders/cloud_light_map.comp.glsl)
   VkPipeline cloudLightMap = VK_NULL_HANDLE;
   VkDescriptorSet cloudLightSet = VK_NULL_HANDLE;
@@ -83,11 +84,15 @@ void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, int variant
 // The clouds' light maps that need building, before the lighting pass reads them.
 void recordCloudLightMapPass(VkCommandBuffer cmd, const PassResources& r, const std::vector<CloudVolumes::LightMapBuild>& builds);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
-// Splat mode: the points sampled afresh from the scene's surfaces, level by level from the `root`
-// cell (centre, half size; render-origin relative); then, every frame, splatted into the visibility
-// buffer that the SDF pass (SPLAT_MODE) resolves.
+// Splat mode: the points sampled from the scene's surfaces into the points' next half, level by
+// level from the `root` cell (centre, half size; render-origin relative): afresh, or after an edit
+// (`dirty`: the box of the nodes it touched, min and max) only near it, the other points kept;
+// then, every frame, splatted into the visibility buffer that the SDF pass (SPLAT_MODE) resolves.
+struct SplatDirtyBox {
+  glm::vec3 min, max;
+};
 void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, const PassResources& r, const SplatPoints& points,
-                           glm::vec4 root, float lod);
+                           glm::vec4 root, float lod, const std::optional<SplatDirtyBox>& dirty);
 void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points);
 
 // One global memory barrier: what `srcStage` did with `srcAccess` before what `dstStage` does after.

@@ -1,4 +1,5 @@
 #include <cstddef>
+#include <limits>
 
 #include "render/passes.h"
 
@@ -12,25 +13,56 @@ constexpr int kSplatLevels = 24;
 struct SampleLevel {
   int32_t level, lastLevel, capacity, budget;
   float lod;
+  int32_t pointBase, pad0 = 0, pad1 = 0;
+  glm::vec4 boxMin, boxMax;
+};
+struct Keep {
+  int32_t from, to, budget, pad = 0;
+  glm::vec4 boxMin, boxMax;
 };
 }  // namespace
 
 void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, const PassResources& r, const SplatPoints& points,
-                           glm::vec4 root, float lod) {
-  // The root cell, no points yet, one group for level 0. (The last frame's splat read the points.)
+                           glm::vec4 root, float lod, const std::optional<SplatDirtyBox>& dirty) {
+  // The root cell, no points yet, one group for level 0; the count of the last sampling's points
+  // kept aside for the keep pass, whose dispatch is the last splat's. (The last frame's splat read
+  // the points.)
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+                VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  const VkBuffer counters = points.counterBuffer().buffer;
+  VkBufferCopy previous{offsetof(gpu::SplatCounters, points), offsetof(gpu::SplatCounters, previousPoints), sizeof(uint32_t)};
+  vkCmdCopyBuffer(cmd, counters, counters, 1, &previous);
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                VK_ACCESS_2_TRANSFER_WRITE_BIT);
   gpu::SplatCounters start{};
   start.cells[0] = 1;
   start.sampleDispatch = glm::uvec4(1, 1, 1, 0);
   vkCmdUpdateBuffer(cmd, points.cells().buffer, 0, sizeof root, &root);
-  vkCmdUpdateBuffer(cmd, points.counterBuffer().buffer, 0, sizeof start, &start);
+  // (Everything up to the splat's dispatch but the previous count.)
+  const size_t head = offsetof(gpu::SplatCounters, previousPoints), tail = offsetof(gpu::SplatCounters, sampledCells);
+  vkCmdUpdateBuffer(cmd, counters, 0, head, &start);
+  vkCmdUpdateBuffer(cmd, counters, tail, offsetof(gpu::SplatCounters, splatDispatch) - tail,
+                    reinterpret_cast<const char*>(&start) + tail);
   const VkAccessFlags2 readWrite = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
                 readWrite | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
+  // Everything when sampling afresh (a box no cell is far from).
+  const float inf = std::numeric_limits<float>::infinity();
+  glm::vec4 boxMin(-inf), boxMax(inf);
+  if (dirty) {
+    boxMin = glm::vec4(dirty->min, 0.0f), boxMax = glm::vec4(dirty->max, 0.0f);
+    Keep keep{points.pointBase(), points.nextPointBase(), points.budget(), 0, boxMin, boxMax};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatKeep);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatKeepLayout.layout, 0, 1, &r.splatKeepSet, 0, nullptr);
+    vkCmdPushConstants(cmd, r.splatKeepLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof keep, &keep);
+    vkCmdDispatchIndirect(cmd, counters, offsetof(gpu::SplatCounters, splatDispatch));
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, readWrite);
+  }
   for (int level = 0; level < kSplatLevels; ++level) {
-    SampleLevel push{level, kSplatLevels - 1, points.capacity(), points.budget(), lod};
+    SampleLevel push{level, kSplatLevels - 1, points.capacity(), points.budget(), lod, points.nextPointBase(), 0, 0, boxMin, boxMax};
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, scene.splatSample);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.sceneLayouts.splatSample.layout, 0, 1, &r.splatSampleSet, 0,
                             nullptr);
@@ -58,10 +90,10 @@ void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoi
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                 VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-  int32_t budget = points.budget();
+  int32_t push[2] = {points.budget(), points.pointBase()};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splat);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatLayout.layout, 0, 1, &r.splatSet, 0, nullptr);
-  vkCmdPushConstants(cmd, r.splatLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof budget, &budget);
+  vkCmdPushConstants(cmd, r.splatLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, push);
   vkCmdDispatchIndirect(cmd, points.counterBuffer().buffer, offsetof(gpu::SplatCounters, splatDispatch));
   // (The SDF pass reads the visibility and the points as texel buffers.)
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,

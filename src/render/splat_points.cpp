@@ -9,20 +9,23 @@ SplatPoints::SplatPoints(Context& ctx, int budget, VkExtent2D extent) : ctx_(ctx
   // A level's list holds as many cells as there may be points, at least 64 k (the coarse levels).
   capacity_ = budget > 0 ? std::max(budget, 1 << 16) : 1;
   cells_ = createBuffer(ctx, 2 * size_t(capacity_) * sizeof(glm::vec4), storage, false);
-  counters_ = createBuffer(ctx, sizeof(gpu::SplatCounters), storage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, true);
+  counters_ = createBuffer(ctx, sizeof(gpu::SplatCounters),
+                          storage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
   *static_cast<gpu::SplatCounters*>(counters_.mapped) = {};
   // (The SDF pass reads the points and the visibility as texel buffers: on llvmpipe a storage
   // buffer is read lane by lane, a texel fetch as a gather.)
   const VkBufferUsageFlags read = storage | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
-  points_ = createBuffer(ctx, 2 * size_t(std::max(budget, 1)) * sizeof(glm::vec4), read, false);
+  const size_t halves = 2 * size_t(std::max(budget, 1));
+  points_ = createBuffer(ctx, 2 * halves * sizeof(glm::vec4), read, false);  // (two vec4 a point)
   points_.view = createBufferView(ctx, points_, VK_FORMAT_R32G32B32A32_SFLOAT);
+  pointCells_ = createBuffer(ctx, halves * sizeof(glm::vec4), storage, false);
   size_t pixels = budget > 0 ? size_t(extent.width) * extent.height : 1;
   visibility_ = createBuffer(ctx, pixels * sizeof(uint64_t), read, false);
   visibility_.view = createBufferView(ctx, visibility_, VK_FORMAT_R32G32_UINT);
 }
 
 SplatPoints::~SplatPoints() {
-  for (Buffer* b : {&cells_, &counters_, &points_, &visibility_}) destroyBuffer(ctx_, *b);
+  for (Buffer* b : {&cells_, &counters_, &points_, &pointCells_, &visibility_}) destroyBuffer(ctx_, *b);
 }
 
 }  // namespace hybrid

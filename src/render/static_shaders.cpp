@@ -21,6 +21,7 @@ StaticSpirv staticSpirv(StaticShader shader) {
     case StaticShader::cloud_light_map_comp: return {spirv_cloud_light_map_comp, sizeof(spirv_cloud_light_map_comp)};
     case StaticShader::splat_comp: return {spirv_splat_comp, sizeof(spirv_splat_comp)};
     case StaticShader::splat_args_comp: return {spirv_splat_args_comp, sizeof(spirv_splat_args_comp)};
+    case StaticShader::splat_keep_comp: return {spirv_splat_keep_comp, sizeof(spirv_splat_keep_comp)};
     case StaticShader::clouds_sky_comp: return {spirv_clouds_sky_comp, sizeof(spirv_clouds_sky_comp)};
     case StaticShader::clouds_fallback_comp: return {spirv_clouds_fallback_comp, sizeof(spirv_clouds_fallback_comp)};
     case StaticShader::clouds_comp_nanovdb: return {spirv_clouds_comp_nanovdb, sizeof(spirv_clouds_comp_nanovdb)};

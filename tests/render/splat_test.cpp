@@ -196,10 +196,12 @@ TEST_F(RenderTest, BrushStrokesCoverTheSurfacesInVariedColours) {
   scene.settings.splatStyle = "brush";
   FrameOutputs brush = render(scene, W, H);
   Agreement a = agree(march, brush, pixelAngle(scene, H));
-  auto spread = [&](const FrameOutputs& o) {  // the linear colour's deviation over the wall's inner half
+  // The linear colour's deviation inside the wall, away from its edges: the wall spans rows H/4 to
+  // 3H/4 (its top and bottom edges are those rows) and columns 3W/16 to 13W/16.
+  auto spread = [&](const FrameOutputs& o) {
     double sum = 0, sq = 0;
     int n = 0;
-    for (int j = H / 4; j < 3 * H / 4; ++j)
+    for (int j = H / 3; j < 2 * H / 3; ++j)
       for (int i = W / 4; i < 3 * W / 4; ++i) {
         double v = o.linear.at(i, j, 0);
         sum += v, sq += v * v, ++n;
@@ -211,9 +213,80 @@ TEST_F(RenderTest, BrushStrokesCoverTheSurfacesInVariedColours) {
               spread(brush), spread(disc));
   EXPECT_GT(a.sdfPixels, 5000);
   EXPECT_LE(a.holes, 0.005 * a.sdfPixels);
-  EXPECT_LE(a.extra, 0.03 * a.sdfPixels);
+  // Strokes past the silhouette: a band of at most a pixel on average (a stroke is up to three
+  // cells long, each up to two pixels; its edge dithered). The silhouette's length: march's SDF
+  // pixels with a neighbour that is not.
+  int silhouette = 0;
+  for (int j = 1; j + 1 < H; ++j)
+    for (int i = 1; i + 1 < W; ++i)
+      silhouette += march.layer.at(i, j) == 2 && (march.layer.at(i - 1, j) != 2 || march.layer.at(i + 1, j) != 2 ||
+                                                  march.layer.at(i, j - 1) != 2 || march.layer.at(i, j + 1) != 2);
+  std::printf("%d pixels past a silhouette of %d\n", a.extra, silhouette);
+  EXPECT_LE(a.extra, silhouette);
   EXPECT_LT(spread(disc), 0.01);
   EXPECT_GT(spread(brush), 0.04);
+}
+
+}  // namespace hybrid::test
+
+namespace hybrid::test {
+
+// An edit samples again only the cells near what it touched (its nodes' bounds before and after),
+// and keeps the other points: the frame is the one a sampling afresh of the edited scene draws, from
+// a fraction of the cells. A material's colour is read when shading: no sampling at all. A plane's
+// move, everywhere: afresh.
+TEST_F(RenderTest, SplatEditResamplesOnlyItsBounds) {
+  const char* json = R"({"camera": {"position": [0, 1.5, 4], "target": [0, 0.4, 0], "near": 0.05, "far": 50},
+      "sdf": [{"shape": "plane", "normal": [0, 1, 0], "offset": 0},
+              {"shape": "sphere", "radius": 0.3, "position": [-1.5, 0.3, 0]},
+              {"shape": "box", "half_size": [0.25, 0.25, 0.25], "position": [-0.5, 0.25, 0]},
+              {"shape": "torus", "major_radius": 0.25, "minor_radius": 0.08, "position": [0.5, 0.3, 0]},
+              {"shape": "sphere", "radius": 0.3, "position": [1.5, 0.3, 0], "material": {"color": [0.8, 0.2, 0.2]}}],
+      "settings": {"mode": "splat"}})";
+  Scene scene = parse(json);
+  const int W = 192, H = 128;
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(scene));
+  f->renderOnce();
+  const size_t allCells = f->splatSampledCells(), allPoints = f->splatPoints();
+  ASSERT_GT(allPoints, 5000u);
+  // The right sphere moves 10 cm.
+  Scene edited = scene;
+  edited.sdf[4].position.x += 0.1;
+  ASSERT_FALSE(f->setScene(edited));
+  f->renderOnce();
+  EXPECT_EQ(f->splatSamplings(), 2);
+  std::printf("afresh: %zu cells, %zu points; after the edit: %zu cells read, %zu points kept of %zu\n", allCells, allPoints,
+              f->splatSampledCells(), f->splatKeptPoints(), f->splatPoints());
+  EXPECT_LT(f->splatSampledCells(), allCells / 4);
+  EXPECT_GT(f->splatKeptPoints(), f->splatPoints() * 3 / 4);
+  FrameOutputs kept = f->readback();
+  auto g = frame(W, H);
+  ASSERT_FALSE(g->setScene(edited));
+  g->renderOnce();
+  FrameOutputs fresh = g->readback();
+  EXPECT_EQ(f->splatPoints(), g->splatPoints());
+  int sdf = 0, differ = 0;
+  for (size_t i = 0; i < fresh.layer.pixels.size(); ++i) {
+    sdf += fresh.layer.pixels[i] == 3;
+    differ += fresh.layer.pixels[i] != kept.layer.pixels[i] || fresh.depth.pixels[i] != kept.depth.pixels[i];
+  }
+  std::printf("%d of %d SDF pixels differ from a sampling afresh\n", differ, sdf);
+  EXPECT_GT(sdf, 5000);
+  EXPECT_LE(differ, 0.001 * sdf) << "pixels whose layer or depth differ from a sampling afresh";
+  // Another colour: the same points.
+  ASSERT_GE(edited.sdf[4].material, 0);
+  edited.materials[size_t(edited.sdf[4].material)].color = glm::vec3(0.2f, 0.2f, 0.8f);
+  ASSERT_FALSE(f->setScene(edited));
+  f->renderOnce();
+  EXPECT_EQ(f->splatSamplings(), 2);
+  // A plane reaches every cell: moving it samples everything afresh.
+  edited.sdf[0].a.w = -0.05f;  // (its offset)
+  ASSERT_FALSE(f->setScene(edited));
+  f->renderOnce();
+  EXPECT_EQ(f->splatSamplings(), 3);
+  EXPECT_EQ(f->splatKeptPoints(), 0u);
+  EXPECT_GT(f->splatSampledCells(), allCells / 2);
 }
 
 }  // namespace hybrid::test
