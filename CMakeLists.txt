@@ -82,7 +82,7 @@ hybrid_embed_sources(hybrid_shader_sources
   shaders/lib/mesh_field.glsl
   shaders/lib/clouds.glsl
   shaders/lib/splat.glsl
-  shaders/lib/splat_dirty.glsl
+  shaders/lib/splat_keep.glsl
   shaders/sdf.frag.glsl
   shaders/cone.frag.glsl
   shaders/splat_sample.comp.glsl

@@ -3,25 +3,33 @@
 // (|map(centre)| within its half diagonal, the Lipschitz bound) is either fine enough, its size at
 // most splat.lod pixels at its distance (level of detail by distance), and becomes a point moved
 // onto the surface by Newton steps along the gradient; or it is split into eight for the next level.
-// After an edit, only the cells near the box of the nodes it touched are read (`dirty`): the
-// points of the others were kept (splat_keep.comp.glsl), and those cells would decide as before.
+// Its decisions are taken from the reference eye of the cell's distance (lib/splat_keep.glsl), so
+// that after a camera move or an edit most cells decide as before: those are kept (their points
+// copied by splat_keep.comp.glsl), and the sampler reads only the others.
 // The scene header (bindings, P[], map(), mapSurface()) is prepended at run time.
 #include "lib/camera.glsl"
 #include "lib/march.glsl"
 
 layout(local_size_x = SPLAT_GROUP) in;
+// One atomic per subgroup for what its active invocations add, each given its place (on llvmpipe
+// an atomic per cell and per point was much of the sampler's cost).
+#define SUBGROUP_ADD(counter, amount, place)                                   \
+  {                                                                            \
+    uint total_ = subgroupAdd(amount), first_ = 0u;                            \
+    if (subgroupElect()) first_ = atomicAdd(counter, total_);                  \
+    place = subgroupBroadcastFirst(first_) + subgroupExclusiveAdd(amount);     \
+  }
 layout(push_constant) uniform SplatLevel {
   int level, lastLevel;  // a cell of the last level is a point whatever its size
   int capacity, budget;  // cells per level's list; points
   float lod;             // splat.lod
   int pointBase;         // the half of the points this sampling fills
-  vec4 boxMin, boxMax;   // what an edit touched (everything: a sampling afresh)
 } pc;
 layout(std430, set = 0, binding = BINDING_SPLAT_CELLS) buffer Cells { vec4 cells[]; };  // two lists of `capacity`
 layout(std430, set = 0, binding = BINDING_SPLAT_COUNTERS) buffer Counters { SplatCounters counters; };
 layout(std430, set = 0, binding = BINDING_SPLAT_POINTS) writeonly buffer Points { vec4 points[]; };
 layout(std430, set = 0, binding = BINDING_SPLAT_POINT_CELLS) writeonly buffer PointCells { vec4 pointCells[]; };
-#include "lib/splat_dirty.glsl"
+#include "lib/splat_keep.glsl"
 
 // The sphere (centre relative to the camera, radius) meets the view's frustum, nearer than the far plane.
 bool inView(vec3 q, float r) {
@@ -31,40 +39,57 @@ bool inView(vec3 q, float r) {
          abs(y) - ty * z <= r * sqrt(1.0 + ty * ty);
 }
 
+// A leaf, seen from the reference eye of `eye` at the cell's distance (`near`: the camera's): at
+// most splat.lod pixels there. Near that size, a surface seen obliquely needs fewer points for the
+// same pixels: its cell may be 1 / sqrt(cos) larger (up to 2x: the larger a disc, the more it
+// overhangs a silhouette), so that a point still covers about a pixel. `n`: the gradient at the
+// centre, computed where needed.
+bool splatLeaf(vec3 c, float h, vec3 eye, float near, float e, inout vec3 n, out vec3 referenceEye) {
+  float r = 1.7320508 * h;
+  referenceEye = splatReferenceEye(eye, max(length(c - eye) - r, near));
+  vec3 q = c - referenceEye;
+  float target = pc.lod * frame.march.w * max(length(q) - r, near);  // (march.w: a pixel per metre of distance)
+  if (2.0 * h <= target) return true;
+  if (2.0 * h > 2.0 * target) return false;
+  if (dot(n, n) == 0.0) n = sdfNormal(c, e);
+  return 2.0 * h * sqrt(max(abs(dot(n, q)) / max(length(q), 1e-20), 0.25)) <= target;
+}
+
 void main() {
   int in_ = pc.level & 1;
   uint i = gl_GlobalInvocationID.x;
   if (i >= counters.cells[in_]) return;
   vec4 cell = cells[in_ * pc.capacity + int(i)];
+  // (A negative size: the last sampling had a leaf above this cell, so nothing below it was kept.)
   vec3 c = cell.xyz;
-  float h = cell.w, r = h * 1.7320508;
+  float h = abs(cell.w), r = h * 1.7320508;
+  bool noneKept = cell.w < 0.0;
   vec3 q = c - frame.cameraPosition.xyz;
-  if (!inView(q, r) || !splatCellDirty(c, h, pc.boxMin.xyz, pc.boxMax.xyz)) return;
-  atomicAdd(counters.sampledCells, 1u);
+  if (!inView(q, r) || (!noneKept && splatCellKept(c, h, counters.dirtyMin, counters.dirtyMax, counters.lastEye,
+                                                    counters.lastRight, counters.lastUp, counters.lastForward)))
+    return;
+  uint unused;
+  SUBGROUP_ADD(counters.sampledCells, 1u, unused);
   float d = map(c);
   if (abs(d) > r) return;  // no surface in the cell
-  float pixel = frame.march.w;  // a pixel's size per metre of distance
-  float dist = max(length(q) - r, frame.cameraUp.w);
-  float target = pc.lod * pixel * dist;
-  // Near the leaves' size, a surface seen obliquely needs fewer points for the same pixels: its
-  // cell may be 1 / sqrt(cos) larger (up to 2x: the larger a disc, the more it overhangs a
-  // silhouette), so that a point still covers about a pixel.
-  bool fine = 2.0 * h <= target;
   float e = max(0.25 * h, 1e-5);
-  vec3 n = vec3(0.0);  // (the gradient at the centre, where it was needed)
-  if (!fine && 2.0 * h <= 2.0 * target) {
-    n = sdfNormal(c, e);
-    fine = 2.0 * h * sqrt(max(abs(dot(n, q)) / max(length(q), 1e-20), 0.25)) <= target;
-  }
+  vec3 n = vec3(0.0), eye;
+  bool fine = splatLeaf(c, h, frame.cameraPosition.xyz, frame.cameraUp.w, e, n, eye);
   if (!fine && pc.level < pc.lastLevel) {
-    uint at = atomicAdd(counters.cells[1 - in_], 8u);
+    // A leaf of the last sampling (seen from its camera) that is split now has no points below
+    // it to keep.
+    vec3 lastEye;
+    if (!noneKept && counters.dirtyMin.w != 0.0 && counters.lastEye.w >= 0.0)
+      noneKept = splatLeaf(c, h, counters.lastEye.xyz, counters.lastUp.w, e, n, lastEye);
+    uint at;
+    SUBGROUP_ADD(counters.cells[1 - in_], 8u, at);
     if (at + 8u > uint(pc.capacity)) {
       atomicAdd(counters.droppedCells, 1u);
       return;
     }
     for (int k = 0; k < 8; ++k) {
       vec3 corner = vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1) * 2.0 - 1.0;
-      cells[(1 - in_) * pc.capacity + int(at) + k] = vec4(c + corner * (0.5 * h), 0.5 * h);
+      cells[(1 - in_) * pc.capacity + int(at) + k] = vec4(c + corner * (0.5 * h), noneKept ? -0.5 * h : 0.5 * h);
     }
     return;
   }
@@ -84,14 +109,15 @@ void main() {
   if (abs(s.x) > h) return;
   // Facing away: an SDF surface bounds a solid, whose side toward the camera is nearer. (Those just
   // past a silhouette are kept: they cover it.)
-  vec3 fromEye = p - frame.cameraPosition.xyz;
+  vec3 fromEye = p - eye;
   if (dot(n, fromEye) > 0.3 * length(fromEye)) return;
-  uint k = atomicAdd(counters.points, 1u);
+  uint k;
+  SUBGROUP_ADD(counters.points, 1u, k);
   if (k >= uint(pc.budget)) {
     atomicAdd(counters.droppedPoints, 1u);
     return;
   }
-  pointCells[pc.pointBase + int(k)] = cell;
+  pointCells[pc.pointBase + int(k)] = vec4(c, h);
   k += uint(pc.pointBase);
   // The disc that covers the surface's part of the cell and half the way into its neighbours': 1.5 times the
   // cell's half diagonal (a crease between two surfaces draws each side's points on one of them).

@@ -171,10 +171,16 @@ struct SplatCounters {
   uint keptPoints;     // points copied from the last sampling
   uvec4 sampleDispatch;  // groups of SPLAT_GROUP cells of the next level
   uvec4 splatDispatch;   // groups of SPLAT_GROUP points
+  // What a sampling keeps of the last one's points (lib/splat_keep.glsl): the box an edit touched
+  // (w: 1 when something is kept, 0 when sampling afresh) and the camera the points were sampled
+  // from, as FrameUniforms has it (eye and tan(fov/2), right and aspect, up and near, forward and
+  // march far; eye.w < 0: the same camera as now).
+  vec4 dirtyMin, dirtyMax;
+  vec4 lastEye, lastRight, lastUp, lastForward;
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(SplatCounters) == 64);
+static_assert(sizeof(SplatCounters) == 160);
 static_assert(sizeof(GpuMaterial) == 15 * 16);
 static_assert(sizeof(MeshPush) == 128);
 static_assert(sizeof(GpuLight) == 32);

@@ -76,8 +76,8 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
                                        VK_SHADER_STAGE_COMPUTE_BIT, 8);
   p.splatArgsLayout = createPipelineLayout(ctx, {{BINDING_SPLAT_COUNTERS, ssbo}}, VK_SHADER_STAGE_COMPUTE_BIT, 8);
   p.splatKeepLayout = createPipelineLayout(
-      ctx, {{BINDING_SPLAT_COUNTERS, ssbo}, {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_POINT_CELLS, ssbo}},
-      VK_SHADER_STAGE_COMPUTE_BIT, 48);
+      ctx, {{BINDING_FRAME, ubo}, {BINDING_SPLAT_COUNTERS, ssbo}, {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_POINT_CELLS, ssbo}},
+      VK_SHADER_STAGE_COMPUTE_BIT, 3 * 4);
   if (ctx.int64Atomics) {  // (the splat's atomicMin is 64-bit)
     StaticSpirv splat = staticSpirv(StaticShader::splat_comp), args = staticSpirv(StaticShader::splat_args_comp);
     StaticSpirv keep = staticSpirv(StaticShader::splat_keep_comp);
@@ -510,6 +510,7 @@ void Frame::writeDescriptors() {
       .storageBuffer(BINDING_SPLAT_POINT_CELLS, splat_->pointCells().buffer)
       .apply(ctx_, passes_.splatSampleSet);
   DescriptorWrites()
+      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
       .storageBuffer(BINDING_SPLAT_COUNTERS, splat_->counterBuffer().buffer)
       .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
       .storageBuffer(BINDING_SPLAT_POINT_CELLS, splat_->pointCells().buffer)
@@ -713,18 +714,26 @@ void Frame::record(VkCommandBuffer cmd) {
   // 3 in splat mode: the points sampled again when the camera or the scene changed, then splatted
   //    into the visibility buffer, which the SDF pass resolves.
   if (scene->splatSample) {
+    // Afresh when the projection, the render origin, the root cell or the level of detail changed;
+    // else keeping what a camera move and the edits since left as it was.
     glm::vec4 root = splatRoot();
-    bool fresh = splatOverflowed() || splatStale_ || !sameCamera(splatCamera_, scene_.camera) || root != splatSampledRoot_;
-    if (fresh || splatDirty_) {
+    const Camera &now = scene_.camera, &then = splatCamera_;
+    bool sameProjection = now.fovYDeg == then.fovYDeg && now.near == then.near && now.far == then.far;
+    bool fresh = splatOverflowed() || splatStale_ || !sameProjection || renderOrigin(now) != renderOrigin(then) ||
+                 root != splatSampledRoot_;
+    bool moved = !sameCamera(then, now);
+    if (fresh || moved || splatDirty_) {
+      std::optional<SplatKeep> keep;  // (splat.keep false: afresh, the baseline)
+      if (!fresh && scene_.settings.splatKeep) keep = SplatKeep{splatDirty_, moved ? std::optional(splatUniforms_) : std::nullopt};
       timestamps_.begin(cmd, "splat_sample");
-      recordSplatSamplePass(cmd, *scene, passes_, *splat_, root, scene_.settings.splatLod * splatLodScale_,
-                            fresh ? std::nullopt : splatDirty_);
+      recordSplatSamplePass(cmd, *scene, passes_, *splat_, root, scene_.settings.splatLod * splatLodScale_, keep);
       timestamps_.end(cmd);
       splat_->flip();  // (the splat reads the half just filled)
       splatStale_ = false;
+      splatSampled_ = true;
       splatDirty_.reset();
       splatSampledRoot_ = root;
-      splatSampled_ = true;
+      splatUniforms_ = uniforms_;
       splatCamera_ = scene_.camera;
       ++splatSamplings_;
     }
@@ -911,18 +920,18 @@ Status Frame::modeSupported(const Scene& scene) const {
 // The sampler's root cell: the cube around the sphere of the bounded top-level nodes when nothing
 // else is at the top; else (planes, unbounded nodes) the cube of the march's reach around the camera.
 glm::vec4 Frame::splatRoot() const {
+  // Rounded, so that edits within the scene and camera moves keep it (and the cells, and the points
+  // they did not touch): its size to the power of two R above the radius of what it must hold, its
+  // centre to a lattice of R / 2; then the cube holds that sphere, by R / 4 to spare.
+  auto rounded = [](glm::vec4 sphere) {
+    float r = std::exp2(std::ceil(std::log2(std::max(sphere.w, 1e-6f)))), step = 0.5f * r;
+    return glm::vec4(glm::round(glm::vec3(sphere) / step) * step, 1.25f * r);
+  };
   bool planes = false;
   for (const glm::vec4& p : sceneExtent_.planes) planes |= glm::dot(glm::vec3(p), glm::vec3(p)) > 0.0f;
-  if (sceneExtent_.bounded && !planes && sceneExtent_.sphere.w > 0.0f) {
-    // Rounded, so that an edit within the scene keeps it (and the cells, and the points it did not
-    // touch): its size to the power of two above the sphere's radius R, its centre to a lattice of
-    // R / 2; then the cube holds the sphere (by R / 4 to spare).
-    glm::vec4 s = sceneExtent_.sphere;
-    float r = std::exp2(std::ceil(std::log2(s.w))), step = 0.5f * r;
-    return glm::vec4(glm::round(glm::vec3(s) / step) * step, 1.25f * r);
-  }
+  if (sceneExtent_.bounded && !planes && sceneExtent_.sphere.w > 0.0f) return rounded(sceneExtent_.sphere);
   glm::vec3 eye(scene_.camera.position - renderOrigin(scene_.camera));
-  return glm::vec4(eye, uniforms_.march.z);
+  return rounded(glm::vec4(eye, uniforms_.march.z));
 }
 
 bool Frame::blends() const {

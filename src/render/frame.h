@@ -166,6 +166,7 @@ class Frame {
   bool splatStale_ = true;  // to be sampled afresh
   Camera splatCamera_;  // the camera they were sampled for
   glm::vec4 splatSampledRoot_{0.0f};  // and the root cell
+  gpu::FrameUniforms splatUniforms_{};  // the uniforms of that camera
   SplatSource splatSource_;                  // the scene they were sampled from (its last values)
   std::optional<SplatDirtyBox> splatDirty_;  // edits since: the box to sample again
   void noteSplatEdit(const SdfProgram& program, const GeneratedMap& map);

@@ -129,7 +129,8 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
     out.cone = *cone;
   }
   if (scene.settings.mode == "splat") {
-    auto sample = expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes) + entrySource("splat_sample.comp.glsl"));
+    const char* subgroups = "#extension GL_KHR_shader_subgroup_arithmetic : require\n#extension GL_KHR_shader_subgroup_ballot : require\n";
+    auto sample = expandIncludes(preamble(scene, out.map, program, bake, subgroups, meshShapes) + entrySource("splat_sample.comp.glsl"));
     if (!sample) return sample.error();
     out.splatSample = *sample;
   }
@@ -155,7 +156,7 @@ SceneLayouts createSceneLayouts(Context& ctx) {
                                         {BINDING_MESH_CELLS, texel}, {BINDING_MESH_BRICKS, texel},
                                         {BINDING_SPLAT_CELLS, ssbo}, {BINDING_SPLAT_COUNTERS, ssbo},
                                         {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_POINT_CELLS, ssbo}},
-                                       VK_SHADER_STAGE_COMPUTE_BIT, 64);
+                                       VK_SHADER_STAGE_COMPUTE_BIT, 6 * 4);
   l.lighting = createPipelineLayout(ctx,
                                     {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_CULL_PARAMS, texel},
                                      {BINDING_CULL_LISTS, texel}, {BINDING_DEPTH, tex},

@@ -85,14 +85,19 @@ void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, int variant
 void recordCloudLightMapPass(VkCommandBuffer cmd, const PassResources& r, const std::vector<CloudVolumes::LightMapBuild>& builds);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
 // Splat mode: the points sampled from the scene's surfaces into the points' next half, level by
-// level from the `root` cell (centre, half size; render-origin relative): afresh, or after an edit
-// (`dirty`: the box of the nodes it touched, min and max) only near it, the other points kept;
-// then, every frame, splatted into the visibility buffer that the SDF pass (SPLAT_MODE) resolves.
+// level from the `root` cell (centre, half size; render-origin relative): afresh, or keeping the
+// last sampling's points where nothing changed for them (lib/splat_keep.glsl): after an edit
+// (the box of the nodes it touched) and a camera move (the camera they were sampled from); then,
+// every frame, splatted into the visibility buffer that the SDF pass (SPLAT_MODE) resolves.
 struct SplatDirtyBox {
   glm::vec3 min, max;
 };
+struct SplatKeep {
+  std::optional<SplatDirtyBox> dirty;  // none: no edit
+  std::optional<gpu::FrameUniforms> lastCamera;  // none: the same camera
+};
 void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, const PassResources& r, const SplatPoints& points,
-                           glm::vec4 root, float lod, const std::optional<SplatDirtyBox>& dirty);
+                           glm::vec4 root, float lod, const std::optional<SplatKeep>& keep);
 void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points);
 
 // One global memory barrier: what `srcStage` did with `srcAccess` before what `dstStage` does after.

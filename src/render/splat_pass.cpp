@@ -13,20 +13,18 @@ constexpr int kSplatLevels = 24;
 struct SampleLevel {
   int32_t level, lastLevel, capacity, budget;
   float lod;
-  int32_t pointBase, pad0 = 0, pad1 = 0;
-  glm::vec4 boxMin, boxMax;
+  int32_t pointBase;
 };
 struct Keep {
-  int32_t from, to, budget, pad = 0;
-  glm::vec4 boxMin, boxMax;
+  int32_t from, to, budget;
 };
 }  // namespace
 
 void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, const PassResources& r, const SplatPoints& points,
-                           glm::vec4 root, float lod, const std::optional<SplatDirtyBox>& dirty) {
-  // The root cell, no points yet, one group for level 0; the count of the last sampling's points
-  // kept aside for the keep pass, whose dispatch is the last splat's. (The last frame's splat read
-  // the points.)
+                           glm::vec4 root, float lod, const std::optional<SplatKeep>& keep) {
+  // The root cell, no points yet, one group for level 0, what is kept; the count of the last
+  // sampling's points set aside for the keep pass, whose dispatch is the last splat's. (The last
+  // frame's splat read the points.)
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
                 VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT);
@@ -38,31 +36,45 @@ void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, con
   gpu::SplatCounters start{};
   start.cells[0] = 1;
   start.sampleDispatch = glm::uvec4(1, 1, 1, 0);
+  if (keep) {
+    // (No edit: a box no cell is near.)
+    const float inf = std::numeric_limits<float>::infinity();
+    start.dirtyMin = keep->dirty ? glm::vec4(keep->dirty->min, 1.0f) : glm::vec4(inf, inf, inf, 1.0f);
+    start.dirtyMax = keep->dirty ? glm::vec4(keep->dirty->max, 1.0f) : glm::vec4(inf, inf, inf, 1.0f);
+    start.lastEye = glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
+    if (const auto& c = keep->lastCamera) {
+      start.lastEye = c->cameraPosition, start.lastRight = c->cameraRight, start.lastUp = c->cameraUp;
+      start.lastForward = glm::vec4(glm::vec3(c->cameraForward), c->march.z);
+    }
+  }
   vkCmdUpdateBuffer(cmd, points.cells().buffer, 0, sizeof root, &root);
-  // (Everything up to the splat's dispatch but the previous count.)
+  // (Everything but the previous count and the splat's dispatch, which the keep pass reads.)
   const size_t head = offsetof(gpu::SplatCounters, previousPoints), tail = offsetof(gpu::SplatCounters, sampledCells);
+  const size_t keepFrom = offsetof(gpu::SplatCounters, dirtyMin);
   vkCmdUpdateBuffer(cmd, counters, 0, head, &start);
   vkCmdUpdateBuffer(cmd, counters, tail, offsetof(gpu::SplatCounters, splatDispatch) - tail,
                     reinterpret_cast<const char*>(&start) + tail);
+  vkCmdUpdateBuffer(cmd, counters, keepFrom, sizeof start - keepFrom, reinterpret_cast<const char*>(&start) + keepFrom);
   const VkAccessFlags2 readWrite = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
                 readWrite | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
-  // Everything when sampling afresh (a box no cell is far from).
-  const float inf = std::numeric_limits<float>::infinity();
-  glm::vec4 boxMin(-inf), boxMax(inf);
-  if (dirty) {
-    boxMin = glm::vec4(dirty->min, 0.0f), boxMax = glm::vec4(dirty->max, 0.0f);
-    Keep keep{points.pointBase(), points.nextPointBase(), points.budget(), 0, boxMin, boxMax};
+  if (keep) {
+    Keep push{points.pointBase(), points.nextPointBase(), points.budget()};
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatKeep);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatKeepLayout.layout, 0, 1, &r.splatKeepSet, 0, nullptr);
-    vkCmdPushConstants(cmd, r.splatKeepLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof keep, &keep);
+    vkCmdPushConstants(cmd, r.splatKeepLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     vkCmdDispatchIndirect(cmd, counters, offsetof(gpu::SplatCounters, splatDispatch));
+    // (The count kept: the points so far.)
     memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, readWrite);
+                  VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT | readWrite);
+    VkBufferCopy kept{offsetof(gpu::SplatCounters, points), offsetof(gpu::SplatCounters, keptPoints), sizeof(uint32_t)};
+    vkCmdCopyBuffer(cmd, counters, counters, 1, &kept);
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                  readWrite);
   }
   for (int level = 0; level < kSplatLevels; ++level) {
-    SampleLevel push{level, kSplatLevels - 1, points.capacity(), points.budget(), lod, points.nextPointBase(), 0, 0, boxMin, boxMax};
+    SampleLevel push{level, kSplatLevels - 1, points.capacity(), points.budget(), lod, points.nextPointBase()};
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, scene.splatSample);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.sceneLayouts.splatSample.layout, 0, 1, &r.splatSampleSet, 0,
                             nullptr);

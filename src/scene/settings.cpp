@@ -51,6 +51,10 @@ const std::vector<Entry>& entries() {
         "oriented, jittered, longer than a cell, soft-edged by dithering, their colours varied)"},
        &R::splatStyle, 0, 0},
       {{"splat.lod", "float", "splat mode: a point's cell in pixels at its distance (1: a point per pixel)"}, &R::splatLod, 0.25, 16},
+      {{"splat.keep", "bool",
+        "splat mode: a camera move or an edit samples again only the cells whose decisions it changed, keeping the other "
+        "points (false: every change samples afresh, the baseline)"},
+       &R::splatKeep, 0, 1},
       {{"sdf.max_steps", "int", "primary-ray step cap"}, &R::sdfMaxSteps, 1, 4096},
       {{"sdf.method", "enhanced|plain",
         "enhanced: over-relaxed with fallback, footprint epsilon, refined; plain: fixed epsilon, unit steps"},

@@ -21,6 +21,7 @@ struct RenderSettings {
   int splatBudget = 1 << 21;      // splat.budget: the most points
   float splatLod = 1;             // splat.lod: a point's cell in pixels at its distance
   std::string splatStyle = "disc";  // splat.style: disc | brush
+  bool splatKeep = true;          // splat.keep: a change samples only what it changed
   int sdfMaxSteps = 128;          // sdf.max_steps: primary-ray step cap
   std::string sdfMethod = "enhanced";  // sdf.method: enhanced (Keinert 2014) | plain (Hart 1996, the baseline)
   float sdfRelaxation = 1.6f;     // sdf.relaxation: over-relaxation omega of the enhanced method

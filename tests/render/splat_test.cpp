@@ -290,3 +290,59 @@ TEST_F(RenderTest, SplatEditResamplesOnlyItsBounds) {
 }
 
 }  // namespace hybrid::test
+
+namespace hybrid::test {
+
+// A camera move samples again only where the view's decisions change: the level of detail,
+// obliqueness and facing are taken from the eye rounded to a lattice that grows with distance, so
+// most cells decide as before and keep their points. After a walk of small steps the frame is
+// (within 0.1 % of the pixels) the one a sampling afresh at the last camera draws, from a fraction
+// of the cells each step.
+TEST_F(RenderTest, SplatCameraMoveResamplesOnlyWhatChanged) {
+  Scene scene = parse(R"({"camera": {"position": [0, 1.5, 4], "target": [0, 0.4, 0], "near": 0.05, "far": 50},
+      "sdf": [{"shape": "plane", "normal": [0, 1, 0], "offset": 0},
+              {"shape": "sphere", "radius": 0.3, "position": [-1.5, 0.3, 0]},
+              {"shape": "box", "half_size": [0.25, 0.25, 0.25], "position": [-0.5, 0.25, 0]},
+              {"shape": "torus", "major_radius": 0.25, "minor_radius": 0.08, "position": [0.5, 0.3, 0]},
+              {"shape": "sphere", "radius": 0.3, "position": [1.5, 0.3, 0]}],
+      "settings": {"mode": "splat"}})");
+  const int W = 192, H = 128;
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(scene));
+  f->renderOnce();
+  const size_t allCells = f->splatSampledCells();
+  size_t cells = 0, kept = 0, points = 0;
+  const int steps = 6;
+  for (int k = 0; k < steps; ++k) {  // a walk to the side, turning a little toward the scene
+    scene.camera.position.x += 0.02;
+    scene.camera.target.x += 0.01;
+    f->setCamera(scene.camera);
+    f->renderOnce();
+    cells += f->splatSampledCells(), kept += f->splatKeptPoints(), points += f->splatPoints();
+  }
+  EXPECT_EQ(f->splatSamplings(), 1 + steps);
+  std::printf("afresh: %zu cells; a step: %zu cells read, %zu of %zu points kept (mean)\n", allCells, cells / steps,
+              kept / steps, points / steps);
+  EXPECT_LT(cells / steps, allCells / 2);
+  EXPECT_GT(kept, points / 2);
+  FrameOutputs walked = f->readback();
+  auto g = frame(W, H);
+  ASSERT_FALSE(g->setScene(scene));
+  g->renderOnce();
+  FrameOutputs fresh = g->readback();
+  // (Should a cell further up than a kept one's parent become a leaf, its point would be drawn
+  // over the kept ones: a few more points than afresh.)
+  std::printf("%zu points walked, %zu afresh\n", f->splatPoints(), g->splatPoints());
+  EXPECT_GE(f->splatPoints(), g->splatPoints());
+  EXPECT_LE(f->splatPoints(), g->splatPoints() + g->splatPoints() / 1000);
+  int sdf = 0, differ = 0;
+  for (size_t i = 0; i < fresh.layer.pixels.size(); ++i) {
+    sdf += fresh.layer.pixels[i] == 3;
+    differ += fresh.layer.pixels[i] != walked.layer.pixels[i] || fresh.depth.pixels[i] != walked.depth.pixels[i];
+  }
+  std::printf("%d of %d SDF pixels differ from a sampling afresh\n", differ, sdf);
+  EXPECT_GT(sdf, 5000);
+  EXPECT_LE(differ, 0.001 * sdf) << "pixels whose layer or depth differ from a sampling afresh";
+}
+
+}  // namespace hybrid::test
