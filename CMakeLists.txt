@@ -63,6 +63,8 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/splat.comp.glsl
   shaders/splat_args.comp.glsl
   shaders/splat_keep.comp.glsl
+  shaders/mesh_points_splat.comp.glsl
+  shaders/mesh_points.frag.glsl
   NANOVDB  # (each cloud shader also with CLOUD_NANOVDB_LIB: clouds.layout nanovdb)
   shaders/clouds.comp.glsl
   shaders/clouds_grid.comp.glsl
@@ -151,6 +153,8 @@ add_library(hybrid_render STATIC
   src/render/cone_pass.cpp
   src/render/splat_pass.cpp
   src/render/splat_edits.cpp
+  src/render/mesh_points.cpp
+  src/render/mesh_points_pass.cpp
   src/render/splat_points.cpp
   src/render/history_depth_pass.cpp
   src/render/clouds_pass.cpp

@@ -70,6 +70,8 @@ using uvec4 = glm::uvec4;
 #define BINDING_SPLAT_CELLS 43        // storage buffer (vec4): the sampler's cells of two levels, centre and half size
 #define BINDING_SPLAT_COUNTERS 44     // storage buffer: the sampler's counts and dispatches (SplatCounters)
 #define BINDING_SPLAT_POINT_CELLS 45  // storage buffer (vec4): the cell each point was sampled in, centre and half size (an edit's resampling keeps the points of the cells it did not touch)
+#define BINDING_MESH_POINTS 46            // texel buffer (RGBA32F): glTF point clouds' points, four texels each (render/mesh_points.h)
+#define BINDING_MESH_POINT_VISIBILITY 47  // storage buffer (the resolve: RG32UI texel buffer), a uint64 per output pixel: the nearest point's depth bits and index
 #define BINDING_SURFACE_DEPTH_OUT 39  // R32F storage: below render scale 1, the temporal pass's surfaces as reversed-Z depth (what the clouds march to)
 #define CLOUD_RECORD_TEXELS 8
 #define MAX_CLOUD_VOLUMES 16  // a scene's volumes (each ray sorts the boxes it crosses)

@@ -78,6 +78,22 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.splatKeepLayout = createPipelineLayout(
       ctx, {{BINDING_FRAME, ubo}, {BINDING_SPLAT_COUNTERS, ssbo}, {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_POINT_CELLS, ssbo}},
       VK_SHADER_STAGE_COMPUTE_BIT, 3 * 4);
+  p.meshPointsSplatLayout = createPipelineLayout(
+      ctx, {{BINDING_FRAME, ubo}, {BINDING_RASTER_DEPTH, tex}, {BINDING_MESH_POINTS, texel}, {BINDING_MESH_POINT_VISIBILITY, ssbo}},
+      VK_SHADER_STAGE_COMPUTE_BIT, 4);
+  p.meshPointsLayout = createPipelineLayout(
+      ctx, {{BINDING_FRAME, ubo}, {BINDING_MESH_POINTS, texel}, {BINDING_MESH_POINT_VISIBILITY, texel}},
+      VK_SHADER_STAGE_FRAGMENT_BIT, 8);
+  if (ctx.int64Atomics) {  // (glTF points' splat is a 64-bit atomicMin too)
+    StaticSpirv splat = staticSpirv(StaticShader::mesh_points_splat_comp);
+    p.meshPointsSplat = createComputePipeline(ctx, p.meshPointsSplatLayout.layout, splat.code, splat.bytes);
+    StaticSpirv vs = staticSpirv(StaticShader::fullscreen_vert), fs = staticSpirv(StaticShader::mesh_points_frag);
+    GraphicsPipelineDesc d{p.meshPointsLayout.layout, vs.code, vs.bytes, fs.code, fs.bytes};
+    d.colorFormats.assign(std::begin(kGBufferFormats), std::end(kGBufferFormats));
+    d.colorFormats.push_back(kRasterDepthFormat);
+    d.depthFormat = VK_FORMAT_D32_SFLOAT;
+    p.meshPoints = createGraphicsPipeline(ctx, d);
+  }
   if (ctx.int64Atomics) {  // (the splat's atomicMin is 64-bit)
     StaticSpirv splat = staticSpirv(StaticShader::splat_comp), args = staticSpirv(StaticShader::splat_args_comp);
     StaticSpirv keep = staticSpirv(StaticShader::splat_keep_comp);
@@ -88,9 +104,9 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
   for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout, &p.historyDepthLayout,
                   &p.cloudsLayout, &p.cloudLightLayout, &p.sceneLayouts.splatSample, &p.splatLayout, &p.splatArgsLayout,
-                  &p.splatKeepLayout})
+                  &p.splatKeepLayout, &p.meshPointsSplatLayout, &p.meshPointsLayout})
     all.insert(all.end(), l->bindings.begin(), l->bindings.end());
-  p.pool = createDescriptorPool(ctx, all, 19);  // (the sets allocated below)
+  p.pool = createDescriptorPool(ctx, all, 21);  // (the sets allocated below)
   p.sdfSet = allocateSet(ctx, p.pool, p.sceneLayouts.sdf.setLayout);
   p.lightingSet = allocateSet(ctx, p.pool, p.sceneLayouts.lighting.setLayout);
   p.resolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
@@ -106,7 +122,11 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.splatSet = allocateSet(ctx, p.pool, p.splatLayout.setLayout);
   p.splatArgsSet = allocateSet(ctx, p.pool, p.splatArgsLayout.setLayout);
   p.splatKeepSet = allocateSet(ctx, p.pool, p.splatKeepLayout.setLayout);
+  p.meshPointsSplatSet = allocateSet(ctx, p.pool, p.meshPointsSplatLayout.setLayout);
+  p.meshPointsSet = allocateSet(ctx, p.pool, p.meshPointsLayout.setLayout);
   f->splat_ = std::make_unique<SplatPoints>(ctx, 0, extent);
+  f->meshPoints_ = std::make_unique<MeshPoints>(ctx);
+  f->meshPoints_->write(Scene{}, nullptr, glm::dvec3(0.0), extent);  // (placeholders to bind)
   f->noClouds_ = CloudVolumes::empty(ctx);
   f->cloudSky_ = createImage(ctx, {CLOUD_SKY_WIDTH, CLOUD_SKY_HEIGHT}, VK_FORMAT_R16G16B16A16_SFLOAT,
                              VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
@@ -154,11 +174,14 @@ Frame::~Frame() {
   destroyPipelineLayout(ctx_, passes_.cloudsLayout);
   if (passes_.cloudLightMap) vkDestroyPipeline(ctx_.device, passes_.cloudLightMap, nullptr);
   destroyPipelineLayout(ctx_, passes_.cloudLightLayout);
-  for (VkPipeline pipeline : {passes_.splat, passes_.splatArgs, passes_.splatKeep})
+  for (VkPipeline pipeline : {passes_.splat, passes_.splatArgs, passes_.splatKeep, passes_.meshPointsSplat, passes_.meshPoints})
     if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyPipelineLayout(ctx_, passes_.splatLayout);
   destroyPipelineLayout(ctx_, passes_.splatArgsLayout);
   destroyPipelineLayout(ctx_, passes_.splatKeepLayout);
+  destroyPipelineLayout(ctx_, passes_.meshPointsSplatLayout);
+  destroyPipelineLayout(ctx_, passes_.meshPointsLayout);
+  meshPoints_.reset();
   splat_.reset();
   clouds_.reset();
   noClouds_.reset();
@@ -283,6 +306,7 @@ Status Frame::uploadValues(const Scene& scene, const SdfProgram& builtProgram, c
   std::vector<glm::vec4> params = cullParamTexels(grid, program->params);
   grown = upload(cullParams_, params.data(), params.size() * sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT) || grown;
   grown = upload(cullLists_, grid.lists.data(), grid.lists.size() * sizeof(uint32_t), VK_FORMAT_R32_UINT) || grown;
+  grown = placeMeshPoints(scene) || grown;
   if (grown) writeDescriptors();
   if (meshes_ && meshes_->fields()) meshes_->fields()->writeInstances(scene);
   scene_ = scene;
@@ -308,6 +332,17 @@ void Frame::noteSplatEdit(const SdfProgram& program, const GeneratedMap& map) {
   if (!edit.box) return;
   if (splatDirty_) edit.box = SplatDirtyBox{glm::min(splatDirty_->min, edit.box->min), glm::max(splatDirty_->max, edit.box->max)};
   splatDirty_ = edit.box;
+}
+
+// glTF points placed again (values, the render origin, the output's size); on a device without
+// 64-bit atomics, left out. True when the descriptors must be written again.
+bool Frame::placeMeshPoints(const Scene& scene) {
+  const GpuMeshes* withPoints = meshes_ && meshes_->points() > 0 ? meshes_.get() : nullptr;
+  if (withPoints && !passes_.meshPoints) {
+    HYBRID_WARN("%s: glTF points need 64-bit buffer atomics, which this Vulkan device lacks: not drawn", scene.path.c_str());
+    withPoints = nullptr;
+  }
+  return meshPoints_->write(scene, withPoints, renderOrigin(scene.camera), targets_.extent);
 }
 
 // The sampled grid's targets and the history follow the render scale and the output size.
@@ -518,6 +553,17 @@ void Frame::writeDescriptors() {
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
       .sampled(BINDING_RASTER_DEPTH, t.rasterDepth.view, t.nearest, ro)
+      .texelBuffer(BINDING_MESH_POINTS, meshPoints_->records().view)
+      .storageBuffer(BINDING_MESH_POINT_VISIBILITY, meshPoints_->visibility().buffer)
+      .apply(ctx_, passes_.meshPointsSplatSet);
+  DescriptorWrites()
+      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+      .texelBuffer(BINDING_MESH_POINTS, meshPoints_->records().view)
+      .texelBuffer(BINDING_MESH_POINT_VISIBILITY, meshPoints_->visibility().view)
+      .apply(ctx_, passes_.meshPointsSet);
+  DescriptorWrites()
+      .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+      .sampled(BINDING_RASTER_DEPTH, t.rasterDepth.view, t.nearest, ro)
       .storageBuffer(BINDING_SPLAT_COUNTERS, splat_->counterBuffer().buffer)
       .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
       .storageBuffer(BINDING_SPLAT_VISIBILITY, splat_->visibility().buffer)
@@ -634,6 +680,7 @@ void Frame::resize(VkExtent2D extent) {
   targets_ = createTargets(ctx_, extent);
   historyValid_ = false;
   prepareSampling();
+  placeMeshPoints(scene_);
   if (sceneParams_.buffer) writeDescriptors();
   setCamera(scene_.camera);
 }
@@ -702,6 +749,11 @@ void Frame::record(VkCommandBuffer cmd) {
   timestamps_.begin(cmd, "gbuffer");
   recordMeshGBufferPass(cmd, targets_, meshPipelines_, meshes_.get(), scene_, !sampling_.reference());
   timestamps_.end(cmd);
+  if (meshPoints_->count() > 0 && passes_.meshPoints) {  // glTF point clouds, into the mesh G-buffer
+    timestamps_.begin(cmd, "mesh_points");
+    recordMeshPointsPass(cmd, targets_, passes_, *meshPoints_, scene_.settings.meshPointSize);
+    timestamps_.end(cmd);
+  }
   bool sampled = !sampling_.reference();
   const Targets& shaded = sampled ? sampled_ : targets_;  // where the SDF, lighting and resolve passes draw
   // 3. SDF pass: sphere-trace every pixel (below render scale 1, one pixel per block) up to the

@@ -162,6 +162,7 @@ class Frame {
   bool cloudSkyStale_ = true;  // this frame draws it
   std::unique_ptr<CloudVolumes> clouds_, noClouds_;
   // Splat mode's points (placeholders in march mode), kept until the camera or a value changes.
+  std::unique_ptr<MeshPoints> meshPoints_;  // glTF point clouds (no points: placeholders to bind)
   std::unique_ptr<SplatPoints> splat_;
   bool splatStale_ = true;  // to be sampled afresh
   Camera splatCamera_;  // the camera they were sampled for
@@ -170,6 +171,7 @@ class Frame {
   SplatSource splatSource_;                  // the scene they were sampled from (its last values)
   std::optional<SplatDirtyBox> splatDirty_;  // edits since: the box to sample again
   void noteSplatEdit(const SdfProgram& program, const GeneratedMap& map);
+  bool placeMeshPoints(const Scene& scene);
   int splatSamplings_ = 0;
   // The budget holds the view: a sampling whose points did not all fit makes the level of detail
   // coarser for the next (splat.lod times this), which follows at once (a frame with holes is

@@ -191,7 +191,12 @@ Expected<std::unique_ptr<GpuMeshes>> GpuMeshes::create(Context& ctx, const Scene
     for (const ModelInstance& inst : model.instances)
       for (size_t p = 0; p < model.meshes[inst.mesh].primitives.size(); ++p) {
         const Primitive& prim = model.meshes[inst.mesh].primitives[p];
-        // Triangles, or lines (points go to the splat pass; not drawn yet).
+        if (prim.mode == "points") {  // (the mesh points pass)
+          ModelMaterial m = prim.material >= 0 ? model.materials[prim.material] : ModelMaterial{};
+          if (!prim.positions.empty()) g->pointSets_.push_back({int(i), inst.world, &prim, m});
+          continue;
+        }
+        // Triangles, or lines.
         bool lines = prim.indices.empty();
         const std::vector<uint32_t>& indices = lines ? prim.lineIndices : prim.indices;
         if (indices.empty()) continue;
@@ -223,6 +228,7 @@ Expected<std::unique_ptr<GpuMeshes>> GpuMeshes::create(Context& ctx, const Scene
         g->draws_.push_back(d);
       }
   }
+  if (!g->pointSets_.empty()) g->models_ = models;
   // Buffers are shared between draws; keep one owner list.
   for (auto& [k, b] : uploaded) g->ownedBuffers_.push_back(b.first), g->ownedBuffers_.push_back(b.second);
   if (scene.settings.meshFields || !program.meshFields.empty()) {
@@ -246,6 +252,12 @@ GpuMeshes::~GpuMeshes() {
   destroyImage(ctx_, flatNormal_);
   for (VkSampler s : samplers_) vkDestroySampler(ctx_.device, s, nullptr);
   if (pool_) vkDestroyDescriptorPool(ctx_.device, pool_, nullptr);
+}
+
+size_t GpuMeshes::points() const {
+  size_t n = 0;
+  for (const MeshPointSet& s : pointSets_) n += s.primitive->positions.size();
+  return n;
 }
 
 gpu::MeshPush meshPush(const Scene& scene, const MeshDraw& draw) {

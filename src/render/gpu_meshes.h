@@ -38,6 +38,15 @@ struct MeshDraw {
   bool lines;             // a line list (glTF lines, line strips and loops), not triangles
 };
 
+// A glTF POINTS primitive of an instance: drawn by the mesh points pass (render/mesh_points.h),
+// each point its vertex colour times the material's factors (textures are not read for points).
+struct MeshPointSet {
+  int sceneInstance;
+  glm::mat4 modelWorld;
+  const Primitive* primitive;  // (the model cache keeps the model while the meshes hold it)
+  ModelMaterial material;      // the primitive's, or glTF's default
+};
+
 struct GpuMaterialSet {
   Buffer uniforms;
   VkDescriptorSet set = VK_NULL_HANDLE;
@@ -56,6 +65,8 @@ class GpuMeshes {
 
   const std::vector<MeshDraw>& draws() const { return draws_; }
   const std::vector<GpuMaterialSet>& materials() const { return materials_; }
+  const std::vector<MeshPointSet>& pointSets() const { return pointSets_; }
+  size_t points() const;  // over every point set
   size_t triangles() const { return triangles_; }
   // The meshes' distance fields (null when mesh.distance_fields is off or nothing has triangles).
   MeshFields* fields() const { return fields_.get(); }
@@ -66,6 +77,8 @@ class GpuMeshes {
   Image& texture(const ModelImage& image, bool srgb);
   Context& ctx_;
   std::vector<MeshDraw> draws_;
+  std::vector<MeshPointSet> pointSets_;
+  std::vector<std::shared_ptr<const Model>> models_;  // (the point sets' primitives)
   std::vector<GpuMaterialSet> materials_;
   std::vector<Image> images_;
   std::vector<Buffer> ownedBuffers_;

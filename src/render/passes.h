@@ -5,6 +5,7 @@
 #include "gpu/timestamps.h"
 #include "render/cloud_volumes.h"
 #include "render/gpu_scene.h"
+#include "render/mesh_points.h"
 #include "render/splat_points.h"
 #include "render/targets.h"
 
@@ -32,6 +33,11 @@ struct PassResources {
   VkPipeline splat = VK_NULL_HANDLE, splatArgs = VK_NULL_HANDLE, splatKeep = VK_NULL_HANDLE;
   VkDescriptorSet splatSampleSet = VK_NULL_HANDLE, splatSet = VK_NULL_HANDLE, splatArgsSet = VK_NULL_HANDLE;
   VkDescriptorSet splatKeepSet = VK_NULL_HANDLE;
+  // glTF point clouds (null without 64-bit buffer atomics): their splat and their resolve into the
+  // mesh G-buffer (render/mesh_points.h).
+  PipelineLayout meshPointsSplatLayout, meshPointsLayout;
+  VkPipeline meshPointsSplat = VK_NULL_HANDLE, meshPoints = VK_NULL_HANDLE;
+  VkDescriptorSet meshPointsSplatSet = VK_NULL_HANDLE, meshPointsSet = VK_NULL_HANDLE;
   PipelineLayout cloudLightLayout;  // the clouds' light maps (shaders/cloud_light_map.comp.glsl)
   VkPipeline cloudLightMap = VK_NULL_HANDLE;
   VkDescriptorSet cloudLightSet = VK_NULL_HANDLE;
@@ -99,6 +105,10 @@ struct SplatKeep {
 void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, const PassResources& r, const SplatPoints& points,
                            glm::vec4 root, float lod, const std::optional<SplatKeep>& keep);
 void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points);
+// glTF point clouds, after the mesh G-buffer pass: splatted, then resolved into the mesh G-buffer
+// and raster depth (discs `pointSize` pixels across), which the SDF pass composites with.
+void recordMeshPointsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, const MeshPoints& points,
+                          float pointSize);
 
 // One global memory barrier: what `srcStage` did with `srcAccess` before what `dstStage` does after.
 void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,

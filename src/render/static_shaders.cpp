@@ -22,6 +22,8 @@ StaticSpirv staticSpirv(StaticShader shader) {
     case StaticShader::splat_comp: return {spirv_splat_comp, sizeof(spirv_splat_comp)};
     case StaticShader::splat_args_comp: return {spirv_splat_args_comp, sizeof(spirv_splat_args_comp)};
     case StaticShader::splat_keep_comp: return {spirv_splat_keep_comp, sizeof(spirv_splat_keep_comp)};
+    case StaticShader::mesh_points_splat_comp: return {spirv_mesh_points_splat_comp, sizeof(spirv_mesh_points_splat_comp)};
+    case StaticShader::mesh_points_frag: return {spirv_mesh_points_frag, sizeof(spirv_mesh_points_frag)};
     case StaticShader::clouds_sky_comp: return {spirv_clouds_sky_comp, sizeof(spirv_clouds_sky_comp)};
     case StaticShader::clouds_fallback_comp: return {spirv_clouds_fallback_comp, sizeof(spirv_clouds_fallback_comp)};
     case StaticShader::clouds_comp_nanovdb: return {spirv_clouds_comp_nanovdb, sizeof(spirv_clouds_comp_nanovdb)};

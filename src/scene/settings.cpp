@@ -55,6 +55,7 @@ const std::vector<Entry>& entries() {
         "splat mode: a camera move or an edit samples again only the cells whose decisions it changed, keeping the other "
         "points (false: every change samples afresh, the baseline)"},
        &R::splatKeep, 0, 1},
+      {{"mesh.point_size", "float", "glTF point clouds (POINTS primitives): each point's disc, pixels across"}, &R::meshPointSize, 1, 5},
       {{"sdf.max_steps", "int", "primary-ray step cap"}, &R::sdfMaxSteps, 1, 4096},
       {{"sdf.method", "enhanced|plain",
         "enhanced: over-relaxed with fallback, footprint epsilon, refined; plain: fixed epsilon, unit steps"},

@@ -22,6 +22,7 @@ struct RenderSettings {
   float splatLod = 1;             // splat.lod: a point's cell in pixels at its distance
   std::string splatStyle = "disc";  // splat.style: disc | brush
   bool splatKeep = true;          // splat.keep: a change samples only what it changed
+  float meshPointSize = 2;        // mesh.point_size: a glTF point's disc, pixels across
   int sdfMaxSteps = 128;          // sdf.max_steps: primary-ray step cap
   std::string sdfMethod = "enhanced";  // sdf.method: enhanced (Keinert 2014) | plain (Hart 1996, the baseline)
   float sdfRelaxation = 1.6f;     // sdf.relaxation: over-relaxation omega of the enhanced method

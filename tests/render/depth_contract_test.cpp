@@ -279,3 +279,67 @@ TEST_F(RenderTest, GltfLinesDrawUnlitAndCompositeByDepth) {
 }
 
 }  // namespace hybrid::test
+
+namespace hybrid::test {
+
+// glTF POINTS (the Asset Generator's Mesh_PrimitiveMode_00: 1024 points along a square's edges, no
+// normals, no material): splatted as discs mesh.point_size pixels across into the mesh G-buffer,
+// unlit in glTF's default white; hidden by an SDF sphere in front, in front of an SDF plane behind,
+// hidden by a glTF box in front (the raster depth), the same in march and splat mode.
+TEST_F(RenderTest, GltfPointsSplatAndCompositeByDepth) {
+  const std::string dir = std::string(HYBRID_SOURCE_DIR) + "/../shared/assets/gltf/";
+  const std::string points = dir + "assimp-glTF2/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf";
+  const std::string box = dir + "khronos-sample-models/Box/glTF-Embedded/Box.gltf";
+  if (!std::filesystem::exists(points) || !std::filesystem::exists(box)) GTEST_SKIP() << "no ../shared/assets";
+  Scene scene = parse(R"({"camera": {"position": [0, 0, 2], "target": [0, 0, 0], "fov_y_deg": 45, "near": 0.05, "far": 100},
+      "lights": [{"type": "directional", "direction": [0.2, -0.3, -1], "intensity": 3}],
+      "sdf": [{"shape": "plane", "normal": [0, 0, 1], "offset": -0.3, "material": {"color": [0.3, 0.3, 0.3]}},
+              {"shape": "sphere", "radius": 0.15, "position": [-0.5, -0.5, 0.3]}],
+      "meshes": [{"file": ")" + points + R"("}, {"file": ")" + box + R"(", "position": [0.5, 0, 0.5], "scale": 0.3}]})");
+  const int W = 192, H = 192;
+  const double t = std::tan(glm::radians(22.5));
+  auto pixelOf = [&](double x, double y, double z) {  // (the camera looks down -z from z = 2)
+    return glm::ivec2(int((1 + x / ((2 - z) * t)) * W / 2), int((1 - y / ((2 - z) * t)) * H / 2));
+  };
+  auto check = [&](const FrameOutputs& o, const char* mode, float sdfLayer) {
+    int pointPixels = 0;
+    double worst = 0;
+    for (int j = 0; j < H; ++j)
+      for (int i = 0; i < W; ++i)
+        if (o.layer.at(i, j) == 1 && std::abs(o.depth.at(i, j) - 2.0f) < 0.01f) {  // (the box's depth is nearer)
+          ++pointPixels;
+          for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(o.linear.at(i, j, c)) - 1.0));
+        }
+    EXPECT_GT(pointPixels, 300) << mode;  // three edges of about 55 pixels and a slanted one, two pixels wide
+    EXPECT_LT(worst, 2e-3) << mode << ": unlit, glTF's default white exactly";
+    glm::ivec2 corner = pixelOf(-0.5, -0.5, 0);  // behind the sphere
+    for (int dj = -3; dj <= 3; ++dj)
+      for (int di = -3; di <= 3; ++di) EXPECT_EQ(o.layer.at(corner.x + di, corner.y + dj), sdfLayer) << mode << ": the sphere hides the corner";
+    glm::ivec2 left = pixelOf(-0.5, 0, 0);  // in front of the plane
+    bool seen = false;
+    for (int di = -1; di <= 1; ++di) seen |= o.layer.at(left.x + di, left.y) == 1 && std::abs(o.depth.at(left.x + di, left.y) - 2.0f) < 0.01f;
+    EXPECT_TRUE(seen) << mode << ": the left edge's middle";
+    glm::ivec2 right = pixelOf(0.5, 0, 0);  // behind the box (0.3 across at z = 0.5)
+    for (int di = -1; di <= 1; ++di) {
+      EXPECT_EQ(o.layer.at(right.x + di, right.y), 1) << mode;
+      EXPECT_LT(o.depth.at(right.x + di, right.y), 1.7) << mode << ": the box hides the right edge";
+    }
+    return pointPixels;
+  };
+  FrameOutputs march = render(scene, W, H);
+  int small = check(march, "march", 2);
+  scene.settings.mode = "splat";
+  FrameOutputs splat = render(scene, W, H);
+  check(splat, "splat", 3);
+  int differ = 0;
+  for (size_t i = 0; i < march.layer.pixels.size(); ++i)
+    differ += (march.layer.pixels[i] == 1) != (splat.layer.pixels[i] == 1);
+  EXPECT_LE(differ, 10) << "the points' and meshes' pixels, march against splat mode";
+  scene.settings.mode = "march";
+  scene.settings.meshPointSize = 4;
+  int large = check(render(scene, W, H), "march, point size 4", 2);
+  std::printf("point pixels: %d at size 2, %d at size 4\n", small, large);
+  EXPECT_GT(large, small * 3 / 2);
+}
+
+}  // namespace hybrid::test
