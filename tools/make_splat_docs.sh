@@ -5,7 +5,7 @@
 # timed in the same process as the baseline, and the images compared (depth error, hit mismatch
 # off silhouettes, holes: march's SDF pixels that splat mode leaves to the sky). The sampler's cost
 # is timed on an orbit (`--path orbit:20`: the camera moves every frame, so the points are sampled
-# every frame). Each run is repeated and the fastest kept: the machines are shared and noisy.
+# every frame), keeping what the move left (splat.keep) and afresh. Each run is repeated and the fastest kept: the machines are shared and noisy.
 # Usage: tools/make_splat_docs.sh [BUILD_DIR] [REPEATS]
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
@@ -49,6 +49,7 @@ for scene in csg domain fractals; do
 done
 echo "make_splat_docs: orbit" >&2
 bench "$out/orbit.json" "$here/content/scenes/default.json" --path orbit:20
+bench "$out/orbit_afresh.json" "$here/content/scenes/default.json" --path orbit:20 --set splat.keep=false
 
 /usr/bin/python3 - "$out" > "$here/docs/splats.md.tmp" <<'PY'
 import json, sys
@@ -92,13 +93,18 @@ section("Brush strokes (`splat.style brush`), `content/scenes/default.json`",
         "error against march mode is the style's, not the sampling's.",
         [(f"brush, splat.lod {l}", f"brush_{l}") for l in ["1", "3"]])
 section("Other scenes, `splat.lod` 1", "", [(f"content/scenes/{s}.json", f"scene_{s}") for s in ["csg", "domain", "fractals"]])
-o = load("orbit")
-print("## Sampling on a moving camera (`--path orbit:20`, every frame sampled again)\n")
-print(f"The sampler (`splat_sample`, a compute pass of the generated `map()`, 24 levels) takes "
-      f"{o['passes'].get('splat_sample', 0):.1f} ms per frame on `content/scenes/default.json`, the splat "
-      f"{o['passes'].get('splat', 0):.1f} ms and the resolve {o['passes']['sdf']:.1f} ms, against march mode's "
-      f"{o['compare']['baseline']['passes']['sdf']:.1f} ms ({o['splat']['samplings']} samplings in "
-      f"{o['frames']} timed frames and the warm-up).\n")
+o, f = load("orbit"), load("orbit_afresh")
+print("## Sampling on a moving camera (`--path orbit:20`: the camera moves every frame)\n")
+print("With `splat.keep` (the default) a sampling keeps the points of the cells whose decisions the move left as "
+      "they were and reads only the others; `splat.keep=false` samples every point afresh (the baseline).\n")
+print("| run | sampler ms a frame | cells read (last sampling) | points kept (last sampling) | points | splat ms | resolve ms | march ms |")
+print("|---|---|---|---|---|---|---|---|")
+for name, r in [("splat.keep (default)", o), ("splat.keep=false", f)]:
+    print(f"| {name} | {r['passes'].get('splat_sample', 0):.1f} | {r['splat'].get('sampled_cells', 0):,} | "
+          f"{r['splat'].get('kept_points', 0):,} | {r['splat']['points']:,} | {r['passes'].get('splat', 0):.1f} | "
+          f"{r['passes']['sdf']:.1f} | {r['compare']['baseline']['passes']['sdf']:.1f} |")
+print(f"\n({o['splat']['samplings']} samplings in {o['frames']} timed frames and the warm-up; the sampler is a "
+      "compute pass of the generated `map()`, 24 levels.)\n")
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
