@@ -126,20 +126,10 @@ void recordDepthPrepass(VkCommandBuffer cmd, const Targets& t, const MeshPipelin
                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
 }
 
-void recordMeshGBufferPass(VkCommandBuffer cmd, const Targets& t, const MeshPipelines& p, const GpuMeshes* meshes,
-                           const Scene& scene, bool sampled) {
-  // Below render scale 1 the SDF pass reads the mesh G-buffer only where the raster depth has a
-  // mesh: with no mesh, only that depth needs clearing.
-  bool none = sampled && (!meshes || meshes->draws().empty());
+void beginMeshGBufferRendering(VkCommandBuffer cmd, const Targets& t, const VkAttachmentLoadOp loads[5]) {
   const Image* colors[] = {&t.albedo, &t.normal, &t.emissive, &t.aux, &t.rasterDepth};
-  for (const Image* c : colors)
-    imageBarrier(cmd, *c, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                 VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
   VkRenderingAttachmentInfo color[5];
-  for (int i = 0; i < 5; ++i)  // cleared to zero: the sky layer, far raster depth
-    color[i] = renderingAttachment(colors[i]->view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                   none && i < 4 ? VK_ATTACHMENT_LOAD_OP_DONT_CARE : VK_ATTACHMENT_LOAD_OP_CLEAR);
+  for (int i = 0; i < 5; ++i) color[i] = renderingAttachment(colors[i]->view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, loads[i]);
   VkRenderingAttachmentInfo depth =
       renderingAttachment(t.depth.view, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_LOAD);
   VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
@@ -150,6 +140,22 @@ void recordMeshGBufferPass(VkCommandBuffer cmd, const Targets& t, const MeshPipe
   ri.pDepthAttachment = &depth;
   vkCmdBeginRendering(cmd, &ri);
   setViewport(cmd, t.extent);
+}
+
+void recordMeshGBufferPass(VkCommandBuffer cmd, const Targets& t, const MeshPipelines& p, const GpuMeshes* meshes,
+                           const Scene& scene, bool sampled) {
+  // Below render scale 1 the SDF pass reads the mesh G-buffer only where the raster depth has a
+  // mesh: with no mesh, only that depth needs clearing.
+  bool none = sampled && (!meshes || meshes->draws().empty());
+  const Image* colors[] = {&t.albedo, &t.normal, &t.emissive, &t.aux, &t.rasterDepth};
+  for (const Image* c : colors)
+    imageBarrier(cmd, *c, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                 VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  VkAttachmentLoadOp loads[5];
+  for (int i = 0; i < 5; ++i)  // cleared to zero: the sky layer, far raster depth
+    loads[i] = none && i < 4 ? VK_ATTACHMENT_LOAD_OP_DONT_CARE : VK_ATTACHMENT_LOAD_OP_CLEAR;
+  beginMeshGBufferRendering(cmd, t, loads);
   drawAll(cmd, p, p.gbuffer, p.gbufferLines, meshes, scene, false);
   vkCmdEndRendering(cmd);
   // The SDF pass keeps writing the G-buffer and samples the raster depth as its march bound.

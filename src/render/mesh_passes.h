@@ -20,6 +20,9 @@ void destroyMeshPipelines(Context& ctx, MeshPipelines& p);
 // `meshes` may be null (no meshes in the scene): the passes then only clear.
 void recordDepthPrepass(VkCommandBuffer cmd, const Targets& t, const MeshPipelines& p, const GpuMeshes* meshes,
                         const Scene& scene);
+// Rendering into the mesh G-buffer (albedo, normal, emissive, aux, raster depth: `loads` in that
+// order) over the prepass's depth; the G-buffer pass and the glTF points' resolve draw there.
+void beginMeshGBufferRendering(VkCommandBuffer cmd, const Targets& t, const VkAttachmentLoadOp loads[5]);
 // `sampled`: below render scale 1 (the G-buffer is read only where a mesh is).
 void recordMeshGBufferPass(VkCommandBuffer cmd, const Targets& t, const MeshPipelines& p, const GpuMeshes* meshes,
                            const Scene& scene, bool sampled);

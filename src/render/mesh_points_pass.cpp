@@ -1,3 +1,4 @@
+#include "render/mesh_passes.h"
 #include "render/passes.h"
 
 namespace hybrid {
@@ -24,20 +25,9 @@ void recordMeshPointsPass(VkCommandBuffer cmd, const Targets& t, const PassResou
   imageBarrier(cmd, t.rasterDepth, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
                VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-  const Image* colors[] = {&t.albedo, &t.normal, &t.emissive, &t.aux, &t.rasterDepth};
-  VkRenderingAttachmentInfo color[5];
-  for (int i = 0; i < 5; ++i)
-    color[i] = renderingAttachment(colors[i]->view, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_LOAD);
-  VkRenderingAttachmentInfo depth =
-      renderingAttachment(t.depth.view, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_ATTACHMENT_LOAD_OP_LOAD);
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, t.extent};
-  ri.layerCount = 1;
-  ri.colorAttachmentCount = 5;
-  ri.pColorAttachments = color;
-  ri.pDepthAttachment = &depth;
-  vkCmdBeginRendering(cmd, &ri);
-  setViewport(cmd, t.extent);
+  const VkAttachmentLoadOp load = VK_ATTACHMENT_LOAD_OP_LOAD;
+  const VkAttachmentLoadOp loads[5] = {load, load, load, load, load};
+  beginMeshGBufferRendering(cmd, t, loads);
   struct {
     int32_t count;
     float size;
@@ -48,8 +38,8 @@ void recordMeshPointsPass(VkCommandBuffer cmd, const Targets& t, const PassResou
   vkCmdDraw(cmd, 3, 1, 0, 0);
   vkCmdEndRendering(cmd);
   // As the G-buffer pass leaves them: the SDF pass adds to the G-buffer and samples the raster depth.
-  for (int i = 0; i < 4; ++i)
-    imageBarrier(cmd, *colors[i], VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+  for (const Image* c : {&t.albedo, &t.normal, &t.emissive, &t.aux})
+    imageBarrier(cmd, *c, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                  VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);

@@ -49,6 +49,17 @@ Agreement agree(const FrameOutputs& march, const FrameOutputs& splat, double pix
 
 double pixelAngle(const Scene& s, int h) { return 2.0 * std::tan(glm::radians(double(s.camera.fovYDeg)) / 2.0) / h; }
 
+// The pixels whose layer or depth differ between a frame and a sampling afresh's (`sdf`: the
+// latter's splat pixels).
+int differingPixels(const FrameOutputs& fresh, const FrameOutputs& kept, int* sdf) {
+  int differ = 0;
+  for (size_t i = 0; i < fresh.layer.pixels.size(); ++i) {
+    *sdf += fresh.layer.pixels[i] == 3;
+    differ += fresh.layer.pixels[i] != kept.layer.pixels[i] || fresh.depth.pixels[i] != kept.depth.pixels[i];
+  }
+  return differ;
+}
+
 }  // namespace
 
 // Shapes, CSG, a domain operator and a fractal, each seen by both modes: no pixel the SDF layer's
@@ -266,11 +277,7 @@ TEST_F(RenderTest, SplatEditResamplesOnlyItsBounds) {
   g->renderOnce();
   FrameOutputs fresh = g->readback();
   EXPECT_EQ(f->splatPoints(), g->splatPoints());
-  int sdf = 0, differ = 0;
-  for (size_t i = 0; i < fresh.layer.pixels.size(); ++i) {
-    sdf += fresh.layer.pixels[i] == 3;
-    differ += fresh.layer.pixels[i] != kept.layer.pixels[i] || fresh.depth.pixels[i] != kept.depth.pixels[i];
-  }
+  int sdf = 0, differ = differingPixels(fresh, kept, &sdf);
   std::printf("%d of %d SDF pixels differ from a sampling afresh\n", differ, sdf);
   EXPECT_GT(sdf, 5000);
   EXPECT_LE(differ, 0.001 * sdf) << "pixels whose layer or depth differ from a sampling afresh";
@@ -335,11 +342,7 @@ TEST_F(RenderTest, SplatCameraMoveResamplesOnlyWhatChanged) {
   std::printf("%zu points walked, %zu afresh\n", f->splatPoints(), g->splatPoints());
   EXPECT_GE(f->splatPoints(), g->splatPoints());
   EXPECT_LE(f->splatPoints(), g->splatPoints() + g->splatPoints() / 1000);
-  int sdf = 0, differ = 0;
-  for (size_t i = 0; i < fresh.layer.pixels.size(); ++i) {
-    sdf += fresh.layer.pixels[i] == 3;
-    differ += fresh.layer.pixels[i] != walked.layer.pixels[i] || fresh.depth.pixels[i] != walked.depth.pixels[i];
-  }
+  int sdf = 0, differ = differingPixels(fresh, walked, &sdf);
   std::printf("%d of %d SDF pixels differ from a sampling afresh\n", differ, sdf);
   EXPECT_GT(sdf, 5000);
   EXPECT_LE(differ, 0.001 * sdf) << "pixels whose layer or depth differ from a sampling afresh";
