@@ -1,5 +1,6 @@
 // hybrid: a raster + ray-march engine. The subcommands are DESIGN.md's command line.
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <exception>
 #include <regex>
@@ -66,29 +67,61 @@ Expected<std::unique_ptr<Context>> createContext(bool window) {
 
 }  // namespace hybrid
 
-static const char* kUsage =
-    "usage:\n"
-    "  hybrid demo   [SCENE]                       interactive window; headless PNG when no display\n"
-    "  hybrid render SCENE --size WxH --out FILE.png [--aov NAME=FILE.pfm ...] [--set KEY=VALUE ...]\n"
-    "  hybrid inspect FILE [--json]                 what a scene file holds, or why it is invalid\n"
-    "  hybrid bench  SCENE [--json] [--size WxH] [--frames N] [--hitch] [--set KEY=VALUE ...]\n"
-    "                [--sweep PARAM=A:B:N[:log] [--methods enhanced,plain] [--csv FILE]]\n"
-    "                [--compare KEY=VALUE ...]   the same scene with those settings as a baseline\n"
-    "                [--bake]                    bake the meshes' distance fields afresh and time it\n"
-    "                [--out FILE.png]            the last timed frame\n"
-    "                [--path orbit:DEGREES|fly:METRES|FILE.json]  the timed frames move the camera\n"
-    "  demo and bench use quality=interactive, render quality=reference, unless the scene or --set says\n"
-    "AOVs: depth, layer, normal, steps, transmittance. Settings: hybrid inspect --settings\n";
+// Each command's usage: its synopsis (in `hybrid --help`) and what its options mean (in
+// `hybrid COMMAND --help`).
+struct CommandUsage {
+  const char* name;
+  const char* synopsis;
+  const char* details;
+};
+static const CommandUsage kCommands[] = {
+    {"demo", "  hybrid demo   [SCENE] [--headless] [--out FILE.png]  interactive window; headless PNG when no display\n",
+     "Opens SCENE (content/scenes/default.json when none) in a window, quality=interactive unless the scene\n"
+     "says otherwise. With no display, or --headless, renders one frame to --out (hybrid-demo.png).\n"
+     "Keys: WASD/QE move, Shift faster, right mouse looks, P compares with the reference, M marches or splats.\n"},
+    {"render", "  hybrid render SCENE --size WxH --out FILE.png [--aov NAME=FILE.pfm ...] [--set KEY=VALUE ...]\n",
+     "Renders SCENE once, quality=reference unless the scene or --set says otherwise.\n"
+     "  --size WxH            output size, each side 1 to 8192 (640x360)\n"
+     "  --out FILE.png        the image, written whole or not at all\n"
+     "  --aov NAME=FILE.pfm   also an AOV: depth, layer, normal, steps, transmittance\n"
+     "  --set KEY=VALUE       a setting (hybrid inspect --settings lists them)\n"},
+    {"inspect", "  hybrid inspect FILE [--json]                 what a scene file holds, or why it is invalid\n"
+                "  hybrid inspect --settings                    every setting, its values and what it does\n",
+     "FILE is a scene (.json), a glTF file (.gltf, .glb) or an OpenVDB file (.vdb); --json prints it as JSON.\n"},
+    {"bench", "  hybrid bench  SCENE [--json] [--size WxH] [--frames N] [--hitch] [--set KEY=VALUE ...]\n"
+              "                [--sweep PARAM=A:B:N[:log] [--methods enhanced,plain] [--csv FILE]]\n"
+              "                [--compare KEY=VALUE ...]   the same scene with those settings as a baseline\n"
+              "                [--bake]                    bake the meshes' distance fields afresh and time it\n"
+              "                [--out FILE.png]            the last timed frame\n"
+              "                [--path orbit:DEGREES|fly:METRES|FILE.json]  the timed frames move the camera\n",
+     "Times SCENE's passes (quality=interactive unless the scene or --set says otherwise) and measures its\n"
+     "error against the reference image of the same camera. Speed is a ratio against a baseline run in the\n"
+     "same process (--compare), never an absolute bound.\n"},
+};
+
+static std::string usage() {
+  std::string text = "usage:\n";
+  for (const CommandUsage& c : kCommands) text += c.synopsis;
+  text += "  demo and bench use quality=interactive, render quality=reference, unless the scene or --set says\n"
+          "AOVs: depth, layer, normal, steps, transmittance. Settings: hybrid inspect --settings\n"
+          "Each command's own: hybrid COMMAND --help\n";
+  return text;
+}
 
 int main(int argc, char** argv) {
   using namespace hybrid;
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    std::fputs(usage().c_str(), args.empty() ? stderr : stdout);
     return args.empty() ? kExitBadInput : kExitOk;
   }
   std::string command = args[0];
   args.erase(args.begin());
+  for (const CommandUsage& c : kCommands)
+    if (command == c.name && std::find_if(args.begin(), args.end(), [](const std::string& a) { return a == "--help" || a == "-h"; }) != args.end()) {
+      std::printf("usage:\n%s%s", c.synopsis, c.details);
+      return kExitOk;
+    }
   try {
     if (command == "render") return cmdRender(args);
     if (command == "inspect") return cmdInspect(args);

@@ -102,6 +102,24 @@ TEST(Cli, BadArgumentsExitTwo) {
 
 // The interactive configuration on a moving camera: every timed frame against the reference render
 // at its camera, the last frame written.
+// Every command answers --help with its own usage, wherever the flag is, and exits 0 without
+// doing anything else; `hybrid --help` lists every command's synopsis.
+TEST(Cli, EveryCommandAnswersHelp) {
+  for (const char* command : {"demo", "render", "inspect", "bench"}) {
+    for (const std::string& args : {std::string(command) + " --help", std::string(command) + " nosuch.json -h"}) {
+      Result r = run(args);
+      EXPECT_EQ(r.code, 0) << args << ": " << r.output;
+      EXPECT_EQ(r.output.rfind(std::string("usage:\n  hybrid ") + command, 0), 0u) << args << ": " << r.output;
+      EXPECT_EQ(r.output.find("error:"), std::string::npos) << args;
+    }
+  }
+  Result all = run("--help");
+  EXPECT_EQ(all.code, 0);
+  for (const char* command : {"hybrid demo", "hybrid render", "hybrid inspect FILE", "hybrid inspect --settings", "hybrid bench"})
+    EXPECT_NE(all.output.find(command), std::string::npos) << command;
+  EXPECT_NE(run("render --help").output.find("--aov NAME=FILE.pfm"), std::string::npos);
+}
+
 TEST(Cli, BenchMeasuresTheInteractiveConfigurationOnACameraPath) {
   std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/default.json", out = tmp("bench-last.png");
   std::filesystem::remove(out);
