@@ -974,10 +974,13 @@ Status Frame::modeSupported(const Scene& scene) const {
 glm::vec4 Frame::splatRoot() const {
   // Rounded, so that edits within the scene and camera moves keep it (and the cells, and the points
   // they did not touch): its size to the power of two R above the radius of what it must hold, its
-  // centre to a lattice of R / 2; then the cube holds that sphere, by R / 4 to spare.
+  // centre to a lattice of R / 2, then moved off that lattice by a fixed fraction of R, so that
+  // no cell's face lies on a round coordinate: a floor at y = 0 on cell faces had both cells'
+  // points on it, 17 % more points on the default scene. The cube holds the sphere by R / 4 to spare.
   auto rounded = [](glm::vec4 sphere) {
     float r = std::exp2(std::ceil(std::log2(std::max(sphere.w, 1e-6f)))), step = 0.5f * r;
-    return glm::vec4(glm::round(glm::vec3(sphere) / step) * step, 1.25f * r);
+    glm::vec3 off = glm::vec3(0.0731f, 0.0317f, 0.0573f) * r;
+    return glm::vec4(glm::round(glm::vec3(sphere) / step) * step + off, 1.5f * r);
   };
   bool planes = false;
   for (const glm::vec4& p : sceneExtent_.planes) planes |= glm::dot(glm::vec3(p), glm::vec3(p)) > 0.0f;
