@@ -18,10 +18,11 @@
 // - after a camera move, the cell's parent is wholly in view from both cameras, and its distances
 //   from both lie in one band whose lattice rounds both eyes to the same point. (Its parent's: a
 //   parent split then and a leaf now would draw its point over its children's kept ones. A cell
-//   further up is larger than twice the leaves' size; it could become a leaf only if its distance
-//   doubled, which its band does not allow. On an orbit of the default scene, the cell's own
-//   sphere kept 90 % of the points a frame, its parent's 87 %, its grandparent's 80 %; on the
-//   tests' walk the cell's own doubled 0.13 % of the points, its parent's none.)
+//   further up is at least four times the leaves' size and rarely becomes a leaf: an oblique one
+//   at splat.lod 1 can. On an orbit of the default scene, the cell's own sphere kept 90 % of the
+//   points a frame, its parent's 87 %, its grandparent's 80 %; on the tests' walk the cell's own
+//   doubled 0.13 % of the points, its parent's none with oblique cells up to 2x, one pixel's
+//   worth up to 4x.)
 // Both hold for a cell's children when they hold for it (a child's centre is its half diagonal
 // from the parent's, its bounds half the parent's; a child's distances are within the parent's), so
 // a kept cell's subtree is kept whole: the points kept and the points sampled again are the

@@ -173,7 +173,13 @@ TEST_F(RenderTest, SplatBudgetCoarsensTheLevelOfDetail) {
   f->renderOnce();
   size_t free = f->splatPoints();
   FrameOutputs full = f->readback();
-  scene.settings.splatBudget = int(free / 4);
+  int sdf = 0;
+  for (float layer : full.layer.pixels) sdf += layer == 3;
+  // A budget of 1.25 points per SDF pixel, less than half what splat.lod 1 samples here. (At a
+  // point per SDF pixel, 1.3 % of them are holes; with oblique cells up to 2x at every level of
+  // detail, 1.4 %.)
+  scene.settings.splatBudget = sdf * 5 / 4;
+  ASSERT_LT(size_t(sdf), free / 2);
   auto g = frame(W, H);
   ASSERT_FALSE(g->setScene(scene));
   g->renderOnce();
@@ -182,9 +188,9 @@ TEST_F(RenderTest, SplatBudgetCoarsensTheLevelOfDetail) {
   EXPECT_EQ(g->splatPointsDropped(), 0u);
   EXPECT_LE(g->splatPoints(), size_t(scene.settings.splatBudget));
   EXPECT_GT(g->splatPoints(), size_t(scene.settings.splatBudget) / 2);
-  int sdf = 0, holes = 0;
-  for (size_t i = 0; i < full.layer.pixels.size(); ++i)
-    if (full.layer.pixels[i] == 3) ++sdf, holes += tight.layer.pixels[i] == 0;
+  int holes = 0;
+  for (size_t i = 0; i < full.layer.pixels.size(); ++i) holes += full.layer.pixels[i] == 3 && tight.layer.pixels[i] == 0;
+  std::printf("%d holes of %d SDF pixels\n", holes, sdf);
   EXPECT_LE(holes, 0.01 * sdf);
 }
 
