@@ -24,7 +24,10 @@ int cmdDemo(const std::vector<std::string>& args) {
   bool headless = false;
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--headless") headless = true;
-    else if (args[i] == "--out" && i + 1 < args.size()) out = args[++i];
+    else if (args[i] == "--out") {
+      if (i + 1 == args.size()) return usageError("--out needs a value");
+      out = args[++i];
+    }
     else if (!args[i].empty() && args[i][0] == '-') return usageError("unknown option " + args[i]);
     else if (scenePath.empty()) scenePath = args[i];
     else return usageError("unexpected argument " + args[i]);

@@ -339,7 +339,9 @@ void Frame::noteSplatEdit(const SdfProgram& program, const GeneratedMap& map) {
 bool Frame::placeMeshPoints(const Scene& scene) {
   const GpuMeshes* withPoints = meshes_ && meshes_->points() > 0 ? meshes_.get() : nullptr;
   if (withPoints && !passes_.meshPoints) {
-    HYBRID_WARN("%s: glTF points need 64-bit buffer atomics, which this Vulkan device lacks: not drawn", scene.path.c_str());
+    if (!meshPointsWarned_)  // (once: values upload on every edit)
+      HYBRID_WARN("%s: glTF points need 64-bit buffer atomics, which this Vulkan device lacks: not drawn", scene.path.c_str());
+    meshPointsWarned_ = true;
     withPoints = nullptr;
   }
   return meshPoints_->write(scene, withPoints, renderOrigin(scene.camera), targets_.extent);

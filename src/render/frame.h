@@ -163,6 +163,7 @@ class Frame {
   std::unique_ptr<CloudVolumes> clouds_, noClouds_;
   // Splat mode's points (placeholders in march mode), kept until the camera or a value changes.
   std::unique_ptr<MeshPoints> meshPoints_;  // glTF point clouds (no points: placeholders to bind)
+  bool meshPointsWarned_ = false;           // that this device cannot draw them
   std::unique_ptr<SplatPoints> splat_;
   bool splatStale_ = true;  // to be sampled afresh
   Camera splatCamera_;  // the camera they were sampled for

@@ -67,6 +67,7 @@ TEST(Cli, BadArgumentsExitTwo) {
   } cases[] = {
       {"render", "error: render needs a SCENE file (see `hybrid --help`)\n"},
       {"render " + scene, "error: render needs --out FILE.png (see `hybrid --help`)\n"},
+      {"demo " + scene + " --out", "error: --out needs a value (see `hybrid --help`)\n"},
       {"render " + scene + " --out x.png --size 10by10", "error: --size: 10by10: expected WxH, e.g. 640x360\n"},
       {"render " + scene + " --out x.png --size 0x10", "error: --size: 0x10: each side must be in [1, 8192]\n"},
       {"render " + scene + " --out x.png --aov colour=x.pfm", "error: unknown AOV \"colour\" (depth, layer, normal, steps, transmittance) (see `hybrid --help`)\n"},
