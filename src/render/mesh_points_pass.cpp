@@ -5,14 +5,7 @@ namespace hybrid {
 
 void recordMeshPointsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, const MeshPoints& points,
                           float pointSize) {
-  // Nothing yet at any pixel (all ones: the largest key); the last frame's resolve read it.
-  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-  vkCmdFillBuffer(cmd, points.visibility().buffer, 0, VK_WHOLE_SIZE, 0xffffffffu);
-  // (The raster depth: the G-buffer pass's, read by the splat.)
-  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  clearSplatVisibility(cmd, points.visibility());
   int32_t count = int32_t(points.count());
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.meshPointsSplat);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.meshPointsSplatLayout.layout, 0, 1, &r.meshPointsSplatSet, 0,

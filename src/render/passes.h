@@ -105,6 +105,9 @@ struct SplatKeep {
 void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, const PassResources& r, const SplatPoints& points,
                            glm::vec4 root, float lod, const std::optional<SplatKeep>& keep);
 void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points);
+// A visibility buffer (splat mode's, glTF points') emptied for a splat, after the last frame's
+// resolve read it and before the splat's compute reads the raster depth.
+void clearSplatVisibility(VkCommandBuffer cmd, const Buffer& visibility);
 // glTF point clouds, after the mesh G-buffer pass: splatted, then resolved into the mesh G-buffer
 // and raster depth (discs `pointSize` pixels across), which the SDF pass composites with.
 void recordMeshPointsPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, const MeshPoints& points,

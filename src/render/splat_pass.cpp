@@ -93,15 +93,20 @@ void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, con
   }
 }
 
-void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points) {
-  // Nothing yet at any pixel (all ones: the largest key); the last frame's SDF pass read it.
-  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-  vkCmdFillBuffer(cmd, points.visibility().buffer, 0, VK_WHOLE_SIZE, 0xffffffffu);
-  // (The raster depth comes from the mesh G-buffer pass's attachment.)
+void clearSplatVisibility(VkCommandBuffer cmd, const Buffer& visibility) {
+  // Nothing yet at any pixel (all ones: the largest key); the last frame's resolve read it.
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  vkCmdFillBuffer(cmd, visibility.buffer, 0, VK_WHOLE_SIZE, 0xffffffffu);
+  // (And the raster depth, the mesh G-buffer pass's attachment, which the splat tests against.)
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                 VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+}
+
+void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points) {
+  clearSplatVisibility(cmd, points.visibility());
   int32_t push[2] = {points.budget(), points.pointBase()};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splat);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatLayout.layout, 0, 1, &r.splatSet, 0, nullptr);
