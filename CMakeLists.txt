@@ -166,6 +166,14 @@ add_library(hybrid_render STATIC
   src/render/mesh_fields.cpp)
 target_link_libraries(hybrid_render PUBLIC hybrid_gpu hybrid_compile hybrid_assets)
 
+# The demo's game: rules and physics against the distance field (CPU only, no Vulkan).
+add_library(hybrid_game STATIC
+  src/game/animation.cpp
+  src/game/collision_world.cpp
+  src/game/marble.cpp
+  src/game/game.cpp)
+target_link_libraries(hybrid_game PUBLIC hybrid_compile hybrid_assets)
+
 add_executable(hybrid
   src/app/main.cpp
   src/app/cmd_render.cpp
@@ -174,10 +182,12 @@ add_executable(hybrid
   src/app/bench_sweep.cpp
   src/app/bench_bake.cpp
   src/app/cmd_demo.cpp
+  src/app/demo_run.cpp
+  src/app/demo_script.cpp
   src/app/demo_window.cpp
   src/app/demo_ui.cpp
   src/app/fly_camera.cpp)
-target_link_libraries(hybrid PRIVATE hybrid_render hybrid_assets PkgConfig::IMGUI)
+target_link_libraries(hybrid PRIVATE hybrid_render hybrid_assets hybrid_game PkgConfig::IMGUI)
 target_compile_definitions(hybrid PRIVATE HYBRID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # tools/make_cloud.cpp: fog-volume .vdb files (the default scene's cumulus, the analytic test cases).

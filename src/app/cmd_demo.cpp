@@ -1,56 +1,115 @@
-// hybrid demo [SCENE]: the interactive window; with no display, a headless render to a PNG.
+// hybrid demo [SCENE]: the interactive window (the marble game when the scene has one); with no
+// display or --headless, an offscreen run that writes its last frame to a PNG. Scripted runs
+// (--script, --frames, --log, --fixed-dt) work in both.
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
 #include "app/app.h"
+#include "app/demo.h"
 #include "core/image_io.h"
 #include "render/frame.h"
 
 namespace hybrid {
 
-int runDemoWindow(const std::string& scenePath, Scene scene);  // demo_window.cpp
-
-static std::string defaultScenePath() {
+static std::string contentPath(const std::string& rel) {
   // The binary lives in <root>/build; the content in <root>/content.
-  for (const char* p : {"content/scenes/default.json", "../content/scenes/default.json"})
+  for (std::string p : {"content/" + rel, "../content/" + rel})
     if (std::filesystem::exists(p)) return p;
-  return HYBRID_SOURCE_DIR "/content/scenes/default.json";
+  return HYBRID_SOURCE_DIR "/content/" + rel;
+}
+
+// A number in [lo, hi], all of the text.
+static bool parseNumber(const std::string& text, double lo, double hi, double* out) {
+  char* end = nullptr;
+  double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end || !(v >= lo && v <= hi)) return false;
+  *out = v;
+  return true;
+}
+
+// The offscreen run: every frame rendered, the last written to --out.
+static int runDemoHeadless(DemoRun& run, const DemoOptions& o) {
+  auto ctx = createContext();
+  if (!ctx) return reportError(ctx.error(), kExitFailure);
+  auto frame = Frame::create(**ctx, o.size);
+  if (!frame) return reportError(frame.error(), kExitFailure);
+  Frame& f = **frame;
+  bool scripted = o.frames > 0;
+  // A scripted run's values change every frame: the live variant takes them without a compile.
+  Scene first = run.sceneToDraw();
+  run.valuesChanged(first);
+  if (Status e = f.setScene(first, !scripted)) return reportError(*e);
+  if (!scripted) {
+    int stride = f.sampling().stride;
+    for (int i = 0; i < stride * stride; ++i) f.renderOnce();  // (below render scale 1, every phase once)
+  }
+  double lastMs = 1000.0 / 30;
+  for (int i = 0; i < o.frames; ++i) {
+    auto start = std::chrono::steady_clock::now();
+    run.advance(i, o.fixedDt > 0 ? o.fixedDt : lastMs / 1000);
+    Scene drawn = run.sceneToDraw();
+    if (!run.valuesChanged(drawn)) f.setCamera(drawn.camera);
+    else if (Status e = f.requestScene(drawn)) return reportError(*e);
+    if (auto e = f.poll()) return reportError(*e);
+    f.renderOnce();
+    lastMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    run.logFrame(i, lastMs);
+  }
+  if (Status e = run.finish()) return reportError(*e, kExitFailure);
+  if (Status e = writePng(o.out, f.readback().color)) return reportError(*e, kExitFailure);
+  std::printf("no display: rendered %s headless to %s\n", o.scenePath.c_str(),
+              std::filesystem::absolute(o.out).lexically_normal().c_str());
+  if (run.game()) std::printf("game: %s after %.2f s\n", gameStateName(run.game()->state()), run.game()->time());
+  return Context::validationMessages > 0 ? kExitFailure : kExitOk;
 }
 
 int cmdDemo(const std::vector<std::string>& args) {
-  std::string scenePath;
-  std::string out = "hybrid-demo.png";
-  bool headless = false;
+  DemoOptions o;
+  std::string scriptPath;
+  auto value = [&](size_t& i) -> const std::string* { return i + 1 < args.size() ? &args[++i] : nullptr; };
   for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--headless") headless = true;
-    else if (args[i] == "--out") {
-      if (i + 1 == args.size()) return usageError("--out needs a value");
-      out = args[++i];
+    const std::string& a = args[i];
+    if (a == "--headless") { o.headless = true; continue; }
+    if (a == "--out" || a == "--script" || a == "--frames" || a == "--log" || a == "--fixed-dt" || a == "--size") {
+      const std::string* v = value(i);
+      if (!v) return usageError(a + " needs a value");
+      if (a == "--out") o.out = *v;
+      else if (a == "--script") scriptPath = *v;
+      else if (a == "--log") o.logPath = *v;
+      else if (a == "--frames") {
+        double n;
+        if (!parseNumber(*v, 1, 1e7, &n) || n != std::floor(n))
+          return usageError("--frames must be a whole number of frames from 1, not \"" + *v + "\"");
+        o.frames = int(n);
+      } else if (a == "--fixed-dt") {
+        if (!parseNumber(*v, 1e-4, 1, &o.fixedDt))
+          return usageError("--fixed-dt must be seconds a frame in [0.0001, 1], not \"" + *v + "\"");
+      } else {
+        auto size = parseSize(*v);
+        if (!size) return usageError(size.error().what);
+        o.size = {uint32_t(size->first), uint32_t(size->second)};
+      }
+      continue;
     }
-    else if (!args[i].empty() && args[i][0] == '-') return usageError("unknown option " + args[i]);
-    else if (scenePath.empty()) scenePath = args[i];
-    else return usageError("unexpected argument " + args[i]);
+    if (!a.empty() && a[0] == '-') return usageError("unknown option " + a);
+    if (!o.scenePath.empty()) return usageError("unexpected argument " + a);
+    o.scenePath = a;
   }
-  if (scenePath.empty()) scenePath = defaultScenePath();
-  auto scene = loadSceneWithOverrides(scenePath, {});
+  if (!scriptPath.empty() && o.frames == 0) return usageError("--script needs --frames N (how many frames to run)");
+  if (!o.logPath.empty() && o.frames == 0) return usageError("--log needs --frames N");
+  if (o.scenePath.empty()) o.scenePath = contentPath("game/course.json");
+  auto scene = loadSceneWithOverrides(o.scenePath, {});
   if (!scene) return reportError(scene.error());
   defaultQuality(scene->settings, "interactive");
 
+  DemoRun run;
+  if (Status e = run.start(*scene, scriptPath, o.logPath)) return reportError(*e);
   bool display = std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
-  if (display && !headless) return runDemoWindow(scenePath, *scene);
-
-  auto ctx = createContext();
-  if (!ctx) return reportError(ctx.error(), kExitFailure);
-  auto frame = Frame::create(**ctx, {1280, 720});
-  if (!frame) return reportError(frame.error(), kExitFailure);
-  if (Status e = (*frame)->setScene(*scene)) return reportError(*e);
-  int stride = (*frame)->sampling().stride;
-  for (int i = 0; i < stride * stride; ++i) (*frame)->renderOnce();  // (below render scale 1, every phase once)
-  if (Status e = writePng(out, (*frame)->readback().color)) return reportError(*e, kExitFailure);
-  std::printf("no display: rendered %s headless to %s\n", scenePath.c_str(),
-              std::filesystem::absolute(out).lexically_normal().c_str());
-  return kExitOk;
+  if (display && !o.headless) return runDemoWindow(run, o);
+  return runDemoHeadless(run, o);
 }
 
 }  // namespace hybrid

@@ -16,6 +16,7 @@
 
 #include "app/app.h"
 #include "app/bench.h"
+#include "app/demo.h"
 #include "app/demo_ui.h"
 #include "app/fly_camera.h"
 #include "assets/mesh_operands.h"
@@ -112,9 +113,63 @@ void blitToSwapchain(VkCommandBuffer cmd, const Image& ldr, VkImage target, VkEx
                VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
 }
 
+// The window's keys under the names scripts use (app/demo_script.h).
+int glfwKeyOf(const std::string& name) {
+  static const std::pair<const char*, int> keys[] = {
+      {"W", GLFW_KEY_W}, {"A", GLFW_KEY_A}, {"S", GLFW_KEY_S}, {"D", GLFW_KEY_D}, {"Q", GLFW_KEY_Q},
+      {"E", GLFW_KEY_E}, {"R", GLFW_KEY_R}, {"M", GLFW_KEY_M}, {"UP", GLFW_KEY_UP}, {"DOWN", GLFW_KEY_DOWN},
+      {"LEFT", GLFW_KEY_LEFT}, {"RIGHT", GLFW_KEY_RIGHT}, {"SPACE", GLFW_KEY_SPACE}, {"TAB", GLFW_KEY_TAB},
+      {"F1", GLFW_KEY_F1}, {"SHIFT", GLFW_KEY_LEFT_SHIFT}, {"P", GLFW_KEY_P}};
+  for (auto& [n, k] : keys)
+    if (name == n) return k;
+  return GLFW_KEY_UNKNOWN;
+}
+
+KeyInput windowKeys(GLFWwindow* window, const KeyInput& last, bool enabled) {
+  KeyInput k;
+  if (!enabled) return k;
+  for (const std::string& name : scriptKeyNames())
+    if (glfwGetKey(window, glfwKeyOf(name)) == GLFW_PRESS) {
+      k.down.insert(name);
+      if (!last.down.count(name)) k.pressed.insert(name);
+    }
+  return k;
+}
+
+// Play mode's overlay: the run's timer and state, the frame rate, and (F1) the keys.
+void drawGameHud(const Game& game, const DemoStats& stats, const std::string& configuration, bool help,
+                 const std::string& error) {
+  ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_Always);
+  ImGui::Begin("Game", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                                    ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
+  ImGui::Text("%s  %.2f s", gameStateName(game.state()), game.time());
+  if (game.spec().parTimeS > 0) ImGui::Text("par %.0f s", game.spec().parTimeS);
+  if (!game.spec().checkpoints.empty())
+    ImGui::Text("checkpoints %d / %zu", game.checkpointsPassed(), game.spec().checkpoints.size());
+  if (game.state() == GameState::won) ImGui::TextColored(ImVec4(0.3f, 1, 0.4f, 1), "Goal! R plays again");
+  if (game.state() == GameState::fell) ImGui::TextColored(ImVec4(1, 0.5f, 0.3f, 1), "Fell: back to the checkpoint");
+  ImGui::Text("%.1f fps (%.1f ms)", stats.frameMs > 0 ? 1000 / stats.frameMs : 0.0, stats.frameMs);
+  ImGui::TextDisabled("%s", configuration.c_str());
+  ImGui::TextDisabled("F1 keys");
+  if (!error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", error.c_str());
+  if (help) {
+    ImGui::Separator();
+    ImGui::Text("WASD / arrows  roll (relative to the camera)");
+    ImGui::Text("Space          jump (from the ground)");
+    ImGui::Text("Q / E          turn the camera");
+    ImGui::Text("R              restart");
+    ImGui::Text("Tab            play / edit");
+    ImGui::Text("M              march / splat");
+    ImGui::Text("F1             these keys");
+  }
+  ImGui::End();
+}
+
 }  // namespace
 
-int runDemoWindow(const std::string& scenePath, Scene scene) {
+int runDemoWindow(DemoRun& run, const DemoOptions& options) {
+  Scene& scene = run.scene;
+  const std::string& scenePath = options.scenePath;
   if (!glfwInit()) return reportError(Error{"", "", "cannot open a window (glfwInit failed); try --headless"}, kExitFailure);
   glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
   GLFWwindow* window = glfwCreateWindow(1280, 720, "hybrid", nullptr, nullptr);
@@ -189,13 +244,16 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
   std::vector<VkSemaphore> rendered(sc.images.size());  // one per image: presentation holds it
   for (VkSemaphore& s : rendered) VK_CHECK(vkCreateSemaphore(ctx.device, &sci, nullptr, &s));
 
-  FlyCamera camera(scene.camera);
+  FlyCamera camera(run.game() ? run.game()->camera() : scene.camera);
+  bool playing = run.game() != nullptr, help = false, sceneEdited = false;
+  KeyInput lastKeys;
+  int frameIndex = 0;
   std::unique_ptr<Frame> referenceFrame;  // made when P asks for the reference
   DemoStats stats;
   std::string error;
-  bool resize = false, firstFrame = true, measuring = false;
+  bool resize = false, firstFrame = true, measuring = false, act0Edited = false;
   auto last = std::chrono::steady_clock::now(), changeStart = last, lastEdit = last;
-  while (!glfwWindowShouldClose(window)) {
+  while (!glfwWindowShouldClose(window) && (options.frames == 0 || frameIndex < options.frames)) {
     glfwPollEvents();
     auto now = std::chrono::steady_clock::now();
     double dt = std::chrono::duration<double>(now - last).count();
@@ -225,8 +283,25 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     ImGuiIO& io = ImGui::GetIO();
-    bool moved = camera.update(window, dt, !io.WantCaptureKeyboard, !io.WantCaptureMouse);
-    DemoActions act = drawDemoUi(scene, scenePath, stats, error, renderScale);
+    KeyInput keys = windowKeys(window, lastKeys, !io.WantCaptureKeyboard);
+    lastKeys = keys;
+    // Tab: play <-> edit. Back in play after edits, the game starts again in the edited world.
+    if (keys.hit("TAB") && run.game()) {
+      playing = !playing;
+      if (playing && sceneEdited) {
+        if (Status e = run.restartGame()) error = e->message(), playing = false;
+        sceneEdited = false;
+      }
+      if (!playing) camera = FlyCamera(run.game()->camera()), act0Edited = true;
+    }
+    if (keys.hit("F1")) help = !help;
+    run.advance(frameIndex, options.fixedDt > 0 ? options.fixedDt : dt, playing ? &keys : nullptr, playing);
+    bool moved = !playing && camera.update(window, dt, !io.WantCaptureKeyboard, !io.WantCaptureMouse);
+    DemoActions act;
+    if (playing) drawGameHud(*run.game(), stats, stats.configuration, help, error);
+    else act = drawDemoUi(scene, scenePath, stats, error, renderScale);
+    if (act0Edited) act.edited = true, act0Edited = false;
+    if (act.edited) sceneEdited = true;
     if (bake) {
       ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
       ImGui::Begin("Baking", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize);
@@ -238,7 +313,7 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
     if (moved) scene.camera = camera.camera();
     // M: the SDF layer's primary visibility, marched or splatted (a structural change: compiled on
     // the worker while the current mode keeps drawing).
-    if (act.switchMode || (!io.WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_M))) {
+    if (act.switchMode || (!playing && keys.hit("M"))) {
       scene.settings.mode = scene.settings.mode == "splat" ? "march" : "splat";
       act.edited = true;
     }
@@ -260,9 +335,15 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
       Status e = writeFileAtomic(scenePath, text.data(), text.size());
       error = e ? e->message() : "";
     }
+    Scene drawn = playing ? run.sceneToDraw() : scene;
+    if (playing && !bake) {  // the game's frame: its values when they changed, else its camera
+      if (run.valuesChanged(drawn)) act.edited = true;
+      else frame->setCamera(drawn.camera);
+    }
     if (act.edited && !bake) {  // (edits while a bake runs are requested when it is done)
       bool wasCompiling = frame->compiling();
-      if (Status e = frame->requestScene(scene)) error = e->message();
+      if (!playing) drawn.camera = camera.camera();
+      if (Status e = frame->requestScene(drawn)) error = e->message();
       else error.clear();
       lastEdit = now;
       if (frame->compiling() && !wasCompiling) {  // a structural change: time it
@@ -359,7 +440,10 @@ int runDemoWindow(const std::string& scenePath, Scene scene) {
     if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) resize = true;
     else VK_CHECK(r);
     firstFrame = false;
+    run.logFrame(frameIndex, stats.frameMs);
+    ++frameIndex;
   }
+  if (Status e = run.finish()) reportError(*e, kExitFailure);
 
   vkDeviceWaitIdle(ctx.device);
   ImGui_ImplVulkan_Shutdown();

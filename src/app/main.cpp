@@ -75,10 +75,18 @@ struct CommandUsage {
   const char* details;
 };
 static const CommandUsage kCommands[] = {
-    {"demo", "  hybrid demo   [SCENE] [--headless] [--out FILE.png]  interactive window; headless PNG when no display\n",
-     "Opens SCENE (content/scenes/default.json when none) in a window, quality=interactive unless the scene\n"
-     "says otherwise. With no display, or --headless, renders one frame to --out (hybrid-demo.png).\n"
-     "Keys: WASD/QE move, Shift faster, right mouse looks, P compares with the reference, M marches or splats.\n"},
+    {"demo", "  hybrid demo   [SCENE] [--headless] [--out FILE.png] [--size WxH]   the game, the editor; a PNG without a display\n"
+             "                [--script FILE.json --frames N] [--log FILE.jsonl] [--fixed-dt S]   scripted runs\n",
+     "Opens SCENE (content/game/course.json, the marble course, when none) in a window, quality=interactive\n"
+     "unless the scene says otherwise. A scene with a \"game\" key is played; Tab switches play and edit.\n"
+     "With no display, or --headless, runs offscreen and writes the last frame to --out (hybrid-demo.png).\n"
+     "  --size WxH          the offscreen frame (1280x720)\n"
+     "  --script FILE.json  key and mouse events by frame: {\"events\": [{\"frame\": 0, \"down\": [\"W\"]}, ...]}\n"
+     "  --frames N          run N frames, then exit (needed by --script and --log)\n"
+     "  --log FILE.jsonl    one JSON object per frame: frame, time, frame_ms, state, marble, mode\n"
+     "  --fixed-dt S        the simulation advances S seconds a frame, whatever the frame took\n"
+     "Play: WASD/arrows roll, Space jumps, Q/E turn, R restarts, M marches or splats, F1 the keys.\n"
+     "Edit: WASD/QE fly, Shift faster, right mouse looks, P compares with the reference.\n"},
     {"render", "  hybrid render SCENE --size WxH --out FILE.png [--aov NAME=FILE.pfm ...] [--set KEY=VALUE ...]\n",
      "Renders SCENE once, quality=reference unless the scene or --set says otherwise.\n"
      "  --size WxH            output size, each side 1 to 8192 (640x360)\n"

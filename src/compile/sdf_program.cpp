@@ -142,7 +142,7 @@ struct Builder {
     fn.source = &n;
     fn.iterations = n.iterations;
     fn.material = n.material >= 0 ? n.material : inheritedMaterial;
-    fn.xform = n.scale != 1 ? XformClass::general : n.rotationDeg != glm::vec3(0) ? XformClass::rigid : XformClass::translate;
+    fn.xform = n.scale != 1 ? XformClass::general : n.rotationDeg != glm::vec3(0) || n.animation.spinDegPerS != glm::vec3(0) ? XformClass::rigid : XformClass::translate;
     fn.slots.base = alloc(4);
     if (usesA(n.kind)) fn.slots.a = alloc(1);
     if (usesB(n.kind)) fn.slots.b = alloc(1);

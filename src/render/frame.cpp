@@ -222,6 +222,9 @@ Status Frame::prepareMeshes(const Scene& scene, const SdfProgram& program) {
     meshes_ = std::move(*meshes);
   }
   meshKey_ = key;
+  // The mesh passes draw these meshes from now on, also while a structural change compiles (the
+  // frame's scene is replaced only when it is done): they index the scene's instances.
+  scene_.meshes = scene.meshes;
   // Only the files this scene uses stay imported (a textured model is tens of MiB).
   std::set<std::string> files;
   for (const MeshInstance& m : scene.meshes) files.insert(m.file);

@@ -1,6 +1,7 @@
 #pragma once
 // The scene as plain data: loaded from and saved to JSON, never touches Vulkan.
 #include <glm/glm.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,22 @@ struct VolumeInstance {
   float phaseG = 0.5f; // Henyey-Greenstein anisotropy of the forward lobe
 };
 
+// The game of `hybrid demo` (the scene key "game", src/game): a marble to roll from its start to
+// the goal, past checkpoints (where a fall respawns it), lost below fall_y.
+struct GameSpec {
+  struct Sphere {
+    glm::dvec3 position{0.0};
+    float radius = 1;
+  };
+  glm::dvec3 marbleStart{0, 1, 0};
+  float marbleRadius = 0.25f;
+  int marbleMaterial = -1;  // into Scene::materials; -1: the game's own glass
+  Sphere goal;
+  std::vector<Sphere> checkpoints;
+  double fallY = -10;
+  float parTimeS = 0;  // the course's time to beat (0: none), shown beside the timer
+};
+
 struct Scene {
   std::string path;  // the file it came from ("" when built in code)
   Camera camera;
@@ -73,6 +90,7 @@ struct Scene {
   std::vector<MeshInstance> meshes;
   std::vector<VolumeInstance> volumes;
   RenderSettings settings;
+  std::optional<GameSpec> game;
 };
 
 }  // namespace hybrid

@@ -234,6 +234,51 @@ struct Loader {
     }
   }
 
+  NodeAnimation animation(const json& j, const std::string& p) {
+    requireObject(j, p);
+    allowOnly(j, p, {"spin_deg_per_s", "offset", "period_s"});
+    NodeAnimation a;
+    a.spinDegPerS = optional(j, "spin_deg_per_s", p, a.spinDegPerS, vec<3>);
+    a.offset = optional(j, "offset", p, a.offset, vec<3>);
+    a.periodS = optional(j, "period_s", p, a.periodS, positive);
+    if (a.offset != glm::vec3(0) && a.periodS == 0) fail(child(p, "offset"), "needs \"period_s\"");
+    return a;
+  }
+
+  GameSpec::Sphere gameSphere(const json& j, const std::string& p) {
+    requireObject(j, p);
+    allowOnly(j, p, {"position", "radius"});
+    GameSpec::Sphere s;
+    s.position = required(j, "position", p, position);
+    s.radius = required(j, "radius", p, positive);
+    return s;
+  }
+
+  void game(const json& j, const std::string& p) {
+    requireObject(j, p);
+    allowOnly(j, p, {"marble", "goal", "checkpoints", "fall_y", "par_s"});
+    GameSpec g;
+    const json* marble = field(j, "marble");
+    if (!marble) fail(p, "missing \"marble\"");
+    std::string mp = child(p, "marble");
+    requireObject(*marble, mp);
+    allowOnly(*marble, mp, {"position", "radius", "material"});
+    g.marbleStart = required(*marble, "position", mp, position);
+    g.marbleRadius = optional(*marble, "radius", mp, g.marbleRadius, positive);
+    if (const json* m = field(*marble, "material")) g.marbleMaterial = materialRef(*m, child(mp, "material"));
+    const json* goal = field(j, "goal");
+    if (!goal) fail(p, "missing \"goal\"");
+    g.goal = gameSphere(*goal, child(p, "goal"));
+    if (const json* c = field(j, "checkpoints")) {
+      if (!c->is_array()) fail(child(p, "checkpoints"), "must be an array of {\"position\", \"radius\"}");
+      for (size_t i = 0; i < c->size(); ++i) g.checkpoints.push_back(gameSphere((*c)[i], child(child(p, "checkpoints"), i)));
+    }
+    g.fallY = optional(j, "fall_y", p, float(g.fallY), number);
+    g.parTimeS = optional(j, "par_s", p, g.parTimeS, positive);
+    if (g.marbleStart.y - g.marbleRadius <= g.fallY) fail(child(mp, "position"), "is below fall_y");
+    scene.game = g;
+  }
+
   SdfNode node(const json& j, const std::string& p) {
     requireObject(j, p);
     SdfNode n;
@@ -250,9 +295,10 @@ struct Loader {
     n.rotationDeg = optional(j, "rotation_deg", p, n.rotationDeg, vec<3>);
     n.scale = optional(j, "scale", p, n.scale, positive);
     if (const json* m = field(j, "material")) n.material = materialRef(*m, child(p, "material"));
+    if (const json* a = field(j, "animate")) n.animation = animation(*a, child(p, "animate"));
 
     static const std::set<std::string> common = {"shape", "op", "position", "rotation_deg", "scale", "material",
-                                                 "children", "name"};
+                                                 "children", "name", "animate"};
     static const std::map<NodeKind, std::set<std::string>> extra = {
         {NodeKind::sphere, {"radius"}}, {NodeKind::box, {"half_size"}}, {NodeKind::round_box, {"half_size", "radius"}},
         {NodeKind::torus, {"major_radius", "minor_radius"}}, {NodeKind::cylinder, {"radius", "half_height"}},
@@ -358,7 +404,7 @@ struct Loader {
 
   void load(const json& root) {
     requireObject(root, "");
-    allowOnly(root, "", {"camera", "lights", "sky", "materials", "sdf", "meshes", "volumes", "settings"});
+    allowOnly(root, "", {"camera", "lights", "sky", "materials", "sdf", "meshes", "volumes", "settings", "game"});
     scene.materials.push_back(Material{"default", glm::vec3(0.8f), 0, 0.5f, glm::vec3(0)});
     if (const json* c = field(root, "camera")) camera(*c, "/camera");
     if (const json* l = field(root, "lights")) {
@@ -411,6 +457,7 @@ struct Loader {
       }
     }
     if (const json* s = field(root, "settings")) settings(*s, "/settings");
+    if (const json* g = field(root, "game")) game(*g, "/game");
   }
 };
 
@@ -476,17 +523,30 @@ std::string relativePath(const Scene& scene, const std::string& file) {
   return rel.empty() ? file : rel.string();
 }
 
+json materialJson(const Material& m) {
+  return {{"color", toJson(m.color)}, {"metallic", toJson(m.metallic)}, {"roughness", toJson(m.roughness)},
+          {"emissive", toJson(m.emissive)}};
+}
+
+// A node's (or the marble's) material: its name, or the unnamed material written in place.
+json materialRefJson(const Scene& scene, int index) {
+  const Material& m = scene.materials[index];
+  return m.name.empty() ? materialJson(m) : json(m.name);
+}
+
+json sphereJson(const GameSpec::Sphere& s) { return {{"position", toJson(s.position)}, {"radius", toJson(s.radius)}}; }
+
 json nodeToJson(const Scene& scene, const SdfNode& n) {
   json j;
   j[nodeClass(n.kind) == NodeClass::shape ? "shape" : "op"] = std::string(nodeKindName(n.kind));
   if (n.position != glm::dvec3(0)) j["position"] = toJson(n.position);
   if (n.rotationDeg != glm::vec3(0)) j["rotation_deg"] = toJson(n.rotationDeg);
   if (n.scale != 1) j["scale"] = toJson(n.scale);
-  if (n.material >= 0) {
-    const Material& m = scene.materials[n.material];
-    if (!m.name.empty()) j["material"] = m.name;
-    else j["material"] = {{"color", toJson(m.color)}, {"metallic", toJson(m.metallic)}, {"roughness", toJson(m.roughness)},
-                          {"emissive", toJson(m.emissive)}};
+  if (n.material >= 0) j["material"] = materialRefJson(scene, n.material);
+  if (n.animation.any()) {
+    json& a = j["animate"];
+    if (n.animation.spinDegPerS != glm::vec3(0)) a["spin_deg_per_s"] = toJson(n.animation.spinDegPerS);
+    if (n.animation.periodS > 0) a["offset"] = toJson(n.animation.offset), a["period_s"] = toJson(n.animation.periodS);
   }
   glm::vec3 a(n.a);
   switch (n.kind) {
@@ -540,11 +600,34 @@ std::string sceneToJson(const Scene& s) {
   for (size_t i = 1; i < s.materials.size(); ++i) {
     const Material& m = s.materials[i];
     if (m.name.empty()) continue;
-    j["materials"][m.name] = {{"color", toJson(m.color)}, {"metallic", toJson(m.metallic)}, {"roughness", toJson(m.roughness)},
-                              {"emissive", toJson(m.emissive)}};
+    j["materials"][m.name] = materialJson(m);
   }
   j["sdf"] = json::array();
   for (const SdfNode& n : s.sdf) j["sdf"].push_back(nodeToJson(s, n));
+  for (const MeshInstance& m : s.meshes) {
+    json mj = {{"file", relativePath(s, m.file)}, {"position", toJson(m.position)}};
+    if (m.rotationDeg != glm::vec3(0)) mj["rotation_deg"] = toJson(m.rotationDeg);
+    if (m.scale != 1) mj["scale"] = toJson(m.scale);
+    j["meshes"].push_back(mj);
+  }
+  for (const VolumeInstance& v : s.volumes) {
+    json vj = {{"file", relativePath(s, v.file)}, {"position", toJson(v.position)}, {"density", toJson(v.density)},
+               {"albedo", toJson(v.albedo)}, {"phase_g", toJson(v.phaseG)}};
+    if (!v.grid.empty()) vj["grid"] = v.grid;
+    if (v.rotationDeg != glm::vec3(0)) vj["rotation_deg"] = toJson(v.rotationDeg);
+    if (v.scale != 1) vj["scale"] = toJson(v.scale);
+    j["volumes"].push_back(vj);
+  }
+  if (s.game) {
+    const GameSpec& g = *s.game;
+    json& gj = j["game"];
+    gj["marble"] = {{"position", toJson(g.marbleStart)}, {"radius", toJson(g.marbleRadius)}};
+    if (g.marbleMaterial >= 0) gj["marble"]["material"] = materialRefJson(s, g.marbleMaterial);
+    gj["goal"] = sphereJson(g.goal);
+    for (const GameSpec::Sphere& c : g.checkpoints) gj["checkpoints"].push_back(sphereJson(c));
+    gj["fall_y"] = g.fallY;
+    if (g.parTimeS > 0) gj["par_s"] = toJson(g.parTimeS);
+  }
   j["settings"] = json::object();
   RenderSettings defaults;
   for (const SettingInfo& info : settingsTable())

@@ -37,6 +37,18 @@ bool nodeKindFromName(std::string_view name, NodeKind* out);
 // Iteration counts are structural (baked into the generated code), so they live apart.
 struct BrickVolume;  // compile/brick_volume.h
 
+// Simple motion for a game's moving platforms (the node key "animate"): at time t the node's
+// rotation is rotation_deg + spin * t, and it travels from its position to position + offset and
+// back once a period, starting and turning at rest: position + offset * (1 - cos(2 pi t / period)) / 2.
+// The renderer draws the node where the scene says; the game writes the animated transform each
+// frame (src/game/animation.h).
+struct NodeAnimation {
+  glm::vec3 spinDegPerS{0.0f};
+  glm::vec3 offset{0.0f};
+  float periodS = 0;  // 0: no oscillation
+  bool any() const { return spinDegPerS != glm::vec3(0) || (periodS > 0 && offset != glm::vec3(0)); }
+};
+
 struct SdfNode {
   NodeKind kind = NodeKind::sphere;
   glm::dvec3 position{0.0};     // double: see Camera
@@ -50,6 +62,7 @@ struct SdfNode {
   // mesh: the file's baked distance field, filled in by the renderer before it builds the program
   // (render/mesh_operands.h); not part of the scene file.
   std::shared_ptr<const BrickVolume> meshField;
+  NodeAnimation animation;
   std::string path;     // JSON pointer of the node, for error messages
   std::vector<SdfNode> children;
 };

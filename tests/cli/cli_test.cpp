@@ -93,6 +93,10 @@ TEST(Cli, BadArgumentsExitTwo) {
       {"render " + scene + " --out x.png --set splat.style=paint", "error: --set: splat.style: must be one of disc|brush\n"},
       {"render " + scene + " --out x.png --set splat.budget=10", "error: --set: splat.budget: must be in [1024, 16777216]\n"},
       {"frobnicate", "error: unknown command \"frobnicate\" (see `hybrid --help`)\n"},
+      {"demo " + scene + " --script x.json", "error: --script needs --frames N (how many frames to run) (see `hybrid --help`)\n"},
+      {"demo " + scene + " --frames 2.5", "error: --frames must be a whole number of frames from 1, not \"2.5\" (see `hybrid --help`)\n"},
+      {"demo " + scene + " --frames 3 --fixed-dt 0", "error: --fixed-dt must be seconds a frame in [0.0001, 1], not \"0\" (see `hybrid --help`)\n"},
+      {"demo " + scene + " --headless --frames 3 --script /no/such/script.json", "error: /no/such/script.json: No such file or directory\n"},
   };
   for (const Case& c : cases) {
     Result r = run(c.args);
@@ -319,3 +323,73 @@ TEST(Cli, InspectVdb) {
   EXPECT_NE(points.output.find("'points': ptdataidx32"), std::string::npos) << points.output;
 }
 }  // namespace
+
+// The shipped course, scripted: W held from the first frame reaches the goal within its par time,
+// past both checkpoints, rolling on the floor at the marble's radius; the log has a line per frame.
+// The same script twice gives the same run (--fixed-dt).
+TEST(Cli, DemoScriptedRunWinsTheShippedCourse) {
+  std::string course = std::string(HYBRID_SOURCE_DIR) + "/content/game/course.json";
+  std::string script = std::string(HYBRID_SOURCE_DIR) + "/content/game/course_run.json";
+  std::vector<std::vector<nlohmann::json>> runs;
+  for (int k = 0; k < 2; ++k) {
+    std::string log = tmp("course" + std::to_string(k) + ".jsonl"), png = tmp("course.png");
+    std::filesystem::remove(log);
+    std::filesystem::remove(png);
+    Result r = run("demo " + course + " --headless --size 96x54 --script " + script + " --frames 160 --fixed-dt 0.05 --log " +
+                   log + " --out " + png);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("game: won after"), std::string::npos) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(png));
+    std::ifstream in(log);
+    std::vector<nlohmann::json> rows;
+    std::string line;
+    while (std::getline(in, line)) rows.push_back(nlohmann::json::parse(line));
+    ASSERT_EQ(rows.size(), 160u);
+    runs.push_back(rows);
+  }
+  const auto& rows = runs[0];
+  int won = -1;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    for (const char* key : {"frame", "time", "frame_ms", "state", "marble", "mode"}) ASSERT_TRUE(row.contains(key)) << key;
+    EXPECT_EQ(row["frame"], int(i));
+    EXPECT_NEAR(row["time"].get<double>(), 0.05 * (i + 1), 1e-9);
+    EXPECT_EQ(row["mode"], "march");
+    if (won < 0 && row["state"] == "won") won = int(i);
+    if (won < 0) EXPECT_EQ(row["state"], "playing") << "frame " << i;
+    EXPECT_EQ(rows[i]["marble"], runs[1][i]["marble"]) << "frame " << i << ": the runs differ";
+  }
+  ASSERT_GE(won, 0) << "never reached the goal";
+  EXPECT_LE(rows[won]["timer"].get<double>(), 15.0);  // the course's par
+  EXPECT_EQ(rows[won]["checkpoints"], 2);
+  EXPECT_EQ(rows.back()["state"], "won");
+  EXPECT_EQ(rows.back()["timer"], rows[won]["timer"]);  // the timer stopped
+  // On the bridge (frames 20 to 50): on the floor, height = radius within 1 %.
+  for (int i = 20; i < 50; ++i) EXPECT_NEAR(rows[i]["marble"]["position"][1].get<double>(), 0.3, 0.003) << "frame " << i;
+}
+
+TEST(Cli, DemoBadScriptsAreRefusedInOneLineWithoutALog) {
+  std::string course = std::string(HYBRID_SOURCE_DIR) + "/content/game/course.json";
+  struct Case {
+    std::string script, message;
+  } cases[] = {
+      {R"({"events": [{"frame": 0, "down": ["X"]}]})",
+       "/events/0/down/0: unknown key \"X\" (W A S D Q E R M UP DOWN LEFT RIGHT SPACE TAB F1 SHIFT P)"},
+      {R"({"events": [{"frame": -1, "down": ["W"]}]})", "/events/0/frame: must be a frame number (an integer from 0)"},
+      {R"({"events": [{"frame": 2, "mouse": [1], "button": "left"}]})", "/events/0/mouse: must be [x, y] in window pixels"},
+      {R"({"events": [{"frame": 2, "mouse": [1, 2], "action": "click"}]})", "/events/0/action: must be press, release or move"},
+      {R"({"events": [{"frame": 2, "keys": ["W"]}]})", "/events/0/keys: unknown key"},
+      {R"({"events": {}})", "/events: must be an array of events"},
+      {R"({"events": [)", "invalid JSON"},
+  };
+  for (const Case& c : cases) {
+    std::string script = tmp("bad-script.json"), log = tmp("bad-script.jsonl");
+    std::ofstream(script) << c.script;
+    std::filesystem::remove(log);
+    Result r = run("demo " + course + " --headless --size 32x32 --frames 3 --script " + script + " --log " + log);
+    EXPECT_EQ(r.code, 2) << c.script;
+    EXPECT_EQ(r.output, "error: " + script + ": " + c.message + "\n") << c.script;
+    EXPECT_FALSE(std::filesystem::exists(log));
+    EXPECT_FALSE(std::filesystem::exists(log + ".tmp"));
+  }
+}

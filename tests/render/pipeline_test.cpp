@@ -78,6 +78,27 @@ TEST_F(RenderTest, StructuralChangeKeepsTheOldPipelineDrawing) {
   EXPECT_NE(f->readback().depth.pixels, sphere.depth.pixels);
 }
 
+// The demo's first frames: the sky alone, then the scene with its meshes requested (a structural
+// change). Until its pipelines are built the frame draws the new meshes with the old SDF pipelines:
+// the mesh passes must index the new scene's instances (they read the old one's and crashed).
+TEST_F(RenderTest, MeshesAddedByAStructuralChangeDrawWhileItCompiles) {
+  const std::string box = sourcePath("../shared/assets/gltf/khronos-sample-models/Box/glTF-Embedded/Box.gltf");
+  auto f = frame(64, 64);
+  ASSERT_FALSE(f->setScene(parse(R"({"sdf": []})"), false));
+  f->renderOnce();
+  Scene withBox = parse(R"({"sdf": [{"shape": "torus", "major_radius": 1.5, "minor_radius": 0.1}],
+                            "meshes": [{"file": ")" + box + R"(", "position": [0, 0.5, 0]}]})");
+  ASSERT_FALSE(f->requestScene(withBox));
+  ASSERT_TRUE(f->compiling());
+  f->renderOnce();
+  FrameOutputs during = f->readback();
+  EXPECT_GT(std::count(during.layer.pixels.begin(), during.layer.pixels.end(), 1.0f), 100);  // the box, drawn
+  waitForBuild(*f);
+  f->renderOnce();
+  FrameOutputs after = f->readback();
+  EXPECT_GT(std::count(after.layer.pixels.begin(), after.layer.pixels.end(), 2.0f), 10);  // and the torus
+}
+
 TEST_F(RenderTest, CustomFunctionRendersLikeTheBuiltIn) {
   FrameOutputs builtin = render(parse(kSphere), 64, 64);
   FrameOutputs custom = render(parse(R"({"sdf": [{"shape": "custom", "position": [0, 0.5, 0],

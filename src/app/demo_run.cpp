@@ -1,0 +1,63 @@
+#include "app/demo.h"
+
+#include "scene/scene_json.h"
+
+namespace hybrid {
+
+Status DemoRun::start(const Scene& s, const std::string& scriptPath, const std::string& logPath) {
+  scene = s;
+  if (!scriptPath.empty()) {
+    auto loaded = DemoScript::load(scriptPath);
+    if (!loaded) return loaded.error();
+    script_ = std::move(*loaded);
+  }
+  if (scene.game) {
+    auto g = Game::create(scene);
+    if (!g) return g.error();
+    game_ = std::move(*g);
+  }
+  if (!logPath.empty())
+    if (Status e = log_.open(logPath)) return e;
+  return {};
+}
+
+Status DemoRun::restartGame() {
+  if (!scene.game) return {};
+  auto g = Game::create(scene);
+  if (!g) return g.error();
+  game_ = std::move(*g);
+  lastValues_.clear();
+  return {};
+}
+
+void DemoRun::advance(int index, double dt, const KeyInput* windowKeys, bool play) {
+  keys_.pressed.clear();
+  mouse_.clear();
+  if (script_) script_->apply(index, keys_, mouse_);
+  KeyInput keys = keys_;
+  if (windowKeys) {
+    keys.down.insert(windowKeys->down.begin(), windowKeys->down.end());
+    keys.pressed.insert(windowKeys->pressed.begin(), windowKeys->pressed.end());
+  }
+  if (keys.hit("M")) scene.settings.mode = scene.settings.mode == "splat" ? "march" : "splat";
+  if (game_ && play) game_->update(keys, dt);
+  time_ += dt;
+}
+
+Scene DemoRun::sceneToDraw() const {
+  if (!game_) return scene;
+  Scene s = game_->drawnScene();
+  s.settings = scene.settings;
+  return s;
+}
+
+bool DemoRun::valuesChanged(const Scene& drawn) {
+  Scene s = drawn;
+  s.camera = Camera{};
+  std::string values = sceneToJson(s);
+  if (values == lastValues_) return false;
+  lastValues_ = std::move(values);
+  return true;
+}
+
+}  // namespace hybrid

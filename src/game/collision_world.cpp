@@ -1,0 +1,163 @@
+#include "game/collision_world.h"
+
+#include <algorithm>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "assets/mesh_bake.h"
+#include "assets/mesh_operands.h"
+#include "assets/model_cache.h"
+#include "compile/brick_volume.h"
+#include "game/animation.h"
+
+namespace hybrid {
+
+Expected<std::unique_ptr<CollisionWorld>> CollisionWorld::create(const Scene& scene) {
+  std::unique_ptr<CollisionWorld> w(new CollisionWorld);
+  ModelCache models;
+  MeshOperandCache operands;
+  auto resolved = operands.resolve(scene, &models);
+  if (!resolved) return resolved.error();
+  w->base_ = std::move(*resolved);
+  w->animated_ = w->base_;
+  w->animates_ = sceneAnimates(scene);
+
+  MeshSdfSettings settings;
+  settings.resolution = scene.settings.meshFieldResolution;
+  std::string cache = defaultCacheDir();
+  for (size_t i = 0; i < scene.meshes.size(); ++i) {
+    const MeshInstance& mi = scene.meshes[i];
+    std::string where = "/meshes/" + std::to_string(i) + "/file";
+    auto model = models.get(mi.file);
+    if (!model) return Error{scene.path, where, model.error().message()};
+    glm::dmat4 placed = glm::translate(glm::dmat4(1), mi.position) *
+                        glm::dmat4(glm::dmat3(rotationFromDegrees(mi.rotationDeg))) *
+                        glm::scale(glm::dmat4(1), glm::dvec3(mi.scale));
+    std::vector<std::shared_ptr<const BrickVolume>> fieldOfMesh((*model)->meshes.size());
+    for (const ModelInstance& inst : (*model)->instances) {
+      auto& field = fieldOfMesh[inst.mesh];
+      if (!field) {
+        std::vector<glm::vec3> positions;
+        std::vector<uint32_t> indices;
+        solidTriangles(**model, inst.mesh, positions, indices);
+        if (indices.empty()) continue;  // points, lines: nothing to roll on
+        auto sdf = bakeMeshSdfCached(positions, indices, settings, cache);
+        if (!sdf) return Error{scene.path, where, mi.file + ": mesh " + std::to_string(inst.mesh) + ": " + sdf.error().what};
+        field = std::make_shared<const BrickVolume>(std::move(sdf->volume));
+      }
+      glm::dmat4 world = placed * glm::dmat4(inst.world);
+      // The bake's outer band (mesh_bake.h): the longest side is the voxel size times the resolution.
+      double band = std::max(settings.bandVoxels * field->voxelSize,
+                             settings.outerBandFraction * field->voxelSize * settings.resolution);
+      w->meshes_.push_back({field, glm::inverse(world), smallestSingularValue(glm::dmat3(world)), band});
+    }
+  }
+  if (Status e = w->setTime(0)) return *e;
+  return w;
+}
+
+Status CollisionWorld::setTime(double t) {
+  time_ = t;
+  if (program_ && !animates_) return {};
+  animateScene(animated_, base_, t);
+  auto program = buildSdfProgram(animated_);
+  if (!program) return program.error();
+  program_ = std::make_unique<SdfProgram>(std::move(*program));
+  eval_ = std::make_unique<SdfEvaluator>(*program_);
+  if (!eval_->supported())
+    return Error{base_.path, "/sdf", "a custom GLSL node cannot be collided with (only the GPU evaluates it)"};
+  return {};
+}
+
+double CollisionWorld::meshDistance(glm::dvec3 p) const {
+  double d = 1e30;
+  for (const MeshField& m : meshes_) {
+    glm::dvec3 local(m.localFromWorld * glm::dvec4(p, 1));
+    d = std::min(d, double(sampleBrickVolume(*m.volume, glm::vec3(local))) * m.scale);
+  }
+  return d;
+}
+
+// A mesh field holds distances only within its narrow band (beyond: the band's value, or the empty
+// cells' lower bound), often narrower than the marble. So the sphere is probed on its surface,
+// where a touching surface is within the band: the probe nearest the surface gives the normal
+// (the band's gradient), and the field at the sphere's point along it the centre's distance.
+static const std::vector<glm::dvec3>& sphereProbes() {
+  static const std::vector<glm::dvec3> dirs = [] {
+    std::vector<glm::dvec3> d;
+    for (int x = -1; x <= 1; ++x)
+      for (int y = -1; y <= 1; ++y)
+        for (int z = -1; z <= 1; ++z)
+          if (x || y || z) d.push_back(glm::normalize(glm::dvec3(x, y, z)));
+    return d;
+  }();
+  return dirs;
+}
+
+bool CollisionWorld::meshContact(glm::dvec3 p, double radius, Contact& best) const {
+  bool found = false;
+  for (const MeshField& m : meshes_) {
+    auto at = [&](glm::dvec3 w) {
+      return double(sampleBrickVolume(*m.volume, glm::vec3(m.localFromWorld * glm::dvec4(w, 1)))) * m.scale;
+    };
+    double centre = at(p);
+    if (centre > radius + m.band * m.scale) {  // no part of the sphere can be within the band
+      if (centre < best.distance) best.distance = centre, best.bound = std::min(best.bound, centre), found = true;
+      continue;
+    }
+    glm::dvec3 nearest(0, -1, 0);
+    double lowest = 1e30;
+    for (const glm::dvec3& u : sphereProbes()) {
+      double v = at(p + u * radius);
+      if (v < lowest) lowest = v, nearest = u;
+    }
+    glm::dvec3 q = p + nearest * radius;
+    double h = 0.5 * m.band * m.scale;
+    glm::dvec3 g(at(q + glm::dvec3(h, 0, 0)) - at(q - glm::dvec3(h, 0, 0)), at(q + glm::dvec3(0, h, 0)) - at(q - glm::dvec3(0, h, 0)),
+                 at(q + glm::dvec3(0, 0, h)) - at(q - glm::dvec3(0, 0, h)));
+    glm::dvec3 n = glm::length(g) > 1e-12 ? glm::normalize(g) : -nearest;
+    double d = std::max(radius + at(p - n * radius), 0.0);
+    best.bound = std::min(best.bound, std::min(centre, d));
+    if (d < best.distance) best.distance = d, best.normal = n, best.surfaceVelocity = glm::dvec3(0.0), found = true;
+  }
+  return found;
+}
+
+double CollisionWorld::distance(glm::dvec3 p) const {
+  double d = meshDistance(p);
+  if (!program_->roots.empty()) d = std::min(d, eval_->distance(p));
+  return d;
+}
+
+int CollisionWorld::nearestRoot(glm::dvec3 p) const {
+  int best = -1;
+  double d = 1e30;
+  for (size_t i = 0; i < program_->roots.size(); ++i) {
+    double di = eval_->nodeDistance(program_->roots[i], p - program_->origin);
+    if (di < d) d = di, best = int(i);
+  }
+  return best;
+}
+
+Contact CollisionWorld::contact(glm::dvec3 p, double radius) const {
+  Contact c;
+  if (!program_->roots.empty()) {
+    const double h = 0.02 * radius;
+    c.distance = c.bound = eval_->distance(p);
+    glm::dvec3 g(eval_->distance(p + glm::dvec3(h, 0, 0)) - eval_->distance(p - glm::dvec3(h, 0, 0)),
+                 eval_->distance(p + glm::dvec3(0, h, 0)) - eval_->distance(p - glm::dvec3(0, h, 0)),
+                 eval_->distance(p + glm::dvec3(0, 0, h)) - eval_->distance(p - glm::dvec3(0, 0, h)));
+    if (glm::length(g) > 1e-12) c.normal = glm::normalize(g);
+    // A moving top-level node carries what touches it: the velocity of its point at p.
+    int root = animates_ ? nearestRoot(p) : -1;
+    if (root >= 0 && base_.sdf[root].animation.any()) {
+      const double dt = 1e-3;
+      glm::dmat4 now = rootTransform(base_.sdf[root], time_), next = rootTransform(base_.sdf[root], time_ + dt);
+      glm::dvec3 moved(next * glm::inverse(now) * glm::dvec4(p, 1));
+      c.surfaceVelocity = (moved - p) / dt;
+    }
+  }
+  meshContact(p, radius, c);
+  return c;
+}
+
+}  // namespace hybrid
