@@ -27,7 +27,8 @@ class DemoRun {
   // Frame `index`: the script's events on top of the window's keys (when given), M's mode switch,
   // then dt seconds of the game.
   // `play` false (the editor): the game waits.
-  void advance(int index, double dt, const KeyInput* windowKeys = nullptr, bool play = true);
+  // Returns the keys it used (the script's and the window's).
+  KeyInput advance(int index, double dt, const KeyInput* windowKeys = nullptr, bool play = true);
   // A new game in the current scene (after edits).
   Status restartGame();
   Scene sceneToDraw() const;  // the game's view of the world, or the scene

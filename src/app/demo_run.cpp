@@ -30,7 +30,7 @@ Status DemoRun::restartGame() {
   return {};
 }
 
-void DemoRun::advance(int index, double dt, const KeyInput* windowKeys, bool play) {
+KeyInput DemoRun::advance(int index, double dt, const KeyInput* windowKeys, bool play) {
   keys_.pressed.clear();
   mouse_.clear();
   if (script_) script_->apply(index, keys_, mouse_);
@@ -42,6 +42,7 @@ void DemoRun::advance(int index, double dt, const KeyInput* windowKeys, bool pla
   if (keys.hit("M")) scene.settings.mode = scene.settings.mode == "splat" ? "march" : "splat";
   if (game_ && play) game_->update(keys, dt);
   time_ += dt;
+  return keys;
 }
 
 Scene DemoRun::sceneToDraw() const {

@@ -285,8 +285,10 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
     ImGuiIO& io = ImGui::GetIO();
     KeyInput keys = windowKeys(window, lastKeys, !io.WantCaptureKeyboard);
     lastKeys = keys;
+    KeyInput all = run.advance(frameIndex, options.fixedDt > 0 ? options.fixedDt : dt, playing ? &keys : nullptr, playing);
+    all.pressed.insert(keys.pressed.begin(), keys.pressed.end());  // (in edit mode the game sees no window keys)
     // Tab: play <-> edit. Back in play after edits, the game starts again in the edited world.
-    if (keys.hit("TAB") && run.game()) {
+    if (all.hit("TAB") && run.game()) {
       playing = !playing;
       if (playing && sceneEdited) {
         if (Status e = run.restartGame()) error = e->message(), playing = false;
@@ -294,8 +296,7 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
       }
       if (!playing) camera = FlyCamera(run.game()->camera()), act0Edited = true;
     }
-    if (keys.hit("F1")) help = !help;
-    run.advance(frameIndex, options.fixedDt > 0 ? options.fixedDt : dt, playing ? &keys : nullptr, playing);
+    if (all.hit("F1")) help = !help;
     bool moved = !playing && camera.update(window, dt, !io.WantCaptureKeyboard, !io.WantCaptureMouse);
     DemoActions act;
     if (playing) drawGameHud(*run.game(), stats, stats.configuration, help, error);

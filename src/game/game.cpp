@@ -80,7 +80,9 @@ void Game::update(const KeyInput& keys, double dt) {
       snapCamera_ = true;
     }
   }
-  substeps_ = marble_.step(*world_, in, dt);
+  // Won: it rolls on untouched, and rests once it has fallen off the world.
+  bool resting = state_ == GameState::won && marble_.state().position.y < spec_.fallY;
+  substeps_ = resting ? 0 : marble_.step(*world_, in, dt);
   if (state_ != GameState::won) clock_ += dt;
 
   const glm::dvec3 p = marble_.state().position;
