@@ -54,6 +54,7 @@ static int runDemoHeadless(DemoRun& run, const DemoOptions& o) {
     if (!run.valuesChanged(drawn)) f.setCamera(drawn.camera);
     else if (Status e = f.requestScene(drawn)) return reportError(*e);
     if (auto e = f.poll()) return reportError(*e);
+    f.settle();  // the baked variant once values other than the dynamic nodes' settle, as in the window
     f.renderOnce();
     lastMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     run.logFrame(i, lastMs);

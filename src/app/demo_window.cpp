@@ -346,7 +346,7 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
       if (!playing) drawn.camera = camera.camera();
       if (Status e = frame->requestScene(drawn)) error = e->message();
       else error.clear();
-      lastEdit = now;
+      if (!frame->lastRequestMovedOnlyDynamicNodes()) lastEdit = now;  // (the game's frames settle)
       if (frame->compiling() && !wasCompiling) {  // a structural change: time it
         changeStart = now;
         measuring = true;

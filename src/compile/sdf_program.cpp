@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace hybrid {
 
@@ -300,8 +301,22 @@ Expected<SdfProgram> buildSdfProgram(const Scene& scene, glm::dvec3 origin) {
   SdfProgram prog;
   prog.origin = origin;
   Builder b{scene, prog, std::nullopt};
-  for (const SdfNode& n : scene.sdf) prog.roots.push_back(b.add(n, 0, origin));
+  std::function<bool(const SdfNode&)> moves = [&](const SdfNode& n) {
+    if (n.dynamic) return true;
+    for (const SdfNode& c : n.children)
+      if (moves(c)) return true;
+    return false;
+  };
+  for (const SdfNode& n : scene.sdf) {
+    size_t first = prog.params.size();
+    prog.roots.push_back(b.add(n, 0, origin));
+    if (moves(n)) {
+      prog.dynamicSlots.resize(prog.params.size(), 0);
+      std::fill(prog.dynamicSlots.begin() + first, prog.dynamicSlots.end(), 1);
+    }
+  }
   if (b.error) return *b.error;
+  prog.dynamicSlots.resize(prog.params.size(), 0);
   // Repeat's C slot holds the child's bound (radius >= 0) for the shader's neighbour term.
   for (const FlatNode& fn : prog.nodes)
     if (fn.kind == NodeKind::repeat) {
@@ -315,6 +330,17 @@ Expected<SdfProgram> buildSdfProgram(const Scene& scene, glm::dvec3 origin) {
     prog.params.push_back(glm::vec4(m.emissive, m.roughness));
   }
   return prog;
+}
+
+bool SdfProgram::anyDynamic() const {
+  return std::find(dynamicSlots.begin(), dynamicSlots.end(), 1) != dynamicSlots.end();
+}
+
+std::vector<glm::vec4> SdfProgram::staticParams() const {
+  std::vector<glm::vec4> p = params;
+  for (size_t i = 0; i < p.size() && i < dynamicSlots.size(); ++i)
+    if (dynamicSlots[i]) p[i] = glm::vec4(0.0f);
+  return p;
 }
 
 }  // namespace hybrid

@@ -57,6 +57,14 @@ struct SdfProgram {
   std::vector<std::shared_ptr<const BrickVolume>> meshFields;
   // What the top-level nodes' positions are relative to (world coordinates, double precision).
   glm::dvec3 origin{0.0};
+  // Per parameter slot: 1 for the slots of a top-level node whose subtree holds a dynamic node
+  // (SdfNode::dynamic). The generated code reads them as PD[], which stays the uniform buffer in
+  // the baked variant while P[] becomes constants.
+  std::vector<uint8_t> dynamicSlots;
+  bool dynamic(int slot) const { return slot < int(dynamicSlots.size()) && dynamicSlots[slot]; }
+  bool anyDynamic() const;
+  // The parameters with the dynamic slots zeroed: what the baked variant's constants hold.
+  std::vector<glm::vec4> staticParams() const;
 };
 
 // Flattens the scene's SDF tree and computes parameters, bounds and Lipschitz factors. Errors name

@@ -37,16 +37,16 @@ glm::dmat4 rootTransform(const SdfNode& node, double t) {
          glm::scale(glm::dmat4(1), glm::dvec3(node.scale));
 }
 
-static bool animates(const SdfNode& n) {
+bool nodeAnimates(const SdfNode& n) {
   if (n.animation.any()) return true;
   for (const SdfNode& c : n.children)
-    if (animates(c)) return true;
+    if (nodeAnimates(c)) return true;
   return false;
 }
 
 bool sceneAnimates(const Scene& scene) {
   for (const SdfNode& n : scene.sdf)
-    if (animates(n)) return true;
+    if (nodeAnimates(n)) return true;
   return false;
 }
 

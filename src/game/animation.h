@@ -17,6 +17,7 @@ void animateScene(Scene& scene, const Scene& base, double t);
 // World-from-local of a top-level node at time t (rotation, uniform scale, translation).
 glm::dmat4 rootTransform(const SdfNode& node, double t);
 
+bool nodeAnimates(const SdfNode& node);  // it or a node below it
 bool sceneAnimates(const Scene& scene);
 
 }  // namespace hybrid

@@ -128,6 +128,8 @@ static SdfNode ring(glm::dvec3 position, float radius, int material, const std::
 Scene Game::drawnScene() const {
   Scene s = base_;
   animateScene(s, base_, world_->time());
+  // What moves every frame is dynamic: its values stay in the uniform buffer of the baked shaders.
+  for (SdfNode& n : s.sdf) n.dynamic = nodeAnimates(n);
   s.camera = camera();
   SdfNode marble;
   marble.kind = NodeKind::sphere;
@@ -135,6 +137,7 @@ Scene Game::drawnScene() const {
   marble.a.x = float(spec_.marbleRadius);
   marble.material = marbleMaterial_;
   marble.path = "/game/marble";
+  marble.dynamic = true;
   s.sdf.push_back(marble);
   s.sdf.push_back(ring(spec_.goal.position, spec_.goal.radius, goalMaterial_, "/game/goal"));
   for (size_t i = 0; i < spec_.checkpoints.size(); ++i)

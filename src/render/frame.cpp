@@ -433,6 +433,11 @@ Status Frame::setScene(const Scene& given, bool bake) {
   bakedFresh_ = bake;
   ++edit_;
   if (!bake) liveKey_ = sources->key();
+  // (The live key, whichever variant was built: requestScene compares the next scene's with it.)
+  auto live = bake ? generateSceneShaders(scene, *program, false, meshInstanceCount()) : sources;
+  if (!live) return live.error();
+  staticKey_ = staticValuesKey(live->key(), *program);
+  dynamicOnly_ = false;
   return uploadValues(scene, *program, sources->map);
 }
 
@@ -446,6 +451,12 @@ void Frame::startBuild(const Scene& scene, SceneShaderSources sources, bool bake
                                   return buildScenePipelines(*ctx, scene, src, *layouts);
                                 }),
                      scene, baked, edit_, key};
+}
+
+// What the baked variant's text depends on: the structure and every value but the dynamic nodes'.
+std::string Frame::staticValuesKey(const std::string& liveKey, const SdfProgram& program) {
+  std::vector<glm::vec4> values = program.staticParams();
+  return liveKey + std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(glm::vec4));
 }
 
 Status Frame::requestScene(const Scene& given) {
@@ -463,6 +474,13 @@ Status Frame::requestScene(const Scene& given) {
   if (Status e = prepareMeshes(scene, *program)) return e;
   auto sources = generateSceneShaders(scene, *program, false, meshInstanceCount());
   if (!sources) return sources.error();
+  // Only dynamic nodes moved (the game's frames): the baked pipelines read them from the buffer
+  // too, so they stay fresh, and settling is not put off.
+  std::string staticKey = staticValuesKey(sources->key(), *program);
+  dynamicOnly_ = staticKey == staticKey_;
+  if (dynamicOnly_ && (bakedFresh_ || (live_ && live_->structureKey == liveKey_)))
+    return uploadValues(scene, *program, sources->map);
+  staticKey_ = std::move(staticKey);
   ++edit_;
   bakedFresh_ = false;
   liveKey_ = sources->key();

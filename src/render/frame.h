@@ -50,6 +50,8 @@ class Frame {
   std::optional<Error> poll();
   bool compiling() const { return pending_.has_value(); }
   bool drawingBaked() const { return bakedFresh_; }
+  // The last requestScene moved only dynamic nodes (SdfNode::dynamic): edits have not resumed.
+  bool lastRequestMovedOnlyDynamicNodes() const { return dynamicOnly_; }
   double lastCompileMs() const { return lastCompileMs_; }
   int gltfImports() const { return models_.imports(); }  // glTF files imported so far
 
@@ -185,6 +187,9 @@ class Frame {
   std::optional<Pending> pending_;
   uint64_t edit_ = 0;
   std::string liveKey_;  // the live structure the current scene needs
+  std::string staticKey_;     // and with it the values but the dynamic nodes' (requestScene)
+  bool dynamicOnly_ = false;  // the last request changed nothing else
+  static std::string staticValuesKey(const std::string& liveKey, const SdfProgram& program);
   double lastCompileMs_ = 0;
   Scene scene_;
   Timestamps timestamps_;

@@ -46,9 +46,14 @@ std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgr
       ;
   if (bake) {
     // The values as constants: LLVM folds identity transforms, unit scales and the like away.
+    // Dynamic nodes' slots stay in the uniform buffer (PD[]); their constants are zeros, so moving
+    // them leaves this text, and the pipelines, as they are.
+    if (program.anyDynamic())
+      out << "layout(set = 0, binding = BINDING_SCENE, std140) uniform SceneBlock { vec4 PD[" << map.paramCount << "]; };\n";
+    std::vector<glm::vec4> constants = program.staticParams();
     out << "const vec4 P[" << map.paramCount << "] = vec4[](\n";
     for (int i = 0; i < map.paramCount; ++i) {
-      glm::vec4 v = i < int(program.params.size()) ? program.params[i] : glm::vec4(0);
+      glm::vec4 v = i < int(constants.size()) ? constants[i] : glm::vec4(0);
       char buf[160];
       std::snprintf(buf, sizeof buf, "%s  vec4(%.9g, %.9g, %.9g, %.9g)", i ? ",\n" : "", v.x, v.y, v.z, v.w);
       out << buf;
@@ -66,7 +71,7 @@ std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgr
     out << ");\n#define MATERIAL(i) MATERIALS[i]\n";
   } else {
     out << "layout(set = 0, binding = BINDING_SCENE, std140) uniform SceneBlock { vec4 P[" << map.paramCount << "]; };\n"
-        << "#define MATERIAL(i) P[MATERIAL_BASE + (i)]\n";
+        << "#define MATERIAL(i) P[MATERIAL_BASE + (i)]\n#define PD P\n";
   }
   out << "#include \"shared/sdf_shapes.h\"\n";
   if (!map.culled.empty()) out << "#include \"lib/cull_grid.glsl\"\n";

@@ -63,6 +63,10 @@ struct SdfNode {
   // (render/mesh_operands.h); not part of the scene file.
   std::shared_ptr<const BrickVolume> meshField;
   NodeAnimation animation;
+  // Moved every frame (the game's marble, an animated platform): not part of the scene file. A
+  // top-level node with a dynamic node in its subtree keeps its values in the uniform buffer even
+  // in the baked variant, so moving it needs no new shader (sdf_program.h's dynamicSlots).
+  bool dynamic = false;
   std::string path;     // JSON pointer of the node, for error messages
   std::vector<SdfNode> children;
 };

@@ -99,6 +99,41 @@ TEST_F(RenderTest, MeshesAddedByAStructuralChangeDrawWhileItCompiles) {
   EXPECT_GT(std::count(after.layer.pixels.begin(), after.layer.pixels.end(), 2.0f), 10);  // and the torus
 }
 
+// The game's frames: a dynamic node (SdfNode::dynamic, the marble) moves without a new shader, and
+// the baked pipelines keep drawing, reading it from the uniform buffer: the image is a fresh
+// frame's. Moving any other node puts the live variant back.
+TEST_F(RenderTest, MovingADynamicNodeKeepsTheBakedPipelines) {
+  auto sceneAt = [&](double marbleX, double otherX) {
+    Scene s = parse(R"({"sdf": [{"shape": "box", "half_size": [0.4, 0.4, 0.4]}, {"shape": "sphere", "radius": 0.5}]})");
+    s.sdf[0].position = {otherX, 0.4, -1};
+    s.sdf[1].position = {marbleX, 0.5, 0};
+    s.sdf[1].dynamic = true;
+    return s;
+  };
+  auto f = frame(64, 48);
+  ASSERT_FALSE(f->setScene(sceneAt(-1, 1), true));
+  ASSERT_TRUE(f->drawingBaked());
+  ASSERT_FALSE(f->requestScene(sceneAt(0.5, 1)));
+  EXPECT_TRUE(f->lastRequestMovedOnlyDynamicNodes());
+  EXPECT_FALSE(f->compiling());
+  EXPECT_TRUE(f->drawingBaked());
+  f->renderOnce();
+  FrameOutputs moved = f->readback();
+  auto fresh = frame(64, 48);
+  ASSERT_FALSE(fresh->setScene(sceneAt(0.5, 1), false));  // (live: every value from the buffer)
+  fresh->renderOnce();
+  FrameOutputs expected = fresh->readback();
+  EXPECT_GT(std::count(expected.layer.pixels.begin(), expected.layer.pixels.end(), 2.0f), 50);
+  int differ = 0;
+  for (size_t i = 0; i < moved.depth.pixels.size(); ++i)
+    differ += std::fabs(moved.depth.pixels[i] - expected.depth.pixels[i]) > 1e-4f ||
+              (std::isfinite(moved.depth.pixels[i]) != std::isfinite(expected.depth.pixels[i]));
+  EXPECT_EQ(differ, 0);
+  ASSERT_FALSE(f->requestScene(sceneAt(0.5, 1.2)));  // the box is not dynamic
+  EXPECT_FALSE(f->lastRequestMovedOnlyDynamicNodes());
+  EXPECT_FALSE(f->drawingBaked());
+}
+
 TEST_F(RenderTest, CustomFunctionRendersLikeTheBuiltIn) {
   FrameOutputs builtin = render(parse(kSphere), 64, 64);
   FrameOutputs custom = render(parse(R"({"sdf": [{"shape": "custom", "position": [0, 0.5, 0],
