@@ -11,6 +11,7 @@
 namespace hybrid {
 
 using json = nlohmann::json;
+using ojson = nlohmann::ordered_json;  // (written keys keep the order a person writes them in)
 
 namespace {
 
@@ -296,6 +297,7 @@ struct Loader {
     n.scale = optional(j, "scale", p, n.scale, positive);
     if (const json* m = field(j, "material")) n.material = materialRef(*m, child(p, "material"));
     if (const json* a = field(j, "animate")) n.animation = animation(*a, child(p, "animate"));
+    if (const json* nm = field(j, "name")) n.name = string(*nm, child(p, "name"));
 
     static const std::set<std::string> common = {"shape", "op", "position", "rotation_deg", "scale", "material",
                                                  "children", "name", "animate"};
@@ -512,9 +514,9 @@ double shortest(float v) {
   auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
   return std::strtod(std::string(buf, end).c_str(), nullptr);
 }
-json toJson(glm::vec3 v) { return json::array({shortest(v.x), shortest(v.y), shortest(v.z)}); }
-json toJson(glm::dvec3 v) { return json::array({v.x, v.y, v.z}); }
-json toJson(float v) { return shortest(v); }
+ojson toJson(glm::vec3 v) { return ojson::array({shortest(v.x), shortest(v.y), shortest(v.z)}); }
+ojson toJson(glm::dvec3 v) { return ojson::array({v.x, v.y, v.z}); }
+ojson toJson(float v) { return shortest(v); }
 // Paths are written relative to the scene file, as they are read.
 std::string relativePath(const Scene& scene, const std::string& file) {
   if (scene.path.empty()) return file;
@@ -523,28 +525,32 @@ std::string relativePath(const Scene& scene, const std::string& file) {
   return rel.empty() ? file : rel.string();
 }
 
-json materialJson(const Material& m) {
-  return {{"color", toJson(m.color)}, {"metallic", toJson(m.metallic)}, {"roughness", toJson(m.roughness)},
-          {"emissive", toJson(m.emissive)}};
+ojson materialJson(const Material& m) {
+  ojson j = {{"color", toJson(m.color)}};
+  if (m.metallic != 0) j["metallic"] = toJson(m.metallic);
+  j["roughness"] = toJson(m.roughness);
+  if (m.emissive != glm::vec3(0)) j["emissive"] = toJson(m.emissive);
+  return j;
 }
 
 // A node's (or the marble's) material: its name, or the unnamed material written in place.
-json materialRefJson(const Scene& scene, int index) {
+ojson materialRefJson(const Scene& scene, int index) {
   const Material& m = scene.materials[index];
-  return m.name.empty() ? materialJson(m) : json(m.name);
+  return m.name.empty() ? materialJson(m) : ojson(m.name);
 }
 
-json sphereJson(const GameSpec::Sphere& s) { return {{"position", toJson(s.position)}, {"radius", toJson(s.radius)}}; }
+ojson sphereJson(const GameSpec::Sphere& s) { return {{"position", toJson(s.position)}, {"radius", toJson(s.radius)}}; }
 
-json nodeToJson(const Scene& scene, const SdfNode& n) {
-  json j;
+ojson nodeToJson(const Scene& scene, const SdfNode& n) {
+  ojson j;
+  if (!n.name.empty()) j["name"] = n.name;
   j[nodeClass(n.kind) == NodeClass::shape ? "shape" : "op"] = std::string(nodeKindName(n.kind));
   if (n.position != glm::dvec3(0)) j["position"] = toJson(n.position);
   if (n.rotationDeg != glm::vec3(0)) j["rotation_deg"] = toJson(n.rotationDeg);
   if (n.scale != 1) j["scale"] = toJson(n.scale);
   if (n.material >= 0) j["material"] = materialRefJson(scene, n.material);
   if (n.animation.any()) {
-    json& a = j["animate"];
+    ojson& a = j["animate"];
     if (n.animation.spinDegPerS != glm::vec3(0)) a["spin_deg_per_s"] = toJson(n.animation.spinDegPerS);
     if (n.animation.periodS > 0) a["offset"] = toJson(n.animation.offset), a["period_s"] = toJson(n.animation.periodS);
   }
@@ -573,45 +579,48 @@ json nodeToJson(const Scene& scene, const SdfNode& n) {
     default: break;
   }
   if (!n.children.empty()) {
-    j["children"] = json::array();
+    j["children"] = ojson::array();
     for (const SdfNode& c : n.children) j["children"].push_back(nodeToJson(scene, c));
   }
   return j;
 }
 }  // namespace
 
+static std::string readableJson(const ojson& j);
+
 std::string sceneToJson(const Scene& s) {
-  json j;
+  ojson j;
   const Camera& c = s.camera;
   j["camera"] = {{"position", toJson(c.position)}, {"target", toJson(c.target)}, {"up", toJson(c.up)},
                  {"fov_y_deg", toJson(c.fovYDeg)}, {"near", toJson(c.near)}, {"far", toJson(c.far)}};
-  j["lights"] = json::array();
+  j["lights"] = ojson::array();
   for (const Light& l : s.lights) {
-    json lj = {{"color", toJson(l.color)}, {"intensity", toJson(l.intensity)}, {"radius", toJson(l.radius)}};
+    ojson lj;
     if (l.type == Light::Type::directional) lj["type"] = "directional", lj["direction"] = toJson(l.direction);
     else lj["type"] = "point", lj["position"] = toJson(l.position);
+    lj["color"] = toJson(l.color), lj["intensity"] = toJson(l.intensity), lj["radius"] = toJson(l.radius);
     j["lights"].push_back(lj);
   }
   j["sky"] = {{"type", s.sky.type == Sky::Type::gradient ? "gradient" : "cubemap"}, {"zenith", toJson(s.sky.zenith)},
               {"horizon", toJson(s.sky.horizon)}, {"ground", toJson(s.sky.ground)}, {"intensity", toJson(s.sky.intensity)}};
   if (s.sky.type == Sky::Type::cubemap)
     for (const std::string& f : s.sky.faces) j["sky"]["faces"].push_back(relativePath(s, f));
-  j["materials"] = json::object();
+  j["materials"] = ojson::object();
   for (size_t i = 1; i < s.materials.size(); ++i) {
     const Material& m = s.materials[i];
     if (m.name.empty()) continue;
     j["materials"][m.name] = materialJson(m);
   }
-  j["sdf"] = json::array();
+  j["sdf"] = ojson::array();
   for (const SdfNode& n : s.sdf) j["sdf"].push_back(nodeToJson(s, n));
   for (const MeshInstance& m : s.meshes) {
-    json mj = {{"file", relativePath(s, m.file)}, {"position", toJson(m.position)}};
+    ojson mj = {{"file", relativePath(s, m.file)}, {"position", toJson(m.position)}};
     if (m.rotationDeg != glm::vec3(0)) mj["rotation_deg"] = toJson(m.rotationDeg);
     if (m.scale != 1) mj["scale"] = toJson(m.scale);
     j["meshes"].push_back(mj);
   }
   for (const VolumeInstance& v : s.volumes) {
-    json vj = {{"file", relativePath(s, v.file)}, {"position", toJson(v.position)}, {"density", toJson(v.density)},
+    ojson vj = {{"file", relativePath(s, v.file)}, {"position", toJson(v.position)}, {"density", toJson(v.density)},
                {"albedo", toJson(v.albedo)}, {"phase_g", toJson(v.phaseG)}};
     if (!v.grid.empty()) vj["grid"] = v.grid;
     if (v.rotationDeg != glm::vec3(0)) vj["rotation_deg"] = toJson(v.rotationDeg);
@@ -620,7 +629,7 @@ std::string sceneToJson(const Scene& s) {
   }
   if (s.game) {
     const GameSpec& g = *s.game;
-    json& gj = j["game"];
+    ojson& gj = j["game"];
     gj["marble"] = {{"position", toJson(g.marbleStart)}, {"radius", toJson(g.marbleRadius)}};
     if (g.marbleMaterial >= 0) gj["marble"]["material"] = materialRefJson(s, g.marbleMaterial);
     gj["goal"] = sphereJson(g.goal);
@@ -628,12 +637,71 @@ std::string sceneToJson(const Scene& s) {
     gj["fall_y"] = g.fallY;
     if (g.parTimeS > 0) gj["par_s"] = toJson(g.parTimeS);
   }
-  j["settings"] = json::object();
+  j["settings"] = ojson::object();
   RenderSettings defaults;
   for (const SettingInfo& info : settingsTable())
     if (getSetting(s.settings, info.key) != getSetting(defaults, info.key))
       j["settings"][info.key] = getSetting(s.settings, info.key);
-  return j.dump(2) + "\n";
+  return readableJson(j) + "\n";
+}
+
+namespace {
+bool scalar(const ojson& j) { return !j.is_object() && !j.is_array(); }
+bool flat(const ojson& j) {  // scalars, or an array of scalars
+  if (scalar(j)) return true;
+  if (!j.is_array()) return false;
+  for (const ojson& e : j)
+    if (!scalar(e)) return false;
+  return true;
+}
+std::string oneLine(const ojson& j) {
+  if (j.is_number_float() && std::fabs(j.get<double>()) < 1e15 && j.get<double>() == std::floor(j.get<double>()))
+    return std::to_string((long long)j.get<double>());  // 2, not 2.0
+  if (scalar(j)) return j.dump();
+  std::string s = j.is_array() ? "[" : "{ ";
+  bool first = true;
+  if (j.is_array())
+    for (const ojson& e : j) s += (first ? "" : ", ") + oneLine(e), first = false;
+  else
+    for (auto& [k, v] : j.items()) s += (first ? "" : ", ") + ojson(k).dump() + ": " + oneLine(v), first = false;
+  return s + (j.is_array() ? "]" : " }");
+}
+// `column`: where the value starts on its line.
+void write(const ojson& j, int indent, size_t column, std::string& out) {
+  constexpr size_t kLine = 120;  // columns, the indent included
+  std::string pad(indent, ' '), inner(indent + 2, ' ');
+  bool small = true;  // an object of flat values, or an array of flat values, that fits a line
+  if (j.is_object() || j.is_array())
+    for (const ojson& e : j) small = small && flat(e);
+  std::string line = oneLine(j);
+  if (scalar(j) || (small && column + line.size() + 1 <= kLine) || j.empty()) {  // (+1: a comma)
+    out += j.empty() ? (j.is_array() ? "[]" : j.is_object() ? "{}" : line) : line;
+    return;
+  }
+  out += j.is_array() ? "[\n" : "{\n";
+  size_t i = 0;
+  if (j.is_array()) {
+    for (const ojson& e : j) {
+      out += inner;
+      write(e, indent + 2, inner.size(), out);
+      out += ++i < j.size() ? ",\n" : "\n";
+    }
+  } else {
+    for (auto& [k, v] : j.items()) {
+      std::string key = inner + ojson(k).dump() + ": ";
+      out += key;
+      write(v, indent + 2, key.size(), out);
+      out += ++i < j.size() ? ",\n" : "\n";
+    }
+  }
+  out += pad + (j.is_array() ? "]" : "}");
+}
+}  // namespace
+
+static std::string readableJson(const ojson& j) {
+  std::string out;
+  write(j, 0, 0, out);
+  return out;
 }
 
 }  // namespace hybrid

@@ -67,6 +67,7 @@ struct SdfNode {
   // top-level node with a dynamic node in its subtree keeps its values in the uniform buffer even
   // in the baked variant, so moving it needs no new shader (sdf_program.h's dynamicSlots).
   bool dynamic = false;
+  std::string name;     // what the editor's tree calls it (the key "name"; "" = its kind)
   std::string path;     // JSON pointer of the node, for error messages
   std::vector<SdfNode> children;
 };

@@ -82,3 +82,32 @@ TEST(SceneJson, FuzzRegressions) {
     }
   }
 }
+
+// A saved file reads like one a person writes: short arrays and small objects on one line, keys
+// in the order they are written, 2 not 2.0, and it loads back to the same scene.
+TEST(SceneJson, SavedFilesReadLikeWrittenOnes) {
+  std::string path = std::string(HYBRID_SOURCE_DIR) + "/content/game/course.json";
+  auto scene = loadScene(path);
+  ASSERT_TRUE(scene) << scene.error().message();
+  std::string text = sceneToJson(*scene);
+  std::istringstream lines(text);
+  std::string line;
+  int count = 0;
+  while (std::getline(lines, line)) {
+    ++count;
+    EXPECT_LE(line.size(), 120u) << line;
+    std::string t = line.substr(line.find_first_not_of(' '));
+    EXPECT_FALSE(!t.empty() && (std::isdigit(t[0]) || t[0] == '-')) << "a number on its own line: " << line;
+  }
+  EXPECT_LT(count, 200);  // (one value a line: over 600)
+  EXPECT_NE(text.find(R"(    "position": [0, 1.6, 3.2],)"), std::string::npos);
+  EXPECT_NE(text.find(R"({ "name": "start pad", "shape": "box", "position": [0, -0.5, 0], "material": "pad",)"), std::string::npos);
+  auto again = parseScene(text, path);
+  ASSERT_TRUE(again) << again.error().message();
+  EXPECT_EQ(sceneToJson(*again), text);
+  EXPECT_EQ(again->sdf[0].name, "start pad");
+  EXPECT_EQ(again->meshes.size(), 3u);
+  EXPECT_EQ(again->volumes.size(), 2u);
+  ASSERT_TRUE(again->game);
+  EXPECT_EQ(again->game->checkpoints.size(), 2u);
+}
