@@ -59,6 +59,70 @@ vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo,
   return sum;
 }
 
+// What a secondary ray from `origin` along `r` sees: the nearest surface (each mesh instance's
+// field inside its box, then the map up to the nearest mesh hit), lit directly without shadows,
+// with its sky light diffuse and (so a metal seen in a mirror is not black) specular; else the sky.
+vec3 traceBounce(vec3 origin, vec3 r, float rayStart, out bool hit) {
+  int steps = int(frame.shadow.z);
+  float tEnd = frame.march.z, epsMin = max(frame.tracer.y, 1e-5);
+  Hit h = Hit(false, tEnd, tEnd, 0);
+  int meshHit = -1;
+#ifdef MESH_FIELDS
+  for (int i = 0; i < MESH_INSTANCES; ++i) {
+    Hit m = marchField(origin, r, rayStart, tEnd, steps, frame.tracer.x, epsMin, frame.tracer.z, true, i);
+    if (m.hit) h = m, tEnd = m.t, meshHit = i;
+  }
+#endif
+  Hit sdfHit = march(origin, r, rayStart, sceneRayEnd(origin, r, tEnd), steps, frame.tracer.x, epsMin, frame.tracer.z);
+  if (sdfHit.hit) h = sdfHit, meshHit = -1;
+  hit = h.hit;
+  if (!h.hit) return skyColor(r);
+  vec3 q = origin + r * h.t;
+  float normalStep = max(frame.march.w * h.t, 1e-4);
+  int m = int(mapMaterial(q).y);
+  vec4 cm = MATERIAL(3 * m);
+  vec4 er = MATERIAL(3 * m + 1);
+#ifdef MESH_FIELDS
+  if (meshHit >= 0) {  // a mesh hit: its flat material (the field keeps no texture)
+    int b = meshInstanceRecord(max(meshHit, 0));
+    cm = texelFetch(meshInstances, b + 6);
+    er = vec4(0.0, 0.0, 0.0, texelFetch(meshInstances, b + 7).x);
+  }
+#endif
+  vec3 qn = sdfNormal(q, normalStep);
+#ifdef MESH_FIELDS
+  if (meshHit >= 0) qn = meshInstanceNormal(max(meshHit, 0), q);
+#endif
+  vec3 f0 = mix(vec3(0.04), cm.rgb, cm.a);
+  vec3 rr = reflect(r, qn);
+  return directLight(q, q + qn * 1e-3, 1e-3, qn, -r, cm.rgb, cm.a, er.w, false, 0.0) +
+         cm.rgb * (1.0 - cm.a) * skyColor(qn) * frame.ambientOcclusion.z +
+         fresnelSchlick(f0, max(dot(qn, -r), 0.0)) * skyColor(rr) + er.rgb;
+}
+
+#ifdef TRANSMISSION
+// Through a glass shape: refracted in at p, marched inside (on the negated distance) to where it
+// leaves, refracted out (past the critical angle: reflected, and taken as leaving there), then what
+// that ray sees. Fresnel's reflected share is the reflection pass's; this is the rest.
+vec3 throughGlass(vec3 p, vec3 dir, vec3 n, float ior, float offset) {
+  vec3 t = refract(dir, n, 1.0 / ior);
+  vec3 x = p - n * offset;
+  float s = 0.0, eps = 0.25 * offset;
+  for (int i = 0; i < 64; ++i) {
+    float d = -map(x + t * s);
+    if (d < eps) break;
+    s += d;
+  }
+  vec3 exitPoint = x + t * s;
+  vec3 outward = sdfNormal(exitPoint, max(offset, 1e-4));
+  vec3 leaving = refract(t, -outward, ior);
+  if (dot(leaving, leaving) == 0.0) leaving = reflect(t, -outward);
+  bool hit;
+  vec3 seen = traceBounce(exitPoint + outward * 2.0 * offset, normalize(leaving), 0.0, hit);
+  return seen * (1.0 - fresnelSchlick(vec3(0.04), max(dot(n, -dir), 0.0)));
+}
+#endif
+
 void main() {
 #ifdef MESH_FIELDS
   loadMeshInstances();
@@ -115,47 +179,19 @@ void main() {
   color += albedo * (1.0 - metallic) * skyColor(n) * frame.ambientOcclusion.z * ao;
   color += emissiveAO.rgb;
 
+#ifdef TRANSMISSION
+  // Glass (an SDF shape's transmissive material): the light through it, tinted by its colour, in
+  // place of that share of the diffuse.
+  if ((aux.x == LAYER_SDF || aux.x == LAYER_SPLAT) && transmissiveRoot(aux.w)) {
+    vec4 glass = MATERIAL(3 * int(mapMaterial(p).y) + 2);
+    if (glass.x > 0.0) color = mix(color, throughGlass(p, dir, n, glass.y, offset) * albedo + emissiveAO.rgb, glass.x);
+  }
+#endif
   vec3 r = reflect(dir, n);
   vec3 reflected = skyColor(r);
 #ifdef REFLECTIONS
-  // Each mesh instance inside its box, then the map up to the nearest mesh hit.
-  int steps = int(frame.shadow.z);
-  float tEnd = frame.march.z, epsMin = max(frame.tracer.y, 1e-5);
-  Hit h = Hit(false, tEnd, tEnd, 0);
-  int meshHit = -1;
-#ifdef MESH_FIELDS
-  for (int i = 0; i < MESH_INSTANCES; ++i) {
-    Hit m = marchField(origin, r, rayStart, tEnd, steps, frame.tracer.x, epsMin, frame.tracer.z, true, i);
-    if (m.hit) h = m, tEnd = m.t, meshHit = i;
-  }
-#endif
-  Hit sdfHit = march(origin, r, rayStart, sceneRayEnd(origin, r, tEnd), steps, frame.tracer.x, epsMin, frame.tracer.z);
-  if (sdfHit.hit) h = sdfHit, meshHit = -1;
-  if (h.hit) {
-    vec3 q = origin + r * h.t;
-    float normalStep = max(frame.march.w * h.t, 1e-4);
-    int m = int(mapMaterial(q).y);
-    vec4 cm = MATERIAL(2 * m);
-    vec4 er = MATERIAL(2 * m + 1);
-#ifdef MESH_FIELDS
-    if (meshHit >= 0) {  // a mesh hit: its flat material (the field keeps no texture)
-      int b = meshInstanceRecord(max(meshHit, 0));
-      cm = texelFetch(meshInstances, b + 6);
-      er = vec4(0.0, 0.0, 0.0, texelFetch(meshInstances, b + 7).x);
-    }
-#endif
-    vec3 qn = sdfNormal(q, normalStep);
-#ifdef MESH_FIELDS
-    if (meshHit >= 0) qn = meshInstanceNormal(max(meshHit, 0), q);
-#endif
-    // One bounce: the reflected surface lit directly without shadows, plus its sky light, diffuse
-    // and (so a metal seen in a mirror is not black) specular from the sky in its mirror direction.
-    vec3 f0 = mix(vec3(0.04), cm.rgb, cm.a);
-    vec3 rr = reflect(r, qn);
-    reflected = directLight(q, q + qn * 1e-3, 1e-3, qn, -r, cm.rgb, cm.a, er.w, false, 0.0) +
-                cm.rgb * (1.0 - cm.a) * skyColor(qn) * frame.ambientOcclusion.z +
-                fresnelSchlick(f0, max(dot(qn, -r), 0.0)) * skyColor(rr) + er.rgb;
-  }
+  bool reflectionHit;
+  reflected = traceBounce(origin, r, rayStart, reflectionHit);
 #ifdef CLOUD_VOLUMES
   // A reflection ray that leaves the scene sees the clouds in the sky: from the clouds' sky map
   // (clouds_sky.comp.glsl), or the volumes marched over the sky as a primary ray marches them (the
@@ -168,9 +204,9 @@ void main() {
   vec3 seen = fromEye + r * (sqrt(max(b * b - dot(fromEye, fromEye) + radius * radius, 0.0)) - b);
   vec2 uv = cloudSkyUv(normalize(seen));
   vec4 clouds = all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0))) ? texture(cloudSky, uv) : vec4(0, 0, 0, 1);
-  if (!h.hit) reflected = reflected * clouds.a + clouds.rgb;
+  if (!reflectionHit) reflected = reflected * clouds.a + clouds.rgb;
 #else
-  CloudLight cl = marchClouds(origin, r, h.hit ? 0.0 : frame.march.z, 0.5);  // (a hit: none crossed, T = 1)
+  CloudLight cl = marchClouds(origin, r, reflectionHit ? 0.0 : frame.march.z, 0.5);  // (a hit: none crossed, T = 1)
   reflected = reflected * cl.transmittance + cl.inscattered;
 #endif
 #endif

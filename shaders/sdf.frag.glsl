@@ -138,8 +138,8 @@ void main() {
   const float layer = LAYER_SDF;
 #endif
   int m = int(s.y);
-  vec4 colorMetallic = MATERIAL(2 * m);
-  vec4 emissiveRoughness = MATERIAL(2 * m + 1);
+  vec4 colorMetallic = MATERIAL(3 * m);
+  vec4 emissiveRoughness = MATERIAL(3 * m + 1);
 #ifdef SPLAT_BRUSH
   colorMetallic.rgb *= splatStrokeTint(splatPoint);
 #endif

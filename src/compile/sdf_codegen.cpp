@@ -357,6 +357,19 @@ struct Generator {
       if (!isCulled[k]) out << "  { vec2 e = m" << prog.roots[k] << "(p); if (e.x < d.x) d = vec3(e, " << k << ".0); }\n";
     if (!culled.empty()) out << "  { vec2 e = mapMaterialCulled(p); if (e.x < d.x) d = vec3(e, -1.0); }\n";
     out << "  return d;\n}\n";
+    // Glass: the top-level nodes (mapSurface's object number) with a transmissive material, whose
+    // pixels the lighting pass refracts through (not culled roots: their object is -1).
+    std::string glass;
+    for (size_t k = 0; k < prog.roots.size(); ++k) {
+      if (isCulled[k]) continue;
+      bool transmissive = false;
+      for (int i = prog.roots[k]; i < ends[k] && !transmissive; ++i) {
+        int m = prog.nodes[i].material;
+        transmissive = m >= 0 && m < prog.materialCount && prog.params[prog.materialBase + 3 * m + 2].x > 0;
+      }
+      if (transmissive) glass += (glass.empty() ? "" : " || ") + std::string("k == ") + std::to_string(k) + ".0";
+    }
+    if (!glass.empty()) out << "#define TRANSMISSION\nbool transmissiveRoot(float k) { return " << glass << "; }\n";
     result.glsl = out.str();
   }
 };

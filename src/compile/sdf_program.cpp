@@ -328,6 +328,7 @@ Expected<SdfProgram> buildSdfProgram(const Scene& scene, glm::dvec3 origin) {
   for (const Material& m : scene.materials) {
     prog.params.push_back(glm::vec4(m.color, m.metallic));
     prog.params.push_back(glm::vec4(m.emissive, m.roughness));
+    prog.params.push_back(glm::vec4(m.transmission, m.ior, 0, 0));
   }
   return prog;
 }

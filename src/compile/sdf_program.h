@@ -51,7 +51,8 @@ struct SdfProgram {
   std::vector<int> roots;         // the top-level union
   std::vector<glm::vec4> params;  // the uniform buffer contents
   std::vector<Bound> bounds;      // per node, in its parent space
-  int materialBase = 0;           // params[materialBase + 2*i ...]: material i (color+metallic, emissive+roughness)
+  // params[materialBase + 3i ...]: material i (color, metallic), (emissive, roughness), (transmission, ior, 0, 0)
+  int materialBase = 0;
   int materialCount = 0;
   // The mesh operands' fields, in order of their nodes (FlatNode::iterations holds the index).
   std::vector<std::shared_ptr<const BrickVolume>> meshFields;

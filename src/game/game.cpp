@@ -30,7 +30,8 @@ Expected<std::unique_ptr<Game>> Game::create(const Scene& scene) {
   g->spec_ = *scene.game;
   g->marbleMaterial_ = g->spec_.marbleMaterial >= 0
                            ? g->spec_.marbleMaterial
-                           : addMaterial(g->base_, "game marble", {0.75f, 0.85f, 1.0f}, 0.0f, 0.05f, glm::vec3(0));
+                           : addMaterial(g->base_, "game marble", {0.92f, 0.96f, 1.0f}, 0.0f, 0.03f, glm::vec3(0));
+  if (g->spec_.marbleMaterial < 0) g->base_.materials.back().transmission = 1;  // glass, ior 1.5
   g->goalMaterial_ = addMaterial(g->base_, "game goal", {0.2f, 1.0f, 0.3f}, 0, 0.5f, {0.4f, 2.0f, 0.6f});
   g->checkpointMaterial_ = addMaterial(g->base_, "game checkpoint", {1.0f, 0.8f, 0.2f}, 0, 0.5f, {1.5f, 1.1f, 0.2f});
   g->passedMaterial_ = addMaterial(g->base_, "game checkpoint passed", {0.3f, 0.5f, 1.0f}, 0, 0.5f, {0.3f, 0.6f, 1.5f});

@@ -61,9 +61,9 @@ std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgr
     out << ");\n";
     // Materials are looked up by a computed index: from an array of their own, since a dynamic
     // index into P[] would make the compiler keep all of it in memory (minutes to compile, slow).
-    out << "const vec4 MATERIALS[" << std::max(1, 2 * program.materialCount) << "] = vec4[](\n";
-    for (int i = 0; i < std::max(1, 2 * program.materialCount); ++i) {
-      glm::vec4 v = i < 2 * program.materialCount ? program.params[program.materialBase + i] : glm::vec4(0);
+    out << "const vec4 MATERIALS[" << std::max(1, 3 * program.materialCount) << "] = vec4[](\n";
+    for (int i = 0; i < std::max(1, 3 * program.materialCount); ++i) {
+      glm::vec4 v = i < 3 * program.materialCount ? program.params[program.materialBase + i] : glm::vec4(0);
       char buf[160];
       std::snprintf(buf, sizeof buf, "%s  vec4(%.9g, %.9g, %.9g, %.9g)", i ? ",\n" : "", v.x, v.y, v.z, v.w);
       out << buf;

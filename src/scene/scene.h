@@ -43,6 +43,10 @@ struct Material {
   float metallic = 0;
   float roughness = 0.5f;
   glm::vec3 emissive{0};
+  // Glass: the share of light that passes through (refracted in, through the shape and out, for
+  // SDF shapes), and the index of refraction.
+  float transmission = 0;
+  float ior = 1.5f;
 };
 
 struct MeshInstance {

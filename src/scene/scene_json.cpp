@@ -127,13 +127,17 @@ struct Loader {
 
   Material material(const json& j, const std::string& path, const std::string& name) {
     requireObject(j, path);
-    allowOnly(j, path, {"color", "metallic", "roughness", "emissive"});
+    allowOnly(j, path, {"color", "metallic", "roughness", "emissive", "transmission", "ior"});
     Material m;
     m.name = name;
     m.color = optional(j, "color", path, m.color, color);
     m.metallic = optional(j, "metallic", path, m.metallic, number);
     m.roughness = optional(j, "roughness", path, m.roughness, number);
     m.emissive = optional(j, "emissive", path, m.emissive, color);
+    m.transmission = optional(j, "transmission", path, m.transmission, number);
+    m.ior = optional(j, "ior", path, m.ior, number);
+    if (m.transmission < 0 || m.transmission > 1) fail(child(path, "transmission"), "must be in [0, 1]");
+    if (m.ior < 1 || m.ior > 4) fail(child(path, "ior"), "must be in [1, 4]");
     if (m.metallic < 0 || m.metallic > 1) fail(child(path, "metallic"), "must be in [0, 1]");
     if (m.roughness < 0 || m.roughness > 1) fail(child(path, "roughness"), "must be in [0, 1]");
     return m;
@@ -530,6 +534,7 @@ ojson materialJson(const Material& m) {
   if (m.metallic != 0) j["metallic"] = toJson(m.metallic);
   j["roughness"] = toJson(m.roughness);
   if (m.emissive != glm::vec3(0)) j["emissive"] = toJson(m.emissive);
+  if (m.transmission != 0) j["transmission"] = toJson(m.transmission), j["ior"] = toJson(m.ior);
   return j;
 }
 

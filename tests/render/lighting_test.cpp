@@ -70,6 +70,45 @@ TEST_F(RenderTest, MetalsTintTheirReflections) {
   EXPECT_NEAR(white.r, white.b, 3) << "dielectric reflection is not";
 }
 
+
+// A glass ball (transmission 1, ior 1.5) 4 m from the camera, in front of a wall red on the left
+// and green on the right: a ball lens inverts what is behind it, so left of its centre shows green,
+// right of it red, while the same pixels without the ball (and a ball of transmission 0, white)
+// show the wall behind or the ball's own colour.
+TEST_F(RenderTest, AGlassBallRefractsAndInvertsWhatIsBehindIt) {
+  auto sceneWith = [&](const std::string& ball) {
+    return parse(R"({"camera": {"position": [0, 1, 4], "target": [0, 1, 0], "fov_y_deg": 40},
+      "lights": [{"type": "directional", "direction": [0.3, -1, -0.5], "intensity": 3}],
+      "sdf": [{"shape": "plane", "normal": [0, 1, 0], "offset": 0},
+              {"shape": "box", "position": [-1, 1, -3], "half_size": [1, 1, 0.1], "material": {"color": [0.9, 0.1, 0.1]}},
+              {"shape": "box", "position": [1, 1, -3], "half_size": [1, 1, 0.1], "material": {"color": [0.1, 0.8, 0.1]}})" +
+                 ball + "]}");
+  };
+  const std::string glass = R"(, {"shape": "sphere", "position": [0, 1, 0], "radius": 0.6,
+      "material": {"color": [0.95, 0.97, 1], "roughness": 0.03, "transmission": 1, "ior": 1.5}})";
+  const int w = 128, h = 96;
+  auto at = [&](const FrameOutputs& out, int x, int y) {
+    const float* p = &out.linear.pixels[(size_t(y) * w + x) * 3];
+    return glm::vec3(p[0], p[1], p[2]);
+  };
+  FrameOutputs ball = render(sceneWith(glass), w, h);
+  FrameOutputs none = render(sceneWith(""), w, h);
+  std::string opaque = glass;
+  opaque.replace(opaque.find("\"transmission\": 1"), 17, "\"transmission\": 0");
+  FrameOutputs white = render(sceneWith(opaque), w, h);
+  // The ball is about 20 pixels in radius around the centre (64, 48).
+  for (int dx : {6, 10}) {
+    glm::vec3 left = at(ball, 64 - dx, 48), right = at(ball, 64 + dx, 48);
+    EXPECT_GT(left.g, 2 * left.r) << "left of the centre, through the ball: green (" << dx << " px)";
+    EXPECT_GT(right.r, 2 * right.g) << "right of the centre, through the ball: red (" << dx << " px)";
+    glm::vec3 behind = at(none, 64 - dx, 48);
+    EXPECT_GT(behind.r, 2 * behind.g) << "without the ball, the wall there is red";
+    glm::vec3 w0 = at(white, 64 - dx, 48);
+    EXPECT_LT(std::fabs(w0.r - w0.g), 0.2f * w0.g) << "an opaque ball shows its own white";
+  }
+  EXPECT_EQ(ball.layer.pixels[48 * w + 64], 2.0f);  // the ball is the surface there (glass is a surface)
+}
+
 }  // namespace hybrid::test
 
 namespace hybrid::test {
