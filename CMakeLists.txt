@@ -174,6 +174,12 @@ add_library(hybrid_game STATIC
   src/game/game.cpp)
 target_link_libraries(hybrid_game PUBLIC hybrid_compile hybrid_assets)
 
+# The editor's model and viewport tools (no UI): the demo's panels use them, tests drive them.
+add_library(hybrid_editor STATIC
+  src/app/scene_editor.cpp
+  src/app/editor_tools.cpp)
+target_link_libraries(hybrid_editor PUBLIC hybrid_compile)
+
 add_executable(hybrid
   src/app/main.cpp
   src/app/cmd_render.cpp
@@ -187,7 +193,7 @@ add_executable(hybrid
   src/app/demo_window.cpp
   src/app/demo_ui.cpp
   src/app/fly_camera.cpp)
-target_link_libraries(hybrid PRIVATE hybrid_render hybrid_assets hybrid_game PkgConfig::IMGUI)
+target_link_libraries(hybrid PRIVATE hybrid_render hybrid_assets hybrid_game hybrid_editor PkgConfig::IMGUI)
 target_compile_definitions(hybrid PRIVATE HYBRID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # tools/make_cloud.cpp: fog-volume .vdb files (the default scene's cumulus, the analytic test cases).

@@ -10,8 +10,9 @@ add_executable(unit_tests
   unit/isolated_call_test.cpp
   unit/mesh_bake_test.cpp
   unit/brick_volume_test.cpp
-  unit/game_test.cpp)
-target_link_libraries(unit_tests PRIVATE hybrid_compile hybrid_assets hybrid_game GTest::gtest_main)
+  unit/game_test.cpp
+  unit/editor_test.cpp)
+target_link_libraries(unit_tests PRIVATE hybrid_compile hybrid_assets hybrid_game hybrid_editor GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE HYBRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HYBRID_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache")
 

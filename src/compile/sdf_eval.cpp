@@ -38,6 +38,13 @@ glm::dvec3 SdfEvaluator::normal(glm::dvec3 p, double h) const {
   return glm::normalize(g);
 }
 
+glm::dvec3 SdfEvaluator::localPoint(int index, glm::dvec3 p) const {
+  const glm::vec4* P = prog_.params.data();
+  int o = prog_.nodes[index].slots.base;
+  return {glm::dot(glm::dvec4(P[o]), glm::dvec4(p, 1)), glm::dot(glm::dvec4(P[o + 1]), glm::dvec4(p, 1)),
+          glm::dot(glm::dvec4(P[o + 2]), glm::dvec4(p, 1))};
+}
+
 // Mirrors the generated code of sdf_codegen.cpp, node kind by node kind.
 SdfEvaluator::DM SdfEvaluator::node(int index, glm::dvec3 p) const {
   const FlatNode& n = prog_.nodes[index];

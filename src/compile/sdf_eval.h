@@ -20,6 +20,9 @@ class SdfEvaluator {
   // One node's distance at p in its parent's space (a root: relative to the program's origin), as
   // the GPU's n<index>().
   double nodeDistance(int index, glm::dvec3 p) const { return node(index, p).d; }
+  // A point of a node's parent space in its own (its transform applied): where a combining
+  // operator's children are evaluated.
+  glm::dvec3 localPoint(int index, glm::dvec3 p) const;
 
  private:
   struct DM {

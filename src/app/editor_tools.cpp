@@ -1,0 +1,99 @@
+#include "app/editor_tools.h"
+
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "compile/sdf_eval.h"
+#include "scene/camera.h"
+
+namespace hybrid {
+
+Ray viewRay(const Camera& camera, int w, int h, glm::dvec2 pixel) {
+  CameraBasis b = cameraBasis(camera, w, h);
+  double x = (2 * pixel.x / w - 1) * b.tanHalfFov * b.aspect, y = (1 - 2 * pixel.y / h) * b.tanHalfFov;
+  return {b.position, glm::normalize(b.forward + b.right * x + b.up * y)};
+}
+
+glm::dvec2 projectToView(const Camera& camera, int w, int h, glm::dvec3 point, double* depth) {
+  CameraBasis b = cameraBasis(camera, w, h);
+  glm::dvec3 v = point - b.position;
+  double z = glm::dot(v, b.forward);
+  if (depth) *depth = z;
+  double x = glm::dot(v, b.right) / (z * b.tanHalfFov * b.aspect), y = glm::dot(v, b.up) / (z * b.tanHalfFov);
+  return {(x + 1) * 0.5 * w, (1 - y) * 0.5 * h};
+}
+
+static std::optional<NodePath> pathOf(const std::vector<SdfNode>& nodes, const SdfNode* target, NodePath prefix) {
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    NodePath p = prefix;
+    p.push_back(int(i));
+    if (&nodes[i] == target) return p;
+    if (auto inner = pathOf(nodes[i].children, target, p)) return inner;
+  }
+  return std::nullopt;
+}
+
+std::optional<NodePath> pickNode(const Scene& scene, int w, int h, glm::dvec2 pixel) {
+  auto program = buildSdfProgram(scene);
+  if (!program || program->roots.empty()) return std::nullopt;
+  SdfEvaluator eval(*program);
+  if (!eval.supported()) return std::nullopt;
+  Ray ray = viewRay(scene.camera, w, h, pixel);
+  TraceParams params;
+  params.maxSteps = 512;
+  params.tMax = scene.camera.far;
+  TraceResult hit = sphereTrace(eval, ray.origin, ray.direction, params);
+  if (!hit.hit) return std::nullopt;
+  glm::dvec3 p = ray.origin + ray.direction * hit.t - program->origin;
+  int best = -1;
+  double nearest = 1e30;
+  for (int r : program->roots) {
+    double d = std::fabs(eval.nodeDistance(r, p));
+    if (d < nearest) nearest = d, best = r;
+  }
+  // Down through combining operators to the child nearest the surface there.
+  for (;;) {
+    const FlatNode& n = program->nodes[best];
+    if (nodeClass(n.kind) != NodeClass::combine || n.children.empty()) break;
+    glm::dvec3 q = eval.localPoint(best, p);
+    int child = -1;
+    nearest = 1e30;
+    for (int c : n.children) {
+      double d = std::fabs(eval.nodeDistance(c, q));
+      if (d < nearest) nearest = d, child = c;
+    }
+    best = child, p = q;
+  }
+  return pathOf(scene.sdf, program->nodes[best].source, {});
+}
+
+double axisDragDistance(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 axis, glm::dvec2 from,
+                        glm::dvec2 to) {
+  // The parameter along the axis line of its point nearest a ray (the two lines' common normal).
+  auto along = [&](glm::dvec2 pixel) {
+    Ray r = viewRay(camera, w, h, pixel);
+    glm::dvec3 d = origin - r.origin;
+    double a = glm::dot(axis, axis), b = glm::dot(axis, r.direction), c = glm::dot(r.direction, r.direction);
+    double e = glm::dot(axis, d), f = glm::dot(r.direction, d);
+    double den = a * c - b * b;
+    if (std::fabs(den) < 1e-12) return 0.0;  // the axis points at the eye: no drag along it
+    return (b * f - c * e) / den;
+  };
+  return along(to) - along(from);
+}
+
+glm::dvec3 nodeWorldOrigin(const Scene& scene, const NodePath& path) {
+  glm::dmat4 m(1.0);
+  const std::vector<SdfNode>* list = &scene.sdf;
+  for (int i : path) {
+    if (i < 0 || i >= int(list->size())) break;
+    const SdfNode& n = (*list)[i];
+    m = m * glm::translate(glm::dmat4(1), n.position) * glm::dmat4(glm::dmat3(rotationFromDegrees(n.rotationDeg))) *
+        glm::scale(glm::dmat4(1), glm::dvec3(n.scale));
+    if (nodeClass(n.kind) == NodeClass::domain) break;
+    list = &n.children;
+  }
+  return glm::dvec3(m[3]);
+}
+
+}  // namespace hybrid

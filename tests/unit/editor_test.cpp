@@ -1,0 +1,128 @@
+// The editor's model and tools without a window: tree operations, undo/redo and saving, picking a
+// node by a click, and the gizmo's drag.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "app/editor_tools.h"
+#include "app/scene_editor.h"
+#include "compile/sdf_program.h"
+#include "core/file_io.h"
+#include "scene/scene_json.h"
+
+using namespace hybrid;
+
+namespace {
+
+Scene sceneOf(const std::string& json) {
+  auto s = parseScene(json, "editor-test.json");
+  EXPECT_TRUE(s) << s.error().message();
+  return s ? *s : Scene{};
+}
+
+std::string readAll(const std::string& path) {
+  auto t = readTextFile(path);
+  return t ? *t : "";
+}
+
+}  // namespace
+
+// Every edit is a step; undoing them all gives back the saved file byte for byte, and redo the edits.
+TEST(Editor, UndoRestoresTheSavedFileByteForByte) {
+  auto loaded = loadScene(std::string(HYBRID_SOURCE_DIR) + "/content/game/course.json");
+  ASSERT_TRUE(loaded);
+  std::string path = (std::filesystem::temp_directory_path() / "hybrid-editor-test.json").string();
+  SceneEditor editor(*loaded);
+  ASSERT_FALSE(editor.save(path));
+  const std::string saved = readAll(path);
+  size_t roots = editor.scene().sdf.size();
+
+  NodePath added = editor.add(NodeKind::torus, {}, {0, 1, -3});
+  EXPECT_EQ(added, NodePath{int(roots)});
+  EXPECT_EQ(editor.scene().sdf.size(), roots + 1);
+  NodePath copy = editor.duplicate({1});
+  EXPECT_EQ(copy, NodePath{2});
+  EXPECT_EQ(editor.scene().sdf[2].name, "bridge");
+  editor.editing().sdf[0].position.y += 0.5;  // a drag, committed once
+  EXPECT_TRUE(editor.commit());
+  EXPECT_FALSE(editor.commit());  // nothing new
+  EXPECT_TRUE(editor.remove({3}));
+  EXPECT_TRUE(editor.unsaved());
+  ASSERT_FALSE(editor.save(path));
+  EXPECT_NE(readAll(path), saved);
+
+  int undos = 0;
+  while (editor.undo()) ++undos;
+  EXPECT_EQ(undos, 4);
+  EXPECT_TRUE(editor.unsaved());  // (saved with the edits; this is the state before them)
+  ASSERT_FALSE(editor.save(path));
+  EXPECT_EQ(readAll(path), saved);
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(editor.redo());
+  EXPECT_FALSE(editor.redo());
+  EXPECT_EQ(editor.scene().sdf.size(), roots + 1);
+  EXPECT_DOUBLE_EQ(editor.scene().sdf[0].position.y, -0.5 + 0.5);
+  std::filesystem::remove(path);
+}
+
+TEST(Editor, ReparentDuplicateAndWrapKeepTheTreeValid) {
+  SceneEditor editor(sceneOf(R"({"sdf": [
+      {"shape": "sphere", "radius": 1},
+      {"op": "union", "children": [{"shape": "box", "half_size": [1, 1, 1]}]},
+      {"op": "twist", "rate": 1, "children": [{"shape": "box", "half_size": [1, 1, 1]}]}]})"));
+  // The sphere into the union: the union's path shifts down by one.
+  NodePath moved = editor.reparent({0}, {1});
+  EXPECT_EQ(moved, (NodePath{0, 1}));
+  EXPECT_EQ(editor.scene().sdf[0].children.size(), 2u);
+  EXPECT_EQ(editor.scene().sdf[0].children[1].kind, NodeKind::sphere);
+  EXPECT_EQ(editor.scene().sdf[0].children[1].path, "/sdf/0/children/1");
+  // A domain operator holds one child; a node cannot go into itself.
+  EXPECT_TRUE(editor.reparent({0, 0}, {1}).empty());
+  EXPECT_TRUE(editor.reparent({0}, {0, 1}).empty());
+  EXPECT_TRUE(editor.duplicate({1, 0}).empty());
+  // An operator wraps a node in its place; every change is valid to build.
+  NodePath wrapped = editor.wrap(NodeKind::smooth_union, {0, 1});
+  EXPECT_EQ(editor.node(wrapped)->kind, NodeKind::smooth_union);
+  EXPECT_EQ(editor.node(wrapped)->children[0].kind, NodeKind::sphere);
+  for (NodeKind k : {NodeKind::mandelbulb, NodeKind::repeat, NodeKind::mirror, NodeKind::onion, NodeKind::capsule})
+    editor.add(k, {}, {2, 0, 0});
+  auto reread = parseScene(sceneToJson(editor.scene()), "again.json");
+  EXPECT_TRUE(reread) << reread.error().message();
+  EXPECT_TRUE(buildSdfProgram(editor.scene()));
+  // Removing an operator's only child removes the operator.
+  size_t before = editor.scene().sdf.size();
+  EXPECT_TRUE(editor.remove({1, 0}));
+  EXPECT_EQ(editor.scene().sdf.size(), before - 1);
+}
+
+TEST(Editor, AClickPicksTheNodeUnderIt) {
+  Scene s = sceneOf(R"({"camera": {"position": [0, 0, 6], "target": [0, 0, 0]},
+    "sdf": [{"shape": "sphere", "radius": 0.5, "position": [-1.2, 0, 0]},
+            {"op": "union", "position": [1.2, 0, 0], "children": [
+               {"shape": "box", "half_size": [0.4, 0.4, 0.4], "position": [0, 0.6, 0]},
+               {"shape": "sphere", "radius": 0.4, "position": [0, -0.6, 0]}]}]})");
+  const int w = 320, h = 240;
+  auto at = [&](glm::dvec3 p) { return projectToView(s.camera, w, h, p); };
+  EXPECT_EQ(pickNode(s, w, h, at({-1.2, 0, 0})), (NodePath{0}));
+  EXPECT_EQ(pickNode(s, w, h, at({1.2, 0.6, 0})), (NodePath{1, 0}));
+  EXPECT_EQ(pickNode(s, w, h, at({1.2, -0.6, 0})), (NodePath{1, 1}));
+  EXPECT_FALSE(pickNode(s, w, h, {5, 5}));  // the sky
+  EXPECT_NEAR(nodeWorldOrigin(s, {1, 1}).y, -0.6, 1e-12);
+  EXPECT_NEAR(nodeWorldOrigin(s, {1, 1}).x, 1.2, 1e-12);
+}
+
+// A drag from the handle's point to where the axis's point 0.7 m on appears moves it 0.7 m,
+// whatever the view.
+TEST(Editor, TheGizmoMovesANodeByTheDraggedAmount) {
+  for (glm::dvec3 eye : {glm::dvec3(0, 1.5, 6), glm::dvec3(4, 3, 2), glm::dvec3(-3, 0.5, -5)}) {
+    Camera c;
+    c.position = eye;
+    c.target = {0.2, 0.4, -0.3};
+    for (glm::dvec3 axis : {glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1)}) {
+      glm::dvec3 origin(0.2, 0.4, -0.3);
+      glm::dvec2 from = projectToView(c, 640, 360, origin), to = projectToView(c, 640, 360, origin + axis * 0.7);
+      if (glm::length(to - from) < 5) continue;  // (the axis points at the eye)
+      EXPECT_NEAR(axisDragDistance(c, 640, 360, origin, axis, from, to), 0.7, 1e-9);
+      EXPECT_NEAR(axisDragDistance(c, 640, 360, origin, axis, to, from), -0.7, 1e-9);
+    }
+  }
+}
