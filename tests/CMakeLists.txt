@@ -38,7 +38,7 @@ gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES
                      ENVIRONMENT "HYBRID_VALIDATION=1;HYBRID_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache" TIMEOUT 300)
 
 add_executable(cli_tests cli/cli_test.cpp)
-target_link_libraries(cli_tests PRIVATE hybrid_core nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(cli_tests PRIVATE hybrid_core hybrid_editor nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE HYBRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HYBRID_BINARY="$<TARGET_FILE:hybrid>")
 add_dependencies(cli_tests hybrid)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES

@@ -77,7 +77,7 @@ int cmdDemo(const std::vector<std::string>& args) {
     if (a == "--out" || a == "--script" || a == "--frames" || a == "--log" || a == "--fixed-dt" || a == "--size") {
       const std::string* v = value(i);
       if (!v) return usageError(a + " needs a value");
-      if (a == "--out") o.out = *v;
+      if (a == "--out") o.out = *v, o.outGiven = true;
       else if (a == "--script") scriptPath = *v;
       else if (a == "--log") o.logPath = *v;
       else if (a == "--frames") {

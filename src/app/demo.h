@@ -15,6 +15,7 @@ namespace hybrid {
 
 struct DemoOptions {
   std::string scenePath, out = "hybrid-demo.png", logPath;
+  bool outGiven = false;  // --out: the window writes its last frame there too
   bool headless = false;
   int frames = 0;        // 0: until the window closes (offscreen: one frame)
   double fixedDt = 0;    // s a frame for the simulation; 0: the measured frame time

@@ -103,9 +103,10 @@ bool editNode(Scene& scene, SdfNode& n) {
 
 }  // namespace
 
-DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoStats& stats, const std::string& error,
+DemoActions drawDemoUi(SceneEditor& editor, const std::string& scenePath, const DemoStats& stats, const std::string& error,
                        float& renderScale) {
   DemoActions act;
+  Scene& scene = editor.editing();
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(420, 560), ImGuiCond_FirstUseEver);
   ImGui::Begin("hybrid");
@@ -168,36 +169,139 @@ DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoSta
       ImGui::PopID();
     }
   }
+  if (ImGui::CollapsingHeader("Sky")) {
+    act.edited |= ImGui::ColorEdit3("zenith", &scene.sky.zenith.x);
+    act.edited |= ImGui::ColorEdit3("horizon", &scene.sky.horizon.x);
+    act.edited |= ImGui::ColorEdit3("ground", &scene.sky.ground.x);
+    act.edited |= ImGui::DragFloat("intensity", &scene.sky.intensity, 0.01f, 0.0f, 100.0f);
+  }
+  if (ImGui::CollapsingHeader("Meshes and volumes")) {
+    for (size_t i = 0; i < scene.meshes.size(); ++i) {
+      ImGui::PushID(int(1000 + i));
+      ImGui::TextUnformatted(scene.meshes[i].file.c_str());
+      act.edited |= dragPosition(scene.meshes[i].position);
+      act.edited |= ImGui::DragFloat3("rotation", &scene.meshes[i].rotationDeg.x, 0.5f);
+      act.edited |= ImGui::DragFloat("scale", &scene.meshes[i].scale, 0.01f, 0.01f, 1000.0f);
+      if (ImGui::SmallButton("remove")) scene.meshes.erase(scene.meshes.begin() + i), act.edited = true;
+      ImGui::PopID();
+    }
+    for (size_t i = 0; i < scene.volumes.size(); ++i) {
+      ImGui::PushID(int(2000 + i));
+      ImGui::TextUnformatted(scene.volumes[i].file.c_str());
+      act.edited |= dragPosition(scene.volumes[i].position);
+      act.edited |= ImGui::DragFloat("density", &scene.volumes[i].density, 0.05f, 0.0f, 1000.0f);
+      if (ImGui::SmallButton("remove")) scene.volumes.erase(scene.volumes.begin() + i), act.edited = true;
+      ImGui::PopID();
+    }
+    static char file[512] = "";
+    ImGui::InputText("file", file, sizeof file);
+    ImGui::SameLine();
+    if (ImGui::Button("add") && file[0]) {  // a .vdb is a cloud, anything else a glTF mesh
+      std::string f = file;
+      glm::dvec3 at = scene.camera.position + glm::normalize(scene.camera.target - scene.camera.position) * 3.0;
+      if (f.size() > 4 && f.substr(f.size() - 4) == ".vdb") {
+        VolumeInstance v;
+        v.file = f, v.position = at;
+        scene.volumes.push_back(v);
+      } else {
+        MeshInstance m;
+        m.file = f, m.position = at;
+        scene.meshes.push_back(m);
+      }
+      act.edited = true;
+    }
+  }
   if (ImGui::CollapsingHeader("Objects", ImGuiTreeNodeFlags_DefaultOpen)) {
-    int id = 0;
-    std::function<void(std::vector<SdfNode>&)> list = [&](std::vector<SdfNode>& nodes) {
+    if (ImGui::Button("Undo (Ctrl+Z)")) act.undo = true;
+    ImGui::SameLine();
+    if (ImGui::Button("Redo (Ctrl+Y)")) act.redo = true;
+    ImGui::SameLine();
+    // Every shape, operator and domain operator: under the selected operator, else at the top,
+    // 3 m in front of the camera.
+    if (ImGui::BeginCombo("##add", "Add...")) {
+      for (int k = 0; k < int(NodeKind::count_); ++k) {
+        NodeKind kind = NodeKind(k);
+        if (kind == NodeKind::mesh) continue;  // (needs a file: add one in the file's panel)
+        if (ImGui::Selectable(std::string(nodeKindName(kind)).c_str())) {
+          NodePath parent;
+          SdfNode* sel = editor.node(editor.selection);
+          if (sel && nodeClass(sel->kind) == NodeClass::combine) parent = editor.selection;
+          glm::dvec3 at = parent.empty() ? scene.camera.position + glm::normalize(scene.camera.target - scene.camera.position) * 3.0
+                                         : glm::dvec3(0.0);
+          editor.add(kind, parent, at);
+          act.edited = true;
+        }
+      }
+      ImGui::EndCombo();
+    }
+    // The tree: click selects; drag a node onto an operator (or onto "top level") to reparent it.
+    struct Move { NodePath from, to; bool pending = false; } move;
+    std::function<void(std::vector<SdfNode>&, const NodePath&)> tree = [&](std::vector<SdfNode>& nodes, const NodePath& prefix) {
       for (size_t i = 0; i < nodes.size(); ++i) {
+        NodePath p = prefix;
+        p.push_back(int(i));
         SdfNode& n = nodes[i];
-        ImGui::PushID(id++);
-        if (ImGui::TreeNode(std::string(nodeKindName(n.kind)).c_str())) {
-          act.edited |= editNode(scene, n);
-          if (!n.children.empty()) list(n.children);
-          if (ImGui::SmallButton("delete")) {
-            nodes.erase(nodes.begin() + i);
-            act.edited = true;
-            ImGui::TreePop();
-            ImGui::PopID();
-            return;
+        std::string kind(nodeKindName(n.kind));
+        std::string label = n.name.empty() ? kind : n.name + "  (" + kind + ")";
+        ImGuiTreeNodeFlags flags = ImGuiTreeNodeFlags_OpenOnArrow | ImGuiTreeNodeFlags_DefaultOpen |
+                                   (n.children.empty() ? ImGuiTreeNodeFlags_Leaf : 0) |
+                                   (p == editor.selection ? ImGuiTreeNodeFlags_Selected : 0);
+        ImGui::PushID(int(i));
+        bool open = ImGui::TreeNodeEx("node", flags, "%s", label.c_str());
+        if (ImGui::IsItemClicked() && !ImGui::IsItemToggledOpen()) editor.selection = p;
+        if (ImGui::BeginDragDropSource()) {
+          ImGui::SetDragDropPayload("HYBRID_NODE", p.data(), p.size() * sizeof(int));
+          ImGui::TextUnformatted(label.c_str());
+          ImGui::EndDragDropSource();
+        }
+        if (nodeClass(n.kind) != NodeClass::shape && ImGui::BeginDragDropTarget()) {
+          if (const ImGuiPayload* pl = ImGui::AcceptDragDropPayload("HYBRID_NODE")) {
+            const int* d = static_cast<const int*>(pl->Data);
+            move = {NodePath(d, d + pl->DataSize / sizeof(int)), p, true};
           }
+          ImGui::EndDragDropTarget();
+        }
+        if (open) {
+          tree(n.children, p);
           ImGui::TreePop();
         }
         ImGui::PopID();
       }
     };
-    list(scene.sdf);
-    if (ImGui::Button("add sphere")) {  // a structural change: compiles while the old shader draws
-      SdfNode s;
-      s.kind = NodeKind::sphere;
-      s.a.x = 0.4f;
-      s.position = scene.camera.position + glm::normalize(scene.camera.target - scene.camera.position) * 3.0;
-      s.path = "/sdf/" + std::to_string(scene.sdf.size());
-      scene.sdf.push_back(s);
-      act.edited = true;
+    tree(scene.sdf, {});
+    ImGui::TextDisabled("top level (drop here)");
+    if (ImGui::BeginDragDropTarget()) {
+      if (const ImGuiPayload* pl = ImGui::AcceptDragDropPayload("HYBRID_NODE")) {
+        const int* d = static_cast<const int*>(pl->Data);
+        move = {NodePath(d, d + pl->DataSize / sizeof(int)), {}, true};
+      }
+      ImGui::EndDragDropTarget();
+    }
+    if (move.pending && !editor.reparent(move.from, move.to).empty()) act.edited = true;
+
+    if (SdfNode* sel = editor.node(editor.selection)) {
+      ImGui::Separator();
+      char name[128];
+      std::snprintf(name, sizeof name, "%s", sel->name.c_str());
+      if (ImGui::InputText("name", name, sizeof name)) sel->name = name, act.edited = true;
+      act.edited |= editNode(scene, *sel);
+      if (sel->kind == NodeKind::custom) {  // its compile errors show above, at their line
+        static char source[8192];
+        std::snprintf(source, sizeof source, "%s", sel->source.c_str());
+        if (ImGui::InputTextMultiline("glsl", source, sizeof source, ImVec2(-1, 120))) sel->source = source, act.edited = true;
+      }
+      if (ImGui::Button("Duplicate (Ctrl+D)")) act.duplicate = true;
+      ImGui::SameLine();
+      if (ImGui::Button("Delete (Del)")) act.remove = true;
+      ImGui::SameLine();
+      if (ImGui::BeginCombo("##wrap", "Wrap in...")) {
+        for (int k = 0; k < int(NodeKind::count_); ++k)
+          if (nodeClass(NodeKind(k)) != NodeClass::shape && ImGui::Selectable(std::string(nodeKindName(NodeKind(k))).c_str())) {
+            editor.wrap(NodeKind(k), editor.selection);
+            act.edited = true;
+          }
+        ImGui::EndCombo();
+      }
     }
   }
   ImGui::End();

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/scene_editor.h"
 #include "scene/scene.h"
 
 namespace hybrid {
@@ -31,9 +32,11 @@ struct DemoActions {
   bool save = false;    // write the scene file
   bool compareWithReference = false;  // render the reference at this camera once and measure the difference
   bool switchMode = false;            // march <-> splat (M)
+  bool undo = false, redo = false, duplicate = false, remove = false;  // the selection's (SceneEditor)
 };
 
-DemoActions drawDemoUi(Scene& scene, const std::string& scenePath, const DemoStats& stats,
+// The panels edit the editor's scene (SceneEditor::editing()); the caller commits the edits.
+DemoActions drawDemoUi(SceneEditor& editor, const std::string& scenePath, const DemoStats& stats,
                        const std::string& error, float& renderScale);
 
 }  // namespace hybrid

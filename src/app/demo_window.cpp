@@ -8,6 +8,7 @@
 #include <imgui.h>
 
 #include <atomic>
+#include <filesystem>
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -18,9 +19,12 @@
 #include "app/bench.h"
 #include "app/demo.h"
 #include "app/demo_ui.h"
+#include "app/editor_tools.h"
+#include "app/scene_editor.h"
 #include "app/fly_camera.h"
 #include "assets/mesh_operands.h"
 #include "core/file_io.h"
+#include "core/image_io.h"
 #include "gpu/swapchain.h"
 #include "render/frame.h"
 #include "scene/scene_json.h"
@@ -108,6 +112,10 @@ void blitToSwapchain(VkCommandBuffer cmd, const Image& ldr, VkImage target, VkEx
   blit.dstOffsets[1] = {int32_t(targetExtent.width), int32_t(targetExtent.height), 1};
   vkCmdBlitImage(cmd, ldr.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit,
                  VK_FILTER_LINEAR);
+  // Back to the layout the frame's passes (and a readback) expect it in.
+  imageBarrier(cmd, ldr, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_BLIT_BIT,
+               VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
   imageBarrier(cmd, swapImage, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
@@ -119,7 +127,8 @@ int glfwKeyOf(const std::string& name) {
       {"W", GLFW_KEY_W}, {"A", GLFW_KEY_A}, {"S", GLFW_KEY_S}, {"D", GLFW_KEY_D}, {"Q", GLFW_KEY_Q},
       {"E", GLFW_KEY_E}, {"R", GLFW_KEY_R}, {"M", GLFW_KEY_M}, {"UP", GLFW_KEY_UP}, {"DOWN", GLFW_KEY_DOWN},
       {"LEFT", GLFW_KEY_LEFT}, {"RIGHT", GLFW_KEY_RIGHT}, {"SPACE", GLFW_KEY_SPACE}, {"TAB", GLFW_KEY_TAB},
-      {"F1", GLFW_KEY_F1}, {"SHIFT", GLFW_KEY_LEFT_SHIFT}, {"P", GLFW_KEY_P}};
+      {"F1", GLFW_KEY_F1}, {"SHIFT", GLFW_KEY_LEFT_SHIFT}, {"P", GLFW_KEY_P}, {"CTRL", GLFW_KEY_LEFT_CONTROL},
+      {"Z", GLFW_KEY_Z}, {"Y", GLFW_KEY_Y}, {"N", GLFW_KEY_N}, {"DELETE", GLFW_KEY_DELETE}};
   for (auto& [n, k] : keys)
     if (name == n) return k;
   return GLFW_KEY_UNKNOWN;
@@ -164,6 +173,61 @@ void drawGameHud(const Game& game, const DemoStats& stats, const std::string& co
   }
   ImGui::End();
 }
+
+// The translate gizmo of the selected node: an arrow per world axis from its origin, a handle at
+// each tip. A press on a handle starts a drag along that axis; a press elsewhere in the viewport
+// picks the node under the cursor.
+struct Gizmo {
+  int axis = -1;  // being dragged
+  glm::dvec2 start{0.0};
+  glm::dvec3 origin{0.0}, startPosition{0.0};
+
+  static constexpr double kHandlePixels = 10;
+  static glm::dvec3 axisOf(int i) { return glm::dvec3(i == 0, i == 1, i == 2); }
+
+  // Returns whether the scene changed.
+  bool update(SceneEditor& editor, const Camera& camera, int w, int h, bool mouseFree) {
+    Scene& scene = editor.editing();
+    ImGuiIO& io = ImGui::GetIO();
+    glm::dvec2 mouse(io.MousePos.x, io.MousePos.y);
+    SdfNode* node = editor.node(editor.selection);
+    glm::dvec3 o = node ? nodeWorldOrigin(scene, editor.selection) : glm::dvec3(0.0);
+    double depth = 0;
+    glm::dvec2 centre = projectToView(camera, w, h, o, &depth);
+    double length = 0.15 * glm::length(o - camera.position);
+    glm::dvec2 tips[3];
+    if (node && depth > camera.near) {
+      ImDrawList* draw = ImGui::GetForegroundDrawList();
+      const ImU32 colours[3] = {IM_COL32(230, 60, 60, 255), IM_COL32(60, 210, 60, 255), IM_COL32(70, 110, 240, 255)};
+      for (int i = 0; i < 3; ++i) {
+        tips[i] = projectToView(camera, w, h, o + axisOf(i) * length);
+        float thick = axis == i ? 4.0f : 2.5f;
+        draw->AddLine(ImVec2(float(centre.x), float(centre.y)), ImVec2(float(tips[i].x), float(tips[i].y)), colours[i], thick);
+        draw->AddCircleFilled(ImVec2(float(tips[i].x), float(tips[i].y)), float(kHandlePixels * 0.6), colours[i]);
+      }
+    }
+    if (axis >= 0) {
+      if (!ImGui::IsMouseDown(ImGuiMouseButton_Left) || !node) {
+        axis = -1;
+        return false;
+      }
+      double d = axisDragDistance(camera, w, h, origin, axisOf(axis), start, mouse);
+      glm::dvec3 moved = startPosition + worldDeltaInParent(scene, editor.selection, axisOf(axis) * d);
+      if (moved == node->position) return false;
+      node->position = moved;
+      return true;
+    }
+    if (!mouseFree || !ImGui::IsMouseClicked(ImGuiMouseButton_Left)) return false;
+    for (int i = 0; node && depth > camera.near && i < 3; ++i)
+      if (glm::length(tips[i] - mouse) <= kHandlePixels) {
+        axis = i, start = mouse, origin = o, startPosition = node->position;
+        return false;
+      }
+    auto picked = pickNode(scene, w, h, mouse);
+    editor.selection = picked ? *picked : NodePath{};
+    return false;
+  }
+};
 
 }  // namespace
 
@@ -248,6 +312,17 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
   bool playing = run.game() != nullptr, help = false, sceneEdited = false;
   KeyInput lastKeys;
   int frameIndex = 0;
+  SceneEditor editor(scene);
+  Gizmo gizmo;
+  bool commitPending = false;
+  std::optional<glm::dvec2> scriptMouse;  // the script's mouse, once it has moved it
+  bool scriptButtons[3] = {false, false, false};
+  auto fileTime = [&] {
+    std::error_code ec;
+    auto t = std::filesystem::last_write_time(scenePath, ec);
+    return ec ? std::filesystem::file_time_type{} : t;
+  };
+  auto lastFileTime = fileTime();
   std::unique_ptr<Frame> referenceFrame;  // made when P asks for the reference
   DemoStats stats;
   std::string error;
@@ -281,12 +356,22 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
 
     ImGui_ImplVulkan_NewFrame();
     ImGui_ImplGlfw_NewFrame();
+    if (scriptMouse) {  // (this ImGui reads the mouse's state, not events: set after the backend's)
+      ImGui::GetIO().MousePos = ImVec2(float(scriptMouse->x), float(scriptMouse->y));
+      for (int b = 0; b < 3; ++b) ImGui::GetIO().MouseDown[b] = scriptButtons[b];
+    }
     ImGui::NewFrame();
     ImGuiIO& io = ImGui::GetIO();
     KeyInput keys = windowKeys(window, lastKeys, !io.WantCaptureKeyboard);
     lastKeys = keys;
     KeyInput all = run.advance(frameIndex, options.fixedDt > 0 ? options.fixedDt : dt, playing ? &keys : nullptr, playing);
-    all.pressed.insert(keys.pressed.begin(), keys.pressed.end());  // (in edit mode the game sees no window keys)
+    all.down.insert(keys.down.begin(), keys.down.end());  // (in edit mode the game sees no window keys)
+    all.pressed.insert(keys.pressed.begin(), keys.pressed.end());
+    for (const MouseEvent& m : run.mouse()) {  // a script's mouse: given to ImGui from the next frame on
+      scriptMouse = glm::dvec2(m.x, m.y);
+      int button = m.button == "right" ? 1 : m.button == "middle" ? 2 : 0;
+      if (m.action != "move") scriptButtons[button] = m.action == "press";
+    }
     // Tab: play <-> edit. Back in play after edits, the game starts again in the edited world.
     if (all.hit("TAB") && run.game()) {
       playing = !playing;
@@ -300,7 +385,47 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
     bool moved = !playing && camera.update(window, dt, !io.WantCaptureKeyboard, !io.WantCaptureMouse);
     DemoActions act;
     if (playing) drawGameHud(*run.game(), stats, stats.configuration, help, error);
-    else act = drawDemoUi(scene, scenePath, stats, error, renderScale);
+    else {
+      // The editor: its panels, the viewport's click and gizmo, and the keys; every edit is an
+      // undo step (a drag: one, when the mouse is let go). Camera moves are not steps.
+      editor.editing() = scene;
+      act = drawDemoUi(editor, scenePath, stats, error, renderScale);
+      act.edited |= gizmo.update(editor, scene.camera, int(io.DisplaySize.x), int(io.DisplaySize.y), !io.WantCaptureMouse);
+      bool ctrl = all.held("CTRL") || io.KeyCtrl, typing = io.WantTextInput;
+      if (!typing) {
+        act.undo |= ctrl && all.hit("Z");
+        act.redo |= ctrl && all.hit("Y");
+        act.duplicate |= ctrl && all.hit("D");
+        act.remove |= all.hit("DELETE");
+        act.save |= ctrl && all.hit("S");
+        if (all.hit("N") && !ctrl) {  // a sphere 3 m ahead (and selected)
+          editor.add(NodeKind::sphere, {}, scene.camera.position + glm::normalize(scene.camera.target - scene.camera.position) * 3.0);
+          act.edited = true;
+        }
+      }
+      if (act.edited) commitPending = true;
+      if (commitPending && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) editor.commit(), commitPending = false;
+      Camera view = scene.camera;
+      if (act.undo && editor.undo()) act.edited = true;
+      if (act.redo && editor.redo()) act.edited = true;
+      if (act.duplicate && !editor.duplicate(editor.selection).empty()) act.edited = true;
+      if (act.remove && editor.remove(editor.selection)) act.edited = true;
+      editor.editing().camera = view;  // (an undo keeps the view)
+      scene = editor.scene();
+      // The file changed on disk (another editor, a script): read again, as one undoable step.
+      if (frameIndex % 15 == 0 && fileTime() != lastFileTime) {
+        lastFileTime = fileTime();
+        auto loaded = loadScene(scenePath);
+        if (!loaded) error = loaded.error().message();
+        else {
+          defaultQuality(loaded->settings, "interactive");
+          loaded->camera = view;
+          editor.replace(*loaded);
+          scene = editor.scene();
+          act.edited = true;
+        }
+      }
+    }
     if (act0Edited) act.edited = true, act0Edited = false;
     if (act.edited) sceneEdited = true;
     if (bake) {
@@ -331,10 +456,11 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
       bake.reset();
       act.edited = true;
     }
-    if (act.save) {
-      std::string text = sceneToJson(scene);
-      Status e = writeFileAtomic(scenePath, text.data(), text.size());
+    if (act.save) {  // (readable JSON, whole or not at all)
+      editor.editing() = scene;
+      Status e = editor.save(scenePath);
       error = e ? e->message() : "";
+      lastFileTime = fileTime();
     }
     Scene drawn = playing ? run.sceneToDraw() : scene;
     if (playing && !bake) {  // the game's frame: its values when they changed, else its camera
@@ -445,6 +571,10 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
     ++frameIndex;
   }
   if (Status e = run.finish()) reportError(*e, kExitFailure);
+  if (options.outGiven) {  // the last frame drawn (scripted runs of the window)
+    vkDeviceWaitIdle(ctx.device);
+    if (Status e = writePng(options.out, frame->readback().color)) reportError(*e, kExitFailure);
+  }
 
   vkDeviceWaitIdle(ctx.device);
   ImGui_ImplVulkan_Shutdown();

@@ -82,6 +82,26 @@ double axisDragDistance(const Camera& camera, int w, int h, glm::dvec3 origin, g
   return along(to) - along(from);
 }
 
+// World-from-local of the first `depth` nodes of the path, chained.
+static glm::dmat4 chain(const Scene& scene, const NodePath& path, size_t depth) {
+  glm::dmat4 m(1.0);
+  const std::vector<SdfNode>* list = &scene.sdf;
+  for (size_t k = 0; k < depth && k < path.size(); ++k) {
+    int i = path[k];
+    if (i < 0 || i >= int(list->size())) break;
+    const SdfNode& n = (*list)[i];
+    m = m * glm::translate(glm::dmat4(1), n.position) * glm::dmat4(glm::dmat3(rotationFromDegrees(n.rotationDeg))) *
+        glm::scale(glm::dmat4(1), glm::dvec3(n.scale));
+    list = &n.children;
+  }
+  return m;
+}
+
+glm::dvec3 worldDeltaInParent(const Scene& scene, const NodePath& path, glm::dvec3 worldDelta) {
+  if (path.empty()) return worldDelta;
+  return glm::inverse(glm::dmat3(chain(scene, path, path.size() - 1))) * worldDelta;
+}
+
 glm::dvec3 nodeWorldOrigin(const Scene& scene, const NodePath& path) {
   glm::dmat4 m(1.0);
   const std::vector<SdfNode>* list = &scene.sdf;

@@ -28,6 +28,9 @@ std::optional<NodePath> pickNode(const Scene& scene, int w, int h, glm::dvec2 pi
 double axisDragDistance(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 axis, glm::dvec2 from,
                         glm::dvec2 to);
 
+// A move in the world of the node at `path` as a change of its position (in its parent's space).
+glm::dvec3 worldDeltaInParent(const Scene& scene, const NodePath& path, glm::dvec3 worldDelta);
+
 // A top-level node's position in the world; a nested node's origin in the world (its parents'
 // transforms applied; through a domain operator: that operator's origin).
 glm::dvec3 nodeWorldOrigin(const Scene& scene, const NodePath& path);

@@ -10,8 +10,14 @@ SceneEditor::SceneEditor(Scene scene) : scene_(std::move(scene)) {
   savedText_ = sceneToJson(scene_);
 }
 
+// Whether two states differ in more than the camera (a view is not an edit).
+static bool sameButCamera(const Scene& a, Scene b) {
+  b.camera = a.camera;
+  return sceneToJson(a) == sceneToJson(b);
+}
+
 bool SceneEditor::commit() {
-  if (sceneToJson(scene_) == sceneToJson(history_[at_])) return false;
+  if (sameButCamera(scene_, history_[at_])) return false;
   history_.resize(at_ + 1);
   history_.push_back(scene_);
   at_ = history_.size() - 1;

@@ -12,7 +12,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/editor_tools.h"
+#include "core/file_io.h"
 #include "core/image_io.h"
+#include "scene/scene_json.h"
 
 namespace {
 
@@ -374,7 +377,7 @@ TEST(Cli, DemoBadScriptsAreRefusedInOneLineWithoutALog) {
     std::string script, message;
   } cases[] = {
       {R"({"events": [{"frame": 0, "down": ["X"]}]})",
-       "/events/0/down/0: unknown key \"X\" (W A S D Q E R M UP DOWN LEFT RIGHT SPACE TAB F1 SHIFT P)"},
+       "/events/0/down/0: unknown key \"X\" (W A S D Q E R M UP DOWN LEFT RIGHT SPACE TAB F1 SHIFT P CTRL Z Y N DELETE)"},
       {R"({"events": [{"frame": -1, "down": ["W"]}]})", "/events/0/frame: must be a frame number (an integer from 0)"},
       {R"({"events": [{"frame": 2, "mouse": [1], "button": "left"}]})", "/events/0/mouse: must be [x, y] in window pixels"},
       {R"({"events": [{"frame": 2, "mouse": [1, 2], "action": "click"}]})", "/events/0/action: must be press, release or move"},
@@ -392,4 +395,75 @@ TEST(Cli, DemoBadScriptsAreRefusedInOneLineWithoutALog) {
     EXPECT_FALSE(std::filesystem::exists(log));
     EXPECT_FALSE(std::filesystem::exists(log + ".tmp"));
   }
+}
+
+// The editor in a real window (Xvfb), driven by scripts: N adds a sphere 3 m ahead (the image
+// changes), Ctrl+S saves, Ctrl+Z undoes (the saved file comes back byte for byte), and a drag of the
+// gizmo's x handle moves the node by the dragged amount.
+namespace {
+// A window run (under xvfb-run when there is no display); returns the scene file afterwards.
+std::string windowRun(const std::string& scene, const std::string& events, int frames, const std::string& png) {
+  std::string script = tmp("editor-script.json");
+  std::ofstream(script) << R"({"events": [)" << events << "]}";
+  std::string display = std::getenv("DISPLAY") ? "" : "xvfb-run -a -s '-screen 0 1280x720x24' ";
+  std::string cmd = display + HYBRID_BINARY + " demo " + scene + " --script " + script + " --frames " + std::to_string(frames) +
+                    " --out " + png + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  int status = pclose(p);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd << "\n" << out;
+  auto text = hybrid::readTextFile(scene);
+  return text ? *text : "";
+}
+std::string press(int frame, const char* keys) {
+  return R"({"frame": )" + std::to_string(frame) + R"(, "down": [)" + keys + R"(]}, {"frame": )" + std::to_string(frame + 1) +
+         R"(, "up": [)" + keys + "]}";
+}
+}  // namespace
+
+TEST(Cli, EditorScriptsAddUndoAndDragInAWindow) {
+  std::string scene = tmp("editor-scene.json");
+  std::filesystem::copy_file(std::string(HYBRID_SOURCE_DIR) + "/content/scenes/csg.json", scene,
+                             std::filesystem::copy_options::overwrite_existing);
+  // Saved once as the editor writes it: the file later states are compared with.
+  std::string saved = windowRun(scene, press(10, R"("CTRL", "S")"), 16, tmp("editor-0.png"));
+  ASSERT_FALSE(saved.empty());
+  std::string afterUndo = windowRun(scene, press(10, R"("N")") + ", " + press(15, R"("CTRL", "S")") + ", " +
+                                               press(20, R"("CTRL", "Z")") + ", " + press(25, R"("CTRL", "S")"),
+                                    30, tmp("editor-1.png"));
+  EXPECT_EQ(afterUndo, saved) << "undo gives back the saved file byte for byte";
+  std::string added = windowRun(scene, press(10, R"("N")") + ", " + press(15, R"("CTRL", "S")"), 24, tmp("editor-2.png"));
+  EXPECT_NE(added, saved);
+  auto before = hybrid::readImage(tmp("editor-0.png")), after = hybrid::readImage(tmp("editor-2.png"));
+  ASSERT_TRUE(before && after);
+  ASSERT_EQ(before->pixels.size(), after->pixels.size());
+  int changed = 0;
+  for (size_t i = 0; i < before->pixels.size(); i += 4) changed += std::abs(int(before->pixels[i]) - int(after->pixels[i])) > 8;
+  EXPECT_GT(changed, 1000) << "the added sphere is drawn";
+  // Another sphere, its x handle dragged 80 pixels right (the added node is selected).
+  auto loaded = hybrid::parseScene(added, scene);
+  ASSERT_TRUE(loaded);
+  hybrid::Camera cam = loaded->camera;
+  glm::dvec3 p = cam.position + glm::normalize(cam.target - cam.position) * 3.0;
+  glm::dvec3 tip = p + glm::dvec3(0.15 * 3.0, 0, 0);
+  glm::dvec2 from = hybrid::projectToView(cam, 1280, 720, tip), to = from + glm::dvec2(80, 0);
+  double expected = hybrid::axisDragDistance(cam, 1280, 720, p, {1, 0, 0}, from, to);
+  auto at = [](int frame, glm::dvec2 m, const char* action) {
+    return R"({"frame": )" + std::to_string(frame) + R"(, "mouse": [)" + std::to_string(m.x) + ", " + std::to_string(m.y) +
+           R"(], "button": "left", "action": ")" + action + "\"}";
+  };
+  std::string dragged = windowRun(scene, press(10, R"("N")") + ", " + at(14, from, "move") + ", " + at(16, from, "press") + ", " +
+                                             at(20, (from + to) * 0.5, "move") + ", " + at(24, to, "move") + ", " +
+                                             at(28, to, "release") + ", " + press(32, R"("CTRL", "S")"),
+                                  38, tmp("editor-3.png"));
+  auto moved = hybrid::parseScene(dragged, scene);
+  ASSERT_TRUE(moved) << dragged;
+  ASSERT_EQ(moved->sdf.size(), loaded->sdf.size() + 1);
+  const hybrid::SdfNode& sphere = moved->sdf.back();
+  EXPECT_GT(expected, 0.2);
+  EXPECT_NEAR(sphere.position.x - p.x, expected, 0.01) << "dragged " << expected << " m";
+  EXPECT_NEAR(sphere.position.y, p.y, 1e-3);
 }
