@@ -24,8 +24,9 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result run(const std::string& args) {
-  std::string cmd = std::string(HYBRID_BINARY) + " " + args + " 2>&1";
+// `wrapper`: what runs the binary (xvfb-run for a window), "" for nothing.
+Result run(const std::string& args, const std::string& wrapper = "") {
+  std::string cmd = wrapper + std::string(HYBRID_BINARY) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -406,15 +407,8 @@ std::string windowRun(const std::string& scene, const std::string& events, int f
   std::string script = tmp("editor-script.json");
   std::ofstream(script) << R"({"events": [)" << events << "]}";
   std::string display = std::getenv("DISPLAY") ? "" : "xvfb-run -a -s '-screen 0 1280x720x24' ";
-  std::string cmd = display + HYBRID_BINARY + " demo " + scene + " --script " + script + " --frames " + std::to_string(frames) +
-                    " --out " + png + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  int status = pclose(p);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd << "\n" << out;
+  Result r = run("demo " + scene + " --script " + script + " --frames " + std::to_string(frames) + " --out " + png, display);
+  EXPECT_EQ(r.code, 0) << r.output;
   auto text = hybrid::readTextFile(scene);
   return text ? *text : "";
 }
