@@ -128,7 +128,8 @@ int glfwKeyOf(const std::string& name) {
       {"E", GLFW_KEY_E}, {"R", GLFW_KEY_R}, {"M", GLFW_KEY_M}, {"UP", GLFW_KEY_UP}, {"DOWN", GLFW_KEY_DOWN},
       {"LEFT", GLFW_KEY_LEFT}, {"RIGHT", GLFW_KEY_RIGHT}, {"SPACE", GLFW_KEY_SPACE}, {"TAB", GLFW_KEY_TAB},
       {"F1", GLFW_KEY_F1}, {"SHIFT", GLFW_KEY_LEFT_SHIFT}, {"P", GLFW_KEY_P}, {"CTRL", GLFW_KEY_LEFT_CONTROL},
-      {"Z", GLFW_KEY_Z}, {"Y", GLFW_KEY_Y}, {"N", GLFW_KEY_N}, {"DELETE", GLFW_KEY_DELETE}};
+      {"Z", GLFW_KEY_Z}, {"Y", GLFW_KEY_Y}, {"N", GLFW_KEY_N}, {"DELETE", GLFW_KEY_DELETE}, {"1", GLFW_KEY_1},
+      {"2", GLFW_KEY_2}, {"3", GLFW_KEY_3}};
   for (auto& [n, k] : keys)
     if (name == n) return k;
   return GLFW_KEY_UNKNOWN;
@@ -174,16 +175,26 @@ void drawGameHud(const Game& game, const DemoStats& stats, const std::string& co
   ImGui::End();
 }
 
-// The translate gizmo of the selected node: an arrow per world axis from its origin, a handle at
-// each tip. A press on a handle starts a drag along that axis; a press elsewhere in the viewport
-// picks the node under the cursor.
+// The gizmo of the selected node, on ImGui's draw list. Move: an arrow per world axis (drag along
+// it) and a square per axis plane (drag in it); rotate: a turn about the axis whose handle is
+// dragged; scale: any handle, by how much farther from the centre the mouse goes. A press
+// elsewhere in the view picks the node under the cursor.
 struct Gizmo {
-  int axis = -1;  // being dragged
+  enum class Mode { move, rotate, scale } mode = Mode::move;
+  int handle = -1;  // being dragged: 0-2 an axis, 3-5 the plane normal to axis handle - 3
   glm::dvec2 start{0.0};
   glm::dvec3 origin{0.0}, startPosition{0.0};
+  glm::vec3 startRotation{0.0f};
+  float startScale = 1;
 
   static constexpr double kHandlePixels = 10;
   static glm::dvec3 axisOf(int i) { return glm::dvec3(i == 0, i == 1, i == 2); }
+
+  void choose(const KeyInput& keys) {
+    if (keys.hit("1")) mode = Mode::move;
+    if (keys.hit("2")) mode = Mode::rotate;
+    if (keys.hit("3")) mode = Mode::scale;
+  }
 
   // Returns whether the scene changed.
   bool update(SceneEditor& editor, const Camera& camera, int w, int h, bool mouseFree) {
@@ -191,36 +202,66 @@ struct Gizmo {
     ImGuiIO& io = ImGui::GetIO();
     glm::dvec2 mouse(io.MousePos.x, io.MousePos.y);
     SdfNode* node = editor.node(editor.selection);
+    if (node) {
+      ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 10, 10), ImGuiCond_Always, ImVec2(1, 0));
+      ImGui::Begin("Gizmo", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize);
+      int m = int(mode);
+      ImGui::RadioButton("move (1)", &m, 0);
+      ImGui::SameLine();
+      ImGui::RadioButton("rotate (2)", &m, 1);
+      ImGui::SameLine();
+      ImGui::RadioButton("scale (3)", &m, 2);
+      mode = Mode(m);
+      ImGui::End();
+    }
     glm::dvec3 o = node ? nodeWorldOrigin(scene, editor.selection) : glm::dvec3(0.0);
     double depth = 0;
     glm::dvec2 centre = projectToView(camera, w, h, o, &depth);
     double length = 0.15 * glm::length(o - camera.position);
-    glm::dvec2 tips[3];
-    if (node && depth > camera.near) {
+    glm::dvec2 handles[6];
+    bool shown = node && depth > camera.near;
+    if (shown) {
       ImDrawList* draw = ImGui::GetForegroundDrawList();
       const ImU32 colours[3] = {IM_COL32(230, 60, 60, 255), IM_COL32(60, 210, 60, 255), IM_COL32(70, 110, 240, 255)};
+      auto at = [](glm::dvec2 p) { return ImVec2(float(p.x), float(p.y)); };
       for (int i = 0; i < 3; ++i) {
-        tips[i] = projectToView(camera, w, h, o + axisOf(i) * length);
-        float thick = axis == i ? 4.0f : 2.5f;
-        draw->AddLine(ImVec2(float(centre.x), float(centre.y)), ImVec2(float(tips[i].x), float(tips[i].y)), colours[i], thick);
-        draw->AddCircleFilled(ImVec2(float(tips[i].x), float(tips[i].y)), float(kHandlePixels * 0.6), colours[i]);
+        handles[i] = projectToView(camera, w, h, o + axisOf(i) * length);
+        draw->AddLine(at(centre), at(handles[i]), colours[i], handle == i ? 4.0f : 2.5f);
+        if (mode == Mode::rotate) draw->AddCircle(at(handles[i]), float(kHandlePixels), colours[i], 16, 2.5f);
+        else if (mode == Mode::scale) draw->AddRectFilled(at(handles[i] - 5.0), at(handles[i] + 5.0), colours[i]);
+        else draw->AddCircleFilled(at(handles[i]), float(kHandlePixels * 0.6), colours[i]);
+        // The plane normal to axis i: a square between the other two.
+        handles[3 + i] = projectToView(camera, w, h, o + (axisOf((i + 1) % 3) + axisOf((i + 2) % 3)) * (0.35 * length));
+        if (mode == Mode::move) draw->AddRectFilled(at(handles[3 + i] - 5.0), at(handles[3 + i] + 5.0), colours[i] & 0xA0FFFFFF);
       }
     }
-    if (axis >= 0) {
+    if (handle >= 0) {
       if (!ImGui::IsMouseDown(ImGuiMouseButton_Left) || !node) {
-        axis = -1;
+        handle = -1;
         return false;
       }
-      double d = axisDragDistance(camera, w, h, origin, axisOf(axis), start, mouse);
-      glm::dvec3 moved = startPosition + worldDeltaInParent(scene, editor.selection, axisOf(axis) * d);
-      if (moved == node->position) return false;
-      node->position = moved;
-      return true;
+      glm::dvec3 p0 = node->position;
+      glm::vec3 r0 = node->rotationDeg;
+      float s0 = node->scale;
+      if (mode == Mode::move && handle < 3) {
+        double d = axisDragDistance(camera, w, h, origin, axisOf(handle), start, mouse);
+        node->position = startPosition + worldDeltaInParent(scene, editor.selection, axisOf(handle) * d);
+      } else if (mode == Mode::move) {
+        glm::dvec3 d = planeDragDelta(camera, w, h, origin, axisOf(handle - 3), start, mouse);
+        node->position = startPosition + worldDeltaInParent(scene, editor.selection, d);
+      } else if (mode == Mode::rotate) {
+        double angle = rotationDragAngle(camera, w, h, origin, axisOf(handle), start, mouse);
+        node->rotationDeg = rotatedDegrees(scene, editor.selection, axisOf(handle), angle, startRotation);
+      } else {
+        node->scale = float(std::clamp(startScale * scaleDragFactor(camera, w, h, origin, start, mouse), 0.01, 1000.0));
+      }
+      return node->position != p0 || node->rotationDeg != r0 || node->scale != s0;
     }
     if (!mouseFree || !ImGui::IsMouseClicked(ImGuiMouseButton_Left)) return false;
-    for (int i = 0; node && depth > camera.near && i < 3; ++i)
-      if (glm::length(tips[i] - mouse) <= kHandlePixels) {
-        axis = i, start = mouse, origin = o, startPosition = node->position;
+    for (int i = 0; shown && i < (mode == Mode::move ? 6 : 3); ++i)
+      if (glm::length(handles[i] - mouse) <= kHandlePixels) {
+        handle = i, start = mouse, origin = o;
+        startPosition = node->position, startRotation = node->rotationDeg, startScale = node->scale;
         return false;
       }
     auto picked = pickNode(scene, w, h, mouse);
@@ -390,6 +431,7 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
       // undo step (a drag: one, when the mouse is let go). Camera moves are not steps.
       editor.editing() = scene;
       act = drawDemoUi(editor, scenePath, stats, error, renderScale);
+      if (!io.WantTextInput) gizmo.choose(all);
       act.edited |= gizmo.update(editor, scene.camera, int(io.DisplaySize.x), int(io.DisplaySize.y), !io.WantCaptureMouse);
       bool ctrl = all.held("CTRL") || io.KeyCtrl, typing = io.WantTextInput;
       if (!typing) {

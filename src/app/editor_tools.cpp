@@ -1,5 +1,6 @@
 #include "app/editor_tools.h"
 
+#include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -95,6 +96,60 @@ static glm::dmat4 chain(const Scene& scene, const NodePath& path, size_t depth) 
     list = &n.children;
   }
   return m;
+}
+
+glm::dvec3 planeDragDelta(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 normal, glm::dvec2 from,
+                          glm::dvec2 to) {
+  auto onPlane = [&](glm::dvec2 pixel, glm::dvec3* out) {
+    Ray r = viewRay(camera, w, h, pixel);
+    double den = glm::dot(r.direction, normal);
+    if (std::fabs(den) < 1e-9) return false;
+    double t = glm::dot(origin - r.origin, normal) / den;
+    if (t <= 0) return false;
+    *out = r.origin + r.direction * t;
+    return true;
+  };
+  glm::dvec3 a, b;
+  if (!onPlane(from, &a) || !onPlane(to, &b)) return glm::dvec3(0.0);
+  return b - a;
+}
+
+double rotationDragAngle(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 axis, glm::dvec2 from,
+                         glm::dvec2 to) {
+  glm::dvec2 c = projectToView(camera, w, h, origin);
+  glm::dvec2 a = from - c, b = to - c;
+  if (glm::length(a) < 1e-9 || glm::length(b) < 1e-9) return 0.0;
+  // Screen y points down: a counter-clockwise sweep on screen is clockwise in these numbers.
+  double swept = -std::atan2(a.x * b.y - a.y * b.x, glm::dot(a, b));
+  // Counter-clockwise on screen turns about the axis towards the viewer.
+  return glm::dot(axis, camera.position - origin) >= 0 ? swept : -swept;
+}
+
+double scaleDragFactor(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec2 from, glm::dvec2 to) {
+  glm::dvec2 c = projectToView(camera, w, h, origin);
+  double a = glm::length(from - c), b = glm::length(to - c);
+  return a > 1e-9 ? b / a : 1.0;
+}
+
+glm::dvec3 eulerDegreesOf(const glm::dmat3& r) {
+  // R = Rz(c) Ry(b) Rx(a): r[0][2] (column 0, row 2) = -sin b.
+  double sb = -std::clamp(r[0][2], -1.0, 1.0), a, b = std::asin(sb), c;
+  if (std::fabs(sb) < 1 - 1e-9) {
+    a = std::atan2(r[1][2], r[2][2]);
+    c = std::atan2(r[0][1], r[0][0]);
+  } else {  // gimbal lock: the x and z turns are one; put it all in x
+    a = std::atan2(-r[2][1], r[1][1]);
+    c = 0;
+  }
+  return glm::degrees(glm::dvec3(a, b, c));
+}
+
+glm::vec3 rotatedDegrees(const Scene& scene, const NodePath& path, glm::dvec3 worldAxis, double radians, glm::vec3 startDeg) {
+  glm::dmat3 parent = path.size() > 1 ? glm::dmat3(chain(scene, path, path.size() - 1)) : glm::dmat3(1.0);
+  parent /= glm::length(parent[0]);  // (uniform scales: the rotation is left)
+  glm::dmat3 turn(glm::rotate(glm::dmat4(1.0), radians, worldAxis));
+  glm::dmat3 r = glm::transpose(parent) * turn * parent * glm::dmat3(rotationFromDegrees(startDeg));
+  return glm::vec3(eulerDegreesOf(r));
 }
 
 glm::dvec3 worldDeltaInParent(const Scene& scene, const NodePath& path, glm::dvec3 worldDelta) {

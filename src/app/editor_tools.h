@@ -28,6 +28,24 @@ std::optional<NodePath> pickNode(const Scene& scene, int w, int h, glm::dvec2 pi
 double axisDragDistance(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 axis, glm::dvec2 from,
                         glm::dvec2 to);
 
+// A drag of a plane handle (the plane through `origin` with unit normal `normal`): the world move
+// between the points of the plane under the two mouse positions (zero where a ray misses it).
+glm::dvec3 planeDragDelta(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 normal, glm::dvec2 from,
+                          glm::dvec2 to);
+
+// A rotation drag about `axis` (unit, world): the angle the mouse swept around the origin's point
+// on screen, in radians, signed so that it turns the way the mouse went as seen from the camera.
+double rotationDragAngle(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 axis, glm::dvec2 from,
+                         glm::dvec2 to);
+// A scale drag: how much farther from the origin's point the mouse is (to over from).
+double scaleDragFactor(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec2 from, glm::dvec2 to);
+
+// The node's rotation_deg after turning it by `radians` about a world axis (its parents' rotations
+// taken into account): R' = P^-1 * Rot(axis) * P * R, written back as the scene's Rz * Ry * Rx.
+glm::vec3 rotatedDegrees(const Scene& scene, const NodePath& path, glm::dvec3 worldAxis, double radians, glm::vec3 startDeg);
+// Rz * Ry * Rx angles (degrees, each in (-180, 180]) of a rotation matrix.
+glm::dvec3 eulerDegreesOf(const glm::dmat3& r);
+
 // A move in the world of the node at `path` as a change of its position (in its parent's space).
 glm::dvec3 worldDeltaInParent(const Scene& scene, const NodePath& path, glm::dvec3 worldDelta);
 

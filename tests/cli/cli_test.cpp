@@ -378,7 +378,7 @@ TEST(Cli, DemoBadScriptsAreRefusedInOneLineWithoutALog) {
     std::string script, message;
   } cases[] = {
       {R"({"events": [{"frame": 0, "down": ["X"]}]})",
-       "/events/0/down/0: unknown key \"X\" (W A S D Q E R M UP DOWN LEFT RIGHT SPACE TAB F1 SHIFT P CTRL Z Y N DELETE)"},
+       "/events/0/down/0: unknown key \"X\" (W A S D Q E R M UP DOWN LEFT RIGHT SPACE TAB F1 SHIFT P CTRL Z Y N DELETE 1 2 3)"},
       {R"({"events": [{"frame": -1, "down": ["W"]}]})", "/events/0/frame: must be a frame number (an integer from 0)"},
       {R"({"events": [{"frame": 2, "mouse": [1], "button": "left"}]})", "/events/0/mouse: must be [x, y] in window pixels"},
       {R"({"events": [{"frame": 2, "mouse": [1, 2], "action": "click"}]})", "/events/0/action: must be press, release or move"},
@@ -460,4 +460,16 @@ TEST(Cli, EditorScriptsAddUndoAndDragInAWindow) {
   EXPECT_GT(expected, 0.2);
   EXPECT_NEAR(sphere.position.x - p.x, expected, 0.01) << "dragged " << expected << " m";
   EXPECT_NEAR(sphere.position.y, p.y, 1e-3);
+  // Scale mode (3): the handle dragged to 1.5 times its distance from the centre scales by 1.5.
+  glm::dvec2 centre = hybrid::projectToView(cam, 1280, 720, p);
+  glm::dvec2 farther = centre + (from - centre) * 1.5;
+  std::string scaled = windowRun(scene, press(10, R"("N")") + ", " + press(12, R"("3")") + ", " + at(14, from, "move") + ", " +
+                                            at(16, from, "press") + ", " + at(20, farther, "move") + ", " +
+                                            at(24, farther, "release") + ", " + press(28, R"("CTRL", "S")"),
+                                 34, tmp("editor-4.png"));
+  auto bigger = hybrid::parseScene(scaled, scene);
+  ASSERT_TRUE(bigger);
+  ASSERT_EQ(bigger->sdf.size(), moved->sdf.size() + 1);
+  EXPECT_NEAR(bigger->sdf.back().scale, 1.5, 1e-3);
+  EXPECT_NEAR(glm::length(bigger->sdf.back().position - p), 0.0, 1e-4);
 }

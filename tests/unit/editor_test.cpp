@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "app/editor_tools.h"
 #include "app/scene_editor.h"
@@ -125,4 +126,40 @@ TEST(Editor, TheGizmoMovesANodeByTheDraggedAmount) {
       EXPECT_NEAR(axisDragDistance(c, 640, 360, origin, axis, to, from), -0.7, 1e-9);
     }
   }
+}
+
+// Plane, rotation and scale drags: the plane's point under the cursor follows it; a turn about a
+// world axis is that rotation composed with the node's (its parents' too), as Rz * Ry * Rx angles.
+TEST(Editor, PlaneRotationAndScaleDragsDoWhatTheHandleSays) {
+  Camera c;
+  c.position = {3, 4, 6};
+  c.target = {0, 0, 0};
+  glm::dvec3 origin(0.5, 0, -0.5);
+  glm::dvec3 goal = origin + glm::dvec3(0.8, 0, -0.3);
+  glm::dvec3 d = planeDragDelta(c, 640, 360, origin, {0, 1, 0}, projectToView(c, 640, 360, origin), projectToView(c, 640, 360, goal));
+  EXPECT_NEAR(glm::length(d - (goal - origin)), 0.0, 1e-9);
+
+  for (glm::vec3 deg : {glm::vec3(10, 20, 30), glm::vec3(-70, 5, 100), glm::vec3(0, 89.9f, 0)}) {
+    glm::dvec3 back = eulerDegreesOf(glm::dmat3(rotationFromDegrees(deg)));
+    glm::dmat3 a(rotationFromDegrees(deg)), b(rotationFromDegrees(glm::vec3(back)));
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(glm::length(a[i] - b[i]), 0.0, 1e-4) << deg.x << " " << deg.y << " " << deg.z;
+  }
+  Scene s;
+  SdfNode parent = defaultNode(NodeKind::op_union);
+  parent.rotationDeg = {0, 90, 0};
+  parent.children.push_back(defaultNode(NodeKind::box));
+  parent.children[0].rotationDeg = {15, 0, 0};
+  s.sdf.push_back(parent);
+  glm::vec3 turned = rotatedDegrees(s, {0, 0}, {0, 1, 0}, glm::radians(30.0), {15, 0, 0});
+  // World: P * R' = Rot(y, 30) * P * R.
+  glm::dmat3 P(rotationFromDegrees({0, 90, 0})), R(rotationFromDegrees({15, 0, 0})), R2(rotationFromDegrees(turned));
+  glm::dmat3 want = glm::dmat3(glm::rotate(glm::dmat4(1), glm::radians(30.0), glm::dvec3(0, 1, 0))) * P * R, got = P * R2;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(glm::length(want[i] - got[i]), 0.0, 1e-5);
+
+  // A quarter turn of the mouse around the origin's point: a quarter turn about the axis.
+  glm::dvec2 o = projectToView(c, 640, 360, origin);
+  double angle = rotationDragAngle(c, 640, 360, origin, {0, 1, 0}, o + glm::dvec2(50, 0), o + glm::dvec2(0, -50));
+  EXPECT_NEAR(std::fabs(angle), M_PI / 2, 1e-9);
+  EXPECT_GT(angle, 0.0);  // counter-clockwise on screen, the axis towards the viewer: positive
+  EXPECT_NEAR(scaleDragFactor(c, 640, 360, origin, o + glm::dvec2(40, 0), o + glm::dvec2(0, 60)), 1.5, 1e-9);
 }
