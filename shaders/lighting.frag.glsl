@@ -10,8 +10,12 @@ layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D gAlbedo;
 layout(set = 0, binding = BINDING_GNORMAL) uniform sampler2D gNormal;
 layout(set = 0, binding = BINDING_GEMISSIVE) uniform sampler2D gEmissive;
 layout(set = 0, binding = BINDING_GAUX) uniform sampler2D gAux;
+#ifdef GLASS_PASS
+layout(set = 0, binding = BINDING_HDR, rgba16f) uniform image2D hdrOut;  // (read: the lit surface, mixed in)
+#else
 layout(set = 0, binding = BINDING_HDR, rgba16f) uniform writeonly image2D hdrOut;
 layout(set = 0, binding = BINDING_REFLECTION, rgba16f) uniform writeonly image2D reflectionOut;
+#endif
 
 vec3 surface(vec3 n, vec3 v, vec3 l, vec3 albedo, float metallic, float roughness) {
 #ifdef LIGHTING_PHONG
@@ -107,13 +111,23 @@ vec3 traceBounce(vec3 origin, vec3 r, float rayStart, out bool hit) {
 vec3 throughGlass(vec3 p, vec3 dir, vec3 n, float ior, float offset) {
   vec3 t = refract(dir, n, 1.0 / ior);
   vec3 x = p - n * offset;
-  float s = 0.0, eps = 0.25 * offset;
-  for (int i = 0; i < 64; ++i) {
+  // Inside, the nearest surface is at first the one just entered: steps of the distance alone would
+  // creep away from it. So a step is at least a quarter of the way come (the steps grow
+  // geometrically); a step that lands outside is halved back onto the surface.
+  float inside = 0.0, s = 0.0, eps = 0.25 * offset;
+  for (int i = 0; i < 48; ++i) {
     float d = -map(x + t * s);
+    if (d < 0.0) break;  // past the exit: it lies in (inside, s]
+    inside = s;
     if (d < eps) break;
-    s += d;
+    s += max(d, 0.25 * s + offset);
   }
-  vec3 exitPoint = x + t * s;
+  for (int i = 0; i < 8 && s - inside > eps; ++i) {
+    float mid = 0.5 * (inside + s);
+    if (-map(x + t * mid) >= 0.0) inside = mid;
+    else s = mid;
+  }
+  vec3 exitPoint = x + t * inside;
   vec3 outward = sdfNormal(exitPoint, max(offset, 1e-4));
   vec3 leaving = refract(t, -outward, ior);
   if (dot(leaving, leaving) == 0.0) leaving = reflect(t, -outward);
@@ -123,6 +137,33 @@ vec3 throughGlass(vec3 p, vec3 dir, vec3 n, float ior, float offset) {
 }
 #endif
 
+// Secondary rays start off the surface by a few hit epsilons, so they do not re-hit it.
+float secondaryOffset(float depth, vec3 ray) { return max(4.0 * frame.march.y * frame.march.w * depth * length(ray), 1e-4); }
+
+#ifdef GLASS_PASS
+// The glass pass (after the lighting, over the screen rectangle of the transmissive nodes only: on
+// llvmpipe a branch does not skip code, so the refraction lives in a shader of its own): the light
+// through the glass, tinted by its colour, in place of that share of the lit surface.
+void main() {
+#ifdef MESH_FIELDS
+  loadMeshInstances();
+#endif
+  ivec2 px = ivec2(gl_FragCoord.xy);
+  vec4 aux = texelFetch(gAux, px, 0);
+  if (!((aux.x == LAYER_SDF || aux.x == LAYER_SPLAT) && transmissiveRoot(aux.w))) return;
+  vec3 ray = pixelRay(vec2(outputPixel(px)));
+  vec3 dir = normalize(ray);
+  vec3 n = normalize(texelFetch(gNormal, px, 0).xyz);
+  float depth = linearDepth(texelFetch(depthTex, px, 0).r);
+  vec3 p = frame.cameraPosition.xyz + ray * depth;
+  vec4 glass = MATERIAL(3 * int(mapMaterial(p).y) + 2);
+  if (glass.x <= 0.0) return;
+  vec4 lit = imageLoad(hdrOut, px);
+  vec3 through = throughGlass(p, dir, n, glass.y, secondaryOffset(depth, ray)) * texelFetch(gAlbedo, px, 0).rgb +
+                 texelFetch(gEmissive, px, 0).rgb;
+  imageStore(hdrOut, px, vec4(mix(lit.rgb, through, glass.x), lit.a));
+}
+#else
 void main() {
 #ifdef MESH_FIELDS
   loadMeshInstances();
@@ -150,9 +191,7 @@ void main() {
   float depth = linearDepth(texelFetch(depthTex, px, 0).r);
   vec3 p = frame.cameraPosition.xyz + ray * depth;
   vec3 v = -dir;
-  // Secondary rays start off the surface by a few hit epsilons, so they do not re-hit it.
-  float eps = frame.march.y * frame.march.w * depth * length(ray);
-  float offset = max(4.0 * eps, 1e-4);
+  float offset = secondaryOffset(depth, ray);
   vec3 origin = p + n * offset;
   // On a rough field (a fractal) the surface point can sit in a crevice the normal does not
   // face out of: push the origin out until it is clear of the surface by the offset.
@@ -179,14 +218,6 @@ void main() {
   color += albedo * (1.0 - metallic) * skyColor(n) * frame.ambientOcclusion.z * ao;
   color += emissiveAO.rgb;
 
-#ifdef TRANSMISSION
-  // Glass (an SDF shape's transmissive material): the light through it, tinted by its colour, in
-  // place of that share of the diffuse.
-  if ((aux.x == LAYER_SDF || aux.x == LAYER_SPLAT) && transmissiveRoot(aux.w)) {
-    vec4 glass = MATERIAL(3 * int(mapMaterial(p).y) + 2);
-    if (glass.x > 0.0) color = mix(color, throughGlass(p, dir, n, glass.y, offset) * albedo + emissiveAO.rgb, glass.x);
-  }
-#endif
   vec3 r = reflect(dir, n);
   vec3 reflected = skyColor(r);
 #ifdef REFLECTIONS
@@ -214,3 +245,4 @@ void main() {
   imageStore(hdrOut, px, vec4(color, 1.0));
   imageStore(reflectionOut, px, vec4(reflected * ao, 1.0));
 }
+#endif

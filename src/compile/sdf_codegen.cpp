@@ -367,7 +367,9 @@ struct Generator {
         int m = prog.nodes[i].material;
         transmissive = m >= 0 && m < prog.materialCount && prog.params[prog.materialBase + 3 * m + 2].x > 0;
       }
-      if (transmissive) glass += (glass.empty() ? "" : " || ") + std::string("k == ") + std::to_string(k) + ".0";
+      if (!transmissive) continue;
+      glass += (glass.empty() ? "" : " || ") + std::string("k == ") + std::to_string(k) + ".0";
+      result.transmissiveRoots.push_back(int(k));
     }
     if (!glass.empty()) out << "#define TRANSMISSION\nbool transmissiveRoot(float k) { return " << glass << "; }\n";
     result.glsl = out.str();

@@ -29,6 +29,9 @@ struct GeneratedMap {
   // little more arithmetic beat a loop per kind.
   std::vector<CulledRoot> culled;
   int structureCount = 0;
+  // The top-level nodes (indices into SdfProgram::roots) with a transmissive material: the glass
+  // pass shades their pixels.
+  std::vector<int> transmissiveRoots;
   static constexpr uint32_t kTagShift = 24;  // list entry = parameter base | tag << kTagShift
   // sdf.culling = auto culls from this many bounded roots: below it, roots inlined as constants are
   // faster on llvmpipe (100 roots: the grid takes 2.6x the time; 500: 0.6x; 1000: 0.3x;

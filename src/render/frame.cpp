@@ -302,6 +302,11 @@ Status Frame::uploadValues(const Scene& scene, const SdfProgram& builtProgram, c
   std::vector<glm::vec4> rows(3 * std::max<size_t>(rootWorld_.size(), 1), glm::vec4(0.0f));
   bool grown = upload(objectMotion_, rows.data(), rows.size() * sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT);
   sceneExtent_ = sceneExtent(*program);
+  glassSpheres_.clear();  // where the glass pass draws (relative to the render origin, as the program)
+  for (int k : map.transmissiveRoots) {
+    const Bound& b = program->bounds[program->roots[k]];
+    glassSpheres_.emplace_back(b.centre, b.radius);
+  }
   // The culling grid follows the values (a moved root changes cells); its code, the structure.
   const std::string& culling = scene.settings.sdfCulling;
   glm::vec3 eye(scene.camera.position - renderOrigin(scene.camera));
@@ -708,6 +713,44 @@ void Frame::resize(VkExtent2D extent) {
   setCamera(scene_.camera);
 }
 
+// The glass pass's pixels (of a pass `extent` wide, the sampled grid below render scale 1): the
+// screen rectangle of the transmissive nodes' bounding spheres, from their cubes' corners; the whole
+// pass when the camera is inside one, or one is unbounded or crosses the near plane. None on screen:
+// no pass (on llvmpipe a pixel without glass would still run the refraction's code, masked).
+std::optional<VkRect2D> Frame::glassRect(VkExtent2D extent) const {
+  if (glassSpheres_.empty()) return std::nullopt;
+  CameraBasis b = cameraBasis(scene_.camera, int(targets_.extent.width), int(targets_.extent.height));
+  glm::dvec3 eye = scene_.camera.position - renderOrigin(scene_.camera);
+  glm::dvec2 lo(1e30), hi(-1e30);
+  bool whole = false;
+  for (const glm::vec4& s : glassSpheres_) {
+    glm::dvec3 c = glm::dvec3(glm::vec3(s)) - eye;
+    if (s.w < 0 || glm::length(c) <= 1.01 * s.w) {
+      whole = true;
+      break;
+    }
+    if (glm::dot(c, b.forward) + s.w < b.near) continue;  // wholly behind the camera
+    for (int corner = 0; corner < 8 && !whole; ++corner) {
+      glm::dvec3 q = c + glm::dvec3(corner & 1 ? s.w : -s.w, corner & 2 ? s.w : -s.w, corner & 4 ? s.w : -s.w);
+      double z = glm::dot(q, b.forward);
+      if (z < b.near) {
+        whole = true;
+        break;
+      }
+      glm::dvec2 ndc(glm::dot(q, b.right) / (z * b.tanHalfFov * b.aspect), glm::dot(q, b.up) / (z * b.tanHalfFov));
+      glm::dvec2 px((ndc.x + 1) * 0.5 * targets_.extent.width, (1 - ndc.y) * 0.5 * targets_.extent.height);
+      lo = glm::min(lo, px), hi = glm::max(hi, px);
+    }
+  }
+  if (whole) return VkRect2D{{0, 0}, extent};
+  // Output pixels to this pass's (the sampled grid's), a pixel of margin.
+  double scale = double(extent.width) / targets_.extent.width;
+  int x0 = std::max(0, int(std::floor(lo.x * scale)) - 1), y0 = std::max(0, int(std::floor(lo.y * scale)) - 1);
+  int x1 = std::min(int(extent.width), int(std::ceil(hi.x * scale)) + 1), y1 = std::min(int(extent.height), int(std::ceil(hi.y * scale)) + 1);
+  if (x1 <= x0 || y1 <= y0) return std::nullopt;
+  return VkRect2D{{x0, y0}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
+}
+
 void Frame::setCamera(const Camera& camera) {
   if (renderOrigin(camera) != renderOrigin(scene_.camera) && live_) {
     // Moved into another render-origin cell: the values are relative to the new one.
@@ -839,7 +882,9 @@ void Frame::record(VkCommandBuffer cmd) {
   }
   // 4. Lighting: direct light, soft shadows, AO and reflection rays against the scene.
   timestamps_.begin(cmd, "lighting");
-  recordLightingPass(cmd, shaded, *scene, passes_, sampled ? passes_.sampledLightingSet : passes_.lightingSet);
+  std::optional<VkRect2D> glass = scene->glass ? glassRect(shaded.extent) : std::nullopt;
+  recordLightingPass(cmd, shaded, *scene, passes_, sampled ? passes_.sampledLightingSet : passes_.lightingSet,
+                     glass ? &*glass : nullptr);
   timestamps_.end(cmd);
   // 5. Reflection resolve: blur by roughness, weight by the environment BRDF.
   timestamps_.begin(cmd, "resolve");

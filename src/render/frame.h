@@ -117,6 +117,8 @@ class Frame {
   void replace(std::unique_ptr<ScenePipelines>& slot, std::unique_ptr<ScenePipelines> pipelines);
   void writeDescriptors();
   glm::vec4 splatRoot() const;  // the sampler's root cell
+  std::optional<VkRect2D> glassRect(VkExtent2D extent) const;  // the glass pass's pixels
+  std::vector<glm::vec4> glassSpheres_;  // the transmissive top-level nodes' bounds (render-origin relative)
   Status modeSupported(const Scene& scene) const;
   bool upload(Buffer& buffer, const void* data, size_t bytes, VkFormat format);
   const ScenePipelines* active() const;

@@ -128,6 +128,12 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
   if (!light) return light.error();
   out.sdfFragment = *frag;
   out.lighting = *light;
+  if (!out.map.transmissiveRoots.empty()) {  // glass: its pass, over the glass's screen rectangle
+    auto glass = expandIncludes(preamble(scene, out.map, program, bake, "#define GLASS_PASS\n", meshShapes || meshFields) +
+                                fields + clouds + entrySource("lighting.frag.glsl"));
+    if (!glass) return glass.error();
+    out.glass = *glass;
+  }
   if (samplingOf(scene.settings).conePrepass) {
     auto cone = expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes) + entrySource("cone.frag.glsl"));
     if (!cone) return cone.error();
@@ -210,6 +216,12 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   // a scene of a few dozen shapes with reflections (seconds as a fragment shader).
   GraphicsPipelineDesc lit{layouts.lighting.layout, vs.code, vs.bytes, light->spirv.data(), light->spirv.size() * 4};
   p->lighting = createGraphicsPipeline(ctx, lit);
+  if (!sources.glass.empty()) {
+    auto glass = compileGlsl(ShaderStage::fragment, sources.glass, "glass.frag", &errors);
+    if (!glass) return describe(scene, sources.map, glass.error(), errors);
+    GraphicsPipelineDesc g{layouts.lighting.layout, vs.code, vs.bytes, glass->spirv.data(), glass->spirv.size() * 4};
+    p->glass = createGraphicsPipeline(ctx, g);
+  }
   if (!sources.cone.empty()) {
     auto cone = compileGlsl(ShaderStage::fragment, sources.cone, "cone.frag", &errors);
     if (!cone) return describe(scene, sources.map, cone.error(), errors);
@@ -230,6 +242,7 @@ void destroyScenePipelines(Context& ctx, ScenePipelines& p) {
   if (p.sdf) vkDestroyPipeline(ctx.device, p.sdf, nullptr);
   if (p.lighting) vkDestroyPipeline(ctx.device, p.lighting, nullptr);
   if (p.cone) vkDestroyPipeline(ctx.device, p.cone, nullptr);
+  if (p.glass) vkDestroyPipeline(ctx.device, p.glass, nullptr);
   if (p.splatSample) vkDestroyPipeline(ctx.device, p.splatSample, nullptr);
 }
 

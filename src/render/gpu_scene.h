@@ -18,6 +18,7 @@ struct ScenePipelines {
   VkPipeline sdf = VK_NULL_HANDLE, lighting = VK_NULL_HANDLE;
   VkPipeline cone = VK_NULL_HANDLE;  // the cone prepass, when the settings ask for it
   VkPipeline splatSample = VK_NULL_HANDLE;  // splat mode's sampler (compute)
+  VkPipeline glass = VK_NULL_HANDLE;        // the glass pass, when the scene has transmissive nodes
   double compileMs = 0;  // glslang + pipeline creation
 };
 
@@ -27,8 +28,9 @@ struct ScenePipelines {
 struct SceneShaderSources {
   std::string sdfFragment, lighting, cone;  // (cone: empty without the prepass)
   std::string splatSample;                  // (empty in march mode)
+  std::string glass;                        // (empty without transmissive materials)
   GeneratedMap map;
-  std::string key() const { return sdfFragment + lighting + cone + splatSample; }
+  std::string key() const { return sdfFragment + lighting + cone + splatSample + glass; }
 };
 // `meshInstances`: the lighting's mesh-field instances (structure: the loop over them is unrolled).
 Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake,

@@ -23,7 +23,7 @@ void storageWriteBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 writer) {
 
 // A fullscreen triangle with no attachments: every pixel's fragment stores its light to the images.
 void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r,
-                        VkDescriptorSet set) {
+                        VkDescriptorSet set, const VkRect2D* glass) {
   for (const Image* i : {&t.hdr, &t.reflection, &t.resolved, &t.ldr})
     imageBarrier(cmd, *i, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -38,6 +38,18 @@ void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipeli
                           0, nullptr);
   vkCmdDraw(cmd, 3, 1, 0, 0);
   vkCmdEndRendering(cmd);
+  if (glass && scene.glass) {
+    // The glass pass reads and rewrites the lit colour of its rectangle's glass pixels.
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    vkCmdBeginRendering(cmd, &ri);
+    setViewport(cmd, t.extent);
+    vkCmdSetScissor(cmd, 0, 1, glass);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, scene.glass);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.sceneLayouts.lighting.layout, 0, 1, &set, 0, nullptr);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    vkCmdEndRendering(cmd);
+  }
   storageWriteBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
 }
 

@@ -59,8 +59,9 @@ void recordSampledSdfPass(VkCommandBuffer cmd, const Targets& output, const Targ
 // The cone prepass, when the scene's pipelines have one: a safe start for the SDF pass's rays.
 void recordConePass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r);
 void gbufferToSampled(VkCommandBuffer cmd, const Targets& t);  // G-buffer and depth, from attachments to sampled
+// `glass`: the glass pass's rectangle, after the lighting (null: none).
 void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r,
-                        VkDescriptorSet set);
+                        VkDescriptorSet set, const VkRect2D* glass = nullptr);
 void recordResolvePass(VkCommandBuffer cmd, const Targets& t, VkPipeline pipeline, const PassResources& r,
                        VkDescriptorSet set);
 // Every output pixel from this frame's samples and the history (writes history `write`; with
