@@ -166,7 +166,7 @@ void drawGameHud(const Game& game, const DemoStats& stats, const std::string& co
     ImGui::Separator();
     ImGui::Text("WASD / arrows  roll (relative to the camera)");
     ImGui::Text("Space          jump (from the ground)");
-    ImGui::Text("Q / E          turn the camera");
+    ImGui::Text("Q / E, right drag  turn the camera");
     ImGui::Text("R              restart");
     ImGui::Text("Tab            play / edit");
     ImGui::Text("M              march / splat");
@@ -425,7 +425,11 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
     if (all.hit("F1")) help = !help;
     bool moved = !playing && camera.update(window, dt, !io.WantCaptureKeyboard, !io.WantCaptureMouse);
     DemoActions act;
-    if (playing) drawGameHud(*run.game(), stats, stats.configuration, help, error);
+    if (playing) {
+      drawGameHud(*run.game(), stats, stats.configuration, help, error);
+      // The right mouse turns the camera about the marble, as Q/E do.
+      if (!io.WantCaptureMouse && ImGui::IsMouseDown(ImGuiMouseButton_Right)) run.game()->turn(io.MouseDelta.x * 0.006);
+    }
     else {
       // The editor: its panels, the viewport's click and gizmo, and the keys; every edit is an
       // undo step (a drag: one, when the mouse is let go). Camera moves are not steps.
