@@ -288,7 +288,8 @@ Status Frame::uploadValues(const Scene& scene, const SdfProgram& builtProgram, c
     sceneParams_ = createBuffer(ctx_, bytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
     if (cullParams_.buffer) writeDescriptors();
   }
-  std::memcpy(sceneParams_.mapped, program->params.data(), std::min(bytes, program->params.size() * sizeof(glm::vec4)));
+  if (!program->params.empty())  // (the window's first scene, the sky alone, has none)
+    std::memcpy(sceneParams_.mapped, program->params.data(), std::min(bytes, program->params.size() * sizeof(glm::vec4)));
   // Each object's world-from-local, in double (T R S of the scene's own values): the top-level
   // nodes, then the mesh instances; its move since the last frame is written with each frame.
   // (3 texels per object.)
