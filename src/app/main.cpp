@@ -85,8 +85,10 @@ static const CommandUsage kCommands[] = {
      "  --frames N          run N frames, then exit (needed by --script and --log)\n"
      "  --log FILE.jsonl    one JSON object per frame: frame, time, frame_ms, state, marble, mode\n"
      "  --fixed-dt S        the simulation advances S seconds a frame, whatever the frame took\n"
-     "Play: WASD/arrows roll, Space jumps, Q/E turn, R restarts, M marches or splats, F1 the keys.\n"
-     "Edit: WASD/QE fly, Shift faster, right mouse looks, P compares with the reference.\n"},
+     "Play: WASD/arrows roll, Space jumps, Q/E or a right drag turn, R restarts, M marches or splats, F1 the keys.\n"
+     "Edit: a click selects, the gizmo moves, rotates or scales (1, 2, 3), Ctrl+Z/Ctrl+Y undo and redo,\n"
+     "Ctrl+D duplicates, Delete removes, N adds a sphere, Ctrl+S saves; WASD/QE fly, Shift faster, right\n"
+     "mouse looks, P compares with the reference.\n"},
     {"render", "  hybrid render SCENE --size WxH --out FILE.png [--aov NAME=FILE.pfm ...] [--set KEY=VALUE ...]\n",
      "Renders SCENE once, quality=reference unless the scene or --set says otherwise.\n"
      "  --size WxH            output size, each side 1 to 8192 (640x360)\n"
