@@ -3,9 +3,11 @@
 // Temporal reconstruction, below render scale 1. Each frame the SDF and lighting passes shade one
 // output pixel of every stride x stride block, at a phase that cycles, so a still view has shaded
 // every output pixel exactly after stride^2 frames. Until then this pass writes every output pixel
-// (then only the shaded ones, in place): a sampled one as shaded; any other from the last frame's output reprojected through the two cameras and
-// this frame's depth (Karis 2014: rejected by depth, layer and normal, clamped to this frame's
-// neighbouring samples while anything moves), else from the samples around it that see its surface.
+// (then only the shaded ones, in place), one invocation per block: its sampled pixel as shaded;
+// each other from the last frame's output reprojected through the two cameras and this frame's
+// depth (Karis 2014: rejected by depth, layer and normal, clamped to this frame's neighbouring
+// samples while anything moves), else from the samples around it that see its surface. (Every
+// pixel of a block has the same four samples around it: they are read once, not once a pixel.)
 // Its surface: the mesh's exact depth at the pixel, or an SDF sample's tangent plane (depth- and
 // normal-aware upsampling), so the mesh/SDF composite is decided per output pixel.
 // Straight-line code: llvmpipe runs both sides of a branch, and image reads and writes under a
@@ -18,6 +20,7 @@ layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUnifo
 layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
 layout(constant_id = 0) const int HISTORY_MODE = HISTORY_NONE;
 layout(constant_id = 1) const bool SURFACE_DEPTH = false;  // (with clouds: the surfaces' depth, for them to march to)
+layout(constant_id = 2) const int STRIDE = 2;  // frame.sampling.x: 2 or 4
 layout(set = 0, binding = BINDING_SAMPLED_COLOR, rgba32ui) uniform readonly uimage2D samples;  // lib/packing.glsl
 layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
 layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D meshAlbedo;  // the output's mesh G-buffer
@@ -48,20 +51,30 @@ struct Surface {
   float distance2;  // from the output pixel to the sample's pixel, squared (output pixels)
 };
 
-// Sample s as the surface it saw, carried to output pixel q along its tangent plane.
-Surface sampleAt(ivec2 s, ivec2 q, vec3 rayQ) {
+// Sample s as the surface it saw, and its output pixel.
+struct Sample {
+  vec3 color;
+  float layer, object, z;
+  vec3 n;
+  ivec2 o;
+};
+Sample loadSample(ivec2 s) {
   uvec4 t = imageLoad(samples, s);
   vec2 rg = unpackHalf2x16(t.x), bl = unpackHalf2x16(t.y);
-  Surface r;
-  r.color = vec3(rg, bl.x);
   vec2 layerObject = sampleLayerObject(bl.y);
-  r.layer = layerObject.x;
-  r.object = layerObject.y;
-  float z = uintBitsToFloat(t.z);
-  r.n = unpackNormal(t.w);
-  ivec2 o = outputPixel(s);
-  r.distance2 = dot(vec2(q - o), vec2(q - o));
-  vec3 p = pixelRay(vec2(o)) * z;  // camera-relative
+  return Sample(vec3(rg, bl.x), layerObject.x, layerObject.y, uintBitsToFloat(t.z), unpackNormal(t.w), outputPixel(s));
+}
+
+// Sample t carried to output pixel q along its tangent plane.
+Surface carry(Sample t, ivec2 q, vec3 rayQ) {
+  Surface r;
+  r.color = t.color;
+  r.layer = t.layer;
+  r.object = t.object;
+  r.n = t.n;
+  float z = t.z;
+  r.distance2 = dot(vec2(q - t.o), vec2(q - t.o));
+  vec3 p = pixelRay(vec2(t.o)) * z;  // camera-relative
   float along = dot(r.n, rayQ);
   float zq = abs(along) > 1e-6 ? dot(r.n, p) / along : z;
   // (Not from a sample on the near plane, inside a solid: no surface there to follow.)
@@ -141,40 +154,12 @@ void gather(inout vec4 sum, Surface c, Surface s) {
   sum += same ? vec4(c.color, 1.0) / c.distance2 : vec4(0.0);
 }
 
-void main() {
-  int k = int(frame.sampling.x);
-  ivec2 grid = ivec2(frame.sampledSize.xy);
-  ivec2 size = ivec2(frame.resolution.xy);
-  if (HISTORY_MODE == HISTORY_CONVERGED) {
-    // Every pixel has been shaded in this epoch and nothing moved: the last frame's image is this
-    // one's, written in place at the pixels shaded this frame only (one invocation per sample), as
-    // shaded. Every other pixel stays as it was, untouched: a quarter of the stores (on llvmpipe,
-    // each costs more than the arithmetic here).
-    ivec2 s = ivec2(gl_GlobalInvocationID.xy), q = outputPixel(s);
-    if (any(greaterThanEqual(s, grid)) || any(greaterThanEqual(q, size))) return;
-    uvec4 t = imageLoad(samples, s);
-    vec2 bl = unpackHalf2x16(t.y);
-    bl.y = sampleLayerObject(bl.y).x;
-    bool mesh = bl.y == LAYER_MESH;
-    vec3 color = vec3(unpackHalf2x16(t.x), bl.x) * (mesh ? max(texelFetch(meshAlbedo, q, 0).rgb, vec3(MIN_ALBEDO)) : vec3(1.0)) +
-                 (mesh ? texelFetch(meshEmissive, q, 0).rgb : vec3(0.0));
-    imageStore(historyOut, q, vec4(color, 1.0));
-    imageStore(geometryOut, q, uvec4(t.z, uint(bl.y), t.w, uint(frame.sampledSize.z)));  // (its surface depth is as it was)
-    return;
-  }
-  ivec2 q = ivec2(gl_GlobalInvocationID.xy);
-  if (q.x >= size.x || q.y >= size.y) return;
-  ivec2 rel = q - ivec2(frame.sampling.yz);
-  ivec2 s0 = ivec2(floor(vec2(rel) / float(k)));
-  bool sampled = rel == s0 * k;  // then c0 is q's own sample
-  vec3 rayQ = pixelRay(vec2(q));
-
+// Output pixel q, not sampled this frame, from the samples t0..t3 around it and the history.
+void reconstruct(ivec2 q, Sample t0, Sample t1, Sample t2, Sample t3) {
   // The candidates: this frame's four samples around q, and the mesh at q itself (exact; with no
   // mesh, the sky, the answer when every sample saw a mesh).
-  Surface c0 = sampleAt(clamp(s0, ivec2(0), grid - 1), q, rayQ);
-  Surface c1 = sampleAt(clamp(s0 + ivec2(1, 0), ivec2(0), grid - 1), q, rayQ);
-  Surface c2 = sampleAt(clamp(s0 + ivec2(0, 1), ivec2(0), grid - 1), q, rayQ);
-  Surface c3 = sampleAt(clamp(s0 + ivec2(1, 1), ivec2(0), grid - 1), q, rayQ);
+  vec3 rayQ = pixelRay(vec2(q));
+  Surface c0 = carry(t0, q, rayQ), c1 = carry(t1, q, rayQ), c2 = carry(t2, q, rayQ), c3 = carry(t3, q, rayQ);
   float raster = texelFetch(rasterDepth, q, 0).r;
   float zMesh = raster > 0.0 ? linearDepth(raster) : INF;
   // Colours are compared and mixed as what q's surface is lit by: at a mesh pixel less its emission
@@ -220,7 +205,7 @@ void main() {
   const bool still = HISTORY_MODE == HISTORY_STILL, reprojecting = HISTORY_MODE == HISTORY_REPROJECT;  // (else none)
   vec3 prevA = still ? vec3(q, 0.0) : reproject(rayQ, a.z, a.object);
   vec3 prevB = reproject(rayQ, b.z, b.object);
-  ivec2 maxPixel = size - 1;
+  ivec2 maxPixel = ivec2(frame.resolution.xy) - 1;
   uvec4 gA = texelFetch(historyGeometry, clamp(ivec2(round(prevA.xy)), ivec2(0), maxPixel), 0);
   uvec4 gB = texelFetch(historyGeometry, clamp(ivec2(round(prevB.xy)), ivec2(0), maxPixel), 0);
   uint epoch = uint(frame.sampledSize.z);
@@ -256,8 +241,59 @@ void main() {
   vec3 color = exact ? history : seenA || seenB ? clamp(history, lo, hi) : spatial;
   Surface s = seenA || !seenB ? a : b;
   uvec4 geometry = exact ? gA : packGeometry(s.z, s.layer, s.n, 0u);
-  if (sampled) color = c0.color, geometry = packGeometry(c0.z, c0.layer, c0.n, epoch);
   color = color * albedoQ + emissiveQ;
   imageStore(historyOut, q, vec4(color, 1.0));
   storeGeometry(q, geometry);
+}
+
+void reconstructIn(ivec2 q, ivec2 size, Sample t0, Sample t1, Sample t2, Sample t3) {
+  if (all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size))) reconstruct(q, t0, t1, t2, t3);
+}
+
+void main() {
+  int k = int(frame.sampling.x);
+  ivec2 grid = ivec2(frame.sampledSize.xy);
+  ivec2 size = ivec2(frame.resolution.xy);
+  if (HISTORY_MODE == HISTORY_CONVERGED) {
+    // Every pixel has been shaded in this epoch and nothing moved: the last frame's image is this
+    // one's, written in place at the pixels shaded this frame only (one invocation per sample), as
+    // shaded. Every other pixel stays as it was, untouched: a quarter of the stores (on llvmpipe,
+    // each costs more than the arithmetic here).
+    ivec2 s = ivec2(gl_GlobalInvocationID.xy), q = outputPixel(s);
+    if (any(greaterThanEqual(s, grid)) || any(greaterThanEqual(q, size))) return;
+    uvec4 t = imageLoad(samples, s);
+    vec2 bl = unpackHalf2x16(t.y);
+    bl.y = sampleLayerObject(bl.y).x;
+    bool mesh = bl.y == LAYER_MESH;
+    vec3 color = vec3(unpackHalf2x16(t.x), bl.x) * (mesh ? max(texelFetch(meshAlbedo, q, 0).rgb, vec3(MIN_ALBEDO)) : vec3(1.0)) +
+                 (mesh ? texelFetch(meshEmissive, q, 0).rgb : vec3(0.0));
+    imageStore(historyOut, q, vec4(color, 1.0));
+    imageStore(geometryOut, q, uvec4(t.z, uint(bl.y), t.w, uint(frame.sampledSize.z)));  // (its surface depth is as it was)
+    return;
+  }
+  // One invocation per block of k x k output pixels, the block of sample s = b - 1 (the blocks
+  // left of and above the phase's first sample hold output pixels too).
+  ivec2 s = ivec2(gl_GlobalInvocationID.xy) - 1, origin = outputPixel(s);
+  if (any(greaterThan(s, grid - 1))) return;
+  Sample t0 = loadSample(clamp(s, ivec2(0), grid - 1)), t1 = loadSample(clamp(s + ivec2(1, 0), ivec2(0), grid - 1));
+  Sample t2 = loadSample(clamp(s + ivec2(0, 1), ivec2(0), grid - 1)), t3 = loadSample(clamp(s + ivec2(1, 1), ivec2(0), grid - 1));
+  // The sampled pixel, as shaded (a mesh sample comes divided by its albedo).
+  if (all(greaterThanEqual(s, ivec2(0))) && all(lessThan(origin, size))) {
+    bool mesh = t0.layer == LAYER_MESH;
+    vec3 color = t0.color * (mesh ? max(texelFetch(meshAlbedo, origin, 0).rgb, vec3(MIN_ALBEDO)) : vec3(1.0)) +
+                 (mesh ? texelFetch(meshEmissive, origin, 0).rgb : vec3(0.0));
+    imageStore(historyOut, origin, vec4(color, 1.0));
+    storeGeometry(origin, packGeometry(t0.layer == LAYER_SKY ? INF : t0.z, t0.layer, t0.n, uint(frame.sampledSize.z)));
+  }
+  // The other pixels of the block, unrolled: on llvmpipe a loop's body runs under a mask, its image
+  // stores go lane by lane, and the pass took twice as long.
+#define RECONSTRUCT(i, j) reconstructIn(origin + ivec2(i, j), size, t0, t1, t2, t3)
+  RECONSTRUCT(1, 0);
+  RECONSTRUCT(0, 1);
+  RECONSTRUCT(1, 1);
+  if (STRIDE == 4) {
+    RECONSTRUCT(2, 0), RECONSTRUCT(3, 0), RECONSTRUCT(2, 1), RECONSTRUCT(3, 1);
+    RECONSTRUCT(0, 2), RECONSTRUCT(1, 2), RECONSTRUCT(2, 2), RECONSTRUCT(3, 2);
+    RECONSTRUCT(0, 3), RECONSTRUCT(1, 3), RECONSTRUCT(2, 3), RECONSTRUCT(3, 3);
+  }
 }

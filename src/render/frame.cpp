@@ -161,9 +161,10 @@ Frame::~Frame() {
   vkDestroyDescriptorPool(ctx_.device, passes_.pool, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolve, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.tonemap, nullptr);
-  for (auto& variants : passes_.temporal)
-    for (VkPipeline pipeline : variants)
-      if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
+  for (auto& modes : passes_.temporal)
+    for (auto& variants : modes)
+      for (VkPipeline pipeline : variants)
+        if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
   destroyPipelineLayout(ctx_, passes_.historyDepthLayout);
@@ -895,8 +896,11 @@ void Frame::record(VkCommandBuffer cmd) {
   // 5a. Below render scale 1: every output pixel from this frame's samples and the history.
   if (sampled) {
     timestamps_.begin(cmd, "temporal");
-    VkExtent2D invocations = historyMode_ == HISTORY_CONVERGED ? sampled_.extent : targets_.extent;
-    recordTemporalPass(cmd, targets_, history_, historyIndex_, temporalPipeline(historyMode_, hasClouds()), passes_,
+    // (Converged: one invocation per sample; else one per block of stride x stride output pixels,
+    // a row and a column more than the samples for the blocks before the phase's first.)
+    VkExtent2D blocks = {sampled_.extent.width + 1, sampled_.extent.height + 1};
+    VkExtent2D invocations = historyMode_ == HISTORY_CONVERGED ? sampled_.extent : blocks;
+    recordTemporalPass(cmd, targets_, history_, historyIndex_, temporalPipeline(historyMode_, hasClouds(), sampling_.stride), passes_,
                        overHistory(), invocations);
     if (blends()) recordHistoryDepthPass(cmd, targets_, historyIndex_, passes_);
     timestamps_.end(cmd);
@@ -936,13 +940,14 @@ bool Frame::splatOverflowed() {
   return true;
 }
 
-// One variant per history mode and surface-depth output, made when first needed (most runs need
-// one or two).
-VkPipeline Frame::temporalPipeline(int mode, bool surfaceDepth) {
-  VkPipeline& p = passes_.temporal[mode][surfaceDepth];
+// One variant per history mode, surface-depth output and stride (2 or 4: render scale 0.5 or
+// 0.25), made when first needed (most runs need one or two).
+VkPipeline Frame::temporalPipeline(int mode, bool surfaceDepth, int stride) {
+  VkPipeline& p = passes_.temporal[mode][surfaceDepth][stride == 4];
   if (!p) {
     StaticSpirv temporal = staticSpirv(StaticShader::temporal_comp);
-    p = createComputePipeline(ctx_, passes_.temporalLayout.layout, temporal.code, temporal.bytes, {mode, surfaceDepth ? 1 : 0});
+    p = createComputePipeline(ctx_, passes_.temporalLayout.layout, temporal.code, temporal.bytes,
+                              {mode, surfaceDepth ? 1 : 0, stride});
   }
   return p;
 }

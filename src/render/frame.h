@@ -96,7 +96,7 @@ class Frame {
   void prepareSampling();
   void updateSampling();
   void finishFrame();
-  VkPipeline temporalPipeline(int mode, bool surfaceDepth);
+  VkPipeline temporalPipeline(int mode, bool surfaceDepth, int stride);
   bool blends() const;  // the scene has alpha-blended meshes
   bool hasClouds() const;  // the scene has cloud volumes (the clouds pass runs)
   CloudsDispatch cloudsDispatch();  // this frame's clouds pass (and the next one's history)

@@ -16,7 +16,7 @@ struct PassResources {
   SceneLayouts sceneLayouts;
   PipelineLayout resolveLayout, tonemapLayout, temporalLayout;
   VkPipeline resolve = VK_NULL_HANDLE, tonemap = VK_NULL_HANDLE;
-  VkPipeline temporal[HISTORY_MODES][2] = {};  // per history mode (shaders/shared/bindings.h) and surface-depth output, made on first use
+  VkPipeline temporal[HISTORY_MODES][2][2] = {};  // per history mode (shaders/shared/bindings.h), surface-depth output and stride (2 or 4), made on first use
   VkPipeline resolveSampled = VK_NULL_HANDLE;  // the resolve on the sampled grid, packing for the temporal pass
   PipelineLayout historyDepthLayout;           // the output's depth from the temporal pass's geometry
   VkPipeline historyDepth = VK_NULL_HANDLE;
@@ -66,7 +66,8 @@ void recordResolvePass(VkCommandBuffer cmd, const Targets& t, VkPipeline pipelin
                        VkDescriptorSet set);
 // Every output pixel from this frame's samples and the history (writes history `write`; with
 // `forBlend`, then copies its colour to the output's resolved image for the blended meshes), one
-// invocation each of `invocations`: the output's pixels, or once converged the samples' (in place).
+// invocation each of `invocations`: the blocks of stride x stride output pixels, or once converged
+// the samples (in place).
 void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const History& history, int write,
                         VkPipeline pipeline, const PassResources& r, bool forBlend, VkExtent2D invocations);
 // Below render scale 1, when blended meshes follow: the output's depth from the temporal pass's
