@@ -1,13 +1,16 @@
 // hybrid demo [SCENE]: the interactive window (the marble game when the scene has one); with no
 // display or --headless, an offscreen run that writes its last frame to a PNG. Scripted runs
 // (--script, --frames, --log, --fixed-dt) work in both.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include "app/app.h"
+#include "app/bench.h"
 #include "app/demo.h"
 #include "core/image_io.h"
 #include "render/frame.h"
@@ -30,6 +33,38 @@ static bool parseNumber(const std::string& text, double lo, double hi, double* o
   return true;
 }
 
+static double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// A scripted run's figures: its median GPU time a frame and the passes' (the largest first), and
+// with --reference, the worst and mean display error of the frames compared.
+static std::string runSummary(const std::vector<double>& gpuMs, const std::map<std::string, std::vector<double>>& passMs,
+                              const std::vector<double>& psnrs, const std::vector<double>& rmses) {
+  std::vector<std::pair<double, std::string>> passes;
+  for (auto [pass, ms] : passMs) {
+    ms.resize(gpuMs.size(), 0.0);
+    passes.push_back({median(ms), pass});
+  }
+  std::sort(passes.rbegin(), passes.rend());
+  char line[160];
+  std::snprintf(line, sizeof line, "frames %zu: GPU median %.1f ms (", gpuMs.size(), median(gpuMs));
+  std::string text = line;
+  for (size_t i = 0; i < passes.size() && i < 5; ++i) {
+    std::snprintf(line, sizeof line, "%s%s %.1f", i ? ", " : "", passes[i].second.c_str(), passes[i].first);
+    text += line;
+  }
+  text += ")\n";
+  if (psnrs.empty()) return text;
+  double worst = *std::min_element(psnrs.begin(), psnrs.end()), mean = 0, worstRmse = *std::max_element(rmses.begin(), rmses.end());
+  for (double p : psnrs) mean += p / double(psnrs.size());
+  std::snprintf(line, sizeof line, "against the reference at %zu frames: PSNR worst %.2f dB, mean %.2f dB; RMSE (sRGB) worst %.4f\n",
+                psnrs.size(), worst, mean, worstRmse);
+  return text + line;
+}
+
 // The offscreen run: every frame rendered, the last written to --out.
 static int runDemoHeadless(DemoRun& run, const DemoOptions& o) {
   auto ctx = createContext();
@@ -46,6 +81,16 @@ static int runDemoHeadless(DemoRun& run, const DemoOptions& o) {
     int stride = f.sampling().stride;
     for (int i = 0; i < stride * stride; ++i) f.renderOnce();  // (below render scale 1, every phase once)
   }
+  // --reference N: a second frame in the reference configuration draws every Nth frame's scene and
+  // camera, so a scripted run reports its speed against its error (as bench does for a camera path).
+  std::unique_ptr<Frame> reference;
+  if (o.referenceEvery > 0) {
+    auto r = Frame::create(**ctx, o.size);
+    if (!r) return reportError(r.error(), kExitFailure);
+    reference = std::move(*r);
+  }
+  std::vector<double> gpuMs, psnrs, rmses;
+  std::map<std::string, std::vector<double>> passMs;
   double lastMs = 1000.0 / 30;
   for (int i = 0; i < o.frames; ++i) {
     auto start = std::chrono::steady_clock::now();
@@ -57,8 +102,28 @@ static int runDemoHeadless(DemoRun& run, const DemoOptions& o) {
     f.settle();  // the baked variant once values other than the dynamic nodes' settle, as in the window
     f.renderOnce();
     lastMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    run.logFrame(i, lastMs);
+    nlohmann::json extra;
+    double total = 0;
+    for (auto& [pass, ms] : f.passTimes()) {
+      std::vector<double>& times = passMs[pass];
+      times.resize(size_t(i), 0.0);  // (0 in the frames it did not run)
+      times.push_back(ms), total += ms;
+    }
+    gpuMs.push_back(total);
+    extra["gpu_ms"] = std::round(total * 1000) / 1000;
+    if (reference && i % o.referenceEvery == 0) {
+      Scene r = drawn;
+      makeReference(r.settings);
+      if (Status e = reference->setScene(r, false)) return reportError(*e);
+      reference->renderOnce();
+      DisplayError d = displayError(reference->readback().color, f.readback().color);
+      psnrs.push_back(std::min(d.psnrDb, 99.0)), rmses.push_back(d.rmse);
+      extra["psnr_db"] = std::round(psnrs.back() * 100) / 100;
+      extra["rmse_srgb"] = std::round(d.rmse * 1e5) / 1e5;
+    }
+    run.logFrame(i, lastMs, extra);
   }
+  if (o.frames > 0) std::printf("%s", runSummary(gpuMs, passMs, psnrs, rmses).c_str());
   if (Status e = run.finish()) return reportError(*e, kExitFailure);
   if (Status e = writePng(o.out, f.readback().color)) return reportError(*e, kExitFailure);
   std::printf("no display: rendered %s headless to %s\n", o.scenePath.c_str(),
@@ -74,7 +139,8 @@ int cmdDemo(const std::vector<std::string>& args) {
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--headless") { o.headless = true; continue; }
-    if (a == "--out" || a == "--script" || a == "--frames" || a == "--log" || a == "--fixed-dt" || a == "--size") {
+    if (a == "--out" || a == "--script" || a == "--frames" || a == "--log" || a == "--fixed-dt" || a == "--size" ||
+        a == "--reference") {
       const std::string* v = value(i);
       if (!v) return usageError(a + " needs a value");
       if (a == "--out") o.out = *v, o.outGiven = true;
@@ -85,6 +151,11 @@ int cmdDemo(const std::vector<std::string>& args) {
         if (!parseNumber(*v, 1, 1e7, &n) || n != std::floor(n))
           return usageError("--frames must be a whole number of frames from 1, not \"" + *v + "\"");
         o.frames = int(n);
+      } else if (a == "--reference") {
+        double n;
+        if (!parseNumber(*v, 1, 1e7, &n) || n != std::floor(n))
+          return usageError("--reference must be a whole number of frames from 1, not \"" + *v + "\"");
+        o.referenceEvery = int(n);
       } else if (a == "--fixed-dt") {
         if (!parseNumber(*v, 1e-4, 1, &o.fixedDt))
           return usageError("--fixed-dt must be seconds a frame in [0.0001, 1], not \"" + *v + "\"");
@@ -101,6 +172,9 @@ int cmdDemo(const std::vector<std::string>& args) {
   }
   if (!scriptPath.empty() && o.frames == 0) return usageError("--script needs --frames N (how many frames to run)");
   if (!o.logPath.empty() && o.frames == 0) return usageError("--log needs --frames N");
+  bool display = std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
+  if (o.referenceEvery > 0 && (o.frames == 0 || (display && !o.headless)))
+    return usageError("--reference needs --frames N and an offscreen run (--headless)");
   if (o.scenePath.empty()) o.scenePath = contentPath("game/course.json");
   auto scene = loadSceneWithOverrides(o.scenePath, {});
   if (!scene) return reportError(scene.error());
@@ -108,7 +182,6 @@ int cmdDemo(const std::vector<std::string>& args) {
 
   DemoRun run;
   if (Status e = run.start(*scene, scriptPath, o.logPath)) return reportError(*e);
-  bool display = std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
   if (display && !o.headless) return runDemoWindow(run, o);
   return runDemoHeadless(run, o);
 }

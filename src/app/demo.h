@@ -18,6 +18,7 @@ struct DemoOptions {
   bool outGiven = false;  // --out: the window writes its last frame there too
   bool headless = false;
   int frames = 0;        // 0: until the window closes (offscreen: one frame)
+  int referenceEvery = 0;  // offscreen: every Nth frame also drawn in the reference configuration, its error logged
   double fixedDt = 0;    // s a frame for the simulation; 0: the measured frame time
   VkExtent2D size{1280, 720};  // offscreen
 };
@@ -36,7 +37,9 @@ class DemoRun {
   // Whether what is drawn changed since the last call other than by its camera (a frame that
   // only moves the camera keeps its temporal history: no value upload).
   bool valuesChanged(const Scene& drawn);
-  void logFrame(int index, double frameMs) { log_.frame(index, time_, frameMs, game_.get(), scene.settings.mode); }
+  void logFrame(int index, double frameMs, const nlohmann::json& extra = {}) {
+    log_.frame(index, time_, frameMs, game_.get(), scene.settings.mode, extra);
+  }
   Status finish() { return log_.finish(); }
   Game* game() { return game_.get(); }
   const KeyInput& keys() const { return keys_; }

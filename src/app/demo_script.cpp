@@ -113,7 +113,8 @@ static json vec3(glm::dvec3 v) {
   return json::array({r(v.x), r(v.y), r(v.z)});
 }
 
-void DemoLog::frame(int index, double time, double frameMs, const Game* game, const std::string& mode) {
+void DemoLog::frame(int index, double time, double frameMs, const Game* game, const std::string& mode,
+                    const nlohmann::json& extra) {
   if (!file_) return;
   json j = {{"frame", index}, {"time", std::round(time * 1e6) / 1e6}, {"frame_ms", std::round(frameMs * 1000) / 1000}};
   if (game) {
@@ -126,6 +127,7 @@ void DemoLog::frame(int index, double time, double frameMs, const Game* game, co
     j["state"] = "none";
   }
   j["mode"] = mode;
+  for (auto& [key, value] : extra.items()) j[key] = value;
   std::string line = j.dump() + "\n";
   std::fwrite(line.data(), 1, line.size(), file_);
 }

@@ -5,6 +5,7 @@
 //               {"frame": 120, "mouse": [320, 200], "button": "left", "action": "press"}]}
 #include <cstdio>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -44,7 +45,9 @@ class DemoLog {
  public:
   ~DemoLog();
   Status open(const std::string& path);
-  void frame(int index, double time, double frameMs, const Game* game, const std::string& mode);
+  // `extra`: keys added after the others (an offscreen run's GPU time, a reference's error).
+  void frame(int index, double time, double frameMs, const Game* game, const std::string& mode,
+             const nlohmann::json& extra = {});
   Status finish();
 
  private:

@@ -76,7 +76,7 @@ struct CommandUsage {
 };
 static const CommandUsage kCommands[] = {
     {"demo", "  hybrid demo   [SCENE] [--headless] [--out FILE.png] [--size WxH]   the game, the editor; a PNG without a display\n"
-             "                [--script FILE.json --frames N] [--log FILE.jsonl] [--fixed-dt S]   scripted runs\n",
+             "                [--script FILE.json --frames N] [--log FILE.jsonl] [--fixed-dt S] [--reference N]   scripted runs\n",
      "Opens SCENE (content/game/course.json, the marble course, when none) in a window, quality=interactive\n"
      "unless the scene says otherwise. A scene with a \"game\" key is played; Tab switches play and edit.\n"
      "With no display, or --headless, runs offscreen and writes the last frame to --out (hybrid-demo.png).\n"
@@ -85,6 +85,9 @@ static const CommandUsage kCommands[] = {
      "  --frames N          run N frames, then exit (needed by --script and --log)\n"
      "  --log FILE.jsonl    one JSON object per frame: frame, time, frame_ms, state, marble, mode\n"
      "  --fixed-dt S        the simulation advances S seconds a frame, whatever the frame took\n"
+     "  --reference N       offscreen: every Nth frame also drawn in the reference configuration; the log\n"
+     "                      gets psnr_db and rmse_srgb of those frames (gpu_ms of every frame), and the run\n"
+     "                      ends with its GPU median per pass and its worst and mean error\n"
      "Play: WASD/arrows roll, Space jumps, Q/E or a right drag turn, R restarts, M marches or splats, F1 the keys.\n"
      "Edit: a click selects, the gizmo moves, rotates or scales (1, 2, 3), Ctrl+Z/Ctrl+Y undo and redo,\n"
      "Ctrl+D duplicates, Delete removes, N adds a sphere, Ctrl+S saves; WASD/QE fly, Shift faster, right\n"

@@ -101,6 +101,8 @@ TEST(Cli, BadArgumentsExitTwo) {
       {"demo " + scene + " --frames 2.5", "error: --frames must be a whole number of frames from 1, not \"2.5\" (see `hybrid --help`)\n"},
       {"demo " + scene + " --frames 3 --fixed-dt 0", "error: --fixed-dt must be seconds a frame in [0.0001, 1], not \"0\" (see `hybrid --help`)\n"},
       {"demo " + scene + " --headless --frames 3 --script /no/such/script.json", "error: /no/such/script.json: No such file or directory\n"},
+      {"demo " + scene + " --headless --frames 3 --reference 0", "error: --reference must be a whole number of frames from 1, not \"0\" (see `hybrid --help`)\n"},
+      {"demo " + scene + " --headless --reference 4", "error: --reference needs --frames N and an offscreen run (--headless) (see `hybrid --help`)\n"},
   };
   for (const Case& c : cases) {
     Result r = run(c.args);
@@ -339,10 +341,13 @@ TEST(Cli, DemoScriptedRunWinsTheShippedCourse) {
     std::string log = tmp("course" + std::to_string(k) + ".jsonl"), png = tmp("course.png");
     std::filesystem::remove(log);
     std::filesystem::remove(png);
+    // (The second run also draws every 40th frame in the reference configuration: the game is the same.)
     Result r = run("demo " + course + " --headless --size 96x54 --script " + script + " --frames 160 --fixed-dt 0.05 --log " +
-                   log + " --out " + png);
+                   log + " --out " + png + (k == 1 ? " --reference 40" : ""));
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("game: won after"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("frames 160: GPU median "), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("against the reference at 4 frames") != std::string::npos, k == 1) << r.output;
     EXPECT_TRUE(std::filesystem::exists(png));
     std::ifstream in(log);
     std::vector<nlohmann::json> rows;
@@ -360,8 +365,22 @@ TEST(Cli, DemoScriptedRunWinsTheShippedCourse) {
     EXPECT_NEAR(row["time"].get<double>(), 0.05 * (i + 1), 1e-9);
     EXPECT_EQ(row["mode"], "march");
     if (won < 0 && row["state"] == "won") won = int(i);
-    if (won < 0) EXPECT_EQ(row["state"], "playing") << "frame " << i;
+    if (won < 0) {
+      EXPECT_EQ(row["state"], "playing") << "frame " << i;
+    }
     EXPECT_EQ(rows[i]["marble"], runs[1][i]["marble"]) << "frame " << i << ": the runs differ";
+  }
+  // Every frame's GPU time; the reference's error on the frames it drew: finite (the interactive
+  // image is not the reference's) and near it (a frame compared with another camera's is ~12 dB).
+  for (size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_GT(runs[1][i]["gpu_ms"].get<double>(), 0.0) << "frame " << i;
+    EXPECT_EQ(runs[1][i].contains("psnr_db"), i % 40 == 0) << "frame " << i;
+    EXPECT_FALSE(rows[i].contains("psnr_db"));
+    if (i % 40 == 0) {
+      EXPECT_GT(runs[1][i]["psnr_db"].get<double>(), 20.0) << "frame " << i;
+      EXPECT_LT(runs[1][i]["psnr_db"].get<double>(), 60.0) << "frame " << i;
+      EXPECT_GT(runs[1][i]["rmse_srgb"].get<double>(), 0.0) << "frame " << i;
+    }
   }
   ASSERT_GE(won, 0) << "never reached the goal";
   EXPECT_LE(rows[won]["timer"].get<double>(), 15.0);  // the course's par
