@@ -54,6 +54,7 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/resolve_sampled.comp.glsl
   shaders/temporal.comp.glsl
   shaders/history_depth.frag.glsl
+  shaders/sky_fill.frag.glsl
   shaders/mesh_depth.vert.glsl
   shaders/mesh_depth.frag.glsl
   shaders/mesh_gbuffer.vert.glsl

@@ -1,5 +1,8 @@
 // Lighting pass (a fragment shader over the whole target, storing to images), the same for every surface: direct light with soft shadows, ambient occlusion and
 // a mirror reflection ray, all marched against the scene's distance. The scene header is prepended.
+// (Early depth tests: the draw is tested to the pixels where something was hit, and a failed test
+// skips the shader; it stores to images, which would otherwise make the test late.)
+layout(early_fragment_tests) in;
 #include "lib/camera.glsl"
 #include "lib/march.glsl"
 #include "lib/brdf.glsl"

@@ -51,6 +51,14 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
     d.depthCompare = VK_COMPARE_OP_ALWAYS;
     p.historyDepth = createGraphicsPipeline(ctx, d);
   }
+  {
+    StaticSpirv vs = staticSpirv(StaticShader::fullscreen_vert), fs = staticSpirv(StaticShader::sky_fill_frag);
+    GraphicsPipelineDesc d{p.sceneLayouts.lighting.layout, vs.code, vs.bytes, fs.code, fs.bytes};
+    d.depthFormat = VK_FORMAT_D32_SFLOAT;
+    d.depthWrite = false;
+    d.depthCompare = VK_COMPARE_OP_EQUAL;  // the fullscreen triangle's depth 0 where the sky is (reversed Z)
+    p.skyFill = createGraphicsPipeline(ctx, d);
+  }
   p.tonemap = createComputePipeline(ctx, p.tonemapLayout.layout, tonemap.code, tonemap.bytes);
   const VkDescriptorType texel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ssbo = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   p.cloudsLayout = createPipelineLayout(ctx,
@@ -167,6 +175,7 @@ Frame::~Frame() {
         if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
+  vkDestroyPipeline(ctx_.device, passes_.skyFill, nullptr);
   destroyPipelineLayout(ctx_, passes_.historyDepthLayout);
   for (int v = 0; v < 4; ++v)
     for (VkPipeline pipeline : {passes_.clouds[v], passes_.cloudsGrid[v], passes_.cloudsComposite[v], passes_.cloudsSky[v],
@@ -607,7 +616,7 @@ void Frame::writeDescriptors() {
         .buffer(BINDING_SCENE, sceneParams_.buffer, sceneParams_.size)
         .texelBuffer(BINDING_CULL_PARAMS, cullParams_.view)
         .texelBuffer(BINDING_CULL_LISTS, cullLists_.view)
-        .sampled(BINDING_DEPTH, g->depth.view, t.nearest, ro)
+        .sampled(BINDING_DEPTH, g->depth.view, t.nearest, VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL)  // (and its depth test's)
         .sampled(BINDING_GALBEDO, g->albedo.view, t.nearest, ro)
         .sampled(BINDING_GNORMAL, g->normal.view, t.nearest, ro)
         .sampled(BINDING_GEMISSIVE, g->emissive.view, t.nearest, ro)

@@ -214,12 +214,17 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   // A fragment shader with no attachments that stores to images: a compute shader would do, but
   // llvmpipe builds compute shaders as coroutines, and LLVM's coroutine frame takes minutes for
   // a scene of a few dozen shapes with reflections (seconds as a fragment shader).
+  // Depth-tested to the pixels where something was hit (the sky's: render/lighting_pass.cpp).
   GraphicsPipelineDesc lit{layouts.lighting.layout, vs.code, vs.bytes, light->spirv.data(), light->spirv.size() * 4};
+  lit.depthFormat = VK_FORMAT_D32_SFLOAT;
+  lit.depthWrite = false;
+  lit.depthCompare = VK_COMPARE_OP_LESS;  // the fullscreen triangle's depth 0 in front of any surface (reversed Z)
   p->lighting = createGraphicsPipeline(ctx, lit);
   if (!sources.glass.empty()) {
     auto glass = compileGlsl(ShaderStage::fragment, sources.glass, "glass.frag", &errors);
     if (!glass) return describe(scene, sources.map, glass.error(), errors);
-    GraphicsPipelineDesc g{layouts.lighting.layout, vs.code, vs.bytes, glass->spirv.data(), glass->spirv.size() * 4};
+    GraphicsPipelineDesc g = lit;
+    g.fragment = glass->spirv.data(), g.fragmentBytes = glass->spirv.size() * 4;
     p->glass = createGraphicsPipeline(ctx, g);
   }
   if (!sources.cone.empty()) {

@@ -18,6 +18,7 @@ struct PassResources {
   VkPipeline resolve = VK_NULL_HANDLE, tonemap = VK_NULL_HANDLE;
   VkPipeline temporal[HISTORY_MODES][2][2] = {};  // per history mode (shaders/shared/bindings.h), surface-depth output and stride (2 or 4), made on first use
   VkPipeline resolveSampled = VK_NULL_HANDLE;  // the resolve on the sampled grid, packing for the temporal pass
+  VkPipeline skyFill = VK_NULL_HANDLE;  // the lighting pass's sky pixels (the scene lighting layout; depth-tested)
   PipelineLayout historyDepthLayout;           // the output's depth from the temporal pass's geometry
   VkPipeline historyDepth = VK_NULL_HANDLE;
   VkDescriptorSet historyDepthSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // from geometry i
