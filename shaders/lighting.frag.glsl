@@ -225,7 +225,10 @@ void main() {
   vec3 reflected = skyColor(r);
 #ifdef REFLECTIONS
   bool reflectionHit;
-  reflected = traceBounce(origin, r, rayStart, reflectionHit);
+  // (Rougher than reflection.max_roughness: the ray starts past its end, so none of its march is
+  // taken; the resolve blurs such a surface's reflection most, and it stays the sky's.)
+  bool marched = roughness <= frame.options.y;
+  reflected = traceBounce(origin, r, marched ? rayStart : 2.0 * frame.march.z, reflectionHit);
 #ifdef CLOUD_VOLUMES
   // A reflection ray that leaves the scene sees the clouds in the sky: from the clouds' sky map
   // (clouds_sky.comp.glsl), or the volumes marched over the sky as a primary ray marches them (the

@@ -114,7 +114,7 @@ struct FrameUniforms {
   vec4 skyZenith;       // rgb; w: sky type (0 gradient, 1 cubemap)
   vec4 skyHorizon;      // rgb; w: intensity
   vec4 skyGround;       // rgb; w: light count
-  vec4 options;         // x: 1 when the SDF march stops at the raster depth
+  vec4 options;         // x: 1 when the SDF march stops at the raster depth; y: the roughest surface a reflection ray leaves
   vec4 tracer;          // hit epsilon per metre of distance, minimum epsilon (m), over-relaxation omega
   // Reduced render scale: the SDF and lighting passes shade output pixel stride * p + phase for
   // their pixel p (identity at scale 1).

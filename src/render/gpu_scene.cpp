@@ -287,7 +287,7 @@ gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
   u.skyHorizon = glm::vec4(scene.sky.horizon, scene.sky.intensity);
   int count = std::min<int>(int(scene.lights.size()), MAX_LIGHTS);
   u.skyGround = glm::vec4(scene.sky.ground, float(count));
-  u.options = glm::vec4(s.sdfRasterBound ? 1.0f : 0.0f, 0, 0, 0);
+  u.options = glm::vec4(s.sdfRasterBound ? 1.0f : 0.0f, samplingOf(s).reflectionMaxRoughness, 0, 0);
   u.clouds = glm::vec4(float(scene.volumes.size()), float(samplingOf(s).cloudSteps), float(s.cloudLightSteps), s.cloudSkipEmpty ? 0.0f : 1.0f);
   u.cloudAmbient = glm::vec4(skyAmbient(scene.sky), 0.0f);
   // The plain baseline's fixed epsilon is the footprint at the camera's focus distance (its target).

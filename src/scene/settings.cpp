@@ -80,6 +80,10 @@ const std::vector<Entry>& entries() {
       {{"reflection.enabled", "bool", "mirror reflection rays"}, &R::reflections, 0, 1},
       {{"reflection.max_steps", "int", "reflection-ray step cap"}, &R::reflectionMaxSteps, 1, 4096},
       {{"reflection.blur", "float", "blur radius in pixels at roughness 1"}, &R::reflectionBlur, 0, 64},
+      {{"reflection.max_roughness", "float",
+        "the roughest surface that marches a reflection ray; rougher ones take the sky along the mirror direction, "
+        "occluded by AO, as a ray that leaves the scene (0 = the quality's: 1 reference, every surface; 0.5 interactive)"},
+       &R::reflectionMaxRoughness, 0, 1},
       {{"tonemap.exposure", "float", "exposure multiplier"}, &R::exposure, 1e-4, 1e4},
       {{"mesh.distance_fields", "bool",
         "bake each glTF mesh's distance field (cached on disk) so that shadow, AO and reflection rays see meshes"},
@@ -145,6 +149,7 @@ Sampling samplingOf(const RenderSettings& s) {
   out.cloudSteps = s.cloudSteps > 0 ? s.cloudSteps : interactive ? 32 : 64;
   out.cloudLightMap = s.cloudLightMap == "on" || (s.cloudLightMap == "auto" && interactive);
   out.cloudSkyMap = s.cloudSkyMap == "on" || (s.cloudSkyMap == "auto" && interactive);
+  out.reflectionMaxRoughness = s.reflectionMaxRoughness > 0 ? s.reflectionMaxRoughness : interactive ? 0.5f : 1.0f;
   return out;
 }
 

@@ -41,6 +41,7 @@ struct RenderSettings {
   bool reflections = true;        // reflection.enabled
   int reflectionMaxSteps = 64;    // reflection.max_steps
   float reflectionBlur = 6;       // reflection.blur: blur radius in pixels at roughness 1
+  float reflectionMaxRoughness = 0;  // reflection.max_roughness: rougher surfaces see the sky, no ray (0 = the quality's)
   float exposure = 1;             // tonemap.exposure
   bool meshFields = true;         // mesh.distance_fields: shadow, AO and reflection rays see the meshes
   int meshFieldResolution = 64;   // mesh.field_resolution: voxels along a mesh's longest side
@@ -64,6 +65,7 @@ struct Sampling {
   int cloudSteps = 64;         // steps across a cloud's box diagonal
   bool cloudLightMap = false;  // clouds read their light maps instead of marching toward each sun
   bool cloudSkyMap = false;    // reflection rays read the clouds' sky map instead of marching them
+  float reflectionMaxRoughness = 1;  // the roughest surface a reflection ray is marched from
   bool reference() const { return stride == 1; }
 };
 Sampling samplingOf(const RenderSettings& settings);

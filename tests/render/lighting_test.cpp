@@ -71,6 +71,23 @@ TEST_F(RenderTest, MetalsTintTheirReflections) {
 }
 
 
+// reflection.max_roughness: a metal floor rougher than it takes the (black) sky along the mirror
+// direction, not the red glowing wall its ray would meet; one smoother still reflects the wall.
+TEST_F(RenderTest, ReflectionRaysStopAboveTheirRoughnessLimit) {
+  auto redBelowCentre = [&](double roughness, double maxRoughness) {
+    Scene scene = parse(R"({"camera": {"position": [0, 1, 3], "target": [0, 0, 0], "fov_y_deg": 40},
+      "lights": [], "sky": {"zenith": [0, 0, 0], "horizon": [0, 0, 0], "ground": [0, 0, 0]},
+      "sdf": [{"shape": "plane", "material": {"color": [1, 1, 1], "metallic": 1, "roughness": )" + std::to_string(roughness) + R"(}},
+              {"shape": "box", "position": [0, 2, -4], "half_size": [6, 2, 0.2], "material": {"color": [0, 0, 0], "emissive": [4, 0, 0]}}],
+      "settings": {"ao.mode": "off", "reflection.max_roughness": )" + std::to_string(maxRoughness) + "}}");
+    FrameOutputs out = render(scene, 64, 64);
+    return out.color.pixels[(size_t(56) * 64 + 32) * 4];  // (the floor, below the wall)
+  };
+  EXPECT_GT(redBelowCentre(0.6, 1.0), 60) << "the rough floor's ray meets the wall";
+  EXPECT_LT(redBelowCentre(0.6, 0.5), 5) << "above the limit: the black sky, no ray";
+  EXPECT_GT(redBelowCentre(0.4, 0.5), 60) << "below the limit: the ray";
+}
+
 // A glass ball (transmission 1, ior 1.5) 4 m from the camera, in front of a wall red on the left
 // and green on the right: a ball lens inverts what is behind it, so left of its centre shows green,
 // right of it red, while the same pixels without the ball (and a ball of transmission 0, white)
