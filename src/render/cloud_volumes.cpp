@@ -193,25 +193,35 @@ std::vector<CloudVolumes::Dispatch> CloudVolumes::dispatches(const Scene& scene,
     const BrickVolume& d = volumes_[i].density;
     if (d.cellBrick.empty()) continue;
     glm::dvec3 lo = glm::dvec3(d.cellOrigin) - 0.5, hi = glm::dvec3(d.cellOrigin + BrickVolume::kBrick * d.cells) - 0.5;
-    glm::dvec2 pmin(1e300), pmax(-1e300);
-    bool whole = false;
+    // The box cut by the near plane: its corners in front of it and where its edges cross it
+    // bound what the box covers on screen (a box reaching behind the camera covers only what lies
+    // in front, often a small part of the screen).
+    glm::dvec3 rel[8];
+    double z[8];
     for (int k = 0; k < 8; ++k) {
       glm::dvec3 corner((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
-      glm::dvec3 rel = glm::dvec3(worldFromIndex_[i] * glm::dvec4(corner, 1.0)) - cam.position;
-      double z = glm::dot(rel, cam.forward);
-      if (z < cam.near) {  // a corner behind the near plane: the box may cover anything
-        whole = true;
-        break;
-      }
-      glm::dvec2 ndc(glm::dot(rel, cam.right) / (z * cam.tanHalfFov * cam.aspect), glm::dot(rel, cam.up) / (z * cam.tanHalfFov));
+      rel[k] = glm::dvec3(worldFromIndex_[i] * glm::dvec4(corner, 1.0)) - cam.position;
+      z[k] = glm::dot(rel[k], cam.forward);
+    }
+    glm::dvec2 pmin(1e300), pmax(-1e300);
+    auto cover = [&](glm::dvec3 r, double depth) {
+      glm::dvec2 ndc(glm::dot(r, cam.right) / (depth * cam.tanHalfFov * cam.aspect), glm::dot(r, cam.up) / (depth * cam.tanHalfFov));
       glm::dvec2 pixel((ndc.x + 1) * 0.5 * extent.width, (1 - ndc.y) * 0.5 * extent.height);
       pmin = glm::min(pmin, pixel), pmax = glm::max(pmax, pixel);
+    };
+    for (int k = 0; k < 8; ++k) {
+      if (z[k] >= cam.near) cover(rel[k], z[k]);
+      for (int axis = 1; axis < 8; axis <<= 1) {  // (each edge once: from its corner without the bit)
+        int m = k | axis;
+        if (m == k || (z[k] >= cam.near) == (z[m] >= cam.near)) continue;
+        double u = (cam.near - z[k]) / (z[m] - z[k]);
+        cover(glm::mix(rel[k], rel[m], u), cam.near);
+      }
     }
+    if (pmin.x > pmax.x) continue;  // wholly behind the near plane
     glm::ivec2 first(0), last(int(extent.width) - 1, int(extent.height) - 1);
-    if (!whole) {
-      first = glm::max(glm::ivec2(glm::floor(pmin)) - 1, first);
-      last = glm::min(glm::ivec2(glm::ceil(pmax)) + 1, last);
-    }
+    glm::dvec2 lowest = glm::max(glm::floor(pmin) - 1.0, glm::dvec2(first)), highest = glm::min(glm::ceil(pmax) + 1.0, glm::dvec2(last));
+    first = glm::ivec2(lowest), last = glm::ivec2(highest);
     if (glm::any(glm::lessThan(last, first))) continue;  // off screen
     out.push_back({first, last - first + 1});
   }

@@ -153,6 +153,35 @@ TEST_F(RenderTest, CloudTransmittanceMatchesTheAnalyticChord) {
     }
 }
 
+// A cloud beside the camera, reaching behind it: the pass covers the part in front of the near
+// plane (the box cut by it, not the whole screen), and every pixel whose ray crosses the box is
+// fogged, every one that misses it left clear.
+TEST_F(RenderTest, ACloudReachingBehindTheCameraIsDrawnWhereItIsSeen) {
+  const std::string box = cloudFile("uniform_box", "box", "--half 1,0.5,0.75 --voxel 0.02");
+  const Placement p{{1.4, 2.4, 4.0}, {0, 0, 0}, 1.0};  // (x 0.4 to 2.4, z 3.25 to 4.75: the camera at x 0.3, z 4.5)
+  Scene scene = parse(volumeScene(box, p, 0.8));
+  const int W = 128, H = 96;
+  FrameOutputs out = render(scene, W, H);
+  CameraBasis cam = cameraBasis(scene.camera, W, H);
+  int fogged = 0, clear = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      glm::dvec3 d = glm::normalize(pixelRay(cam, i, j, W, H)), lo, ld;
+      toLocal(p, cam.position, d, lo, ld);
+      double t0, t1;
+      float t = out.transmittance.at(i, j);
+      if (!boxChord(lo, ld, glm::dvec3(1, 0.5, 0.75) + 3 * kVoxel, t0, t1)) {
+        EXPECT_EQ(t, 1.0f) << "pixel (" << i << ", " << j << ") misses the box";
+        ++clear;
+      } else if (boxChord(lo, ld, glm::dvec3(1, 0.5, 0.75) - 3 * kVoxel, t0, t1) && t1 - std::max(t0, 0.0) > 0.1) {
+        EXPECT_LT(t, 0.97f) << "pixel (" << i << ", " << j << ") crosses 10 cm of the box or more";
+        ++fogged;
+      }
+    }
+  EXPECT_GT(fogged, 200);
+  EXPECT_GT(clear, 2000);
+}
+
 // A cloud behind an SDF wall and behind a mesh: transmittance exactly 1 on their pixels; and the
 // cloud seen beside them.
 TEST_F(RenderTest, CloudsBehindSurfacesAreHidden) {
