@@ -21,6 +21,7 @@ layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
 layout(constant_id = 0) const int HISTORY_MODE = HISTORY_NONE;
 layout(constant_id = 1) const bool SURFACE_DEPTH = false;  // (with clouds: the surfaces' depth, for them to march to)
 layout(constant_id = 2) const int STRIDE = 2;  // frame.sampling.x: 2 or 4
+layout(constant_id = 3) const int MOTION = MOTION_ANY;  // MOTION_*
 layout(set = 0, binding = BINDING_SAMPLED_COLOR, rgba32ui) uniform readonly uimage2D samples;  // lib/packing.glsl
 layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
 layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D meshAlbedo;  // the output's mesh G-buffer
@@ -99,7 +100,7 @@ void pick(inout Surface best, inout float bestRank, Surface c, float rank) {
 // moved, and where the camera saw it from.
 vec3 reproject(vec3 rayQ, float z, float object) {
   vec3 p = rayQ * z;  // camera-relative
-  if (object >= 0.0 && z < INF) {
+  if (MOTION == MOTION_ANY && object >= 0.0 && z < INF) {
     int b = 3 * int(object);
     vec4 w = vec4(p + frame.cameraPosition.xyz, 1.0);
     p = vec3(dot(texelFetch(objectMotion, b), w), dot(texelFetch(objectMotion, b + 1), w), dot(texelFetch(objectMotion, b + 2), w)) -

@@ -81,6 +81,13 @@ using uvec4 = glm::uvec4;
 #define HISTORY_STILL 2      // nothing moved since the last frame: its pixels stand where they were
 #define HISTORY_CONVERGED 3  // and every pixel has been shaded since: each is as it was, or its new sample
 #define HISTORY_MODES 4
+// How the temporal pass carries moved objects' history (a specialisation constant too): no top-level
+// node or mesh instance moved (the camera's motion alone: 2 ms less at 640x360 on llvmpipe), or
+// some did (the object motion texel buffer, three fetches a point). (Picking the maps of up to four
+// moved objects from the frame uniforms by selects was measured slower than the fetches.)
+#define MOTION_NONE 0
+#define MOTION_ANY 1
+#define MOTION_MODES 2
 #define MESH_RECORD_TEXELS 8       // texels per mesh instance record
 #define MESH_BRICK_STORED 10       // values per axis of a stored brick (8 and its apron)
 

@@ -52,7 +52,7 @@ static std::string runSummary(const std::vector<double>& gpuMs, const std::map<s
   char line[160];
   std::snprintf(line, sizeof line, "frames %zu: GPU median %.1f ms (", gpuMs.size(), median(gpuMs));
   std::string text = line;
-  for (size_t i = 0; i < passes.size() && i < 5; ++i) {
+  for (size_t i = 0; i < passes.size() && passes[i].first >= 0.05; ++i) {  // (the passes that ran in most frames)
     std::snprintf(line, sizeof line, "%s%s %.1f", i ? ", " : "", passes[i].second.c_str(), passes[i].first);
     text += line;
   }

@@ -170,9 +170,10 @@ Frame::~Frame() {
   vkDestroyPipeline(ctx_.device, passes_.resolve, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.tonemap, nullptr);
   for (auto& modes : passes_.temporal)
-    for (auto& variants : modes)
-      for (VkPipeline pipeline : variants)
-        if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
+    for (auto& strides : modes)
+      for (auto& variants : strides)
+        for (VkPipeline pipeline : variants)
+          if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.skyFill, nullptr);
@@ -909,7 +910,7 @@ void Frame::record(VkCommandBuffer cmd) {
     // a row and a column more than the samples for the blocks before the phase's first.)
     VkExtent2D blocks = {sampled_.extent.width + 1, sampled_.extent.height + 1};
     VkExtent2D invocations = historyMode_ == HISTORY_CONVERGED ? sampled_.extent : blocks;
-    recordTemporalPass(cmd, targets_, history_, historyIndex_, temporalPipeline(historyMode_, hasClouds(), sampling_.stride), passes_,
+    recordTemporalPass(cmd, targets_, history_, historyIndex_, temporalPipeline(historyMode_, hasClouds(), sampling_.stride, motionMode_), passes_,
                        overHistory(), invocations);
     if (blends()) recordHistoryDepthPass(cmd, targets_, historyIndex_, passes_);
     timestamps_.end(cmd);
@@ -949,14 +950,14 @@ bool Frame::splatOverflowed() {
   return true;
 }
 
-// One variant per history mode, surface-depth output and stride (2 or 4: render scale 0.5 or
-// 0.25), made when first needed (most runs need one or two).
-VkPipeline Frame::temporalPipeline(int mode, bool surfaceDepth, int stride) {
-  VkPipeline& p = passes_.temporal[mode][surfaceDepth][stride == 4];
+// One variant per history mode, surface-depth output, stride (2 or 4: render scale 0.5 or 0.25)
+// and motion mode, made when first needed (most runs need a few).
+VkPipeline Frame::temporalPipeline(int mode, bool surfaceDepth, int stride, int motion) {
+  VkPipeline& p = passes_.temporal[mode][surfaceDepth][stride == 4][motion];
   if (!p) {
     StaticSpirv temporal = staticSpirv(StaticShader::temporal_comp);
     p = createComputePipeline(ctx_, passes_.temporalLayout.layout, temporal.code, temporal.bytes,
-                              {mode, surfaceDepth ? 1 : 0, stride});
+                              {mode, surfaceDepth ? 1 : 0, stride, motion});
   }
   return p;
 }
@@ -1087,10 +1088,14 @@ void Frame::writeObjectMotion() {
   glm::dmat4 toWorld = glm::translate(glm::dmat4(1.0), renderOrigin(scene_.camera)), fromWorld = glm::inverse(toWorld);
   bool known = scene_.settings.objectMotion && rootWorldLastFrame_.size() == rootWorld_.size();
   auto* rows = static_cast<glm::vec4*>(objectMotion_.mapped);
+  int moved = 0;
   for (size_t k = 0; k < rootWorld_.size() && 3 * (k + 1) * sizeof(glm::vec4) <= objectMotion_.size; ++k) {
-    glm::dmat4 move = known ? fromWorld * rootWorldLastFrame_[k] * glm::inverse(rootWorld_[k]) * toWorld : glm::dmat4(1.0);
+    bool moves = known && rootWorldLastFrame_[k] != rootWorld_[k];
+    glm::dmat4 move = moves ? fromWorld * rootWorldLastFrame_[k] * glm::inverse(rootWorld_[k]) * toWorld : glm::dmat4(1.0);
     for (int r = 0; r < 3; ++r) rows[3 * k + r] = glm::vec4(glm::dvec4(move[0][r], move[1][r], move[2][r], move[3][r]));
+    moved += moves;
   }
+  motionMode_ = moved == 0 ? MOTION_NONE : MOTION_ANY;
 }
 
 void Frame::finishFrame() {

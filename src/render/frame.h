@@ -96,7 +96,7 @@ class Frame {
   void prepareSampling();
   void updateSampling();
   void finishFrame();
-  VkPipeline temporalPipeline(int mode, bool surfaceDepth, int stride);
+  VkPipeline temporalPipeline(int mode, bool surfaceDepth, int stride, int motion);
   bool blends() const;  // the scene has alpha-blended meshes
   bool hasClouds() const;  // the scene has cloud volumes (the clouds pass runs)
   CloudsDispatch cloudsDispatch();  // this frame's clouds pass (and the next one's history)
@@ -135,6 +135,7 @@ class Frame {
   uint32_t epoch_ = 0;             // frames since the camera or a value last changed share it
   int framesInEpoch_ = 0;          // frames recorded in it: from stride^2 on, every pixel was shaded in it
   int historyMode_ = 0;            // HISTORY_*: this frame's variant of the temporal pass
+  int motionMode_ = 0;             // MOTION_*: how it carries the objects that moved since the last frame
   uint64_t frameIndex_ = 0;        // sampled frames recorded: the phase
   int historyIndex_ = 0, lastWritten_ = 0;  // the history image this frame writes, and the last written
   glm::ivec2 phase_{0}, lastPhase_{0};     // this frame's phase of the sampled grid, and the last frame's

@@ -16,7 +16,8 @@ struct PassResources {
   SceneLayouts sceneLayouts;
   PipelineLayout resolveLayout, tonemapLayout, temporalLayout;
   VkPipeline resolve = VK_NULL_HANDLE, tonemap = VK_NULL_HANDLE;
-  VkPipeline temporal[HISTORY_MODES][2][2] = {};  // per history mode (shaders/shared/bindings.h), surface-depth output and stride (2 or 4), made on first use
+  // Per history mode (shaders/shared/bindings.h), surface-depth output, stride (2 or 4) and motion mode, made on first use.
+  VkPipeline temporal[HISTORY_MODES][2][2][MOTION_MODES] = {};
   VkPipeline resolveSampled = VK_NULL_HANDLE;  // the resolve on the sampled grid, packing for the temporal pass
   VkPipeline skyFill = VK_NULL_HANDLE;  // the lighting pass's sky pixels (the scene lighting layout; depth-tested)
   PipelineLayout historyDepthLayout;           // the output's depth from the temporal pass's geometry
