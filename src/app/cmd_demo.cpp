@@ -40,9 +40,11 @@ static double median(std::vector<double> v) {
 }
 
 // A scripted run's figures: its median GPU time a frame and the passes' (the largest first), and
-// with --reference, the worst and mean display error of the frames compared.
+// with --reference, the reference's median GPU time and the worst and mean display error of the
+// frames compared.
 static std::string runSummary(const std::vector<double>& gpuMs, const std::map<std::string, std::vector<double>>& passMs,
-                              const std::vector<double>& psnrs, const std::vector<double>& rmses) {
+                              const std::vector<double>& psnrs, const std::vector<double>& rmses,
+                              const std::vector<double>& referenceGpuMs) {
   std::vector<std::pair<double, std::string>> passes;
   for (auto [pass, ms] : passMs) {
     ms.resize(gpuMs.size(), 0.0);
@@ -60,8 +62,9 @@ static std::string runSummary(const std::vector<double>& gpuMs, const std::map<s
   if (psnrs.empty()) return text;
   double worst = *std::min_element(psnrs.begin(), psnrs.end()), mean = 0, worstRmse = *std::max_element(rmses.begin(), rmses.end());
   for (double p : psnrs) mean += p / double(psnrs.size());
-  std::snprintf(line, sizeof line, "against the reference at %zu frames: PSNR worst %.2f dB, mean %.2f dB; RMSE (sRGB) worst %.4f\n",
-                psnrs.size(), worst, mean, worstRmse);
+  std::snprintf(line, sizeof line,
+                "against the reference at %zu frames (its GPU median %.1f ms): PSNR worst %.2f dB, mean %.2f dB; RMSE (sRGB) worst %.4f\n",
+                psnrs.size(), median(referenceGpuMs), worst, mean, worstRmse);
   return text + line;
 }
 
@@ -89,7 +92,7 @@ static int runDemoHeadless(DemoRun& run, const DemoOptions& o) {
     if (!r) return reportError(r.error(), kExitFailure);
     reference = std::move(*r);
   }
-  std::vector<double> gpuMs, psnrs, rmses;
+  std::vector<double> gpuMs, psnrs, rmses, referenceGpuMs;
   std::map<std::string, std::vector<double>> passMs;
   double lastMs = 1000.0 / 30;
   for (int i = 0; i < o.frames; ++i) {
@@ -116,6 +119,10 @@ static int runDemoHeadless(DemoRun& run, const DemoOptions& o) {
       makeReference(r.settings);
       if (Status e = reference->setScene(r, false)) return reportError(*e);
       reference->renderOnce();
+      double referenceMs = 0;
+      for (auto& [pass, ms] : reference->passTimes()) referenceMs += ms;
+      referenceGpuMs.push_back(referenceMs);
+      extra["reference_gpu_ms"] = std::round(referenceMs * 1000) / 1000;
       DisplayError d = displayError(reference->readback().color, f.readback().color);
       psnrs.push_back(std::min(d.psnrDb, 99.0)), rmses.push_back(d.rmse);
       extra["psnr_db"] = std::round(psnrs.back() * 100) / 100;
@@ -123,7 +130,7 @@ static int runDemoHeadless(DemoRun& run, const DemoOptions& o) {
     }
     run.logFrame(i, lastMs, extra);
   }
-  if (o.frames > 0) std::printf("%s", runSummary(gpuMs, passMs, psnrs, rmses).c_str());
+  if (o.frames > 0) std::printf("%s", runSummary(gpuMs, passMs, psnrs, rmses, referenceGpuMs).c_str());
   if (Status e = run.finish()) return reportError(*e, kExitFailure);
   if (Status e = writePng(o.out, f.readback().color)) return reportError(*e, kExitFailure);
   std::printf("no display: rendered %s headless to %s\n", o.scenePath.c_str(),

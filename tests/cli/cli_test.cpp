@@ -380,6 +380,7 @@ TEST(Cli, DemoScriptedRunWinsTheShippedCourse) {
       EXPECT_GT(runs[1][i]["psnr_db"].get<double>(), 20.0) << "frame " << i;
       EXPECT_LT(runs[1][i]["psnr_db"].get<double>(), 60.0) << "frame " << i;
       EXPECT_GT(runs[1][i]["rmse_srgb"].get<double>(), 0.0) << "frame " << i;
+      EXPECT_GT(runs[1][i]["reference_gpu_ms"].get<double>(), 0.0) << "frame " << i;
     }
   }
   ASSERT_GE(won, 0) << "never reached the goal";
