@@ -53,6 +53,7 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/tonemap.comp.glsl
   shaders/resolve_sampled.comp.glsl
   shaders/temporal.comp.glsl
+  shaders/temporal_tiles.comp.glsl
   shaders/history_depth.frag.glsl
   shaders/sky_fill.frag.glsl
   shaders/mesh_depth.vert.glsl

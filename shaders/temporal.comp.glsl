@@ -16,12 +16,19 @@
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
 #include "lib/camera.glsl"
 #include "lib/packing.glsl"
+#define SKY_CUBEMAP  // (declared; frame.skyZenith.w says whether the scene's sky is one)
+#include "lib/sky.glsl"
 
 layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
 layout(constant_id = 0) const int HISTORY_MODE = HISTORY_NONE;
 layout(constant_id = 1) const bool SURFACE_DEPTH = false;  // (with clouds: the surfaces' depth, for them to march to)
 layout(constant_id = 2) const int STRIDE = 2;  // frame.sampling.x: 2 or 4
 layout(constant_id = 3) const int MOTION = MOTION_ANY;  // MOTION_*
+layout(constant_id = 4) const int TILES = TILES_ALL;  // TILES_*: the tiles this dispatch covers
+layout(set = 0, binding = BINDING_TEMPORAL_TILES, std430) readonly buffer Tiles {
+  uvec4 surfaceDispatch, skyDispatch;
+  uint list[];  // (surface tiles from 0, sky tiles from the tile count)
+} tiles;
 layout(set = 0, binding = BINDING_SAMPLED_COLOR, rgba32ui) uniform readonly uimage2D samples;  // lib/packing.glsl
 layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
 layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D meshAlbedo;  // the output's mesh G-buffer
@@ -251,6 +258,14 @@ void reconstructIn(ivec2 q, ivec2 size, Sample t0, Sample t1, Sample t2, Sample 
   if (all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size))) reconstruct(q, t0, t1, t2, t3);
 }
 
+// Output pixel q of a block that sees only the sky (shaded this frame: `sampled`).
+void skyIn(ivec2 q, ivec2 size, bool sampled) {
+  if (any(lessThan(q, ivec2(0))) || any(greaterThanEqual(q, size))) return;
+  vec3 dir = normalize(pixelRay(vec2(q)));
+  imageStore(historyOut, q, vec4(frame.skyZenith.w > 0.5 ? skyCubeColor(dir) : skyGradient(dir), 1.0));
+  storeGeometry(q, packGeometry(INF, LAYER_SKY, vec3(0.0), sampled ? uint(frame.sampledSize.z) : 0u));
+}
+
 void main() {
   int k = int(frame.sampling.x);
   ivec2 grid = ivec2(frame.sampledSize.xy);
@@ -273,9 +288,25 @@ void main() {
     return;
   }
   // One invocation per block of k x k output pixels, the block of sample s = b - 1 (the blocks
-  // left of and above the phase's first sample hold output pixels too).
-  ivec2 s = ivec2(gl_GlobalInvocationID.xy) - 1, origin = outputPixel(s);
+  // left of and above the phase's first sample hold output pixels too); with tiles, the workgroup
+  // is the tile its list names (shaders/temporal_tiles.comp.glsl).
+  ivec2 b = ivec2(gl_GlobalInvocationID.xy);
+  if (TILES != TILES_ALL) {
+    ivec2 count = (grid + 1 + TEMPORAL_TILE - 1) / TEMPORAL_TILE;
+    uint t = tiles.list[(TILES == TILES_SKY ? count.x * count.y : 0) + gl_WorkGroupID.x];
+    b = ivec2(int(t) % count.x, int(t) / count.x) * TEMPORAL_TILE + ivec2(gl_LocalInvocationID.xy);
+  }
+  ivec2 s = b - 1, origin = outputPixel(s);
   if (any(greaterThan(s, grid - 1))) return;
+  if (TILES == TILES_SKY) {  // nothing but the sky around: each pixel the sky along its ray
+#define SKY_AT(i, j) skyIn(origin + ivec2(i, j), size, (i | j) == 0 && all(greaterThanEqual(s, ivec2(0))))
+    SKY_AT(0, 0), SKY_AT(1, 0), SKY_AT(0, 1), SKY_AT(1, 1);
+    if (STRIDE == 4) {
+      SKY_AT(2, 0), SKY_AT(3, 0), SKY_AT(2, 1), SKY_AT(3, 1), SKY_AT(0, 2), SKY_AT(1, 2);
+      SKY_AT(2, 2), SKY_AT(3, 2), SKY_AT(0, 3), SKY_AT(1, 3), SKY_AT(2, 3), SKY_AT(3, 3);
+    }
+    return;
+  }
   Sample t0 = loadSample(clamp(s, ivec2(0), grid - 1)), t1 = loadSample(clamp(s + ivec2(1, 0), ivec2(0), grid - 1));
   Sample t2 = loadSample(clamp(s + ivec2(0, 1), ivec2(0), grid - 1)), t3 = loadSample(clamp(s + ivec2(1, 1), ivec2(0), grid - 1));
   // The sampled pixel, as shaded (a mesh sample comes divided by its albedo).

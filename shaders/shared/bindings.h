@@ -72,6 +72,7 @@ using uvec4 = glm::uvec4;
 #define BINDING_SPLAT_POINT_CELLS 45  // storage buffer (vec4): the cell each point was sampled in, centre and half size (an edit's resampling keeps the points of the cells it did not touch)
 #define BINDING_MESH_POINTS 46            // texel buffer (RGBA32F): glTF point clouds' points, four texels each (render/mesh_points.h)
 #define BINDING_MESH_POINT_VISIBILITY 47  // storage buffer (the resolve: RG32UI texel buffer), a uint64 per output pixel: the nearest point's depth bits and index
+#define BINDING_TEMPORAL_TILES 48  // storage buffer: the temporal pass's tiles, sky and not (shaders/temporal_tiles.comp.glsl)
 #define BINDING_SURFACE_DEPTH_OUT 39  // R32F storage: below render scale 1, the temporal pass's surfaces as reversed-Z depth (what the clouds march to)
 #define CLOUD_RECORD_TEXELS 8
 #define MAX_CLOUD_VOLUMES 16  // a scene's volumes (each ray sorts the boxes it crosses)
@@ -88,6 +89,13 @@ using uvec4 = glm::uvec4;
 #define MOTION_NONE 0
 #define MOTION_ANY 1
 #define MOTION_MODES 2
+// Which tiles a temporal dispatch covers (a specialisation constant too): all of them, those that
+// see a surface (the list's first half) or those that see only the sky (its second half).
+#define TILES_ALL 0
+#define TILES_SURFACE 1
+#define TILES_SKY 2
+#define TILE_MODES 3
+#define TEMPORAL_TILE 8  // a tile's blocks along each axis (the temporal pass's workgroup)
 #define MESH_RECORD_TEXELS 8       // texels per mesh instance record
 #define MESH_BRICK_STORED 10       // values per axis of a stored brick (8 and its apron)
 

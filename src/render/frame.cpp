@@ -36,12 +36,15 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
       {{BINDING_FRAME, ubo}, {BINDING_SAMPLED_COLOR, img}, {BINDING_RASTER_DEPTH, tex}, {BINDING_GALBEDO, tex},
        {BINDING_GEMISSIVE, tex}, {BINDING_GAUX, tex}, {BINDING_HISTORY_COLOR, tex},
        {BINDING_HISTORY_GEOMETRY, tex}, {BINDING_OUTPUT, img}, {BINDING_GEOMETRY_OUT, img}, {BINDING_SURFACE_DEPTH_OUT, img},
-       {BINDING_OBJECT_MOTION, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER}},
+       {BINDING_OBJECT_MOTION, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER}, {BINDING_SKY, tex},
+       {BINDING_TEMPORAL_TILES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}},
       VK_SHADER_STAGE_COMPUTE_BIT);
   StaticSpirv resolve = staticSpirv(StaticShader::resolve_comp), tonemap = staticSpirv(StaticShader::tonemap_comp),
               resolveSampled = staticSpirv(StaticShader::resolve_sampled_comp);
   p.resolve = createComputePipeline(ctx, p.resolveLayout.layout, resolve.code, resolve.bytes);
   p.resolveSampled = createComputePipeline(ctx, p.resolveLayout.layout, resolveSampled.code, resolveSampled.bytes);
+  StaticSpirv temporalTiles = staticSpirv(StaticShader::temporal_tiles_comp);
+  p.temporalTiles = createComputePipeline(ctx, p.temporalLayout.layout, temporalTiles.code, temporalTiles.bytes);
   p.historyDepthLayout = createPipelineLayout(ctx, {{BINDING_FRAME, ubo}, {BINDING_HISTORY_GEOMETRY, tex}},
                                               VK_SHADER_STAGE_FRAGMENT_BIT);
   {
@@ -145,6 +148,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   f->sampled_ = createTargets(ctx, {1, 1}, true);  // (sized when a scene asks for a render scale below 1)
   f->history_ = createHistory(ctx, {1, 1});
   f->frameUniforms_ = createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+  f->temporalTiles_ = createTemporalTiles(ctx, {1, 1});
   f->meshPipelines_ = createMeshPipelines(ctx);
   f->noMeshFields_ = createEmptyMeshFields(ctx);
   f->timestamps_.create(ctx, 16);
@@ -161,6 +165,8 @@ Frame::~Frame() {
   destroyBuffer(ctx_, sceneParams_);
   destroyBuffer(ctx_, cullParams_);
   destroyBuffer(ctx_, objectMotion_);
+  destroyBuffer(ctx_, temporalTiles_);
+  vkDestroyPipeline(ctx_.device, passes_.temporalTiles, nullptr);
   destroyBuffer(ctx_, cullLists_);
   destroySkyTexture(ctx_, sky_);
   meshes_.reset();
@@ -171,9 +177,10 @@ Frame::~Frame() {
   vkDestroyPipeline(ctx_.device, passes_.tonemap, nullptr);
   for (auto& modes : passes_.temporal)
     for (auto& strides : modes)
-      for (auto& variants : strides)
-        for (VkPipeline pipeline : variants)
-          if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
+      for (auto& motions : strides)
+        for (auto& variants : motions)
+          for (VkPipeline pipeline : variants)
+            if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.skyFill, nullptr);
@@ -394,6 +401,8 @@ void Frame::prepareSampling() {
   destroyHistory(ctx_, history_);
   sampled_ = createTargets(ctx_, grid, true);
   history_ = createHistory(ctx_, history);
+  destroyBuffer(ctx_, temporalTiles_);
+  temporalTiles_ = createTemporalTiles(ctx_, grid);
   historyValid_ = false;
   if (sceneParams_.buffer) writeDescriptors();
 }
@@ -662,6 +671,8 @@ void Frame::writeDescriptors() {
         .storage(BINDING_GEOMETRY_OUT, history_.geometry[i].view)
         .storage(BINDING_SURFACE_DEPTH_OUT, history_.surfaceDepth.view)
         .texelBuffer(BINDING_OBJECT_MOTION, objectMotion_.view)
+        .sampled(BINDING_SKY, sky_.image.view, sky_.sampler, ro)
+        .storageBuffer(BINDING_TEMPORAL_TILES, temporalTiles_.buffer)
         .apply(ctx_, passes_.temporalSets[i]);
   for (int i = 0; i < 2; ++i)
     DescriptorWrites()
@@ -907,11 +918,13 @@ void Frame::record(VkCommandBuffer cmd) {
   if (sampled) {
     timestamps_.begin(cmd, "temporal");
     // (Converged: one invocation per sample; else one per block of stride x stride output pixels,
-    // a row and a column more than the samples for the blocks before the phase's first.)
-    VkExtent2D blocks = {sampled_.extent.width + 1, sampled_.extent.height + 1};
-    VkExtent2D invocations = historyMode_ == HISTORY_CONVERGED ? sampled_.extent : blocks;
-    recordTemporalPass(cmd, targets_, history_, historyIndex_, temporalPipeline(historyMode_, hasClouds(), sampling_.stride, motionMode_), passes_,
-                       overHistory(), invocations);
+    // a row and a column more than the samples for the blocks before the phase's first, in tiles.)
+    bool converged = historyMode_ == HISTORY_CONVERGED;
+    VkPipeline pipelines[2] = {temporalPipeline(historyMode_, hasClouds(), sampling_.stride, motionMode_, converged ? TILES_ALL : TILES_SURFACE),
+                               converged ? VK_NULL_HANDLE : temporalPipeline(historyMode_, hasClouds(), sampling_.stride, motionMode_, TILES_SKY)};
+    TemporalTiles tiles{temporalTiles_.buffer, temporalTileCount(sampled_.extent)};
+    recordTemporalPass(cmd, targets_, history_, historyIndex_, pipelines, passes_, overHistory(), sampled_.extent,
+                       converged ? nullptr : &tiles);
     if (blends()) recordHistoryDepthPass(cmd, targets_, historyIndex_, passes_);
     timestamps_.end(cmd);
   }
@@ -950,14 +963,14 @@ bool Frame::splatOverflowed() {
   return true;
 }
 
-// One variant per history mode, surface-depth output, stride (2 or 4: render scale 0.5 or 0.25)
-// and motion mode, made when first needed (most runs need a few).
-VkPipeline Frame::temporalPipeline(int mode, bool surfaceDepth, int stride, int motion) {
-  VkPipeline& p = passes_.temporal[mode][surfaceDepth][stride == 4][motion];
+// One variant per history mode, surface-depth output, stride (2 or 4: render scale 0.5 or 0.25),
+// motion mode and tiles, made when first needed (most runs need a few).
+VkPipeline Frame::temporalPipeline(int mode, bool surfaceDepth, int stride, int motion, int tiles) {
+  VkPipeline& p = passes_.temporal[mode][surfaceDepth][stride == 4][motion][tiles];
   if (!p) {
     StaticSpirv temporal = staticSpirv(StaticShader::temporal_comp);
     p = createComputePipeline(ctx_, passes_.temporalLayout.layout, temporal.code, temporal.bytes,
-                              {mode, surfaceDepth ? 1 : 0, stride, motion});
+                              {mode, surfaceDepth ? 1 : 0, stride, motion, tiles});
   }
   return p;
 }

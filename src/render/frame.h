@@ -96,7 +96,7 @@ class Frame {
   void prepareSampling();
   void updateSampling();
   void finishFrame();
-  VkPipeline temporalPipeline(int mode, bool surfaceDepth, int stride, int motion);
+  VkPipeline temporalPipeline(int mode, bool surfaceDepth, int stride, int motion, int tiles);
   bool blends() const;  // the scene has alpha-blended meshes
   bool hasClouds() const;  // the scene has cloud volumes (the clouds pass runs)
   CloudsDispatch cloudsDispatch();  // this frame's clouds pass (and the next one's history)
@@ -148,6 +148,7 @@ class Frame {
   std::vector<glm::dmat4> rootWorld_, rootWorldLastFrame_;
   SceneExtent sceneExtent_;  // where the map's surfaces can be (FrameUniforms.sceneSphere)
   Buffer objectMotion_;
+  Buffer temporalTiles_;  // the temporal pass's two indirect dispatches and their tiles (render/targets.h)
   SkyTexture sky_;
   MeshPipelines meshPipelines_;
   std::unique_ptr<GpuMeshes> meshes_;

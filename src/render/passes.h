@@ -16,8 +16,10 @@ struct PassResources {
   SceneLayouts sceneLayouts;
   PipelineLayout resolveLayout, tonemapLayout, temporalLayout;
   VkPipeline resolve = VK_NULL_HANDLE, tonemap = VK_NULL_HANDLE;
-  // Per history mode (shaders/shared/bindings.h), surface-depth output, stride (2 or 4) and motion mode, made on first use.
-  VkPipeline temporal[HISTORY_MODES][2][2][MOTION_MODES] = {};
+  // Per history mode (shaders/shared/bindings.h), surface-depth output, stride (2 or 4), motion mode and
+  // tiles, made on first use.
+  VkPipeline temporal[HISTORY_MODES][2][2][MOTION_MODES][TILE_MODES] = {};
+  VkPipeline temporalTiles = VK_NULL_HANDLE;  // the temporal pass's tiles sorted into sky and not
   VkPipeline resolveSampled = VK_NULL_HANDLE;  // the resolve on the sampled grid, packing for the temporal pass
   VkPipeline skyFill = VK_NULL_HANDLE;  // the lighting pass's sky pixels (the scene lighting layout; depth-tested)
   PipelineLayout historyDepthLayout;           // the output's depth from the temporal pass's geometry
@@ -67,11 +69,18 @@ void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipeli
 void recordResolvePass(VkCommandBuffer cmd, const Targets& t, VkPipeline pipeline, const PassResources& r,
                        VkDescriptorSet set);
 // Every output pixel from this frame's samples and the history (writes history `write`; with
-// `forBlend`, then copies its colour to the output's resolved image for the blended meshes), one
-// invocation each of `invocations`: the blocks of stride x stride output pixels, or once converged
-// the samples (in place).
+// `forBlend`, then copies its colour to the output's resolved image for the blended meshes): one
+// invocation per sample once converged (`tiles` null: `pipelines[0]` over `invocations`), else per
+// block of stride x stride output pixels, the tiles of blocks sorted into those that see a surface
+// and those that see only the sky (`tiles`: the buffer, its `tileCount`), each dispatched
+// indirectly with its pipeline (`pipelines[0]` and `[1]`).
+struct TemporalTiles {
+  VkBuffer buffer;
+  uint32_t tileCount;
+};
 void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const History& history, int write,
-                        VkPipeline pipeline, const PassResources& r, bool forBlend, VkExtent2D invocations);
+                        const VkPipeline pipelines[2], const PassResources& r, bool forBlend, VkExtent2D invocations,
+                        const TemporalTiles* tiles);
 // Below render scale 1, when blended meshes follow: the output's depth from the temporal pass's
 // geometry `written` (the depth buffer held the meshes only).
 void recordHistoryDepthPass(VkCommandBuffer cmd, const Targets& t, int written, const PassResources& r);

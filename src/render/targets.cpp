@@ -92,6 +92,16 @@ History createHistory(Context& ctx, VkExtent2D e) {
   return h;
 }
 
+uint32_t temporalTileCount(VkExtent2D grid) {
+  return ((grid.width + TEMPORAL_TILE) / TEMPORAL_TILE) * ((grid.height + TEMPORAL_TILE) / TEMPORAL_TILE);
+}
+
+Buffer createTemporalTiles(Context& ctx, VkExtent2D grid) {
+  VkDeviceSize bytes = 2 * 16 + 2 * sizeof(uint32_t) * VkDeviceSize(temporalTileCount(grid));
+  return createBuffer(ctx, bytes,
+                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+}
+
 void destroyHistory(Context& ctx, History& h) {
   for (Image* i : {&h.color[0], &h.color[1], &h.geometry[0], &h.geometry[1], &h.surfaceDepth}) destroyImage(ctx, *i);
   if (h.linear) vkDestroySampler(ctx.device, h.linear, nullptr);

@@ -35,6 +35,11 @@ struct History {
   VkSampler linear = VK_NULL_HANDLE;  // reprojected colour is filtered
 };
 History createHistory(Context& ctx, VkExtent2D extent);
+// The temporal pass's tiles for a sampled grid: how many (TEMPORAL_TILE x TEMPORAL_TILE blocks
+// each, the grid's blocks and a row and a column more), and their buffer (two indirect dispatch
+// commands, then room to list every tile twice: shaders/temporal_tiles.comp.glsl).
+uint32_t temporalTileCount(VkExtent2D grid);
+Buffer createTemporalTiles(Context& ctx, VkExtent2D grid);
 void destroyHistory(Context& ctx, History& h);
 
 constexpr VkFormat kRasterDepthFormat = VK_FORMAT_R32_SFLOAT;

@@ -181,6 +181,50 @@ TEST_F(TemporalTest, ReprojectionMovesTheHistoryByTheExactPixelOffset) {
   EXPECT_EQ(sphere, 0) << "of " << uncovered << " disoccluded pixels show the sphere: they take no history";
 }
 
+// A moving camera over a box against a gradient sky: every pixel of a tile that sees only the sky
+// is the reference's sky exactly (the sky tiles take the sky along each ray), and the box, small
+// and near the sky tiles, is all there (no tile that sees it was taken for sky).
+TEST_F(TemporalTest, SkyTilesAreTheSkyAndMissNoSurface) {
+  const int W = 192, H = 108;
+  Scene a = parse(R"({"camera": {"position": [0, 1, 6], "target": [0, 1, 0], "fov_y_deg": 50, "near": 0.05, "far": 100},
+    "lights": [{"type": "directional", "direction": [0.2, -0.8, -0.5], "intensity": 2}],
+    "sky": {"zenith": [0.1, 0.3, 0.9], "horizon": [0.8, 0.85, 0.9], "ground": [0.3, 0.25, 0.2]},
+    "sdf": [{"shape": "box", "half_size": [0.4, 0.4, 0.4], "position": [-0.8, 1.3, 0], "material": {"color": [0.9, 0.1, 0.1], "roughness": 1}}],
+    "settings": {"shadow.enabled": false, "ao.mode": "off", "reflection.enabled": false}})");
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(interactive(a)));
+  draw(*f, 4);
+  Scene b = a;
+  for (int i = 1; i <= 3; ++i) {  // (the camera turns and moves each frame: the temporal pass reprojects)
+    b.camera.position.x = 0.05 * i, b.camera.target.x = 0.12 * i;
+    f->setCamera(b.camera);
+    f->renderOnce();
+  }
+  FrameOutputs out = f->readback();
+  FrameOutputs reference = render(b, W, H);
+  int sky = 0, box = 0, boxShown = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      bool clear = true;  // nothing but sky within 24 pixels (beyond any tile that sees the box)
+      for (int dy = -24; dy <= 24 && clear; dy += 2)
+        for (int dx = -24; dx <= 24 && clear; dx += 2) {
+          int u = std::clamp(x + dx, 0, W - 1), v = std::clamp(y + dy, 0, H - 1);
+          clear = reference.layer.at(u, v) == 0.0f;
+        }
+      if (clear) {
+        ++sky;
+        EXPECT_LE(maxDifference(out.color, x, y, reference.color, x, y), 1) << "sky pixel (" << x << ", " << y << ")";
+      }
+      bool inside = x >= 2 && y >= 2 && x < W - 2 && y < H - 2;  // (the box's inside, two pixels from its outline)
+      for (int dy = -2; dy <= 2 && inside; ++dy)
+        for (int dx = -2; dx <= 2 && inside; ++dx) inside = reference.layer.at(x + dx, y + dy) == 2.0f;
+      if (inside) ++box, boxShown += isRed(out.color, x, y);
+    }
+  EXPECT_GT(sky, W * H / 2);
+  ASSERT_GT(box, 15);
+  EXPECT_EQ(boxShown, box) << "the box drawn where the reference has it";
+}
+
 // The sphere moves away: the first frame after shows no sphere where it was (away from its new
 // place), and after one frame per phase the picture is the reference's again.
 TEST_F(TemporalTest, AMovedNodeLeavesNoGhost) {

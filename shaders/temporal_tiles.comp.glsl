@@ -1,0 +1,40 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Which of the temporal pass's tiles (8 x 8 blocks of stride x stride output pixels, one workgroup
+// each) see nothing but the sky: no sample they read (their blocks' and the next row's and
+// column's) saw a surface, and no output pixel in them has a mesh (a mesh thinner than the grid can
+// lie between samples). Those are listed for the temporal pass's sky variant, which writes the
+// sky's colour along each pixel's ray; the rest for the full reconstruction. (On llvmpipe a branch
+// skips no code: a sky pixel cost the full reconstruction until the two went to dispatches of their
+// own.) One invocation per tile: a few hundred, each reading its tile's samples and raster depth.
+#include "shared/bindings.h"
+layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
+#include "lib/camera.glsl"
+#include "lib/packing.glsl"
+layout(local_size_x = 64) in;
+layout(set = 0, binding = BINDING_SAMPLED_COLOR, rgba32ui) uniform readonly uimage2D samples;
+layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
+layout(set = 0, binding = BINDING_TEMPORAL_TILES, std430) buffer Tiles {
+  uvec4 surfaceDispatch;  // (x: the tiles listed from list[0]; y, z: 1)
+  uvec4 skyDispatch;      // (x: the tiles listed from list[tiles]; y, z: 1)
+  uint list[];
+} tiles;
+
+void main() {
+  ivec2 grid = ivec2(frame.sampledSize.xy), size = ivec2(frame.resolution.xy);
+  int k = int(frame.sampling.x);
+  ivec2 count = (grid + 1 + TEMPORAL_TILE - 1) / TEMPORAL_TILE;  // (the blocks: the samples' and one more, before the phase)
+  int t = int(gl_GlobalInvocationID.x);
+  if (t >= count.x * count.y) return;
+  ivec2 tile = ivec2(t % count.x, t / count.x);
+  ivec2 first = tile * TEMPORAL_TILE - 1, last = first + TEMPORAL_TILE - 1;  // its blocks' samples
+  bool surface = false;
+  for (int y = max(first.y, 0); y <= min(last.y + 1, grid.y - 1); ++y)
+    for (int x = max(first.x, 0); x <= min(last.x + 1, grid.x - 1); ++x)
+      surface = surface || sampleLayerObject(unpackHalf2x16(imageLoad(samples, ivec2(x, y)).y).y).x != LAYER_SKY;
+  ivec2 from = max(outputPixel(first), ivec2(0)), to = min(outputPixel(last) + k - 1, size - 1);
+  for (int y = from.y; y <= to.y; ++y)
+    for (int x = from.x; x <= to.x; ++x) surface = surface || texelFetch(rasterDepth, ivec2(x, y), 0).r > 0.0;
+  if (surface) tiles.list[atomicAdd(tiles.surfaceDispatch.x, 1u)] = uint(t);
+  else tiles.list[count.x * count.y + atomicAdd(tiles.skyDispatch.x, 1u)] = uint(t);
+}
