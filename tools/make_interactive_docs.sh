@@ -58,6 +58,13 @@ for quality in reference interactive; do
   bench "$out/fields_$quality.json" "$here/content/scenes/helmet.json" --set quality=$quality --compare mesh.distance_fields=false
 done
 
+# The shipped course, played: the scripted run that wins it, every 10th frame also drawn in the
+# reference configuration (demo --reference). One run: its frames are the game's own.
+echo "make_interactive_docs: the course, played" >&2
+"$build/hybrid" demo "$here/content/game/course.json" --headless --script "$here/content/game/course_run.json" \
+  --frames 140 --fixed-dt 0.05 --size 640x360 --reference 10 --log "$out/course_played.jsonl" --out "$out/course_played.png" \
+  | head -2 > "$out/course_played.txt"
+
 /usr/bin/python3 - "$out" "${parts[@]}" > "$here/docs/interactive.md.tmp" <<'PY'
 import json, sys
 import matplotlib
@@ -148,6 +155,26 @@ for quality in ["reference", "interactive"]:
     print(f"| {quality} | {j['passes']['lighting']:.1f} | {b['passes']['lighting']:.1f} | "
           f"{j['passes']['lighting'] / b['passes']['lighting']:.2f}x | {j['total_ms']:.1f} | {b['total_ms']:.1f} |")
 print()
+print("## The course, played (content/game/course.json)\n")
+print("`hybrid demo content/game/course.json --headless --script content/game/course_run.json --frames 140 "
+      "--fixed-dt 0.05 --size 640x360 --reference 10`: the scripted run that wins the course, the camera following "
+      "the marble every frame (the temporal pass reprojects throughout), the spinning pillar and the marble moving; "
+      "every 10th frame also drawn in the reference configuration at the same camera and compared.\n")
+rows = [json.loads(l) for l in open(f"{out}/course_played.jsonl")]
+def median(v):
+    v = sorted(v)
+    return v[len(v) // 2]
+compared = [r for r in rows if "psnr_db" in r]
+gpu = median([r["gpu_ms"] for r in rows])
+ref = median([r["reference_gpu_ms"] for r in compared])
+print("| frames | GPU ms (median) | reference GPU ms (median, compared frames) | speed-up | PSNR worst dB | PSNR mean dB |")
+print("|---|---|---|---|---|---|")
+print(f"| {len(rows)} | {gpu:.1f} | {ref:.1f} | {ref / gpu:.2f}x | {min(r['psnr_db'] for r in compared):.1f} | "
+      f"{sum(r['psnr_db'] for r in compared) / len(compared):.1f} |")
+print("\nThe run's own summary (per pass, medians over the frames):\n")
+print("```")
+print(open(f"{out}/course_played.txt").read().strip())
+print("```\n")
 print("Data: the JSON of every run in [interactive/](interactive/).")
 PY
 mv "$here/docs/interactive.md.tmp" "$here/docs/interactive.md"
