@@ -83,8 +83,9 @@ double axisDragDistance(const Camera& camera, int w, int h, glm::dvec3 origin, g
   return along(to) - along(from);
 }
 
-// World-from-local of the first `depth` nodes of the path, chained.
-static glm::dmat4 chain(const Scene& scene, const NodePath& path, size_t depth) {
+// World-from-local of the first `depth` nodes of the path, chained; with `toDomainOp`, no further
+// than the first domain operator (what lies under one has no single place in the world).
+static glm::dmat4 chain(const Scene& scene, const NodePath& path, size_t depth, bool toDomainOp = false) {
   glm::dmat4 m(1.0);
   const std::vector<SdfNode>* list = &scene.sdf;
   for (size_t k = 0; k < depth && k < path.size(); ++k) {
@@ -93,6 +94,7 @@ static glm::dmat4 chain(const Scene& scene, const NodePath& path, size_t depth) 
     const SdfNode& n = (*list)[i];
     m = m * glm::translate(glm::dmat4(1), n.position) * glm::dmat4(glm::dmat3(rotationFromDegrees(n.rotationDeg))) *
         glm::scale(glm::dmat4(1), glm::dvec3(n.scale));
+    if (toDomainOp && nodeClass(n.kind) == NodeClass::domain) break;
     list = &n.children;
   }
   return m;
@@ -158,17 +160,7 @@ glm::dvec3 worldDeltaInParent(const Scene& scene, const NodePath& path, glm::dve
 }
 
 glm::dvec3 nodeWorldOrigin(const Scene& scene, const NodePath& path) {
-  glm::dmat4 m(1.0);
-  const std::vector<SdfNode>* list = &scene.sdf;
-  for (int i : path) {
-    if (i < 0 || i >= int(list->size())) break;
-    const SdfNode& n = (*list)[i];
-    m = m * glm::translate(glm::dmat4(1), n.position) * glm::dmat4(glm::dmat3(rotationFromDegrees(n.rotationDeg))) *
-        glm::scale(glm::dmat4(1), glm::dvec3(n.scale));
-    if (nodeClass(n.kind) == NodeClass::domain) break;
-    list = &n.children;
-  }
-  return glm::dvec3(m[3]);
+  return glm::dvec3(chain(scene, path, path.size(), true)[3]);
 }
 
 }  // namespace hybrid
