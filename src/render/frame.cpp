@@ -920,8 +920,8 @@ void Frame::record(VkCommandBuffer cmd) {
     // (Converged: one invocation per sample; else one per block of stride x stride output pixels,
     // a row and a column more than the samples for the blocks before the phase's first, in tiles.)
     bool converged = historyMode_ == HISTORY_CONVERGED;
-    VkPipeline pipelines[2] = {temporalPipeline(historyMode_, hasClouds(), sampling_.stride, motionMode_, converged ? TILES_ALL : TILES_SURFACE),
-                               converged ? VK_NULL_HANDLE : temporalPipeline(historyMode_, hasClouds(), sampling_.stride, motionMode_, TILES_SKY)};
+    auto variant = [&](int tiles) { return temporalPipeline(historyMode_, hasClouds(), sampling_.stride, motionMode_, tiles); };
+    VkPipeline pipelines[2] = {variant(converged ? TILES_ALL : TILES_SURFACE), converged ? VK_NULL_HANDLE : variant(TILES_SKY)};
     TemporalTiles tiles{temporalTiles_.buffer, temporalTileCount(sampled_.extent)};
     recordTemporalPass(cmd, targets_, history_, historyIndex_, pipelines, passes_, overHistory(), sampled_.extent,
                        converged ? nullptr : &tiles);
