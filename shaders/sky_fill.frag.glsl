@@ -7,7 +7,7 @@
 #include "shared/bindings.h"
 layout(early_fragment_tests) in;
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
-#define SKY_CUBEMAP  // (declared; frame.skyZenith.w says whether the scene's sky is one)
+#define SKY_EITHER  // (the scene's kind of sky: frame.skyZenith.w)
 #include "lib/camera.glsl"
 #include "lib/sky.glsl"
 layout(set = 0, binding = BINDING_HDR, rgba16f) uniform writeonly image2D hdrOut;
@@ -16,6 +16,6 @@ layout(set = 0, binding = BINDING_REFLECTION, rgba16f) uniform writeonly image2D
 void main() {
   ivec2 px = ivec2(gl_FragCoord.xy);  // this pass's pixel; the ray is its output pixel's
   vec3 dir = normalize(pixelRay(vec2(outputPixel(px))));
-  imageStore(hdrOut, px, vec4(frame.skyZenith.w > 0.5 ? skyCubeColor(dir) : skyGradient(dir), 1.0));
+  imageStore(hdrOut, px, vec4(skyColor(dir), 1.0));
   imageStore(reflectionOut, px, vec4(0.0));
 }

@@ -16,7 +16,7 @@
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
 #include "lib/camera.glsl"
 #include "lib/packing.glsl"
-#define SKY_CUBEMAP  // (declared; frame.skyZenith.w says whether the scene's sky is one)
+#define SKY_EITHER  // (the scene's kind of sky: frame.skyZenith.w)
 #include "lib/sky.glsl"
 
 layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
@@ -262,7 +262,7 @@ void reconstructIn(ivec2 q, ivec2 size, Sample t0, Sample t1, Sample t2, Sample 
 void skyIn(ivec2 q, ivec2 size, bool sampled) {
   if (any(lessThan(q, ivec2(0))) || any(greaterThanEqual(q, size))) return;
   vec3 dir = normalize(pixelRay(vec2(q)));
-  imageStore(historyOut, q, vec4(frame.skyZenith.w > 0.5 ? skyCubeColor(dir) : skyGradient(dir), 1.0));
+  imageStore(historyOut, q, vec4(skyColor(dir), 1.0));
   storeGeometry(q, packGeometry(INF, LAYER_SKY, vec3(0.0), sampled ? uint(frame.sampledSize.z) : 0u));
 }
 

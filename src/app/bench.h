@@ -25,6 +25,7 @@ std::vector<FrameTiming> timeFramesInterleaved(const std::vector<Frame*>& frames
                                               const std::function<void(int, size_t)>& before = {},
                                               const std::function<void(int, size_t)>& after = {});
 double meanOf(const FloatImage& image);
+double median(std::vector<double> values);  // (0 for none; the mean of the middle two for an even count)
 
 // Display-referred error of an 8-bit image against a reference (RGB): RMSE in [0, 1] units and
 // PSNR in dB (infinite when equal).

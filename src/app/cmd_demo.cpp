@@ -33,12 +33,6 @@ static bool parseNumber(const std::string& text, double lo, double hi, double* o
   return true;
 }
 
-static double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
 // A scripted run's figures: its median GPU time a frame and the passes' (the largest first), and
 // with --reference, the reference's median GPU time and the worst and mean display error of the
 // frames compared.
