@@ -54,6 +54,8 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/resolve_sampled.comp.glsl
   shaders/temporal.comp.glsl
   shaders/temporal_tiles.comp.glsl
+  shaders/lighting_tiles.comp.glsl
+  shaders/lighting_tile.vert.glsl
   shaders/history_depth.frag.glsl
   shaders/sky_fill.frag.glsl
   shaders/mesh_depth.vert.glsl
@@ -83,6 +85,7 @@ hybrid_embed_sources(hybrid_shader_sources
   shaders/lib/sky.glsl
   shaders/lib/cull_grid.glsl
   shaders/lib/brick_field.glsl
+  shaders/lib/mesh_instances.glsl
   shaders/lib/mesh_field.glsl
   shaders/lib/clouds.glsl
   shaders/lib/splat.glsl

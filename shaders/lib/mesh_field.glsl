@@ -2,26 +2,13 @@
 // instance's (lib/brick_field.glsl holds the format), with the SDF map.
 #ifndef HYBRID_MESH_FIELD_GLSL
 #define HYBRID_MESH_FIELD_GLSL
+#include "lib/mesh_instances.glsl"
 
 // (MESH_INSTANCES, the count, is compiled in, and the header comes from the frame uniforms: a
 // loop to a count read from the texel buffer, at every distance the rays take, made the lighting
 // pass 1.9x slower on llvmpipe.)
 // Secondary rays from a mesh's own surface start this far out: its field is half a voxel off.
 float meshFieldSurfaceOffset() { return 2.0 * frame.meshFields.y; }
-
-// Where instance i's record starts (the mesh shapes' come first).
-int meshInstanceRecord(int i) { return 1 + MESH_RECORD_TEXELS * (int(frame.meshFields.z) + i); }
-
-// Instance i: its record's world-to-local rows and field.
-struct MeshInstance {
-  vec4 row0, row1, row2;
-  BrickField field;
-};
-MeshInstance meshInstance(int i) {
-  int b = meshInstanceRecord(i);
-  return MeshInstance(texelFetch(meshInstances, b), texelFetch(meshInstances, b + 1), texelFetch(meshInstances, b + 2),
-                      brickField(b));
-}
 
 // The instance's distance at p (world, relative to the render origin), in world units, as
 // brickDistance's pair.
@@ -55,17 +42,6 @@ vec3 meshInstanceNormal(int i, vec3 p) {
   brickDistance(m.field, vec3(dot(m.row0, p4), dot(m.row1, p4), dot(m.row2, p4)), g);
   vec3 n = m.row0.xyz * g.x + m.row1.xyz * g.y + m.row2.xyz * g.z;
   return n / max(length(n), 1e-20);
-}
-
-// Where a ray (unit direction) is inside the instance's field box: (entry, exit); entry > exit
-// when it misses. The surface is inside the box, so a ray needs the field there only.
-vec2 meshInstanceSegment(MeshInstance m, vec3 origin, vec3 dir) {
-  vec3 o = vec3(dot(m.row0, vec4(origin, 1.0)), dot(m.row1, vec4(origin, 1.0)), dot(m.row2, vec4(origin, 1.0)));
-  vec3 d = vec3(dot(m.row0.xyz, dir), dot(m.row1.xyz, dir), dot(m.row2.xyz, dir));  // t is the same in both spaces
-  vec3 inv = 1.0 / mix(d, vec3(1e-20), lessThan(abs(d), vec3(1e-20)));
-  vec3 a = (m.field.box.xyz - o) * inv, b = (brickFieldBoxMax(m.field) - o) * inv;
-  vec3 lo = min(a, b), hi = max(a, b);
-  return vec2(max(max(lo.x, lo.y), lo.z), min(min(hi.x, hi.y), hi.z));
 }
 
 // The nearest instance: its distance (a bound), which it is (-1: none), and the distance as an

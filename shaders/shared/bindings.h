@@ -73,6 +73,8 @@ using uvec4 = glm::uvec4;
 #define BINDING_MESH_POINTS 46            // texel buffer (RGBA32F): glTF point clouds' points, four texels each (render/mesh_points.h)
 #define BINDING_MESH_POINT_VISIBILITY 47  // storage buffer (the resolve: RG32UI texel buffer), a uint64 per output pixel: the nearest point's depth bits and index
 #define BINDING_TEMPORAL_TILES 48  // storage buffer: the temporal pass's tiles, sky and not (shaders/temporal_tiles.comp.glsl)
+#define BINDING_LIGHTING_TILES 49  // storage buffer: the lighting pass's tiles, with the mesh fields and without (shaders/lighting_tiles.comp.glsl)
+#define BINDING_LIGHTING_TILE_BOUNDS 50  // storage buffer (uint): each of those tiles' bounds (LIGHTING_TILE_BOUND_UINTS each)
 #define BINDING_SURFACE_DEPTH_OUT 39  // R32F storage: below render scale 1, the temporal pass's surfaces as reversed-Z depth (what the clouds march to)
 #define CLOUD_RECORD_TEXELS 8
 #define MAX_CLOUD_VOLUMES 16  // a scene's volumes (each ray sorts the boxes it crosses)
@@ -95,8 +97,14 @@ using uvec4 = glm::uvec4;
 #define TILES_SURFACE 1
 #define TILES_SKY 2
 #define TILE_MODES 3
+#define LIGHTING_TILE 8  // the lighting pass's pixels per side of a tile (with the mesh fields or without)
+#define LIGHTING_TILE_BOUND_UINTS 3  // a tile's depth range and reflection directions (shaders/lighting_tiles.comp.glsl)
+// What the lighting shader marches (FrameUniforms::options.z, bits): its tiles' test needs to know.
+#define LIGHTING_RAYS_SHADOW 1
+#define LIGHTING_RAYS_REFLECTION 2
+#define LIGHTING_RAYS_AO 4
 #define TEMPORAL_TILE 8  // a tile's blocks along each axis (the temporal pass's workgroup)
-#define MESH_RECORD_TEXELS 8       // texels per mesh instance record
+#define MESH_RECORD_TEXELS 9       // texels per mesh instance record
 #define MESH_BRICK_STORED 10       // values per axis of a stored brick (8 and its apron)
 
 // Mesh passes (their own set layout): the frame, one material, its five textures.
@@ -129,7 +137,7 @@ struct FrameUniforms {
   vec4 skyZenith;       // rgb; w: sky type (0 gradient, 1 cubemap)
   vec4 skyHorizon;      // rgb; w: intensity
   vec4 skyGround;       // rgb; w: light count
-  vec4 options;         // x: 1 when the SDF march stops at the raster depth; y: the roughest surface a reflection ray leaves
+  vec4 options;         // x: 1 when the SDF march stops at the raster depth; y: the roughest surface a reflection ray leaves; z: LIGHTING_RAYS_* bits
   vec4 tracer;          // hit epsilon per metre of distance, minimum epsilon (m), over-relaxation omega
   // Reduced render scale: the SDF and lighting passes shade output pixel stride * p + phase for
   // their pixel p (identity at scale 1).

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "core/log.h"
+#include "shaders/shared/bindings.h"
 
 namespace hybrid {
 
@@ -175,6 +176,8 @@ Expected<Context*> Context::create(const ContextOptions& options) {
   f12.pNext = &f13;
   VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
   features.features.fragmentStoresAndAtomics = VK_TRUE;
+  features.features.largePoints = query.features.largePoints;  // (the lighting's tiles are points)
+  ctx->largePoints = query.features.largePoints && ctx->properties.limits.pointSizeRange[1] >= float(LIGHTING_TILE);
   features.features.shaderInt64 = ctx->int64Atomics ? VK_TRUE : VK_FALSE;
   features.pNext = &f12;
   VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};

@@ -61,6 +61,9 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
     d.depthWrite = false;
     d.depthCompare = VK_COMPARE_OP_EQUAL;  // the fullscreen triangle's depth 0 where the sky is (reversed Z)
     p.skyFill = createGraphicsPipeline(ctx, d);
+    StaticSpirv tiles = staticSpirv(StaticShader::lighting_tiles_comp);
+    for (int runs = 0; runs < 2; ++runs)
+      p.lightingTiles[runs] = createComputePipeline(ctx, p.sceneLayouts.lighting.layout, tiles.code, tiles.bytes, {runs});
   }
   p.tonemap = createComputePipeline(ctx, p.tonemapLayout.layout, tonemap.code, tonemap.bytes);
   const VkDescriptorType texel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ssbo = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
@@ -184,6 +187,7 @@ Frame::~Frame() {
   vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.skyFill, nullptr);
+  for (VkPipeline pipeline : passes_.lightingTiles) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyPipelineLayout(ctx_, passes_.historyDepthLayout);
   for (int v = 0; v < 4; ++v)
     for (VkPipeline pipeline : {passes_.clouds[v], passes_.cloudsGrid[v], passes_.cloudsComposite[v], passes_.cloudsSky[v],
@@ -642,6 +646,8 @@ void Frame::writeDescriptors() {
         .texelBuffer(BINDING_CLOUD_BRICKS, clouds->bricksView())
         .texelBuffer(BINDING_CLOUD_LIGHT_MAP, clouds->lightMapView())
         .sampled(BINDING_CLOUD_SKY, cloudSky_.view, history_.linear, VK_IMAGE_LAYOUT_GENERAL)
+        .storageBuffer(BINDING_LIGHTING_TILES, g->lightingTiles.buffer)
+        .storageBuffer(BINDING_LIGHTING_TILE_BOUNDS, g->lightingTileBounds.buffer)
         .apply(ctx_, g == &targets_ ? passes_.lightingSet : passes_.sampledLightingSet);
     DescriptorWrites()
         .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
@@ -904,10 +910,16 @@ void Frame::record(VkCommandBuffer cmd) {
     timestamps_.end(cmd);
   }
   // 4. Lighting: direct light, soft shadows, AO and reflection rays against the scene.
+  VkDescriptorSet lightingSet = sampled ? passes_.sampledLightingSet : passes_.lightingSet;
+  tiledLighting_ = scene->lightingWithoutFields ? &shaded : nullptr;
+  if (scene->lightingWithoutFields) {
+    timestamps_.begin(cmd, "lighting_tiles");
+    recordLightingTilesPass(cmd, shaded, passes_, lightingSet);
+    timestamps_.end(cmd);
+  }
   timestamps_.begin(cmd, "lighting");
   std::optional<VkRect2D> glass = scene->glass ? glassRect(shaded.extent) : std::nullopt;
-  recordLightingPass(cmd, shaded, *scene, passes_, sampled ? passes_.sampledLightingSet : passes_.lightingSet,
-                     glass ? &*glass : nullptr);
+  recordLightingPass(cmd, shaded, *scene, passes_, lightingSet, glass ? &*glass : nullptr);
   timestamps_.end(cmd);
   // 5. Reflection resolve: blur by roughness, weight by the environment BRDF.
   timestamps_.begin(cmd, "resolve");
@@ -973,6 +985,12 @@ VkPipeline Frame::temporalPipeline(int mode, bool surfaceDepth, int stride, int 
                               {mode, surfaceDepth ? 1 : 0, stride, motion, tiles});
   }
   return p;
+}
+
+Frame::LightingTiles Frame::lightingTiles() const {
+  if (!tiledLighting_) return {};
+  const uint32_t* draws = static_cast<const uint32_t*>(tiledLighting_->lightingTiles.mapped);  // (two draws' arguments)
+  return {draws[5], draws[1]};
 }
 
 int Frame::meshInstanceCount() const {

@@ -72,6 +72,12 @@ class Frame {
   // The clouds' light maps built since the frame was made (a sun's or a cloud's turn builds them).
   int cloudLightMapsBuilt() const { return cloudLightMapsBuilt_; }
   int cloudSkyMapsDrawn() const { return cloudSkyMapsDrawn_; }
+  // The last frame's lighting tiles (after it finished) drawn with the mesh fields and without
+  // them (mesh.field_tiles); {0, 0} when the lighting was not tiled.
+  struct LightingTiles {
+    uint32_t withFields = 0, withoutFields = 0;
+  };
+  LightingTiles lightingTiles() const;
   // Splat mode: the points of the last sampling (after the frame that sampled them finished), how
   // many did not fit the budget, and how many samplings the frame has run.
   size_t splatPoints() const { return splat_ ? splat_->points() : 0; }
@@ -158,6 +164,7 @@ class Frame {
   std::string meshKey_ = "\x01";  // none loaded yet
   std::string volumeKey_;         // the volumes last read (files and grids)
   int cloudLightMapsBuilt_ = 0, cloudSkyMapsDrawn_ = 0;
+  const Targets* tiledLighting_ = nullptr;  // the targets whose lighting the last frame tiled (none: null)
   bool cloudReuse_ = false;          // this frame's clouds' grid takes the last one's as history
   glm::ivec4 cloudPreviousGrid_{0};  // the last frame's grid rectangle
   int cloudGridStride_ = 0, cloudGridIndex_ = 0;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <sstream>
 
 #include "core/file_io.h"
@@ -128,6 +129,12 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
   if (!light) return light.error();
   out.sdfFragment = *frag;
   out.lighting = *light;
+  if (meshFields && scene.settings.meshFieldTiles) {  // the lighting without the fields, for the tiles whose rays cannot reach them
+    auto without = expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes) + clouds +
+                                  entrySource("lighting.frag.glsl"));
+    if (!without) return without.error();
+    out.lightingWithoutFields = *without;
+  }
   if (!out.map.transmissiveRoots.empty()) {  // glass: its pass, over the glass's screen rectangle
     auto glass = expandIncludes(preamble(scene, out.map, program, bake, "#define GLASS_PASS\n", meshShapes || meshFields) +
                                 fields + clouds + entrySource("lighting.frag.glsl"));
@@ -176,8 +183,9 @@ SceneLayouts createSceneLayouts(Context& ctx) {
                                      {BINDING_SKY, tex}, {BINDING_MESH_INSTANCES, texel}, {BINDING_MESH_CELLS, texel},
                                      {BINDING_MESH_BRICKS, texel}, {BINDING_CLOUD_RECORDS, texel},
                                      {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel},
-                                     {BINDING_CLOUD_LIGHT_MAP, texel}, {BINDING_CLOUD_SKY, tex}},
-                                    VK_SHADER_STAGE_FRAGMENT_BIT);
+                                     {BINDING_CLOUD_LIGHT_MAP, texel}, {BINDING_CLOUD_SKY, tex},
+                                     {BINDING_LIGHTING_TILES, ssbo}, {BINDING_LIGHTING_TILE_BOUNDS, ssbo}},
+                                    VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT);  // (compute: its tiles)
   return l;
 }
 
@@ -194,6 +202,7 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   // A developer's look at what the scene compiled to (HYBRID_DUMP_SHADERS=DIR).
   if (const char* dir = std::getenv("HYBRID_DUMP_SHADERS")) {
     for (auto [name, text] : {std::pair{"/sdf.frag", &sources.sdfFragment}, {"/lighting.frag", &sources.lighting},
+                              {"/lighting_without_fields.frag", &sources.lightingWithoutFields},
                               {"/cone.frag", &sources.cone}, {"/splat_sample.comp", &sources.splatSample}})
       if (Status e = writeFileAtomic(dir + std::string(name), text->data(), text->size()))
         HYBRID_WARN("%s", e->message().c_str());
@@ -203,6 +212,12 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   if (!frag) return describe(scene, sources.map, frag.error(), errors);
   auto light = compileGlsl(ShaderStage::fragment, sources.lighting, "lighting.frag", &errors);
   if (!light) return describe(scene, sources.map, light.error(), errors);
+  std::optional<CompiledShader> without;
+  if (!sources.lightingWithoutFields.empty()) {
+    auto w = compileGlsl(ShaderStage::fragment, sources.lightingWithoutFields, "lighting.frag", &errors);
+    if (!w) return describe(scene, sources.map, w.error(), errors);
+    without = std::move(*w);
+  }
 
   auto p = std::make_unique<ScenePipelines>();
   p->structureKey = sources.key();
@@ -219,7 +234,20 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   lit.depthFormat = VK_FORMAT_D32_SFLOAT;
   lit.depthWrite = false;
   lit.depthCompare = VK_COMPARE_OP_LESS;  // the fullscreen triangle's depth 0 in front of any surface (reversed Z)
-  p->lighting = createGraphicsPipeline(ctx, lit);
+  if (without && ctx.largePoints) {
+    // With the mesh fields and without, each over its tiles: a point per tile from their vertex buffer.
+    StaticSpirv tile = staticSpirv(StaticShader::lighting_tile_vert);
+    GraphicsPipelineDesc tiled = lit;
+    tiled.vertex = tile.code, tiled.vertexBytes = tile.bytes;
+    tiled.bindings = {{0, 16, VK_VERTEX_INPUT_RATE_INSTANCE}};
+    tiled.attributes = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}};
+    tiled.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+    p->lighting = createGraphicsPipeline(ctx, tiled);
+    tiled.fragment = without->spirv.data(), tiled.fragmentBytes = without->spirv.size() * 4;
+    p->lightingWithoutFields = createGraphicsPipeline(ctx, tiled);
+  } else {
+    p->lighting = createGraphicsPipeline(ctx, lit);
+  }
   if (!sources.glass.empty()) {
     auto glass = compileGlsl(ShaderStage::fragment, sources.glass, "glass.frag", &errors);
     if (!glass) return describe(scene, sources.map, glass.error(), errors);
@@ -246,6 +274,7 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
 void destroyScenePipelines(Context& ctx, ScenePipelines& p) {
   if (p.sdf) vkDestroyPipeline(ctx.device, p.sdf, nullptr);
   if (p.lighting) vkDestroyPipeline(ctx.device, p.lighting, nullptr);
+  if (p.lightingWithoutFields) vkDestroyPipeline(ctx.device, p.lightingWithoutFields, nullptr);
   if (p.cone) vkDestroyPipeline(ctx.device, p.cone, nullptr);
   if (p.glass) vkDestroyPipeline(ctx.device, p.glass, nullptr);
   if (p.splatSample) vkDestroyPipeline(ctx.device, p.splatSample, nullptr);
@@ -287,7 +316,9 @@ gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
   u.skyHorizon = glm::vec4(scene.sky.horizon, scene.sky.intensity);
   int count = std::min<int>(int(scene.lights.size()), MAX_LIGHTS);
   u.skyGround = glm::vec4(scene.sky.ground, float(count));
-  u.options = glm::vec4(s.sdfRasterBound ? 1.0f : 0.0f, samplingOf(s).reflectionMaxRoughness, 0, 0);
+  int rays = (s.shadows ? LIGHTING_RAYS_SHADOW : 0) | (s.reflections ? LIGHTING_RAYS_REFLECTION : 0) |
+             (s.ao == "normal" ? LIGHTING_RAYS_AO : 0);
+  u.options = glm::vec4(s.sdfRasterBound ? 1.0f : 0.0f, samplingOf(s).reflectionMaxRoughness, float(rays), 0);
   u.clouds = glm::vec4(float(scene.volumes.size()), float(samplingOf(s).cloudSteps), float(s.cloudLightSteps), s.cloudSkipEmpty ? 0.0f : 1.0f);
   u.cloudAmbient = glm::vec4(skyAmbient(scene.sky), 0.0f);
   // The plain baseline's fixed epsilon is the footprint at the camera's focus distance (its target).

@@ -16,6 +16,9 @@ namespace hybrid {
 struct ScenePipelines {
   std::string structureKey;  // the generated source of both shaders: equal key, same pipelines
   VkPipeline sdf = VK_NULL_HANDLE, lighting = VK_NULL_HANDLE;
+  // With mesh fields: the lighting without them, for the tiles none of whose rays can reach one
+  // (render/lighting_pass.cpp); then both draw the tiles' quads, not the fullscreen triangle.
+  VkPipeline lightingWithoutFields = VK_NULL_HANDLE;
   VkPipeline cone = VK_NULL_HANDLE;  // the cone prepass, when the settings ask for it
   VkPipeline splatSample = VK_NULL_HANDLE;  // splat mode's sampler (compute)
   VkPipeline glass = VK_NULL_HANDLE;        // the glass pass, when the scene has transmissive nodes
@@ -29,8 +32,9 @@ struct SceneShaderSources {
   std::string sdfFragment, lighting, cone;  // (cone: empty without the prepass)
   std::string splatSample;                  // (empty in march mode)
   std::string glass;                        // (empty without transmissive materials)
+  std::string lightingWithoutFields;        // (empty without mesh fields)
   GeneratedMap map;
-  std::string key() const { return sdfFragment + lighting + cone + splatSample + glass; }
+  std::string key() const { return sdfFragment + lighting + cone + splatSample + glass + lightingWithoutFields; }
 };
 // `meshInstances`: the lighting's mesh-field instances (structure: the loop over them is unrolled).
 Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake,

@@ -21,20 +21,50 @@ void storageWriteBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 writer) {
                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
 }
 
+// Depth: sampled so far; now a read-only attachment too (DEPTH_READ_ONLY_OPTIMAL allows both), and
+// what the lighting's tiles read.
+static void depthToReadOnly(VkCommandBuffer cmd, const Targets& t) {
+  imageBarrier(cmd, t.depth, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL,
+               VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
+               VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+}
+
+void recordLightingTilesPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set) {
+  // The draws' counts from zero; the list with the fields starts after room for every tile.
+  const uint32_t tiles = lightingTileCount(t.extent);
+  const uint32_t empty[8] = {1, 0, 0, 0, 1, 0, 0, tiles};
+  vkCmdUpdateBuffer(cmd, t.lightingTiles.buffer, 0, sizeof empty, empty);
+  vkCmdFillBuffer(cmd, t.lightingTileBounds.buffer, 0, VK_WHOLE_SIZE, 0);  // (nothing lit until a pixel says more)
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+  depthToReadOnly(cmd, t);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.sceneLayouts.lighting.layout, 0, 1, &set, 0, nullptr);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.lightingTiles[0]);
+  uint32_t columns = (t.extent.width + LIGHTING_TILE - 1) / LIGHTING_TILE, rows = tiles / columns;
+  vkCmdDispatch(cmd, columns, rows, 1);  // (a workgroup per tile, an invocation per pixel)
+  computeBarrier(cmd);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.lightingTiles[1]);
+  vkCmdDispatch(cmd, (columns + LIGHTING_TILE - 1) / LIGHTING_TILE, (rows + LIGHTING_TILE - 1) / LIGHTING_TILE, 1);  // (per tile)
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT,
+                VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT);
+}
+
 // Two fullscreen triangles that store to the images, against the depth (read-only): the sky's
 // where nothing was hit, the lighting's everywhere else. (On llvmpipe the lighting shader's own
-// test for the sky skipped no code: a sky pixel cost as much as a lit one.)
+// test for the sky skipped no code: a sky pixel cost as much as a lit one.) With mesh fields, the
+// lighting's triangle is the two lists of tiles of recordLightingTilesPass instead, each drawn
+// with its shader, a point per tile.
 void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r,
                         VkDescriptorSet set, const VkRect2D* glass) {
+  const bool tiled = scene.lightingWithoutFields != VK_NULL_HANDLE;
   for (const Image* i : {&t.hdr, &t.reflection, &t.resolved, &t.ldr})
     imageBarrier(cmd, *i, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                  VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-  // Depth: sampled so far; now a read-only attachment too (DEPTH_READ_ONLY_OPTIMAL allows both).
-  imageBarrier(cmd, t.depth, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL,
-               VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
-               VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  if (!tiled) depthToReadOnly(cmd, t);  // (else the tiles' pass did)
   VkRenderingAttachmentInfo depth = renderingAttachment(t.depth.view, VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL,
                                                         VK_ATTACHMENT_LOAD_OP_LOAD, VK_ATTACHMENT_STORE_OP_NONE);
   VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
@@ -47,8 +77,17 @@ void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipeli
                           0, nullptr);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.skyFill);
   vkCmdDraw(cmd, 3, 1, 0, 0);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, scene.lighting);
-  vkCmdDraw(cmd, 3, 1, 0, 0);
+  if (tiled) {
+    VkDeviceSize points = 32;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &t.lightingTiles.buffer, &points);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, scene.lightingWithoutFields);
+    vkCmdDrawIndirect(cmd, t.lightingTiles.buffer, 0, 1, 16);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, scene.lighting);
+    vkCmdDrawIndirect(cmd, t.lightingTiles.buffer, 16, 1, 16);
+  } else {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, scene.lighting);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+  }
   vkCmdEndRendering(cmd);
   if (glass && scene.glass) {
     // The glass pass reads and rewrites the lit colour of its rectangle's glass pixels.

@@ -145,6 +145,14 @@ static void writeRecord(glm::vec4* r, const glm::dmat4& world, const MeshFields:
   r[5] = glm::vec4(glm::vec3(v.cellOrigin), scale);
   r[6] = f.albedoMetallic;
   r[7] = glm::vec4(f.roughness, v.voxelSize * scale, 0, 0);
+  glm::dvec3 lo(v.boxMin()), hi = lo + glm::dvec3(v.cells) * (8.0 * v.voxelSize);
+  glm::dvec3 centre = glm::dvec3(world * glm::dvec4(0.5 * (lo + hi), 1.0));
+  double radius = 0;
+  for (int k = 0; k < 8; ++k) {
+    glm::dvec3 corner(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+    radius = std::max(radius, glm::length(glm::dvec3(world * glm::dvec4(corner, 1.0)) - centre));
+  }
+  r[8] = glm::vec4(glm::vec3(centre), float(radius) * 1.0001f);
 }
 
 

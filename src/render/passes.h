@@ -22,6 +22,9 @@ struct PassResources {
   VkPipeline temporalTiles = VK_NULL_HANDLE;  // the temporal pass's tiles sorted into sky and not
   VkPipeline resolveSampled = VK_NULL_HANDLE;  // the resolve on the sampled grid, packing for the temporal pass
   VkPipeline skyFill = VK_NULL_HANDLE;  // the lighting pass's sky pixels (the scene lighting layout; depth-tested)
+  // The lighting pass's tiles sorted into those with mesh fields and without, then listed as runs
+  // (its layout too).
+  VkPipeline lightingTiles[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   PipelineLayout historyDepthLayout;           // the output's depth from the temporal pass's geometry
   VkPipeline historyDepth = VK_NULL_HANDLE;
   VkDescriptorSet historyDepthSets[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // from geometry i
@@ -63,6 +66,9 @@ void recordSampledSdfPass(VkCommandBuffer cmd, const Targets& output, const Targ
 // The cone prepass, when the scene's pipelines have one: a safe start for the SDF pass's rays.
 void recordConePass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r);
 void gbufferToSampled(VkCommandBuffer cmd, const Targets& t);  // G-buffer and depth, from attachments to sampled
+// With mesh fields, before the lighting: its tiles sorted into those some ray of which can reach a
+// mesh's field and the rest, listed as rectangles for its two shaders (shaders/lighting_tiles.comp.glsl).
+void recordLightingTilesPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
 // `glass`: the glass pass's rectangle, after the lighting (null: none).
 void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r,
                         VkDescriptorSet set, const VkRect2D* glass = nullptr);

@@ -12,6 +12,8 @@ StaticSpirv staticSpirv(StaticShader shader) {
     case StaticShader::sky_fill_frag: return {spirv_sky_fill_frag, sizeof(spirv_sky_fill_frag)};
     case StaticShader::temporal_comp: return {spirv_temporal_comp, sizeof(spirv_temporal_comp)};
     case StaticShader::temporal_tiles_comp: return {spirv_temporal_tiles_comp, sizeof(spirv_temporal_tiles_comp)};
+    case StaticShader::lighting_tiles_comp: return {spirv_lighting_tiles_comp, sizeof(spirv_lighting_tiles_comp)};
+    case StaticShader::lighting_tile_vert: return {spirv_lighting_tile_vert, sizeof(spirv_lighting_tile_vert)};
     case StaticShader::mesh_depth_vert: return {spirv_mesh_depth_vert, sizeof(spirv_mesh_depth_vert)};
     case StaticShader::mesh_depth_frag: return {spirv_mesh_depth_frag, sizeof(spirv_mesh_depth_frag)};
     case StaticShader::mesh_gbuffer_vert: return {spirv_mesh_gbuffer_vert, sizeof(spirv_mesh_gbuffer_vert)};

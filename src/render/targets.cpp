@@ -60,6 +60,12 @@ Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
     }
   });
   t.cloudReads = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, storage | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+  VkDeviceSize tiles = lightingTileCount(e);
+  t.lightingTileBounds = createBuffer(ctx, 4 * LIGHTING_TILE_BOUND_UINTS * tiles, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+  t.lightingTiles = createBuffer(ctx, 32 + 16 * 2 * tiles,
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                                     VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                 true);  // (mapped: Frame::lightingTiles reads the two counts)
   t.nearest = createClampedSampler(ctx, VK_FILTER_NEAREST);
   return t;
 }
@@ -69,6 +75,8 @@ void destroyTargets(Context& ctx, Targets& t) {
                    &t.coneStart, &t.transmittance, &t.cloudGrid[0], &t.cloudGridDepth[0], &t.cloudGrid[1], &t.cloudGridDepth[1], &t.cloudReads})
     destroyImage(ctx, *i);
   destroyBuffer(ctx, t.cloudFallback);
+  destroyBuffer(ctx, t.lightingTiles);
+  destroyBuffer(ctx, t.lightingTileBounds);
   if (t.nearest) vkDestroySampler(ctx.device, t.nearest, nullptr);
   t = {};
 }
@@ -90,6 +98,10 @@ History createHistory(Context& ctx, VkExtent2D e) {
   });
   h.linear = createClampedSampler(ctx, VK_FILTER_LINEAR);
   return h;
+}
+
+uint32_t lightingTileCount(VkExtent2D e) {
+  return ((e.width + LIGHTING_TILE - 1) / LIGHTING_TILE) * ((e.height + LIGHTING_TILE - 1) / LIGHTING_TILE);
 }
 
 uint32_t temporalTileCount(VkExtent2D grid) {

@@ -23,6 +23,10 @@ struct Targets {
   Image cloudGrid[2], cloudGridDepth[2];
   Buffer cloudFallback;  // the composite's pixels that march their own rays (shaders/lib/cloud_fallback.glsl)
   Image cloudReads;  // R32F: the clouds pass's density lookups per output pixel
+  // The lighting pass's tiles, with the mesh fields and without: two indirect draws and room to
+  // list every tile twice (their points are a vertex buffer), and each tile's bounds
+  // (shaders/lighting_tiles.comp.glsl).
+  Buffer lightingTiles, lightingTileBounds;
   VkSampler nearest = VK_NULL_HANDLE;
 };
 
@@ -41,6 +45,7 @@ History createHistory(Context& ctx, VkExtent2D extent);
 uint32_t temporalTileCount(VkExtent2D grid);
 Buffer createTemporalTiles(Context& ctx, VkExtent2D grid);
 void destroyHistory(Context& ctx, History& h);
+uint32_t lightingTileCount(VkExtent2D extent);  // LIGHTING_TILE x LIGHTING_TILE pixels each
 
 constexpr VkFormat kRasterDepthFormat = VK_FORMAT_R32_SFLOAT;
 constexpr VkFormat kConeStartFormat = VK_FORMAT_R32_SFLOAT;
