@@ -223,12 +223,16 @@ void main() {
 
   vec3 r = reflect(dir, n);
   vec3 reflected = skyColor(r);
+  // (REFLECTION_SKY: reflections are on, but none of the pixels this shader draws marches one: the
+  // lighting's tiles without, render/lighting_pass.cpp. They see the sky, as a ray that leaves.)
+#if defined(REFLECTIONS) || defined(REFLECTION_SKY)
+  bool reflectionHit = false;
 #ifdef REFLECTIONS
-  bool reflectionHit;
   // (Rougher than reflection.max_roughness: the ray starts past its end, so none of its march is
   // taken; the resolve blurs such a surface's reflection most, and it stays the sky's.)
   bool marched = roughness <= frame.options.y;
   reflected = traceBounce(origin, r, marched ? rayStart : 2.0 * frame.march.z, reflectionHit);
+#endif
 #ifdef CLOUD_VOLUMES
   // A reflection ray that leaves the scene sees the clouds in the sky: from the clouds' sky map
   // (clouds_sky.comp.glsl), or the volumes marched over the sky as a primary ray marches them (the

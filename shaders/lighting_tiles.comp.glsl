@@ -1,21 +1,22 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
-// Which of the lighting pass's tiles (LIGHTING_TILE x LIGHTING_TILE of its pixels) have a ray that
-// can reach a mesh instance's field: those are drawn with the lighting shader that marches the
-// fields, the rest with the one that has none. (On llvmpipe a branch skips no code: every shadow,
-// reflection and AO ray of every pixel paid for each instance's lookups, on rays nowhere near it,
-// until the two went to draws of their own.)
+// What each of the lighting pass's tiles (LIGHTING_TILE x LIGHTING_TILE of its pixels) needs, so
+// that it is drawn with the variant of the lighting shader that has that and no more: the meshes'
+// fields, where a ray can reach one; the reflection rays' march, where a pixel is smooth enough to
+// march one (reflection.max_roughness). (On llvmpipe a branch skips no code: every pixel paid for
+// each instance's lookups, on rays nowhere near it, and for a reflection ray's hit shading where
+// it marched none, until the variants went to draws of their own.)
 //
 // Two dispatches. First an invocation per pixel: each tile's bounds, its lit pixels' depth range
 // and the bins of its reflection rays' directions (a subgroup's reduced, then one atomic each).
-// Then an invocation per tile: its sort from its bounds (with, without, or nothing lit: sky only),
-// and the tile listed for its draw as a point of the tile's size. (A test per pixel cost a third of
-// what it saved. Each tile as two triangles made the lighting pass half as slow again, rows of
+// Then an invocation per tile: its variant from its bounds (none: nothing lit, sky only), and the
+// tile listed for that variant's draw as a point of the tile's size. (A test per pixel cost a third
+// of what it saved. Each tile as two triangles made the lighting pass half as slow again, rows of
 // tiles alike as two triangles each a tenth: llvmpipe shades a 4 x 4 block that a triangle's edge
 // cuts once for each triangle, and a point has no diagonal.)
 //
-// The tests are conservative, so that the two shaders draw the same image:
+// The tests are conservative, so that every variant draws the image the full one draws:
 // - a tile's surface points lie inside the frustum piece of its pixels' rays between its depths,
 //   so in the sphere (c, r) around its eight corners; a ray from any of them meets a box only if
 //   the ray from c meets the box grown by r, and a segment from one to a point light lies within r
@@ -37,14 +38,14 @@ layout(local_size_x = LIGHTING_TILE, local_size_y = LIGHTING_TILE) in;
 layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
 layout(set = 0, binding = BINDING_GNORMAL) uniform sampler2D gNormal;
 layout(set = 0, binding = BINDING_LIGHTING_TILES, std430) buffer Tiles {
-  uvec4 withoutFields;  // a draw's (vertexCount, instanceCount, firstVertex, firstInstance): the points from point[0]
-  uvec4 withFields;     // the points from point[tiles]
+  // A draw per variant (LIGHTING_VARIANT_* bits): (vertexCount, instanceCount, firstVertex,
+  // firstInstance), its points from point[variant x tiles].
+  uvec4 draws[LIGHTING_VARIANTS];
   vec4 point[];          // a tile's point: its centre in normalised device coordinates, its size in pixels
 } tiles;
 // Per tile, from 0: the largest reversed depth of a lit pixel, the smallest's complement (both by
 // atomicMax), and which of the reflection directions' bins its rays go in (atomicOr).
 layout(set = 0, binding = BINDING_LIGHTING_TILE_BOUNDS, std430) buffer Bounds { uint bounds[]; };
-const uint TILE_SKY = 0, TILE_WITHOUT = 1, TILE_WITH = 2;
 
 // The directions' bins: a cube's faces (the axis and its sign), each in four quadrants.
 uint directionBin(vec3 d) {
@@ -103,10 +104,12 @@ bool coneMeets(vec3 c, float r, vec3 axis, float cosAngle, vec4 sphere) {
   return dot(axis, to) >= cosWidened * dist;
 }
 
-uint sortTile(int t, ivec2 size, ivec2 count) {
+// Tile t's variant: the full one's bits where the tiles do not split, else what its rays need (-1:
+// nothing lit).
+int sortTile(int t, ivec2 size, ivec2 count) {
   int at = t * LIGHTING_TILE_BOUND_UINTS;
   uint dMax = bounds[at];
-  if (dMax == 0u) return TILE_SKY;
+  if (dMax == 0u) return -1;
   float zNear = linearDepth(uintBitsToFloat(dMax)), zFar = linearDepth(uintBitsToFloat(~bounds[at + 1]));
   // The frustum piece's corners: the tile's corner pixels' rays at both depths.
   ivec2 tile = ivec2(t % count.x, t / count.x), first = tile * LIGHTING_TILE, last = min(first + LIGHTING_TILE, size) - 1;
@@ -150,17 +153,19 @@ uint sortTile(int t, ivec2 size, ivec2 count) {
     }
     any = any || reflects && coneMeets(c, radius, axis, cosAngle, texelFetch(meshInstances, meshInstanceRecord(i) + 8));
   }
-  return any ? TILE_WITH : TILE_WITHOUT;
+  int split = int(frame.options.w) & 3, full = int(frame.options.w) >> 2;
+  int needs = (any ? LIGHTING_VARIANT_FIELDS : 0) | (reflects ? LIGHTING_VARIANT_REFLECTIONS : 0);
+  return (full & ~split) | (needs & split);
 }
 
-// Tile t sorted, and listed as a point of its size at its centre (less a quarter pixel: the centre of
-// a tile cut by the target's edge stays inside, and a point covers the same pixel centres).
+// Tile t sorted, and listed for its variant's draw as a point of its size at its centre (less a
+// quarter pixel: the centre of a tile cut by the target's edge stays inside, and a point covers the
+// same pixel centres).
 void listTile(int t, ivec2 size, ivec2 count) {
-  uint sort = sortTile(t, size, count);
+  int variant = sortTile(t, size, count);
   vec2 centre = (vec2(t % count.x, t / count.x) * float(LIGHTING_TILE) + 0.5 * float(LIGHTING_TILE) - 0.25) / vec2(size) * 2.0 - 1.0;
-  vec4 point = vec4(centre, float(LIGHTING_TILE), 0.0);
-  if (sort == TILE_WITH) tiles.point[count.x * count.y + atomicAdd(tiles.withFields.y, 1u)] = point;
-  if (sort == TILE_WITHOUT) tiles.point[atomicAdd(tiles.withoutFields.y, 1u)] = point;
+  if (variant >= 0)
+    tiles.point[variant * count.x * count.y + atomicAdd(tiles.draws[variant].y, 1u)] = vec4(centre, float(LIGHTING_TILE), 0.0);
 }
 
 void main() {

@@ -99,6 +99,11 @@ using uvec4 = glm::uvec4;
 #define TILE_MODES 3
 #define LIGHTING_TILE 8  // the lighting pass's pixels per side of a tile (with the mesh fields or without)
 #define LIGHTING_TILE_BOUND_UINTS 3  // a tile's depth range and reflection directions (shaders/lighting_tiles.comp.glsl)
+// The lighting shader's variants (bits; FrameUniforms::options.w: those its tiles split by, and
+// the full one's, two bits up): with the meshes' fields, with reflection rays marched.
+#define LIGHTING_VARIANT_FIELDS 1
+#define LIGHTING_VARIANT_REFLECTIONS 2
+#define LIGHTING_VARIANTS 4
 // What the lighting shader marches (FrameUniforms::options.z, bits): its tiles' test needs to know.
 #define LIGHTING_RAYS_SHADOW 1
 #define LIGHTING_RAYS_REFLECTION 2
@@ -137,7 +142,7 @@ struct FrameUniforms {
   vec4 skyZenith;       // rgb; w: sky type (0 gradient, 1 cubemap)
   vec4 skyHorizon;      // rgb; w: intensity
   vec4 skyGround;       // rgb; w: light count
-  vec4 options;         // x: 1 when the SDF march stops at the raster depth; y: the roughest surface a reflection ray leaves; z: LIGHTING_RAYS_* bits
+  vec4 options;         // x: 1 when the SDF march stops at the raster depth; y: the roughest surface a reflection ray leaves; z: LIGHTING_RAYS_* bits; w: the lighting's split
   vec4 tracer;          // hit epsilon per metre of distance, minimum epsilon (m), over-relaxation omega
   // Reduced render scale: the SDF and lighting passes shade output pixel stride * p + phase for
   // their pixel p (identity at scale 1).

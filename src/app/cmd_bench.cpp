@@ -369,8 +369,11 @@ int cmdBench(const std::vector<std::string>& args) {
     j["splat"] = {{"points", (*frame)->splatPoints()}, {"dropped_points", (*frame)->splatPointsDropped()},
                   {"dropped_cells", (*frame)->splatCellsDropped()}, {"samplings", (*frame)->splatSamplings()},
                   {"sampled_cells", (*frame)->splatSampledCells()}, {"kept_points", (*frame)->splatKeptPoints()}};
-  if (Frame::LightingTiles tiles = (*frame)->lightingTiles(); tiles.withFields + tiles.withoutFields > 0)
-    j["lighting_tiles"] = {{"with_fields", tiles.withFields}, {"without_fields", tiles.withoutFields}};
+  // The lighting's tiles per variant of its shader: with the meshes' fields, with reflection rays.
+  if (auto tiles = (*frame)->lightingTiles(); tiles[0] + tiles[1] + tiles[2] + tiles[3] > 0)
+    j["lighting_tiles"] = {{"fields_and_reflections", tiles[LIGHTING_VARIANT_FIELDS | LIGHTING_VARIANT_REFLECTIONS]},
+                           {"fields", tiles[LIGHTING_VARIANT_FIELDS]},
+                           {"reflections", tiles[LIGHTING_VARIANT_REFLECTIONS]}, {"neither", tiles[0]}};
   j["pipeline_compile_ms"] = (*frame)->lastCompileMs();
   j["quality"] = {{"config", scene->settings.quality}, {"render_scale", 1.0 / sampling.stride}, {"temporal", sampling.temporal}};
   j["path"] = path.kind == CameraPath::Kind::still ? "still" : path.text;
@@ -414,9 +417,12 @@ int cmdBench(const std::vector<std::string>& args) {
                 timing.totalMs, steps, evals);
     if (j.contains("cloud_reads_per_pixel"))
       std::printf("  cloud density lookups/pixel %.1f\n", j["cloud_reads_per_pixel"].get<double>());
-    if (j.contains("lighting_tiles"))
-      std::printf("  lighting tiles %u with the mesh fields, %u without\n", j["lighting_tiles"]["with_fields"].get<unsigned>(),
-                  j["lighting_tiles"]["without_fields"].get<unsigned>());
+    if (j.contains("lighting_tiles")) {
+      const auto& l = j["lighting_tiles"];
+      std::printf("  lighting tiles: %u with mesh fields and reflection rays, %u with fields, %u with reflections, %u neither\n",
+                  l["fields_and_reflections"].get<unsigned>(), l["fields"].get<unsigned>(), l["reflections"].get<unsigned>(),
+                  l["neither"].get<unsigned>());
+    }
     if (j.contains("splat"))
       std::printf("  splat points %zu (%zu beyond the budget), sampled %d times\n", j["splat"]["points"].get<size_t>(),
                   j["splat"]["dropped_points"].get<size_t>(), j["splat"]["samplings"].get<int>());

@@ -176,8 +176,16 @@ Expected<Context*> Context::create(const ContextOptions& options) {
   f12.pNext = &f13;
   VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
   features.features.fragmentStoresAndAtomics = VK_TRUE;
-  features.features.largePoints = query.features.largePoints;  // (the lighting's tiles are points)
-  ctx->largePoints = query.features.largePoints && ctx->properties.limits.pointSizeRange[1] >= float(LIGHTING_TILE);
+  // The lighting's tiles: sorted with subgroup operations, drawn as points.
+  VkPhysicalDeviceSubgroupProperties subgroups{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+  VkPhysicalDeviceProperties2 properties{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+  properties.pNext = &subgroups;
+  vkGetPhysicalDeviceProperties2(ctx->physical, &properties);
+  const VkSubgroupFeatureFlags needed = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_ARITHMETIC_BIT;
+  ctx->lightingTiles = query.features.largePoints && ctx->properties.limits.pointSizeRange[1] >= float(LIGHTING_TILE) &&
+                       (subgroups.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
+                       (subgroups.supportedOperations & needed) == needed;
+  features.features.largePoints = ctx->lightingTiles ? VK_TRUE : VK_FALSE;
   features.features.shaderInt64 = ctx->int64Atomics ? VK_TRUE : VK_FALSE;
   features.pNext = &f12;
   VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};

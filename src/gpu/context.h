@@ -30,7 +30,9 @@ struct Context {
   std::string deviceName;
   bool validation = false;
   bool int64Atomics = false;  // shaderInt64 and shaderBufferInt64Atomics, enabled (splat mode needs them)
-  bool largePoints = false;   // points of LIGHTING_TILE pixels, enabled (the lighting pass's tiles with mesh fields)
+  // The lighting pass's tiles (lighting.tiles): points of LIGHTING_TILE pixels (enabled) and subgroup
+  // arithmetic in compute shaders.
+  bool lightingTiles = false;
 
   static Expected<Context*> create(const ContextOptions& options);
   ~Context();

@@ -911,8 +911,8 @@ void Frame::record(VkCommandBuffer cmd) {
   }
   // 4. Lighting: direct light, soft shadows, AO and reflection rays against the scene.
   VkDescriptorSet lightingSet = sampled ? passes_.sampledLightingSet : passes_.lightingSet;
-  tiledLighting_ = scene->lightingWithoutFields ? &shaded : nullptr;
-  if (scene->lightingWithoutFields) {
+  tiledLighting_ = scene->tiled() ? &shaded : nullptr;
+  if (scene->tiled()) {
     timestamps_.begin(cmd, "lighting_tiles");
     recordLightingTilesPass(cmd, shaded, passes_, lightingSet);
     timestamps_.end(cmd);
@@ -987,10 +987,11 @@ VkPipeline Frame::temporalPipeline(int mode, bool surfaceDepth, int stride, int 
   return p;
 }
 
-Frame::LightingTiles Frame::lightingTiles() const {
-  if (!tiledLighting_) return {};
-  const uint32_t* draws = static_cast<const uint32_t*>(tiledLighting_->lightingTiles.mapped);  // (two draws' arguments)
-  return {draws[5], draws[1]};
+std::array<uint32_t, LIGHTING_VARIANTS> Frame::lightingTiles() const {
+  std::array<uint32_t, LIGHTING_VARIANTS> counts{};
+  const uint32_t* draws = tiledLighting_ ? static_cast<const uint32_t*>(tiledLighting_->lightingTiles.mapped) : nullptr;
+  for (int v = 0; draws && v < LIGHTING_VARIANTS; ++v) counts[v] = draws[4 * v + 1];  // (the draws' instance counts)
+  return counts;
 }
 
 int Frame::meshInstanceCount() const {

@@ -3,6 +3,7 @@
 // uniform buffers and the scene pipelines, and swaps in new pipelines when a structural change has
 // compiled (the old ones keep drawing meanwhile).
 #include <future>
+#include <array>
 #include <memory>
 #include <optional>
 
@@ -72,12 +73,9 @@ class Frame {
   // The clouds' light maps built since the frame was made (a sun's or a cloud's turn builds them).
   int cloudLightMapsBuilt() const { return cloudLightMapsBuilt_; }
   int cloudSkyMapsDrawn() const { return cloudSkyMapsDrawn_; }
-  // The last frame's lighting tiles (after it finished) drawn with the mesh fields and without
-  // them (mesh.field_tiles); {0, 0} when the lighting was not tiled.
-  struct LightingTiles {
-    uint32_t withFields = 0, withoutFields = 0;
-  };
-  LightingTiles lightingTiles() const;
+  // The last frame's lighting tiles (after it finished) drawn with each variant of the lighting
+  // shader (LIGHTING_VARIANT_* bits; lighting.tiles); all 0 when the lighting was not tiled.
+  std::array<uint32_t, LIGHTING_VARIANTS> lightingTiles() const;
   // Splat mode: the points of the last sampling (after the frame that sampled them finished), how
   // many did not fit the budget, and how many samplings the frame has run.
   size_t splatPoints() const { return splat_ ? splat_->points() : 0; }

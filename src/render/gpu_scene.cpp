@@ -124,16 +124,26 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
                                                    ";\n#include \"lib/clouds.glsl\"\n" +
                                                    "layout(set = 0, binding = BINDING_CLOUD_SKY) uniform sampler2D cloudSky;\n" +
                                                    (samplingOf(scene.settings).cloudSkyMap ? "#define CLOUD_SKY_MAP\n" : "");
-  auto light = expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes || meshFields) + fields + clouds +
-                              entrySource("lighting.frag.glsl"));
+  // The lighting with or without the fields and the reflection rays' march (LIGHTING_VARIANT_*
+  // bits; without the march, reflections see the sky as a ray that leaves).
+  auto lighting = [&](int variant) {
+    bool withFields = meshFields && (variant & LIGHTING_VARIANT_FIELDS);
+    bool skyOnly = scene.settings.reflections && !(variant & LIGHTING_VARIANT_REFLECTIONS);
+    return expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes || withFields) +
+                          (withFields ? fields : "") + (skyOnly ? "#undef REFLECTIONS\n#define REFLECTION_SKY\n" : "") +
+                          clouds + entrySource("lighting.frag.glsl"));
+  };
+  LightingSplit split = lightingSplit(scene);
+  auto light = lighting(split.full);
   if (!light) return light.error();
   out.sdfFragment = *frag;
   out.lighting = *light;
-  if (meshFields && scene.settings.meshFieldTiles) {  // the lighting without the fields, for the tiles whose rays cannot reach them
-    auto without = expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes) + clouds +
-                                  entrySource("lighting.frag.glsl"));
-    if (!without) return without.error();
-    out.lightingWithoutFields = *without;
+  // Tiled: each variant a tile can sort into (those bits the tiles do not split by are the full one's).
+  for (int v = 0; split.split && v < LIGHTING_VARIANTS; ++v) {
+    if ((v & ~split.split) != (split.full & ~split.split)) continue;
+    auto variant = v == split.full ? light : lighting(v);
+    if (!variant) return variant.error();
+    out.lightingTiles[v] = *variant;
   }
   if (!out.map.transmissiveRoots.empty()) {  // glass: its pass, over the glass's screen rectangle
     auto glass = expandIncludes(preamble(scene, out.map, program, bake, "#define GLASS_PASS\n", meshShapes || meshFields) +
@@ -202,7 +212,6 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   // A developer's look at what the scene compiled to (HYBRID_DUMP_SHADERS=DIR).
   if (const char* dir = std::getenv("HYBRID_DUMP_SHADERS")) {
     for (auto [name, text] : {std::pair{"/sdf.frag", &sources.sdfFragment}, {"/lighting.frag", &sources.lighting},
-                              {"/lighting_without_fields.frag", &sources.lightingWithoutFields},
                               {"/cone.frag", &sources.cone}, {"/splat_sample.comp", &sources.splatSample}})
       if (Status e = writeFileAtomic(dir + std::string(name), text->data(), text->size()))
         HYBRID_WARN("%s", e->message().c_str());
@@ -212,11 +221,13 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   if (!frag) return describe(scene, sources.map, frag.error(), errors);
   auto light = compileGlsl(ShaderStage::fragment, sources.lighting, "lighting.frag", &errors);
   if (!light) return describe(scene, sources.map, light.error(), errors);
-  std::optional<CompiledShader> without;
-  if (!sources.lightingWithoutFields.empty()) {
-    auto w = compileGlsl(ShaderStage::fragment, sources.lightingWithoutFields, "lighting.frag", &errors);
-    if (!w) return describe(scene, sources.map, w.error(), errors);
-    without = std::move(*w);
+  // (Tiled only where the device can sort the tiles and draw them as points.)
+  std::optional<CompiledShader> variants[LIGHTING_VARIANTS];
+  for (int v = 0; ctx.lightingTiles && v < LIGHTING_VARIANTS; ++v) {
+    if (sources.lightingTiles[v].empty()) continue;
+    auto c = compileGlsl(ShaderStage::fragment, sources.lightingTiles[v], "lighting.frag", &errors);
+    if (!c) return describe(scene, sources.map, c.error(), errors);
+    variants[v] = std::move(*c);
   }
 
   auto p = std::make_unique<ScenePipelines>();
@@ -234,20 +245,19 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
   lit.depthFormat = VK_FORMAT_D32_SFLOAT;
   lit.depthWrite = false;
   lit.depthCompare = VK_COMPARE_OP_LESS;  // the fullscreen triangle's depth 0 in front of any surface (reversed Z)
-  if (without && ctx.largePoints) {
-    // With the mesh fields and without, each over its tiles: a point per tile from their vertex buffer.
-    StaticSpirv tile = staticSpirv(StaticShader::lighting_tile_vert);
-    GraphicsPipelineDesc tiled = lit;
-    tiled.vertex = tile.code, tiled.vertexBytes = tile.bytes;
-    tiled.bindings = {{0, 16, VK_VERTEX_INPUT_RATE_INSTANCE}};
-    tiled.attributes = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}};
-    tiled.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
-    p->lighting = createGraphicsPipeline(ctx, tiled);
-    tiled.fragment = without->spirv.data(), tiled.fragmentBytes = without->spirv.size() * 4;
-    p->lightingWithoutFields = createGraphicsPipeline(ctx, tiled);
-  } else {
-    p->lighting = createGraphicsPipeline(ctx, lit);
+  // Each variant over its tiles: a point per tile from their vertex buffer.
+  StaticSpirv tile = staticSpirv(StaticShader::lighting_tile_vert);
+  GraphicsPipelineDesc tiled = lit;
+  tiled.vertex = tile.code, tiled.vertexBytes = tile.bytes;
+  tiled.bindings = {{0, 16, VK_VERTEX_INPUT_RATE_INSTANCE}};
+  tiled.attributes = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}};
+  tiled.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+  for (int v = 0; v < LIGHTING_VARIANTS; ++v) {
+    if (!variants[v]) continue;
+    tiled.fragment = variants[v]->spirv.data(), tiled.fragmentBytes = variants[v]->spirv.size() * 4;
+    p->lightingTiles[v] = createGraphicsPipeline(ctx, tiled);
   }
+  if (!p->tiled()) p->lighting = createGraphicsPipeline(ctx, lit);
   if (!sources.glass.empty()) {
     auto glass = compileGlsl(ShaderStage::fragment, sources.glass, "glass.frag", &errors);
     if (!glass) return describe(scene, sources.map, glass.error(), errors);
@@ -274,7 +284,8 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
 void destroyScenePipelines(Context& ctx, ScenePipelines& p) {
   if (p.sdf) vkDestroyPipeline(ctx.device, p.sdf, nullptr);
   if (p.lighting) vkDestroyPipeline(ctx.device, p.lighting, nullptr);
-  if (p.lightingWithoutFields) vkDestroyPipeline(ctx.device, p.lightingWithoutFields, nullptr);
+  for (VkPipeline v : p.lightingTiles)
+    if (v) vkDestroyPipeline(ctx.device, v, nullptr);
   if (p.cone) vkDestroyPipeline(ctx.device, p.cone, nullptr);
   if (p.glass) vkDestroyPipeline(ctx.device, p.glass, nullptr);
   if (p.splatSample) vkDestroyPipeline(ctx.device, p.splatSample, nullptr);
@@ -293,6 +304,19 @@ static glm::vec3 skyAmbient(const Sky& sky) {
     sum += c;
   }
   return glm::vec3(sum / double(n)) * sky.intensity;
+}
+
+LightingSplit lightingSplit(const Scene& scene) {
+  const RenderSettings& s = scene.settings;
+  bool fields = !scene.meshes.empty() && s.meshFields;
+  bool reflections = s.reflections;
+  LightingSplit split;
+  split.full = (fields ? LIGHTING_VARIANT_FIELDS : 0) | (reflections ? LIGHTING_VARIANT_REFLECTIONS : 0);
+  if (!s.lightingTiles) return split;
+  // (Every surface marches a reflection ray at a roughness limit of 1: nothing to split there.)
+  split.split = (fields ? LIGHTING_VARIANT_FIELDS : 0) |
+                (reflections && samplingOf(s).reflectionMaxRoughness < 1 ? LIGHTING_VARIANT_REFLECTIONS : 0);
+  return split;
 }
 
 gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
@@ -318,7 +342,9 @@ gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
   u.skyGround = glm::vec4(scene.sky.ground, float(count));
   int rays = (s.shadows ? LIGHTING_RAYS_SHADOW : 0) | (s.reflections ? LIGHTING_RAYS_REFLECTION : 0) |
              (s.ao == "normal" ? LIGHTING_RAYS_AO : 0);
-  u.options = glm::vec4(s.sdfRasterBound ? 1.0f : 0.0f, samplingOf(s).reflectionMaxRoughness, float(rays), 0);
+  LightingSplit split = lightingSplit(scene);
+  u.options = glm::vec4(s.sdfRasterBound ? 1.0f : 0.0f, samplingOf(s).reflectionMaxRoughness, float(rays),
+                        float(split.split | split.full << 2));
   u.clouds = glm::vec4(float(scene.volumes.size()), float(samplingOf(s).cloudSteps), float(s.cloudLightSteps), s.cloudSkipEmpty ? 0.0f : 1.0f);
   u.cloudAmbient = glm::vec4(skyAmbient(scene.sky), 0.0f);
   // The plain baseline's fixed epsilon is the footprint at the camera's focus distance (its target).

@@ -16,9 +16,14 @@ namespace hybrid {
 struct ScenePipelines {
   std::string structureKey;  // the generated source of both shaders: equal key, same pipelines
   VkPipeline sdf = VK_NULL_HANDLE, lighting = VK_NULL_HANDLE;
-  // With mesh fields: the lighting without them, for the tiles none of whose rays can reach one
-  // (render/lighting_pass.cpp); then both draw the tiles' quads, not the fullscreen triangle.
-  VkPipeline lightingWithoutFields = VK_NULL_HANDLE;
+  // With lighting.tiles, in place of `lighting`: the lighting's variants (LIGHTING_VARIANT_* bits),
+  // each drawn over the tiles that need what it has (render/lighting_pass.cpp); null where no tile can.
+  VkPipeline lightingTiles[LIGHTING_VARIANTS] = {};
+  bool tiled() const {
+    for (VkPipeline p : lightingTiles)
+      if (p) return true;
+    return false;
+  }
   VkPipeline cone = VK_NULL_HANDLE;  // the cone prepass, when the settings ask for it
   VkPipeline splatSample = VK_NULL_HANDLE;  // splat mode's sampler (compute)
   VkPipeline glass = VK_NULL_HANDLE;        // the glass pass, when the scene has transmissive nodes
@@ -32,9 +37,13 @@ struct SceneShaderSources {
   std::string sdfFragment, lighting, cone;  // (cone: empty without the prepass)
   std::string splatSample;                  // (empty in march mode)
   std::string glass;                        // (empty without transmissive materials)
-  std::string lightingWithoutFields;        // (empty without mesh fields)
+  std::string lightingTiles[LIGHTING_VARIANTS];  // (empty where no tile can need the variant, or all untiled)
   GeneratedMap map;
-  std::string key() const { return sdfFragment + lighting + cone + splatSample + glass + lightingWithoutFields; }
+  std::string key() const {
+    std::string k = sdfFragment + lighting + cone + splatSample + glass;
+    for (const std::string& v : lightingTiles) k += v;
+    return k;
+  }
 };
 // `meshInstances`: the lighting's mesh-field instances (structure: the loop over them is unrolled).
 Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfProgram& program, bool bake,
@@ -55,5 +64,12 @@ Expected<std::unique_ptr<ScenePipelines>> buildScenePipelines(Context& ctx, cons
 void destroyScenePipelines(Context& ctx, ScenePipelines& p);
 
 gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent);
+
+// What the lighting's tiles sort by (LIGHTING_VARIANT_* bits): the variants the tiles split into,
+// and the scene's full one (what every pixel has untiled). `split` is 0 when the lighting is not tiled.
+struct LightingSplit {
+  int split = 0, full = 0;
+};
+LightingSplit lightingSplit(const Scene& scene);
 
 }  // namespace hybrid

@@ -32,9 +32,10 @@ static void depthToReadOnly(VkCommandBuffer cmd, const Targets& t) {
 }
 
 void recordLightingTilesPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set) {
-  // The draws' counts from zero; the list with the fields starts after room for every tile.
+  // The draws' counts from zero; variant v's list starts after room for every tile in each before it.
   const uint32_t tiles = lightingTileCount(t.extent);
-  const uint32_t empty[8] = {1, 0, 0, 0, 1, 0, 0, tiles};
+  uint32_t empty[4 * LIGHTING_VARIANTS];
+  for (uint32_t v = 0; v < LIGHTING_VARIANTS; ++v) empty[4 * v] = 1, empty[4 * v + 1] = 0, empty[4 * v + 2] = 0, empty[4 * v + 3] = v * tiles;
   vkCmdUpdateBuffer(cmd, t.lightingTiles.buffer, 0, sizeof empty, empty);
   vkCmdFillBuffer(cmd, t.lightingTileBounds.buffer, 0, VK_WHOLE_SIZE, 0);  // (nothing lit until a pixel says more)
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -54,12 +55,12 @@ void recordLightingTilesPass(VkCommandBuffer cmd, const Targets& t, const PassRe
 
 // Two fullscreen triangles that store to the images, against the depth (read-only): the sky's
 // where nothing was hit, the lighting's everywhere else. (On llvmpipe the lighting shader's own
-// test for the sky skipped no code: a sky pixel cost as much as a lit one.) With mesh fields, the
-// lighting's triangle is the two lists of tiles of recordLightingTilesPass instead, each drawn
-// with its shader, a point per tile.
+// test for the sky skipped no code: a sky pixel cost as much as a lit one.) Tiled (lighting.tiles),
+// the lighting's triangle is the lists of tiles of recordLightingTilesPass instead, each drawn with
+// its variant of the shader, a point per tile.
 void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r,
                         VkDescriptorSet set, const VkRect2D* glass) {
-  const bool tiled = scene.lightingWithoutFields != VK_NULL_HANDLE;
+  const bool tiled = scene.tiled();
   for (const Image* i : {&t.hdr, &t.reflection, &t.resolved, &t.ldr})
     imageBarrier(cmd, *i, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -78,12 +79,13 @@ void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipeli
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.skyFill);
   vkCmdDraw(cmd, 3, 1, 0, 0);
   if (tiled) {
-    VkDeviceSize points = 32;
+    VkDeviceSize points = 16 * LIGHTING_VARIANTS;
     vkCmdBindVertexBuffers(cmd, 0, 1, &t.lightingTiles.buffer, &points);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, scene.lightingWithoutFields);
-    vkCmdDrawIndirect(cmd, t.lightingTiles.buffer, 0, 1, 16);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, scene.lighting);
-    vkCmdDrawIndirect(cmd, t.lightingTiles.buffer, 16, 1, 16);
+    for (int v = 0; v < LIGHTING_VARIANTS; ++v) {
+      if (!scene.lightingTiles[v]) continue;  // (no tile can sort into it)
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, scene.lightingTiles[v]);
+      vkCmdDrawIndirect(cmd, t.lightingTiles.buffer, 16 * v, 1, 16);
+    }
   } else {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, scene.lighting);
     vkCmdDraw(cmd, 3, 1, 0, 0);

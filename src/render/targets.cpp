@@ -62,7 +62,7 @@ Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
   t.cloudReads = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, storage | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
   VkDeviceSize tiles = lightingTileCount(e);
   t.lightingTileBounds = createBuffer(ctx, 4 * LIGHTING_TILE_BOUND_UINTS * tiles, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
-  t.lightingTiles = createBuffer(ctx, 32 + 16 * 2 * tiles,
+  t.lightingTiles = createBuffer(ctx, 16 * LIGHTING_VARIANTS * (1 + tiles),
                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
                                      VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                  true);  // (mapped: Frame::lightingTiles reads the two counts)

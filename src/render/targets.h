@@ -23,8 +23,8 @@ struct Targets {
   Image cloudGrid[2], cloudGridDepth[2];
   Buffer cloudFallback;  // the composite's pixels that march their own rays (shaders/lib/cloud_fallback.glsl)
   Image cloudReads;  // R32F: the clouds pass's density lookups per output pixel
-  // The lighting pass's tiles, with the mesh fields and without: two indirect draws and room to
-  // list every tile twice (their points are a vertex buffer), and each tile's bounds
+  // The lighting pass's tiles: an indirect draw per variant of its shader and room to list every
+  // tile for each (their points are a vertex buffer), and each tile's bounds
   // (shaders/lighting_tiles.comp.glsl).
   Buffer lightingTiles, lightingTileBounds;
   VkSampler nearest = VK_NULL_HANDLE;

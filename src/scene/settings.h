@@ -45,7 +45,7 @@ struct RenderSettings {
   float exposure = 1;             // tonemap.exposure
   bool meshFields = true;         // mesh.distance_fields: shadow, AO and reflection rays see the meshes
   int meshFieldResolution = 64;   // mesh.field_resolution: voxels along a mesh's longest side
-  bool meshFieldTiles = true;     // mesh.field_tiles: only the lighting's tiles whose rays can reach a mesh field march them
+  bool lightingTiles = true;      // lighting.tiles: the lighting's tiles drawn with only what their rays need
   int cloudSteps = 0;             // clouds.steps: march steps across a cloud's box diagonal (0 = the quality's)
   int cloudLightSteps = 6;        // clouds.light_steps: steps of each sample's march toward a light
   float cloudScale = 0;           // clouds.scale: the clouds' rays' scale (0 = the quality's)

@@ -150,12 +150,13 @@ TEST_F(RenderTest, BlendedMeshesComposeOverTheScene) {
   EXPECT_NEAR(sphereOnly.r, sphereOnly.g, 4) << "no glass there";
   EXPECT_EQ(out.layer.at(70, 64), 2.0f);  // the SDF sphere behind the glass
 }
-// The lighting's tiles (mesh.field_tiles): a tile whose rays cannot reach a mesh's field draws
-// with the shader that has no fields, and the image is the one every pixel marching every field
-// draws. The scene has each kind of ray that can reach a crate: its shadow on the floor toward a
-// sun and a point light, a gold ball that reflects it, AO beside it; most of the floor is far
-// from it. (A crate's shadow and reflection are there: without the fields the image differs.)
-TEST_F(RenderTest, LightingTilesWithoutMeshFieldsDrawTheSameImage) {
+// The lighting's tiles (lighting.tiles): a tile whose rays cannot reach a mesh's field draws with
+// a shader that has no fields, one with no pixel smooth enough to march a reflection ray with one
+// that marches none, and the image is the one the full shader draws at every pixel. The scene has
+// each kind of ray that can reach a crate: its shadow on the floor toward a sun and a point light,
+// a gold ball that reflects it, AO beside it; most of the floor is far from it and too rough to
+// reflect. (A crate's shadow and reflection are there: without the fields the image differs.)
+TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
   std::string json = R"({
     "camera": {"position": [0, 9, 6], "target": [0, 0, 0], "fov_y_deg": 50},
     "lights": [{"type": "directional", "direction": [-0.6, -0.7, -0.3], "intensity": 3, "radius": 0.03},
@@ -164,7 +165,7 @@ TEST_F(RenderTest, LightingTilesWithoutMeshFieldsDrawTheSameImage) {
             {"shape": "sphere", "radius": 0.4, "position": [1.3, 0.4, 0.2],
              "material": {"color": [1, 0.8, 0.4], "metallic": 1, "roughness": 0.1}}],
     "meshes": [{"file": ")" + sourcePath("content/game/crate.gltf") + R"(", "position": [0, 0.4, 0], "scale": 0.8}],
-    "settings": {"quality": "reference", "ao.mode": "normal", SETTINGS}})";
+    "settings": {"quality": "reference", "ao.mode": "normal", "reflection.max_roughness": 0.5, SETTINGS}})";
   auto with = [&](const std::string& settings) {
     std::string text = json;
     text.replace(text.find("SETTINGS"), 8, settings);
@@ -172,13 +173,15 @@ TEST_F(RenderTest, LightingTilesWithoutMeshFieldsDrawTheSameImage) {
   };
   const int W = 192, H = 128;
   auto f = frame(W, H);
-  ASSERT_FALSE(f->setScene(with(R"("mesh.field_tiles": true)"), true));
+  ASSERT_FALSE(f->setScene(with(R"("lighting.tiles": true)"), true));
   f->renderOnce();
   FrameOutputs tiled = f->readback();
-  Frame::LightingTiles tiles = f->lightingTiles();
-  EXPECT_GT(tiles.withFields, 0u);
-  EXPECT_GT(tiles.withoutFields, tiles.withFields) << "most of the floor is far from the crate";
-  FrameOutputs everywhere = render(with(R"("mesh.field_tiles": false)"), W, H);
+  auto tiles = f->lightingTiles();
+  const int FIELDS = LIGHTING_VARIANT_FIELDS, REFLECTIONS = LIGHTING_VARIANT_REFLECTIONS;
+  EXPECT_GT(tiles[FIELDS] + tiles[FIELDS | REFLECTIONS], 0u);
+  EXPECT_GT(tiles[REFLECTIONS] + tiles[FIELDS | REFLECTIONS], 0u) << "the gold ball";
+  EXPECT_GT(tiles[0], tiles[FIELDS] + tiles[REFLECTIONS] + tiles[FIELDS | REFLECTIONS]) << "most of the floor needs neither";
+  FrameOutputs everywhere = render(with(R"("lighting.tiles": false)"), W, H);
   FrameOutputs none = render(with(R"("mesh.distance_fields": false)"), W, H);
   ASSERT_EQ(tiled.color.pixels.size(), everywhere.color.pixels.size());
   int differ = 0, fromFields = 0;
