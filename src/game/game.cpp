@@ -72,7 +72,7 @@ void Game::update(const KeyInput& keys, double dt) {
   if (keys.held("A") || keys.held("LEFT")) in.push -= right;
   if (glm::length(in.push) > 1e-9) in.push = glm::normalize(in.push);
   in.jump = keys.hit("SPACE");
-  if (state_ == GameState::won) in = {};  // it rolls out, untouched
+  if (state_ == GameState::won) in = {}, in.brake = true;  // it comes to rest on the goal
   if (state_ == GameState::fell) {
     fellFor_ += dt;
     if (fellFor_ >= 1.0) {  // respawn where the last checkpoint was passed
@@ -81,7 +81,7 @@ void Game::update(const KeyInput& keys, double dt) {
       snapCamera_ = true;
     }
   }
-  // Won: it rolls on untouched, and rests once it has fallen off the world.
+  // Won: it brakes to a stop, and rests once it has fallen off the world (a goal over nothing).
   bool resting = state_ == GameState::won && marble_.state().position.y < spec_.fallY;
   substeps_ = resting ? 0 : marble_.step(*world_, in, dt);
   if (state_ != GameState::won) clock_ += dt;

@@ -70,7 +70,7 @@ int Marble::step(CollisionWorld& world, const MarbleInput& input, double dt) {
       slide -= n * glm::dot(slide, n);
       double speed = glm::length(slide);
       if (speed > 1e-9 && c.normal.y > p.groundCos) {
-        double resist = std::min(p.rollingResistance, speed / h);  // stops, never reverses
+        double resist = std::min(input.brake ? p.brakeDeceleration : p.rollingResistance, speed / h);  // stops, never reverses
         a -= slide / speed * resist;
       }
     } else {

@@ -14,6 +14,7 @@ namespace hybrid {
 struct MarbleInput {
   glm::dvec3 push{0.0};  // wished direction in the world (the camera's, horizontal), length <= 1
   bool jump = false;     // pressed this frame
+  bool brake = false;    // on the ground, brought to rest (the goal reached)
 };
 
 struct MarbleParams {
@@ -22,6 +23,7 @@ struct MarbleParams {
   double rollAcceleration = 5;   // m/s^2 at full push on the ground
   double airAcceleration = 2.5;  // and in the air
   double rollingResistance = 0.6;  // m/s^2 against the motion on the ground
+  double brakeDeceleration = 12;   // m/s^2 against it while braking
   double drag = 0.5;             // 1/s, of the velocity (full push: about 9 m/s at most)
   double restitution = 0.35;     // of the normal speed, for impacts faster than bounceSpeed
   double bounceSpeed = 1.5;

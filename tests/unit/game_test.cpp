@@ -151,8 +151,12 @@ TEST(Game, FallingRespawnsAtTheLastCheckpointAndTheGoalWins) {
   for (; frame < 2000 && game->state() == GameState::playing; ++frame) game->update(holding({"W"}), 1.0 / 60);
   EXPECT_EQ(game->state(), GameState::won);
   double t = game->time();
-  for (int i = 0; i < 30; ++i) game->update(holding({"W"}), 1.0 / 60);
+  for (int i = 0; i < 180; ++i) game->update(holding({"W"}), 1.0 / 60);
   EXPECT_EQ(game->time(), t);  // the timer stopped
+  // The marble comes to rest at the goal, on the floor (it ends a metre past the goal's centre).
+  EXPECT_NEAR(game->marble().position.y, 0.25, 0.01);
+  EXPECT_LT(glm::length(game->marble().velocity), 0.01);
+  EXPECT_EQ(game->state(), GameState::won);
   KeyInput r;
   r.pressed.insert("R");
   game->update(r, 1.0 / 60);
