@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "compile/sdf_codegen.h"
+#include "compile/sdf_program.h"
 #include "game/game.h"
 #include "scene/scene_json.h"
 
@@ -218,4 +220,29 @@ TEST(Game, ASceneWithoutAGameOrWithCustomCodeIsRefused) {
     "game": {"marble": {"position": [0, 2, 0]}, "goal": {"position": [5, 0, 0], "radius": 1}}})"));
   ASSERT_FALSE(custom);
   EXPECT_NE(custom.error().message().find("custom GLSL node cannot be collided with"), std::string::npos);
+}
+
+// Passing a checkpoint turns its ring blue without touching what the baked shaders hold as
+// constants: the generated map and its static values are the same before and after (only the
+// uniform buffer's dynamic values change), so the window keeps drawing with the baked shaders.
+TEST(Game, PassingACheckpointChangesOnlyDynamicValues) {
+  auto game = gameOf(R"({"sdf": [{"shape": "plane", "normal": [0, 1, 0], "offset": 0}],
+    "game": {"marble": {"position": [0, 0.25, 0], "radius": 0.25}, "checkpoints": [{"position": [0, 0.25, -2], "radius": 0.6}],
+             "goal": {"position": [0, 0.25, -50], "radius": 0.5}, "fall_y": -3}})");
+  ASSERT_TRUE(game);
+  auto compiled = [&](const Scene& s) {
+    auto program = buildSdfProgram(s, glm::dvec3(0.0));
+    EXPECT_TRUE(program) << program.error().message();
+    return std::make_pair(generateMap(*program).glsl, program->staticParams());
+  };
+  Scene before = game->drawnScene();
+  for (int frame = 0; frame < 600 && game->checkpointsPassed() == 0; ++frame) game->update(holding({"W"}), 1.0 / 60);
+  ASSERT_EQ(game->checkpointsPassed(), 1);
+  Scene after = game->drawnScene();
+  auto a = compiled(before), b = compiled(after);
+  EXPECT_EQ(a.first, b.first);
+  ASSERT_EQ(a.second.size(), b.second.size());
+  for (size_t i = 0; i < a.second.size(); ++i) EXPECT_EQ(a.second[i], b.second[i]) << "static value " << i;
+  auto full = [&](const Scene& s) { return buildSdfProgram(s, glm::dvec3(0.0))->params; };
+  EXPECT_NE(full(before), full(after)) << "the ring's material did change";
 }
