@@ -182,7 +182,8 @@ target_link_libraries(hybrid_game PUBLIC hybrid_compile hybrid_assets)
 # The editor's model and viewport tools (no UI): the demo's panels use them, tests drive them.
 add_library(hybrid_editor STATIC
   src/app/scene_editor.cpp
-  src/app/editor_tools.cpp)
+  src/app/editor_tools.cpp
+  src/app/file_browser.cpp)
 target_link_libraries(hybrid_editor PUBLIC hybrid_compile)
 
 add_executable(hybrid

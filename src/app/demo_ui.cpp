@@ -4,8 +4,12 @@
 #include <vulkan/vulkan.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <functional>
+
+#include "app/file_browser.h"
 
 namespace hybrid {
 
@@ -195,6 +199,26 @@ DemoActions drawDemoUi(SceneEditor& editor, const std::string& scenePath, const 
     }
     static char file[512] = "";
     ImGui::InputText("file", file, sizeof file);
+    ImGui::SameLine();
+    // Browse: a folder's glTF and OpenVDB files (starting at the scene's), a click picks one.
+    static std::string folder;
+    if (ImGui::Button("browse")) {
+      if (folder.empty()) folder = std::filesystem::absolute(std::filesystem::path(scenePath).parent_path()).lexically_normal().string();
+      ImGui::OpenPopup("browse files");
+    }
+    if (ImGui::BeginPopup("browse files")) {
+      std::string error;
+      ImGui::TextUnformatted(folder.c_str());
+      for (const BrowsedEntry& e : browseFolder(folder, &error)) {
+        std::string label = e.folder ? e.name + "/" : e.name;
+        if (!ImGui::Selectable(label.c_str(), false, e.folder ? ImGuiSelectableFlags_DontClosePopups : 0)) continue;
+        std::filesystem::path picked = (std::filesystem::path(folder) / e.name).lexically_normal();
+        if (e.folder) folder = picked.string();
+        else std::snprintf(file, sizeof file, "%s", pathForScene(picked.string(), scenePath).c_str());
+      }
+      if (!error.empty()) ImGui::TextUnformatted(error.c_str());
+      ImGui::EndPopup();
+    }
     ImGui::SameLine();
     if (ImGui::Button("add") && file[0]) {  // a .vdb is a cloud, anything else a glTF mesh
       std::string f = file;

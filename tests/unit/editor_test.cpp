@@ -6,6 +6,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "app/editor_tools.h"
+#include "app/file_browser.h"
 #include "app/scene_editor.h"
 #include "compile/sdf_program.h"
 #include "core/file_io.h"
@@ -162,4 +163,33 @@ TEST(Editor, PlaneRotationAndScaleDragsDoWhatTheHandleSays) {
   EXPECT_NEAR(std::fabs(angle), M_PI / 2, 1e-9);
   EXPECT_GT(angle, 0.0);  // counter-clockwise on screen, the axis towards the viewer: positive
   EXPECT_NEAR(scaleDragFactor(c, 640, 360, origin, o + glm::dvec2(40, 0), o + glm::dvec2(0, 60)), 1.5, 1e-9);
+}
+
+// The file picker lists a folder's subfolders, then the files a scene can add, each by name (the
+// parent first); a picked file is stored relative to the scene's folder; a missing folder is one
+// line naming it.
+TEST(Editor, TheFilePickerListsWhatASceneCanAddAndStoresItRelative) {
+  namespace fs = std::filesystem;
+  fs::path root = fs::temp_directory_path() / "hybrid-browse-test";
+  fs::remove_all(root);
+  fs::create_directories(root / "models" / "deep");
+  for (const char* f : {"b.glb", "a.GLTF", "cloud.vdb", "notes.txt", ".hidden.gltf", "scene.json"})
+    ASSERT_FALSE(writeFileAtomic((root / f).string(), "x", 1));
+  std::string error;
+  std::vector<BrowsedEntry> entries = browseFolder(root.string(), &error);
+  EXPECT_TRUE(error.empty()) << error;
+  std::vector<std::string> names;
+  for (const BrowsedEntry& e : entries) names.push_back(e.name + (e.folder ? "/" : ""));
+  EXPECT_EQ(names, (std::vector<std::string>{"../", "models/", "a.GLTF", "b.glb", "cloud.vdb"}));
+  EXPECT_EQ(browseFolder((root / "models").string())[0].name, "..");
+
+  std::string scene = (root / "scene.json").string();
+  EXPECT_EQ(pathForScene((root / "models" / "deep" / ".." / "m.gltf").string(), scene), "models/m.gltf");
+  EXPECT_EQ(pathForScene((root.parent_path() / "other.vdb").string(), scene), "../other.vdb");
+  EXPECT_EQ(pathForScene((root / "a.GLTF").string(), ""), (root / "a.GLTF").string());
+
+  EXPECT_TRUE(browseFolder((root / "missing").string(), &error).empty());
+  EXPECT_NE(error.find("missing"), std::string::npos) << error;
+  EXPECT_EQ(error.find('\n'), std::string::npos);
+  fs::remove_all(root);
 }
