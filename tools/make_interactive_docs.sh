@@ -58,6 +58,15 @@ for quality in reference interactive; do
   bench "$out/fields_$quality.json" "$here/content/scenes/helmet.json" --set quality=$quality --compare mesh.distance_fields=false
 done
 
+# The lighting's tiles (lighting.tiles): each tile drawn with the variant of the lighting shader it
+# needs, against one shader for every pixel.
+for scene in default helmet; do
+  echo "make_interactive_docs: lighting tiles $scene" >&2
+  bench "$out/tiles_$scene.json" "$here/content/scenes/$scene.json" --compare lighting.tiles=false
+done
+echo "make_interactive_docs: lighting tiles course" >&2
+bench "$out/tiles_course.json" "$here/content/game/course.json" --compare lighting.tiles=false
+
 # The shipped course, played: the scripted run that wins it, every 10th frame also drawn in the
 # reference configuration (demo --reference). One run: its frames are the game's own.
 echo "make_interactive_docs: the course, played" >&2
@@ -143,10 +152,31 @@ fig.tight_layout()
 fig.savefig(f"{out}/parts.png", dpi=120)
 print("\n![speed against error](interactive/parts.png)\n")
 
+print("## The lighting's tiles\n")
+print("`--compare lighting.tiles=false`, interactive, still: with the tiles, a pass first sorts the lighting's "
+      "8x8 tiles by what their rays need (shaders/lighting_tiles.comp.glsl) and each is drawn with the variant of "
+      "the lighting shader that has that and no more: the meshes' fields where a shadow, AO or reflection ray can "
+      "reach an instance's box, the reflection rays' march where a pixel is smooth enough (reflection.max_roughness); "
+      "without, one shader with everything draws every pixel (on llvmpipe a branch skips no code). The tests are "
+      "conservative: the images are the same (RMSE against the untiled image below).\n")
+print("| scene | lighting ms tiled (+ sorting) | untiled | lighting speed-up | total ms tiled | untiled | "
+      "tiles: fields and reflections / fields / reflections / neither | RMSE (sRGB) against untiled |")
+print("|---|---|---|---|---|---|---|---|")
+for scene in ["default", "helmet", "course"]:
+    j = load(f"tiles_{scene}")
+    b = j["compare"]["baseline"]
+    t = j.get("lighting_tiles", {})
+    counts = " / ".join(str(t.get(k, 0)) for k in ["fields_and_reflections", "fields", "reflections", "neither"])
+    lit, sort = j["passes"]["lighting"], j["passes"].get("lighting_tiles", 0.0)
+    print(f"| {scene} | {lit:.1f} (+ {sort:.1f}) | {b['passes']['lighting']:.1f} | "
+          f"{b['passes']['lighting'] / (lit + sort):.2f}x | {j['total_ms']:.1f} | {b['total_ms']:.1f} | {counts} | "
+          f"{j['compare']['errors']['rmse_srgb']:.4f} |")
+print()
 print("## The meshes' distance fields (helmet scene)\n")
 print("The lighting pass with the meshes' fields against the same pass without them (`--compare "
       "mesh.distance_fields=false`, the two frames interleaved in one process): each shadow and reflection "
-      "ray marches each mesh instance inside its box apart from the SDF map.\n")
+      "ray marches each mesh instance inside its box apart from the SDF map, on the tiles whose rays can reach "
+      "it (on the helmet scene nearly all: its point light's shadows and the AO around it).\n")
 print("| configuration | lighting ms with fields | without | ratio | total ms with | without |")
 print("|---|---|---|---|---|---|")
 for quality in ["reference", "interactive"]:
