@@ -21,7 +21,7 @@ void main() {
   ivec2 px = ivec2(gl_GlobalInvocationID.xy);
   const ivec2 size = ivec2(CLOUD_SKY_WIDTH, CLOUD_SKY_HEIGHT);
   if (any(greaterThanEqual(px, size))) return;
-  vec3 dir = cloudSkyDirection((vec2(px) + 0.5) / vec2(size)), eye = frame.cameraPosition.xyz;
+  vec3 dir = cloudSkyDirection((vec2(px) + 0.5) / vec2(size)), eye = frame.cloudSkyEye.xyz;  // (this frame's camera)
   CloudLight r = marchClouds(eye, dir, frame.march.z, 0.5);
   imageStore(skyOut, px, vec4(r.inscattered, r.transmittance));
 }

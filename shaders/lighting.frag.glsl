@@ -238,9 +238,9 @@ void main() {
   // (clouds_sky.comp.glsl), or the volumes marched over the sky as a primary ray marches them (the
   // rays that hit a surface march none).
 #ifdef CLOUD_SKY_MAP
-  // (Parallax: the map is seen from the camera; the reflected ray meets the clouds on a sphere of
+  // (Parallax: the map is seen from its eye; the reflected ray meets the clouds on a sphere of
   // their distance around it, and the map is read in the direction of that point.)
-  vec3 fromEye = origin - frame.cameraPosition.xyz;
+  vec3 fromEye = origin - frame.cloudSkyEye.xyz;
   float b = dot(fromEye, r), radius = frame.cloudAmbient.w;
   vec3 seen = fromEye + r * (sqrt(max(b * b - dot(fromEye, fromEye) + radius * radius, 0.0)) - b);
   vec2 uv = cloudSkyUv(normalize(seen));

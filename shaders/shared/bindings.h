@@ -156,12 +156,14 @@ struct FrameUniforms {
   // The clouds pass (shaders/lib/clouds.glsl): x volumes, y steps across a volume's box diagonal,
   // z light steps, w 1 for a dense march (no empty cell skipped: the baseline); and the sky's
   // ambient radiance (rgb) that the clouds scatter, with (w) the radius of the sphere around the
-  // camera that the clouds' sky map is seen on; and the directions the map covers (the clouds'
-  // bounds seen from the camera): azimuth about -z toward +x, its centre and half-width, then the
-  // least and greatest elevation, radians (render/cloud_volumes.h).
+  // map's eye that the clouds' sky map is seen on; and the directions the map covers (the clouds'
+  // bounds seen from its eye): azimuth about -z toward +x, its centre and half-width, then the
+  // least and greatest elevation, radians (render/cloud_volumes.h); and (xyz) the eye it was drawn
+  // from, relative to the render origin (the camera's, or where it was a few centimetres ago).
   vec4 clouds;
   vec4 cloudAmbient;
   vec4 cloudSky;
+  vec4 cloudSkyEye;
   // Where the SDF map's surfaces can be (compile/sdf_program.h, SceneExtent): a sphere holding every
   // bounded top-level node (xyz centre, w radius; w < 0: unknown, rays march to their end) and the
   // top-level planes (xyz unit normal, w offset; a zero normal: none). Rays end where the scene does.
@@ -214,7 +216,7 @@ static_assert(sizeof(SplatCounters) == 160);
 static_assert(sizeof(GpuMaterial) == 15 * 16);
 static_assert(sizeof(MeshPush) == 128);
 static_assert(sizeof(GpuLight) == 32);
-static_assert(sizeof(FrameUniforms) == 2 * 64 + 22 * 16 + MAX_LIGHTS * 32);
+static_assert(sizeof(FrameUniforms) == 2 * 64 + 23 * 16 + MAX_LIGHTS * 32);
 }  // namespace hybrid::gpu
 #endif
 #endif

@@ -805,8 +805,16 @@ void Frame::updateSampling() {
   // stand far off: a turn moves them on screen by their direction alone) and nothing changed.
   cloudReuse_ = sampling_.temporal && historyValid_ && !valuesChanged_ && prevCamera_.position == scene_.camera.position &&
                 prevCamera_.fovYDeg == scene_.camera.fovYDeg && cloudGridStride_ == sampling_.cloudStride;
-  cloudSkyStale_ = valuesChanged_ || cloudSkyEye_ != scene_.camera.position;
-  cloudSkyEye_ = scene_.camera.position;
+  if (hasClouds()) {
+    std::string shows = cloudSkyKey();
+    cloudSkyStale_ = !cloudSkyEye_ || shows != cloudSkyShows_ ||
+                     glm::length(scene_.camera.position - *cloudSkyEye_) > 0.03 * cloudSkyRadius_;
+    if (cloudSkyStale_) {
+      CloudVolumes::SkyMapView sky = clouds_->skyMapView(scene_);
+      cloudSkyEye_ = scene_.camera.position, cloudSkyBounds_ = sky.bounds, cloudSkyRadius_ = sky.radius;
+      cloudSkyShows_ = std::move(shows);
+    }
+  }
   if (!still) epoch_ = epoch_ % (1u << 20) + 1, framesInEpoch_ = 0;  // (exact in a float; never 0, the reconstructed pixels' mark)
   u.sampledSize = glm::vec4(float(grid.width), float(grid.height), float(epoch_), 0.0f);
   historyMode_ = HISTORY_NONE;
@@ -820,9 +828,9 @@ void Frame::updateSampling() {
   u.sceneSphere = sceneExtent_.bounded ? sceneExtent_.sphere : glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
   for (int i = 0; i < SceneExtent::kMaxPlanes; ++i) u.scenePlanes[i] = sceneExtent_.planes[i];
   if (hasClouds()) {
-    CloudVolumes::SkyMapView sky = clouds_->skyMapView(scene_);
-    u.cloudAmbient.w = float(sky.radius);
-    u.cloudSky = glm::vec4(sky.bounds);
+    u.cloudAmbient.w = float(cloudSkyRadius_);
+    u.cloudSky = glm::vec4(cloudSkyBounds_);
+    u.cloudSkyEye = glm::vec4(glm::vec3(*cloudSkyEye_ - renderOrigin(scene_.camera)), 0.0f);
   }
   writeObjectMotion();
   u.prevViewProjRel = historyValid_ ? glm::mat4(previousViewProjection(prevCamera_, scene_.camera, int(targets_.extent.width), int(targets_.extent.height)))
@@ -999,6 +1007,26 @@ int Frame::meshInstanceCount() const {
 }
 
 bool Frame::hasClouds() const { return clouds_ && clouds_->count() > 0; }
+
+// What the clouds' sky map shows, besides the eye: the volumes as placed, the lights, the sky and
+// the clouds' settings (bytes compared, not read).
+std::string Frame::cloudSkyKey() const {
+  std::string key;
+  auto add = [&](const auto& value) { key.append(reinterpret_cast<const char*>(&value), sizeof value); };
+  for (const VolumeInstance& v : scene_.volumes) {
+    key += v.file + '\n' + v.grid + '\n';
+    add(v.position), add(v.rotationDeg), add(v.scale), add(v.density), add(v.albedo), add(v.phaseG);
+  }
+  for (const Light& l : scene_.lights) add(l.type), add(l.direction), add(l.position), add(l.color), add(l.intensity), add(l.radius);
+  const Sky& sky = scene_.sky;
+  add(sky.type), add(sky.zenith), add(sky.horizon), add(sky.ground), add(sky.intensity);
+  const RenderSettings& s = scene_.settings;
+  key += s.cloudLayout;
+  add(s.cloudSteps), add(s.cloudLightSteps), add(s.cloudSkipEmpty), add(s.cloudLightMapVoxels), add(s.cloudLightMap.size());
+  add(sampling_.cloudSteps), add(sampling_.cloudLightMap);
+  add(renderOrigin(scene_.camera));
+  return key;
+}
 
 // The clouds' pipelines that this configuration draws with, each made when a frame first needs it
 // (most frames never do, and NanoVDB's take seconds to compile on llvmpipe).

@@ -167,9 +167,15 @@ class Frame {
   glm::ivec4 cloudPreviousGrid_{0};  // the last frame's grid rectangle
   int cloudGridStride_ = 0, cloudGridIndex_ = 0;
   Image cloudSky_;  // the clouds seen from the camera (clouds.sky_map), always GENERAL
-  // The camera position it was drawn from (none: to be drawn). It holds until the camera moves or a
-  // value changes: it depends on neither the view's direction nor the frame.
+  // The camera position it was drawn from (none: to be drawn), its view of the clouds, and what it
+  // shows (cloudSkyKey). It holds until the camera moves 3 % of the clouds' distance from
+  // there (the lighting reads it with the parallax of that eye) or what it shows changes: it depends
+  // on neither the view's direction nor the frame, nor on any node's move.
   std::optional<glm::dvec3> cloudSkyEye_;
+  glm::dvec4 cloudSkyBounds_{0.0};
+  double cloudSkyRadius_ = 0;
+  std::string cloudSkyShows_;
+  std::string cloudSkyKey() const;
   bool cloudSkyStale_ = true;  // this frame draws it
   std::unique_ptr<CloudVolumes> clouds_, noClouds_;
   // Splat mode's points (placeholders in march mode), kept until the camera or a value changes.

@@ -528,9 +528,11 @@ TEST_F(RenderTest, TheCloudsSkyMapReflectsCloudsWhereTheMarchDoes) {
   EXPECT_LT(differs / added, 0.2);
 }
 
-// The sky map is drawn again only when the camera moves or a value changes: a turn sees the same
-// clouds from the same point. After a move, the mirror shows what a new frame at the new camera
-// shows (the cloud stands outside the view: only its reflection, through the map, is drawn).
+// The sky map is drawn again only when the camera moves by more than 3 % of the clouds' distance
+// or what it shows changes: a turn sees the same clouds from the same point, and a step of 1 %
+// sees them as the map, read with its own eye's parallax, has them. After a move, the mirror shows
+// what a new frame at the new camera shows (the cloud stands outside the view: only its
+// reflection, through the map, is drawn); a turned sun draws the map again.
 TEST_F(RenderTest, TheCloudsSkyMapIsDrawnAgainWhenTheCameraMovesNotWhenItTurns) {
   const std::string cumulus = sourcePath("content/clouds/cumulus.vdb");
   auto scene = [&](double x, double targetX) {
@@ -552,6 +554,9 @@ TEST_F(RenderTest, TheCloudsSkyMapIsDrawnAgainWhenTheCameraMovesNotWhenItTurns) 
   f->setCamera(scene(0, 2).camera);
   f->renderOnce();
   EXPECT_EQ(f->cloudSkyMapsDrawn(), 1) << "a turn draws no map";
+  f->setCamera(scene(0.5, 2).camera);  // (the cloud is 50 m away)
+  f->renderOnce();
+  EXPECT_EQ(f->cloudSkyMapsDrawn(), 1) << "a step of 1 % of the clouds' distance draws no map";
   f->setCamera(scene(6, 6).camera);
   for (int i = 0; i < converged; ++i) f->renderOnce();
   EXPECT_EQ(f->cloudSkyMapsDrawn(), 2) << "a move draws it again";
@@ -574,6 +579,11 @@ TEST_F(RenderTest, TheCloudsSkyMapIsDrawnAgainWhenTheCameraMovesNotWhenItTurns) 
     reflected = std::max(reflected, double(std::abs(fresh.linear.pixels[k] - clear.linear.pixels[k])));
   EXPECT_GT(reflected, 0.05) << "the mirror should reflect the cloud";
   EXPECT_EQ(differs, 0.0) << "the moved frame should draw what a new frame draws";
+  Scene turnedSun = scene(6, 6);
+  turnedSun.lights[0].direction = {-0.3f, -0.8f, -0.5f};
+  ASSERT_FALSE(f->requestScene(turnedSun));
+  f->renderOnce();
+  EXPECT_EQ(f->cloudSkyMapsDrawn(), 3) << "a turned sun draws it again";
 }
 
 // Clouds far from the origin (issue 16's rule: every value the GPU sees is relative to the render
