@@ -71,6 +71,11 @@ const std::vector<Entry>& entries() {
        &R::sdfCulling, 0, 0},
       {{"lighting.model", "ggx|phong", "surface model"}, &R::lighting, 0, 0},
       {{"lighting.ambient", "float", "sky light scale"}, &R::ambient, 0, 100},
+      {{"lighting.tiles", "bool",
+        "the lighting pass's 8x8 tiles sorted first by what their rays need, each drawn with a shader that has only "
+        "that: the meshes' fields where a ray can reach one, reflection rays where a surface is smooth enough to "
+        "march one (false: one shader for every pixel, the baseline)"},
+       &R::lightingTiles, 0, 1},
       {{"shadow.enabled", "bool", "soft shadow rays"}, &R::shadows, 0, 1},
       {{"shadow.max_steps", "int", "shadow-ray step cap"}, &R::shadowMaxSteps, 1, 4096},
       {{"shadow.softness", "float", "penumbra factor k (larger = sharper)"}, &R::shadowSoftness, 0.5, 1000},
@@ -90,11 +95,6 @@ const std::vector<Entry>& entries() {
        &R::meshFields, 0, 1},
       {{"mesh.field_resolution", "int", "distance-field voxels along a mesh's longest side"},
        &R::meshFieldResolution, 8, 512},  // (512: about 8 s and 100-200 MiB a mesh; beyond, minutes)
-      {{"lighting.tiles", "bool",
-        "the lighting pass's 8x8 tiles sorted first by what their rays need, each drawn with a shader that has only "
-        "that: the meshes' fields where a ray can reach one, reflection rays where a surface is smooth enough to "
-        "march one (false: one shader for every pixel, the baseline)"},
-       &R::lightingTiles, 0, 1},
       {{"clouds.steps", "int",
         "march steps across a cloud volume's box diagonal, empty cells skipped (0 = the quality's: 64 reference, 32 "
         "interactive, whose steps are jittered each frame and accumulated)"},

@@ -32,6 +32,7 @@ struct RenderSettings {
   std::string sdfCulling = "auto";  // sdf.culling: auto | grid (per-cell candidates) | all (baseline) | off (inlined)
   std::string lighting = "ggx";   // lighting.model: ggx | phong
   float ambient = 0.25f;          // lighting.ambient: sky light scale
+  bool lightingTiles = true;      // lighting.tiles: the lighting's tiles drawn with only what their rays need
   bool shadows = true;            // shadow.enabled
   int shadowMaxSteps = 64;        // shadow.max_steps
   float shadowSoftness = 16;      // shadow.softness: penumbra factor k (larger = sharper)
@@ -45,7 +46,6 @@ struct RenderSettings {
   float exposure = 1;             // tonemap.exposure
   bool meshFields = true;         // mesh.distance_fields: shadow, AO and reflection rays see the meshes
   int meshFieldResolution = 64;   // mesh.field_resolution: voxels along a mesh's longest side
-  bool lightingTiles = true;      // lighting.tiles: the lighting's tiles drawn with only what their rays need
   int cloudSteps = 0;             // clouds.steps: march steps across a cloud's box diagonal (0 = the quality's)
   int cloudLightSteps = 6;        // clouds.light_steps: steps of each sample's march toward a light
   float cloudScale = 0;           // clouds.scale: the clouds' rays' scale (0 = the quality's)
