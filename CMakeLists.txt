@@ -64,6 +64,7 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/mesh_gbuffer.frag.glsl
   shaders/mesh_forward.frag.glsl
   shaders/cloud_light_map.comp.glsl
+  shaders/mesh_light_map.comp.glsl
   shaders/splat.comp.glsl
   shaders/splat_args.comp.glsl
   shaders/splat_keep.comp.glsl
@@ -81,6 +82,7 @@ hybrid_embed_sources(hybrid_shader_sources
   shaders/shared/sdf_shapes.h
   shaders/lib/camera.glsl
   shaders/lib/march.glsl
+  shaders/lib/lights.glsl
   shaders/lib/brdf.glsl
   shaders/lib/sky.glsl
   shaders/lib/cull_grid.glsl
@@ -168,7 +170,8 @@ add_library(hybrid_render STATIC
   src/render/sky_texture.cpp
   src/render/gpu_meshes.cpp
   src/render/mesh_passes.cpp
-  src/render/mesh_fields.cpp)
+  src/render/mesh_fields.cpp
+  src/render/mesh_light_maps.cpp)
 target_link_libraries(hybrid_render PUBLIC hybrid_gpu hybrid_compile hybrid_assets)
 
 # The demo's game: rules and physics against the distance field (CPU only, no Vulkan).

@@ -5,6 +5,7 @@
 layout(early_fragment_tests) in;
 #include "lib/camera.glsl"
 #include "lib/march.glsl"
+#include "lib/lights.glsl"
 #include "lib/brdf.glsl"
 #include "lib/sky.glsl"
 
@@ -35,26 +36,16 @@ vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo,
   int count = int(frame.skyGround.w), sun = -1;  // (sun: which directional light this is, for the clouds' light maps)
   for (int i = 0; i < count; ++i) {
     GpuLight light = frame.lights[i];
-    vec3 l;
-    float dist;
-    vec3 radiance = light.colorRadius.rgb;
-    float k = frame.shadow.y;
-    if (light.positionOrDirection.w == LIGHT_DIRECTIONAL) {
-      ++sun;
-      l = -light.positionOrDirection.xyz;
-      dist = frame.march.z;
-      k = min(k, 1.0 / max(tan(light.colorRadius.w), 1e-4));  // the sun's angular size sets the penumbra
-    } else {
-      vec3 toLight = light.positionOrDirection.xyz - p;
-      dist = length(toLight);
-      l = toLight / dist;
-      radiance /= max(dist * dist, 1e-4);
-      k = min(k, dist / max(light.colorRadius.w, 1e-4));  // penumbra of a sphere light of that radius
-    }
+    LightRay toLight = lightRay(light, p);
+    vec3 l = toLight.dir;
+    float dist = toLight.dist;
+    bool directional = light.positionOrDirection.w == LIGHT_DIRECTIONAL;
+    vec3 radiance = light.colorRadius.rgb / (directional ? 1.0 : max(dist * dist, 1e-4));
+    if (directional) ++sun;
     if (dot(n, l) <= 0.0) continue;
     float s = 1.0;
 #ifdef SHADOWS
-    if (shadows) s = softShadow(origin, n, offset, l, shadowStart, dist, k, int(frame.shadow.x));
+    if (shadows) s = softShadow(origin, n, offset, l, shadowStart, dist, toLight.k, int(frame.shadow.x), i);
 #ifdef CLOUD_VOLUMES
     // (A surface's light path crosses a whole cloud: twice a cloud sample's steps toward the light.)
     if (shadows && light.positionOrDirection.w == LIGHT_DIRECTIONAL)
@@ -76,7 +67,7 @@ vec3 traceBounce(vec3 origin, vec3 r, float rayStart, out bool hit) {
   int meshHit = -1;
 #ifdef MESH_FIELDS
   for (int i = 0; i < MESH_INSTANCES; ++i) {
-    Hit m = marchField(origin, r, rayStart, tEnd, steps, frame.tracer.x, epsMin, frame.tracer.z, true, i);
+    Hit m = marchField(origin, r, rayStart, tEnd, int(frame.meshFields.w), frame.tracer.x, epsMin, frame.tracer.z, true, i);
     if (m.hit) h = m, tEnd = m.t, meshHit = i;
   }
 #endif

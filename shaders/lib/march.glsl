@@ -189,12 +189,17 @@ vec3 sdfNormal(vec3 p, float h) {
 // (the light's size lowers it). Distances no nearer than the shaded point's own tangent plane
 // (offset + t n.l) are the receiver itself, whose falloff n.l already gives: they do not darken, so
 // a surface never self-shadows in terraces at grazing light, nor where the light nears a surface.
-// The penumbra factor (0: hard shadow) of one field; softShadow combines the fields'.
+// The penumbra factor (0: hard shadow) of one field; softShadow combines the fields'. `nearest`:
+// the estimated closest approach that sets it and its distance along the ray, (dd, t - y) ((0, t)
+// for a hit, x 1e30 for none), from which a receiver farther back along the ray takes its own
+// penumbra (the meshes' light maps, lib/mesh_field.glsl).
 float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, float tEnd, float k, int maxSteps,
-                     bool meshField, int instance, bool lightBeyondEnd) {
+                     bool meshField, int instance, bool lightBeyondEnd, out vec2 nearest) {
   float tLight = tEnd;
   FIELD_BEGIN
   float res = 1.0;
+  nearest = vec2(1e30, 0.0);
+  float nearestRatio = 1e30;
   float t = tStart;
   float prev = 1e20;
   float nl = dot(n, dir);
@@ -212,26 +217,43 @@ float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, 
       if (e < 0.9 * (offset + tLight * nl)) res = min(res, k * e / tLight);
       break;
     }
-    if (d < 1e-5 * max(1.0, t)) return 0.0;
+    if (d < 1e-5 * max(1.0, t)) {
+      nearest = vec2(0.0, t);
+      return 0.0;
+    }
     // (A distance that more than doubles in one step breaks the spheres' geometry: a field that is
     // a bound only, as the culling grid's is across cells. The plain estimate then.)
     float y = e < 2.0 * prev ? e * e / (2.0 * prev) : 0.0;
     float dd = sqrt(max(e * e - y * y, 0.0));
-    if (e < 0.9 * (offset + t * nl)) res = min(res, k * dd / max(t - y, 1e-6));
+    float ratio = dd / max(t - y, 1e-6);
+    bool counts = e < 0.9 * (offset + t * nl);
+    res = counts ? min(res, k * ratio) : res;
+    nearest = counts && ratio < nearestRatio ? vec2(dd, t - y) : nearest;
+    nearestRatio = counts ? min(nearestRatio, ratio) : nearestRatio;
     prev = e;
     t += d;
   }
   return clamp(res, 0.0, 1.0);
 }
+float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, float tEnd, float k, int maxSteps,
+                     bool meshField, int instance, bool lightBeyondEnd) {
+  vec2 unused;
+  return shadowPenumbra(origin, n, offset, dir, tStart, tEnd, k, maxSteps, meshField, instance, lightBeyondEnd, unused);
+}
 
-// The soft shadow toward a light tMax away: every mesh instance's field inside its box first
-// (short marches, none for a ray that misses the box), then the map unless a mesh already hid
-// the light, up to where the scene ends (sceneRayEnd: the light is then beyond it).
-float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float tMax, float k, int maxSteps) {
+// The soft shadow toward light `light`, tMax away: every mesh instance's field inside its box
+// first (short marches, none for a ray that misses the box; with MESH_LIGHT_MAPS one lookup of its
+// light map each), then the map unless a mesh already hid the light, up to where the scene ends
+// (sceneRayEnd: the light is then beyond it).
+float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float tMax, float k, int maxSteps, int light) {
   float res = 1.0;
 #ifdef MESH_FIELDS
   for (int i = 0; i < MESH_INSTANCES; ++i)
+#ifdef MESH_LIGHT_MAPS
+    res = min(res, meshLightMapShadow(i, light, origin, dir, tMin, tMax, k));
+#else
     res = min(res, shadowPenumbra(origin, n, offset, dir, tMin, tMax, k, maxSteps, true, i, false));
+#endif
 #endif
   float tEnd = sceneRayEnd(origin, dir, tMax);
   res = min(res, shadowPenumbra(origin, n, offset, dir, tMin, tEnd, k, res > 0.0 ? maxSteps : 0, false, 0, tEnd < tMax));

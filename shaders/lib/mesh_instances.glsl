@@ -20,13 +20,22 @@ MeshInstance meshInstance(int i) {
 
 // Where a ray (unit direction) is inside the instance's field box: (entry, exit); entry > exit
 // when it misses. The surface is inside the box, so a ray needs the field there only.
-vec2 meshInstanceSegment(MeshInstance m, vec3 origin, vec3 dir) {
-  vec3 o = vec3(dot(m.row0, vec4(origin, 1.0)), dot(m.row1, vec4(origin, 1.0)), dot(m.row2, vec4(origin, 1.0)));
-  vec3 d = vec3(dot(m.row0.xyz, dir), dot(m.row1.xyz, dir), dot(m.row2.xyz, dir));  // t is the same in both spaces
+// (meshInstanceSegmentLocal: the same for the ray in the instance's space, o + t d.)
+vec2 meshInstanceSegmentLocal(MeshInstance m, vec3 o, vec3 d) {
   vec3 inv = 1.0 / mix(d, vec3(1e-20), lessThan(abs(d), vec3(1e-20)));
   vec3 a = (m.field.box.xyz - o) * inv, b = (brickFieldBoxMax(m.field) - o) * inv;
   vec3 lo = min(a, b), hi = max(a, b);
   return vec2(max(max(lo.x, lo.y), lo.z), min(min(hi.x, hi.y), hi.z));
+}
+vec3 meshInstanceLocal(MeshInstance m, vec3 p) {
+  vec4 p4 = vec4(p, 1.0);
+  return vec3(dot(m.row0, p4), dot(m.row1, p4), dot(m.row2, p4));
+}
+vec3 meshInstanceLocalDirection(MeshInstance m, vec3 dir) {  // (t is the same in both spaces)
+  return vec3(dot(m.row0.xyz, dir), dot(m.row1.xyz, dir), dot(m.row2.xyz, dir));
+}
+vec2 meshInstanceSegment(MeshInstance m, vec3 origin, vec3 dir) {
+  return meshInstanceSegmentLocal(m, meshInstanceLocal(m, origin), meshInstanceLocalDirection(m, dir));
 }
 
 #endif

@@ -75,6 +75,9 @@ using uvec4 = glm::uvec4;
 #define BINDING_TEMPORAL_TILES 48  // storage buffer: the temporal pass's tiles, sky and not (shaders/temporal_tiles.comp.glsl)
 #define BINDING_LIGHTING_TILES 49  // storage buffer: the lighting pass's tiles, with the mesh fields and without (shaders/lighting_tiles.comp.glsl)
 #define BINDING_LIGHTING_TILE_BOUNDS 50  // storage buffer (uint): each of those tiles' bounds (LIGHTING_TILE_BOUND_UINTS each)
+#define BINDING_MESH_LIGHT_MAP 51      // texel buffer (RG32UI): each mesh instance's closest approach toward each light on a lattice, neighbour texels (render/mesh_fields.h)
+#define BINDING_MESH_LIGHT_SCRATCH 52  // storage buffer (vec2): the mesh light-map pass's lattice values, before packing
+#define BINDING_MESH_LIGHT_OUT 53      // storage buffer (uvec2): the mesh light maps as the pass writes them (the texel buffer's memory)
 #define BINDING_SURFACE_DEPTH_OUT 39  // R32F storage: below render scale 1, the temporal pass's surfaces as reversed-Z depth (what the clouds march to)
 #define CLOUD_RECORD_TEXELS 8
 #define MAX_CLOUD_VOLUMES 16  // a scene's volumes (each ray sorts the boxes it crosses)
@@ -109,7 +112,7 @@ using uvec4 = glm::uvec4;
 #define LIGHTING_RAYS_REFLECTION 2
 #define LIGHTING_RAYS_AO 4
 #define TEMPORAL_TILE 8  // a tile's blocks along each axis (the temporal pass's workgroup)
-#define MESH_RECORD_TEXELS 9       // texels per mesh instance record
+#define MESH_RECORD_TEXELS 10      // texels per mesh instance record
 #define MESH_BRICK_STORED 10       // values per axis of a stored brick (8 and its apron)
 
 // Mesh passes (their own set layout): the frame, one material, its five textures.
@@ -150,7 +153,8 @@ struct FrameUniforms {
   vec4 sampledSize;     // the sampled grid's W and H; z the epoch (frames since anything moved share it)
   mat4 prevViewProjRel; // this frame's camera-relative position -> the last frame's clip space
   // The lighting's mesh fields (lib/mesh_field.glsl): x instances, y the largest voxel of an
-  // instance (world units), z the first instance record (after the mesh shapes'). Read here, not
+  // instance (world units), z the first instance record (after the mesh shapes'), w a reflection
+  // ray's step cap in a mesh's field (reflection.mesh_steps). Read here, not
   // from their texel buffer: every distance the rays take needs them.
   vec4 meshFields;
   // The clouds pass (shaders/lib/clouds.glsl): x volumes, y steps across a volume's box diagonal,

@@ -84,6 +84,11 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
                                              {BINDING_CLOUD_LIGHT_MAP, texel}, {BINDING_CLOUD_LIGHT_SCRATCH, ssbo},
                                              {BINDING_CLOUD_LIGHT_OUT, ssbo}},
                                             VK_SHADER_STAGE_COMPUTE_BIT, 32);
+  p.meshLightLayout = createPipelineLayout(ctx,
+                                           {{BINDING_FRAME, ubo}, {BINDING_MESH_INSTANCES, texel},
+                                            {BINDING_MESH_CELLS, texel}, {BINDING_MESH_BRICKS, texel},
+                                            {BINDING_MESH_LIGHT_SCRATCH, ssbo}, {BINDING_MESH_LIGHT_OUT, ssbo}},
+                                           VK_SHADER_STAGE_COMPUTE_BIT, 32);
   p.splatLayout = createPipelineLayout(ctx,
                                        {{BINDING_FRAME, ubo}, {BINDING_RASTER_DEPTH, tex}, {BINDING_SPLAT_COUNTERS, ssbo},
                                         {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_VISIBILITY, ssbo}},
@@ -117,10 +122,10 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   }
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
   for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout, &p.historyDepthLayout,
-                  &p.cloudsLayout, &p.cloudLightLayout, &p.sceneLayouts.splatSample, &p.splatLayout, &p.splatArgsLayout,
+                  &p.cloudsLayout, &p.cloudLightLayout, &p.meshLightLayout, &p.sceneLayouts.splatSample, &p.splatLayout, &p.splatArgsLayout,
                   &p.splatKeepLayout, &p.meshPointsSplatLayout, &p.meshPointsLayout})
     all.insert(all.end(), l->bindings.begin(), l->bindings.end());
-  p.pool = createDescriptorPool(ctx, all, 21);  // (the sets allocated below)
+  p.pool = createDescriptorPool(ctx, all, 22);  // (the sets allocated below)
   p.sdfSet = allocateSet(ctx, p.pool, p.sceneLayouts.sdf.setLayout);
   p.lightingSet = allocateSet(ctx, p.pool, p.sceneLayouts.lighting.setLayout);
   p.resolveSet = allocateSet(ctx, p.pool, p.resolveLayout.setLayout);
@@ -132,6 +137,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   for (VkDescriptorSet& set : p.historyDepthSets) set = allocateSet(ctx, p.pool, p.historyDepthLayout.setLayout);
   for (VkDescriptorSet& set : p.cloudsSets) set = allocateSet(ctx, p.pool, p.cloudsLayout.setLayout);
   p.cloudLightSet = allocateSet(ctx, p.pool, p.cloudLightLayout.setLayout);
+  p.meshLightSet = allocateSet(ctx, p.pool, p.meshLightLayout.setLayout);
   p.splatSampleSet = allocateSet(ctx, p.pool, p.sceneLayouts.splatSample.setLayout);
   p.splatSet = allocateSet(ctx, p.pool, p.splatLayout.setLayout);
   p.splatArgsSet = allocateSet(ctx, p.pool, p.splatArgsLayout.setLayout);
@@ -196,6 +202,8 @@ Frame::~Frame() {
   destroyPipelineLayout(ctx_, passes_.cloudsLayout);
   if (passes_.cloudLightMap) vkDestroyPipeline(ctx_.device, passes_.cloudLightMap, nullptr);
   destroyPipelineLayout(ctx_, passes_.cloudLightLayout);
+  if (passes_.meshLightMap) vkDestroyPipeline(ctx_.device, passes_.meshLightMap, nullptr);
+  destroyPipelineLayout(ctx_, passes_.meshLightLayout);
   for (VkPipeline pipeline : {passes_.splat, passes_.splatArgs, passes_.splatKeep, passes_.meshPointsSplat, passes_.meshPoints})
     if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyPipelineLayout(ctx_, passes_.splatLayout);
@@ -339,7 +347,15 @@ Status Frame::uploadValues(const Scene& scene, const SdfProgram& builtProgram, c
   grown = upload(cullLists_, grid.lists.data(), grid.lists.size() * sizeof(uint32_t), VK_FORMAT_R32_UINT) || grown;
   grown = placeMeshPoints(scene) || grown;
   if (grown) writeDescriptors();
-  if (meshes_ && meshes_->fields()) meshes_->fields()->writeInstances(scene);
+  if (MeshFields* fields = meshes_ ? meshes_->fields() : nullptr) {
+    fields->writeInstances(scene);
+    if (!fields->lightMapsFit(scene)) {  // (other lights or configuration)
+      waitPending();
+      vkDeviceWaitIdle(ctx_.device);
+      fields->allocateLightMaps(scene);
+      writeDescriptors();
+    }
+  }
   scene_ = scene;
   prepareSampling();
   uniforms_ = frameUniforms(scene_, targets_.extent);
@@ -645,6 +661,7 @@ void Frame::writeDescriptors() {
         .texelBuffer(BINDING_CLOUD_CELLS, clouds->cellsView())
         .texelBuffer(BINDING_CLOUD_BRICKS, clouds->bricksView())
         .texelBuffer(BINDING_CLOUD_LIGHT_MAP, clouds->lightMapView())
+        .texelBuffer(BINDING_MESH_LIGHT_MAP, fields ? fields->lightMapView() : noMeshFields_.lightMap.view)
         .sampled(BINDING_CLOUD_SKY, cloudSky_.view, history_.linear, VK_IMAGE_LAYOUT_GENERAL)
         .storageBuffer(BINDING_LIGHTING_TILES, g->lightingTiles.buffer)
         .storageBuffer(BINDING_LIGHTING_TILE_BOUNDS, g->lightingTileBounds.buffer)
@@ -729,6 +746,15 @@ void Frame::writeDescriptors() {
       .storageBuffer(BINDING_CLOUD_LIGHT_SCRATCH, clouds->lightScratchBuffer())
       .storageBuffer(BINDING_CLOUD_LIGHT_OUT, clouds->lightMapBuffer())
       .apply(ctx_, passes_.cloudLightSet);
+  if (fields)
+    DescriptorWrites()
+        .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
+        .texelBuffer(BINDING_MESH_INSTANCES, fields->instancesView())
+        .texelBuffer(BINDING_MESH_CELLS, fields->cellsView())
+        .texelBuffer(BINDING_MESH_BRICKS, fields->bricksView())
+        .storageBuffer(BINDING_MESH_LIGHT_SCRATCH, fields->lightScratchBuffer())
+        .storageBuffer(BINDING_MESH_LIGHT_OUT, fields->lightMapBuffer())
+        .apply(ctx_, passes_.meshLightSet);
 }
 
 void Frame::resize(VkExtent2D extent) {
@@ -825,6 +851,7 @@ void Frame::updateSampling() {
   u.sampling = glm::vec4(float(k), float(phase.x), float(phase.y), 0.0f);
   const MeshFields* fields = meshes_ ? meshes_->fields() : nullptr;
   u.meshFields = fields ? fields->header() : glm::vec4(0.0f);
+  u.meshFields.w = float(std::min(sampling_.reflectionMeshSteps, scene_.settings.reflectionMaxSteps));
   u.sceneSphere = sceneExtent_.bounded ? sceneExtent_.sphere : glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
   for (int i = 0; i < SceneExtent::kMaxPlanes; ++i) u.scenePlanes[i] = sceneExtent_.planes[i];
   if (hasClouds()) {
@@ -916,6 +943,20 @@ void Frame::record(VkCommandBuffer cmd) {
     recordCloudSkyPass(cmd, passes_, cloudVariant());
     ++cloudSkyMapsDrawn_;
     timestamps_.end(cmd);
+  }
+  // The mesh instances' light maps that a light's or an instance's move made stale.
+  if (MeshFields* fields = meshes_ && sampling_.meshLightMap ? meshes_->fields() : nullptr) {
+    std::vector<MeshFields::LightMapBuild> builds = fields->staleLightMaps(scene_);
+    if (!builds.empty()) {
+      if (!passes_.meshLightMap) {
+        StaticSpirv lightMap = staticSpirv(StaticShader::mesh_light_map_comp);
+        passes_.meshLightMap = createComputePipeline(ctx_, passes_.meshLightLayout.layout, lightMap.code, lightMap.bytes);
+      }
+      timestamps_.begin(cmd, "mesh_light_maps");
+      recordMeshLightMapPass(cmd, passes_, builds);
+      meshLightMapsBuilt_ += int(builds.size());
+      timestamps_.end(cmd);
+    }
   }
   // 4. Lighting: direct light, soft shadows, AO and reflection rays against the scene.
   VkDescriptorSet lightingSet = sampled ? passes_.sampledLightingSet : passes_.lightingSet;

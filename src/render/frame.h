@@ -72,6 +72,7 @@ class Frame {
 
   // The clouds' light maps built since the frame was made (a sun's or a cloud's turn builds them).
   int cloudLightMapsBuilt() const { return cloudLightMapsBuilt_; }
+  int meshLightMapsBuilt() const { return meshLightMapsBuilt_; }  // (mesh.light_map) since the frame was made
   int cloudSkyMapsDrawn() const { return cloudSkyMapsDrawn_; }
   // The last frame's lighting tiles (after it finished) drawn with each variant of the lighting
   // shader (LIGHTING_VARIANT_* bits; lighting.tiles); all 0 when the lighting was not tiled.
@@ -161,7 +162,7 @@ class Frame {
   MeshOperandCache meshOperands_;  // the fields of the SDF tree's mesh shapes
   std::string meshKey_ = "\x01";  // none loaded yet
   std::string volumeKey_;         // the volumes last read (files and grids)
-  int cloudLightMapsBuilt_ = 0, cloudSkyMapsDrawn_ = 0;
+  int cloudLightMapsBuilt_ = 0, cloudSkyMapsDrawn_ = 0, meshLightMapsBuilt_ = 0;
   const Targets* tiledLighting_ = nullptr;  // the targets whose lighting the last frame tiled (none: null)
   bool cloudReuse_ = false;          // this frame's clouds' grid takes the last one's as history
   glm::ivec4 cloudPreviousGrid_{0};  // the last frame's grid rectangle

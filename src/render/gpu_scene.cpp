@@ -112,8 +112,10 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
   if (!frag) return frag.error();
   // The lighting pass's rays see the meshes too, through their distance fields (render/mesh_fields.h).
   bool meshFields = !scene.meshes.empty() && scene.settings.meshFields;
+  // (Their shadows from the instances' light maps when the configuration builds them.)
+  bool lightMaps = samplingOf(scene.settings).meshLightMap && scene.settings.shadows;
   std::string fields = meshFields ? "#define MESH_FIELDS\n#define MESH_INSTANCES " + std::to_string(meshInstances) +
-                                       "\n#include \"lib/mesh_field.glsl\"\n"
+                                       (lightMaps ? "\n#define MESH_LIGHT_MAPS" : "") + "\n#include \"lib/mesh_field.glsl\"\n"
                                  : "";
   // Surfaces under clouds: the shadow rays toward a directional light take the clouds' transmittance.
   // (From the clouds' light maps when the configuration builds them.)
@@ -194,6 +196,7 @@ SceneLayouts createSceneLayouts(Context& ctx) {
                                      {BINDING_MESH_BRICKS, texel}, {BINDING_CLOUD_RECORDS, texel},
                                      {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel},
                                      {BINDING_CLOUD_LIGHT_MAP, texel}, {BINDING_CLOUD_SKY, tex},
+                                     {BINDING_MESH_LIGHT_MAP, texel},
                                      {BINDING_LIGHTING_TILES, ssbo}, {BINDING_LIGHTING_TILE_BOUNDS, ssbo}},
                                     VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT);  // (compute: its tiles)
   return l;

@@ -109,4 +109,21 @@ void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipeli
   storageWriteBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
 }
 
+// Each map: its lattice marched toward the light into the scratch buffer, then packed into the map.
+void recordMeshLightMapPass(VkCommandBuffer cmd, const PassResources& r, const std::vector<MeshFields::LightMapBuild>& builds) {
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.meshLightMap);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.meshLightLayout.layout, 0, 1, &r.meshLightSet, 0, nullptr);
+  for (const MeshFields::LightMapBuild& b : builds)
+    for (int phase = 0; phase < 2; ++phase) {
+      struct {
+        glm::ivec4 which, phase;
+      } push{glm::ivec4(b.instance, b.light, b.firstTexel, b.points), glm::ivec4(phase, 0, 0, 0)};
+      vkCmdPushConstants(cmd, r.meshLightLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+      vkCmdDispatch(cmd, (uint32_t(b.points) + 63) / 64, 1, 1);
+      computeBarrier(cmd);  // (the packing reads the lattice; the next map's march rewrites it)
+    }
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+}
+
 }  // namespace hybrid

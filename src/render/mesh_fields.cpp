@@ -131,12 +131,15 @@ Expected<std::unique_ptr<MeshFields>> MeshFields::create(Context& ctx, const Sce
   std::memcpy(g->cells_.mapped, cells.data(), cells.size() * sizeof(glm::vec2));
   g->instances_ = createTexelBuffer(ctx, (1 + MESH_RECORD_TEXELS * std::max<size_t>(g->shapeCount + g->instances.size(), 1)) * 16,
                                     VK_FORMAT_R32G32B32A32_SFLOAT);
+  g->allocateLightMaps(scene);
   g->writeInstances(scene);
   return g;
 }
 
-// A record: local-from-world rows, the field's box and cells, its scale to world and material.
-static void writeRecord(glm::vec4* r, const glm::dmat4& world, const MeshFields::Field& f, float scale) {
+// A record: local-from-world rows, the field's box and cells, its scale to world and material, and
+// its light maps' lattice.
+static void writeRecord(glm::vec4* r, const glm::dmat4& world, const MeshFields::Field& f, float scale,
+                        glm::vec4 lightMaps = glm::vec4(0)) {
   glm::dmat4 toLocal = glm::inverse(world);
   for (int row = 0; row < 3; ++row) r[row] = glm::vec4(toLocal[0][row], toLocal[1][row], toLocal[2][row], toLocal[3][row]);
   const BrickVolume& v = *f.volume;
@@ -153,6 +156,7 @@ static void writeRecord(glm::vec4* r, const glm::dmat4& world, const MeshFields:
     radius = std::max(radius, glm::length(glm::dvec3(world * glm::dvec4(corner, 1.0)) - centre));
   }
   r[8] = glm::vec4(glm::vec3(centre), float(radius) * 1.0001f);
+  r[9] = lightMaps;
 }
 
 
@@ -162,6 +166,8 @@ void MeshFields::writeInstances(const Scene& scene) {
     writeRecord(&t[1 + MESH_RECORD_TEXELS * k], glm::dmat4(1), fields[k], 1.0f);
   glm::dvec3 origin = renderOrigin(scene.camera);
   float maxVoxel = 0;
+  const int lights = int(std::min<size_t>(scene.lights.size(), MAX_LIGHTS));  // (a light map each: render/mesh_light_maps.cpp)
+  int firstMapTexel = 0;
   for (size_t i = 0; i < instances.size(); ++i) {
     const Instance& inst = instances[i];
     const Field& f = fields[inst.field];
@@ -171,7 +177,13 @@ void MeshFields::writeInstances(const Scene& scene) {
                        glm::dmat4(inst.modelWorld);
     world[3] += glm::dvec4(mi.position - origin, 0.0);
     float scale = float(smallestSingularValue(glm::dmat3(world)));
-    writeRecord(&t[1 + MESH_RECORD_TEXELS * (shapeCount + i)], world, f, scale);
+    glm::ivec3 lattice = lightMapLattice(i);
+    // (The light maps' range, as shaders/lib/mesh_field.glsl's meshLightMapRange has it.)
+    float toWorld = f.volume->voxelSize * scale;
+    glm::vec2 range(16.0f * toWorld, glm::length(glm::vec3(f.volume->cells) * 8.0f) * toWorld);
+    writeRecord(&t[1 + MESH_RECORD_TEXELS * (shapeCount + i)], world, f, scale,
+                glm::vec4(float(lightMapSpacing(i)), float(firstMapTexel), range.x, range.y));
+    firstMapTexel += lattice.x * lattice.y * lattice.z * lights;
     maxVoxel = std::max(maxVoxel, f.volume->voxelSize * scale);
   }
   t[0] = glm::vec4(float(instances.size()), maxVoxel, float(shapeCount), 0);
@@ -184,6 +196,8 @@ MeshFields::~MeshFields() {
   destroyBuffer(ctx_, instances_);
   destroyBuffer(ctx_, cells_);
   destroyBuffer(ctx_, bricks_);
+  destroyBuffer(ctx_, lightMap_);
+  destroyBuffer(ctx_, lightScratch_);
 }
 
 EmptyMeshFields createEmptyMeshFields(Context& ctx) {
@@ -195,6 +209,8 @@ EmptyMeshFields createEmptyMeshFields(Context& ctx) {
   std::memcpy(e.cells.mapped, &none, sizeof none);
   e.bricks = createTexelBuffer(ctx, 8, VK_FORMAT_R16G16B16A16_SFLOAT);
   std::memset(e.bricks.mapped, 0, 8);
+  e.lightMap = createTexelBuffer(ctx, 8, VK_FORMAT_R32G32_UINT);
+  std::memset(e.lightMap.mapped, 0, 8);
   return e;
 }
 
@@ -202,6 +218,7 @@ void destroyEmptyMeshFields(Context& ctx, EmptyMeshFields& e) {
   destroyBuffer(ctx, e.instances);
   destroyBuffer(ctx, e.cells);
   destroyBuffer(ctx, e.bricks);
+  destroyBuffer(ctx, e.lightMap);
   e = {};
 }
 

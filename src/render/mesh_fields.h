@@ -4,6 +4,10 @@
 // cells in another, and a record per drawn instance (world-to-local, the field's box and
 // cells, a conservative scale to world units, and a flat material for what reflections see),
 // rewritten when transforms change. Layout: shaders/lib/mesh_field.glsl.
+// With mesh.light_map, also each instance's light maps (render/mesh_light_maps.cpp): its own soft
+// shadow toward each light on a lattice over its field's box, so that a shadow ray's part in the
+// mesh is one lookup instead of a march. Built by shaders/mesh_light_map.comp.glsl when the light
+// or the instance moved.
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,6 +38,21 @@ class MeshFields {
   // What the frame uniforms hold of them: (instances, largest voxel, first instance record, 0).
   glm::vec4 header() const { return header_; }
 
+  // The light maps: a lattice per instance (its spacing in voxels, a power of two that keeps it
+  // within kLightMapPoints), one map per light. Fit: allocated for the scene's lights and
+  // configuration (else allocateLightMaps, and the descriptors rewritten).
+  static constexpr int kLightMapPoints = 1 << 21;
+  struct LightMapBuild {
+    int instance, light, firstTexel, points;
+  };
+  bool lightMapsFit(const Scene& scene) const { return lightMapTexels(scene) == lightMapCapacity_; }
+  void allocateLightMaps(const Scene& scene);
+  // The maps whose light or instance moved (or that were never built) since the last call.
+  std::vector<LightMapBuild> staleLightMaps(const Scene& scene);
+  VkBufferView lightMapView() const { return lightMap_.view; }
+  VkBuffer lightMapBuffer() const { return lightMap_.buffer; }
+  VkBuffer lightScratchBuffer() const { return lightScratch_.buffer; }
+
   struct Field {
     std::shared_ptr<const BrickVolume> volume;
     int cellBase = 0, brickBase = 0;
@@ -51,15 +70,21 @@ class MeshFields {
 
  private:
   explicit MeshFields(Context& ctx) : ctx_(ctx) {}
+  int lightMapSpacing(size_t instance) const;       // voxels between lattice points
+  glm::ivec3 lightMapLattice(size_t instance) const;  // lattice points along each axis
+  size_t lightMapTexels(const Scene& scene) const;    // every instance's maps (0: none built)
   Context& ctx_;
   Buffer instances_, cells_, bricks_;
   glm::vec4 header_{0};
+  Buffer lightMap_, lightScratch_;    // (at least one texel each, so that every binding is valid)
+  size_t lightMapCapacity_ = 0;       // texels the maps were allocated for
+  std::vector<std::vector<float>> lightMapBuiltFor_;  // per instance and light: what its map was built for
 };
 
 // Resources for a scene without mesh fields (no instance, one empty cell, one value), so every
 // binding is valid.
 struct EmptyMeshFields {
-  Buffer instances, cells, bricks;
+  Buffer instances, cells, bricks, lightMap;
 };
 EmptyMeshFields createEmptyMeshFields(Context& ctx);
 void destroyEmptyMeshFields(Context& ctx, EmptyMeshFields& e);

@@ -5,6 +5,7 @@
 #include "gpu/timestamps.h"
 #include "render/cloud_volumes.h"
 #include "render/gpu_scene.h"
+#include "render/mesh_fields.h"
 #include "render/mesh_points.h"
 #include "render/splat_points.h"
 #include "render/targets.h"
@@ -45,6 +46,9 @@ struct PassResources {
   PipelineLayout meshPointsSplatLayout, meshPointsLayout;
   VkPipeline meshPointsSplat = VK_NULL_HANDLE, meshPoints = VK_NULL_HANDLE;
   VkDescriptorSet meshPointsSplatSet = VK_NULL_HANDLE, meshPointsSet = VK_NULL_HANDLE;
+  PipelineLayout meshLightLayout;  // the mesh instances' light maps (shaders/mesh_light_map.comp.glsl)
+  VkPipeline meshLightMap = VK_NULL_HANDLE;
+  VkDescriptorSet meshLightSet = VK_NULL_HANDLE;
   PipelineLayout cloudLightLayout;  // the clouds' light maps (shaders/cloud_light_map.comp.glsl)
   VkPipeline cloudLightMap = VK_NULL_HANDLE;
   VkDescriptorSet cloudLightSet = VK_NULL_HANDLE;
@@ -108,6 +112,8 @@ void recordCloudsPass(VkCommandBuffer cmd, const Targets& t, const PassResources
 void recordCloudSkyPass(VkCommandBuffer cmd, const PassResources& r, int variant);
 // The clouds' light maps that need building, before the lighting pass reads them.
 void recordCloudLightMapPass(VkCommandBuffer cmd, const PassResources& r, const std::vector<CloudVolumes::LightMapBuild>& builds);
+// The mesh instances' light maps that need building, before the lighting pass reads them.
+void recordMeshLightMapPass(VkCommandBuffer cmd, const PassResources& r, const std::vector<MeshFields::LightMapBuild>& builds);
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
 // Splat mode: the points sampled from the scene's surfaces into the points' next half, level by
 // level from the `root` cell (centre, half size; render-origin relative): afresh, or keeping the

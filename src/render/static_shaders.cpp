@@ -23,6 +23,7 @@ StaticSpirv staticSpirv(StaticShader shader) {
     case StaticShader::clouds_grid_comp: return {spirv_clouds_grid_comp, sizeof(spirv_clouds_grid_comp)};
     case StaticShader::clouds_composite_comp: return {spirv_clouds_composite_comp, sizeof(spirv_clouds_composite_comp)};
     case StaticShader::cloud_light_map_comp: return {spirv_cloud_light_map_comp, sizeof(spirv_cloud_light_map_comp)};
+    case StaticShader::mesh_light_map_comp: return {spirv_mesh_light_map_comp, sizeof(spirv_mesh_light_map_comp)};
     case StaticShader::splat_comp: return {spirv_splat_comp, sizeof(spirv_splat_comp)};
     case StaticShader::splat_args_comp: return {spirv_splat_args_comp, sizeof(spirv_splat_args_comp)};
     case StaticShader::splat_keep_comp: return {spirv_splat_keep_comp, sizeof(spirv_splat_keep_comp)};

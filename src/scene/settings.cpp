@@ -89,12 +89,21 @@ const std::vector<Entry>& entries() {
         "the roughest surface that marches a reflection ray; rougher ones take the sky along the mirror direction, "
         "occluded by AO, as a ray that leaves the scene (0 = the quality's: 1 reference, every surface; 0.5 interactive)"},
        &R::reflectionMaxRoughness, 0, 1},
+      {{"reflection.mesh_steps", "int",
+        "a reflection ray's step cap inside each mesh's field (past it, the ray has missed the mesh and goes on in the "
+        "map; 0 = the quality's: reflection.max_steps in reference, 12 in interactive)"},
+       &R::reflectionMeshSteps, 0, 4096},
       {{"tonemap.exposure", "float", "exposure multiplier"}, &R::exposure, 1e-4, 1e4},
       {{"mesh.distance_fields", "bool",
         "bake each glTF mesh's distance field (cached on disk) so that shadow, AO and reflection rays see meshes"},
        &R::meshFields, 0, 1},
       {{"mesh.field_resolution", "int", "distance-field voxels along a mesh's longest side"},
        &R::meshFieldResolution, 8, 512},  // (512: about 8 s and 100-200 MiB a mesh; beyond, minutes)
+      {{"mesh.light_map", "auto|on|off",
+        "each mesh instance's soft shadow toward each light precomputed on a lattice over its field's box (rebuilt "
+        "when the light or the instance moves), so a shadow ray's part in a mesh's field is one lookup, not a march "
+        "(auto = on in interactive)"},
+       &R::meshLightMap, 0, 0},
       {{"clouds.steps", "int",
         "march steps across a cloud volume's box diagonal, empty cells skipped (0 = the quality's: 64 reference, 32 "
         "interactive, whose steps are jittered each frame and accumulated)"},
@@ -154,7 +163,9 @@ Sampling samplingOf(const RenderSettings& s) {
   out.cloudSteps = s.cloudSteps > 0 ? s.cloudSteps : interactive ? 32 : 64;
   out.cloudLightMap = s.cloudLightMap == "on" || (s.cloudLightMap == "auto" && interactive);
   out.cloudSkyMap = s.cloudSkyMap == "on" || (s.cloudSkyMap == "auto" && interactive);
+  out.meshLightMap = s.meshLightMap == "on" || (s.meshLightMap == "auto" && interactive);
   out.reflectionMaxRoughness = s.reflectionMaxRoughness > 0 ? s.reflectionMaxRoughness : interactive ? 0.5f : 1.0f;
+  out.reflectionMeshSteps = s.reflectionMeshSteps > 0 ? s.reflectionMeshSteps : interactive ? 24 : s.reflectionMaxSteps;
   return out;
 }
 

@@ -43,9 +43,11 @@ struct RenderSettings {
   int reflectionMaxSteps = 64;    // reflection.max_steps
   float reflectionBlur = 6;       // reflection.blur: blur radius in pixels at roughness 1
   float reflectionMaxRoughness = 0;  // reflection.max_roughness: rougher surfaces see the sky, no ray (0 = the quality's)
+  int reflectionMeshSteps = 0;  // reflection.mesh_steps: a reflection ray's step cap in a mesh's field (0 = the quality's)
   float exposure = 1;             // tonemap.exposure
   bool meshFields = true;         // mesh.distance_fields: shadow, AO and reflection rays see the meshes
   int meshFieldResolution = 64;   // mesh.field_resolution: voxels along a mesh's longest side
+  std::string meshLightMap = "auto";  // mesh.light_map: auto | on | off (auto: on in interactive)
   int cloudSteps = 0;             // clouds.steps: march steps across a cloud's box diagonal (0 = the quality's)
   int cloudLightSteps = 6;        // clouds.light_steps: steps of each sample's march toward a light
   float cloudScale = 0;           // clouds.scale: the clouds' rays' scale (0 = the quality's)
@@ -66,7 +68,9 @@ struct Sampling {
   int cloudSteps = 64;         // steps across a cloud's box diagonal
   bool cloudLightMap = false;  // clouds read their light maps instead of marching toward each sun
   bool cloudSkyMap = false;    // reflection rays read the clouds' sky map instead of marching them
+  bool meshLightMap = false;   // shadow rays read each mesh instance's light maps instead of marching its field
   float reflectionMaxRoughness = 1;  // the roughest surface a reflection ray is marched from
+  int reflectionMeshSteps = 0;       // a reflection ray's step cap in a mesh's field (0: reflection.max_steps)
   bool reference() const { return stride == 1; }
 };
 Sampling samplingOf(const RenderSettings& settings);

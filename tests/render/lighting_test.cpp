@@ -193,4 +193,56 @@ TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
   EXPECT_GT(fromFields, 200) << "the crate's shadows and reflection must be in the image";
 }
 
+// The meshes' light maps (mesh.light_map) give the shadows the march gives: a crate on a floor
+// under a sun and a point light, its shadows on the floor and on itself, with the maps and with
+// the march. A still frame builds no map again; a turned sun builds its own map again (one of the
+// two), and the shadow follows it (a stale map would leave it where it was).
+TEST_F(RenderTest, MeshLightMapsCastTheShadowsOfTheMarch) {
+  std::string json = R"({
+    "camera": {"position": [0.5, 2.2, 2.6], "target": [-0.3, 0.2, 0], "fov_y_deg": 50},
+    "lights": [{"type": "directional", "direction": [SUN], "intensity": 3, "radius": 0.03},
+               {"type": "point", "position": [2.5, 2.5, 2], "intensity": 8, "radius": 0.1}],
+    "sdf": [{"shape": "plane", "material": {"roughness": 0.8}}],
+    "meshes": [{"file": ")" + sourcePath("content/game/crate.gltf") + R"(", "position": [0, 0.4, 0], "scale": 0.8,
+                "rotation_deg": [0, 30, 0]}],
+    "settings": {"quality": "reference", "ao.mode": "off", "reflection.enabled": false, SETTINGS}})";
+  auto with = [&](const char* sun, const std::string& settings) {
+    std::string text = json;
+    text.replace(text.find("SUN"), 3, sun);
+    text.replace(text.find("SETTINGS"), 8, settings);
+    return parse(text);
+  };
+  const int W = 192, H = 128;
+  // Where the march's image is darker than the image without the crate's field: its shadows. Of
+  // those, how many the maps' image darkens too, and how far the two images are apart.
+  auto compare = [&](const Rgba8Image& maps, const char* sun) {
+    Rgba8Image march = render(with(sun, R"("mesh.light_map": "off")"), W, H).color;
+    Rgba8Image none = render(with(sun, R"("mesh.distance_fields": false)"), W, H).color;
+    int shadowed = 0, alsoShadowed = 0;
+    for (size_t i = 0; i < march.pixels.size(); i += 4) {
+      bool inShadow = int(none.pixels[i + 1]) - int(march.pixels[i + 1]) > 12;
+      shadowed += inShadow;
+      alsoShadowed += inShadow && int(none.pixels[i + 1]) - int(maps.pixels[i + 1]) > 6;
+    }
+    EXPECT_GT(shadowed, 400) << "the crate's shadows must be in the image";
+    EXPECT_GT(alsoShadowed, 0.9 * shadowed) << "the maps' shadows where the march's are";
+    EXPECT_GT(psnr(maps, march), 35.0);
+  };
+  const char* sun = "-0.6, -0.7, -0.3";
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(with(sun, R"("mesh.light_map": "on")")));
+  f->renderOnce();
+  Rgba8Image maps = f->readback().color;
+  EXPECT_EQ(f->meshLightMapsBuilt(), 2) << "one instance, two lights";
+  compare(maps, sun);
+  f->renderOnce();
+  EXPECT_EQ(f->meshLightMapsBuilt(), 2) << "a still frame builds none";
+
+  const char* turned = "0.6, -0.7, -0.3";
+  ASSERT_FALSE(f->setScene(with(turned, R"("mesh.light_map": "on")")));
+  f->renderOnce();
+  EXPECT_EQ(f->meshLightMapsBuilt(), 3) << "the sun's map again, not the point light's";
+  compare(f->readback().color, turned);
+}
+
 }  // namespace hybrid::test

@@ -3,6 +3,7 @@
 // validation message fails the test that caused it.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -12,6 +13,18 @@
 namespace hybrid::test {
 
 inline std::string sourcePath(const std::string& rel) { return std::string(HYBRID_SOURCE_DIR) + "/" + rel; }
+
+// PSNR of two 8-bit images' colour channels (bench's measure of an image against the reference).
+inline double psnr(const Rgba8Image& a, const Rgba8Image& b) {
+  double sum = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < a.pixels.size() && i < b.pixels.size(); ++i)
+    if (i % 4 != 3) {
+      double d = (double(a.pixels[i]) - b.pixels[i]) / 255.0;
+      sum += d * d, ++n;
+    }
+  return sum > 0 ? -10.0 * std::log10(sum / double(n)) : INFINITY;
+}
 
 class RenderTest : public ::testing::Test {
  protected:

@@ -10,17 +10,6 @@ namespace hybrid::test {
 
 namespace {
 
-double psnr(const Rgba8Image& a, const Rgba8Image& b) {
-  double sum = 0;
-  size_t n = 0;
-  for (size_t i = 0; i < a.pixels.size(); ++i)
-    if (i % 4 != 3) {
-      double d = (double(a.pixels[i]) - b.pixels[i]) / 255.0;
-      sum += d * d, ++n;
-    }
-  return sum > 0 ? -10.0 * std::log10(sum / double(n)) : INFINITY;
-}
-
 int maxDifference(const Rgba8Image& a, int ax, int ay, const Rgba8Image& b, int bx, int by) {
   int worst = 0;
   for (int c = 0; c < 3; ++c)
@@ -123,6 +112,9 @@ TEST_F(TemporalTest, StillCameraConvergesToTheReference) {
   // the output pixel's own put back (exactly, where a pixel is its own sample).
   Scene helmet = load("content/scenes/helmet.json");
   helmet.settings.conePrepass = "off";
+  // (Not the mesh fields' light maps and reflection step cap either: their own tests measure them.)
+  helmet.settings.meshLightMap = "off";
+  helmet.settings.reflectionMeshSteps = helmet.settings.reflectionMaxSteps;
   Rgba8Image helmetReference = render(helmet, W, H).color;
   auto h = frame(W, H);
   ASSERT_FALSE(h->setScene(interactive(helmet)));

@@ -1,0 +1,93 @@
+// MeshFields' light maps (mesh.light_map): per instance and light, the instance's own soft shadow
+// toward the light at each point of a lattice over its field's box (shaders/mesh_light_map.comp.glsl
+// builds them; lib/mesh_field.glsl reads them). A map is built again when what it was built for
+// changes: the light seen from the instance (its direction or position in the instance's space,
+// its size), the instance's scale or the shadow settings.
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "render/mesh_fields.h"
+#include "scene/camera.h"
+#include "shaders/shared/bindings.h"
+
+namespace hybrid {
+namespace {
+
+int lightCount(const Scene& scene) { return int(std::min<size_t>(scene.lights.size(), MAX_LIGHTS)); }
+
+}  // namespace
+
+int MeshFields::lightMapSpacing(size_t instance) const {
+  glm::ivec3 voxels = fields[instances[instance].field].volume->cells * BrickVolume::kBrick;
+  int spacing = 1;  // (a power of two up to a brick: it divides a brick's voxels)
+  while (spacing < BrickVolume::kBrick &&
+         size_t(voxels.x / spacing + 1) * (voxels.y / spacing + 1) * (voxels.z / spacing + 1) > kLightMapPoints)
+    spacing *= 2;
+  return spacing;
+}
+
+glm::ivec3 MeshFields::lightMapLattice(size_t instance) const {
+  return fields[instances[instance].field].volume->cells * (BrickVolume::kBrick / lightMapSpacing(instance)) + 1;
+}
+
+size_t MeshFields::lightMapTexels(const Scene& scene) const {
+  if (!samplingOf(scene.settings).meshLightMap || !scene.settings.shadows) return 0;
+  size_t texels = 0;
+  for (size_t i = 0; i < instances.size(); ++i) {
+    glm::ivec3 n = lightMapLattice(i);
+    texels += size_t(n.x) * n.y * n.z;
+  }
+  return texels * size_t(lightCount(scene));
+}
+
+void MeshFields::allocateLightMaps(const Scene& scene) {
+  size_t largest = 1;  // (the scratch holds one map's lattice at a time)
+  if (lightMapTexels(scene) > 0)
+    for (size_t i = 0; i < instances.size(); ++i) {
+      glm::ivec3 n = lightMapLattice(i);
+      largest = std::max(largest, size_t(n.x) * n.y * n.z);
+    }
+  destroyBuffer(ctx_, lightMap_);
+  destroyBuffer(ctx_, lightScratch_);
+  lightMapCapacity_ = lightMapTexels(scene);
+  // (A texel: four lattice points' two unorm8 values, as two words. Unpacked as two vec4s, they
+  // cost llvmpipe far less than 16-bit values: measured.)
+  lightMap_ = createBuffer(ctx_, std::max<size_t>(lightMapCapacity_, 1) * 8,
+                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, false);
+  lightMap_.view = createBufferView(ctx_, lightMap_, VK_FORMAT_R32G32_UINT);
+  lightScratch_ = createBuffer(ctx_, largest * 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false);
+  lightMapBuiltFor_.clear();  // (nothing in the new buffer yet)
+}
+
+std::vector<MeshFields::LightMapBuild> MeshFields::staleLightMaps(const Scene& scene) {
+  std::vector<LightMapBuild> out;
+  if (lightMapCapacity_ == 0) return out;
+  const int lights = lightCount(scene);
+  lightMapBuiltFor_.resize(instances.size() * size_t(lights));
+  const RenderSettings& s = scene.settings;
+  int first = 0;
+  for (size_t i = 0; i < instances.size(); ++i) {
+    glm::ivec3 n = lightMapLattice(i);
+    int points = n.x * n.y * n.z;
+    const MeshInstance& mi = scene.meshes[instances[i].sceneInstance];
+    // The instance's local space (the render origin cancels: the light and the instance are moved by it alike).
+    glm::dmat4 world = glm::translate(glm::dmat4(1.0), mi.position) *
+                       glm::dmat4(glm::mat4(rotationFromDegrees(mi.rotationDeg)) * glm::scale(glm::mat4(1), glm::vec3(mi.scale))) *
+                       glm::dmat4(instances[i].modelWorld);
+    glm::dmat4 local = glm::inverse(world);
+    float scale = float(glm::length(glm::dvec3(world[0])));
+    for (int l = 0; l < lights; ++l) {
+      const Light& light = scene.lights[l];
+      bool directional = light.type == Light::Type::directional;
+      glm::dvec4 seen = directional ? local * glm::dvec4(glm::dvec3(light.direction), 0.0) : local * glm::dvec4(light.position, 1.0);
+      std::vector<float> key = {scale, float(directional), float(seen.x), float(seen.y), float(seen.z), light.radius,
+                                s.shadowSoftness, float(s.shadowMaxSteps)};
+      std::vector<float>& built = lightMapBuiltFor_[i * size_t(lights) + size_t(l)];
+      if (built != key) out.push_back({int(i), l, first + points * l, points});
+      built = key;
+    }
+    first += points * lights;
+  }
+  return out;
+}
+
+}  // namespace hybrid
