@@ -31,7 +31,7 @@ vec3 surface(vec3 n, vec3 v, vec3 l, vec3 albedo, float metallic, float roughnes
 
 // Direct light from every light at p; shadowed when `shadows`, the shadow rays starting at shadowStart.
 vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo, float metallic, float roughness, bool shadows,
-                 float shadowStart) {
+                 float shadowStart, float object) {
   vec3 sum = vec3(0.0);
   int count = int(frame.skyGround.w), sun = -1;  // (sun: which directional light this is, for the clouds' light maps)
   for (int i = 0; i < count; ++i) {
@@ -45,7 +45,7 @@ vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo,
     if (dot(n, l) <= 0.0) continue;
     float s = 1.0;
 #ifdef SHADOWS
-    if (shadows) s = softShadow(origin, n, offset, l, shadowStart, dist, toLight.k, int(frame.shadow.x), i);
+    if (shadows) s = softShadow(origin, n, offset, l, shadowStart, dist, toLight.k, int(frame.shadow.x), i, object);
 #ifdef CLOUD_VOLUMES
     // (A surface's light path crosses a whole cloud: twice a cloud sample's steps toward the light.)
     if (shadows && light.positionOrDirection.w == LIGHT_DIRECTIONAL)
@@ -93,7 +93,7 @@ vec3 traceBounce(vec3 origin, vec3 r, float rayStart, out bool hit) {
 #endif
   vec3 f0 = mix(vec3(0.04), cm.rgb, cm.a);
   vec3 rr = reflect(r, qn);
-  return directLight(q, q + qn * 1e-3, 1e-3, qn, -r, cm.rgb, cm.a, er.w, false, 0.0) +
+  return directLight(q, q + qn * 1e-3, 1e-3, qn, -r, cm.rgb, cm.a, er.w, false, 0.0, -1.0) +
          cm.rgb * (1.0 - cm.a) * skyColor(qn) * frame.ambientOcclusion.z +
          fresnelSchlick(f0, max(dot(qn, -r), 0.0)) * skyColor(rr) + er.rgb;
 }
@@ -200,7 +200,7 @@ void main() {
 #else
   float rayStart = 0.0;
 #endif
-  vec3 color = directLight(p, origin, offset, n, v, albedo, metallic, roughness, true, rayStart);
+  vec3 color = directLight(p, origin, offset, n, v, albedo, metallic, roughness, true, rayStart, aux.w);
 
   float ao = mesh ? emissiveAO.a : 1.0;  // a mesh's occlusion texture
 #if defined(AO_NORMAL)

@@ -241,16 +241,23 @@ float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, 
   return shadowPenumbra(origin, n, offset, dir, tStart, tEnd, k, maxSteps, meshField, instance, lightBeyondEnd, unused);
 }
 
-// The soft shadow toward light `light`, tMax away: every mesh instance's field inside its box
-// first (short marches, none for a ray that misses the box; with MESH_LIGHT_MAPS one lookup of its
-// light map each), then the map unless a mesh already hid the light, up to where the scene ends
-// (sceneRayEnd: the light is then beyond it).
-float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float tMax, float k, int maxSteps, int light) {
+// The soft shadow toward light `light`, tMax away, from a point of `object` (the G-buffer's aux.w):
+// every mesh instance's field inside its box first (short marches, none for a ray that misses the
+// box), then the map unless a mesh already hid the light, up to where the scene ends (sceneRayEnd:
+// the light is then beyond it). With MESH_LIGHT_MAPS an instance's light map in place of its
+// march, but on the instance's own pixels (its self-shadows are finer than its map: creases and
+// thin parts' shadows a voxel wide).
+float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float tMax, float k, int maxSteps, int light,
+                 float object) {
   float res = 1.0;
 #ifdef MESH_FIELDS
   for (int i = 0; i < MESH_INSTANCES; ++i)
 #ifdef MESH_LIGHT_MAPS
-    res = min(res, meshLightMapShadow(i, light, origin, dir, tMin, tMax, k));
+  {
+    bool own = MESH_LATTICE(i).z == object;
+    float marched = shadowPenumbra(origin, n, offset, dir, tMin, tMax, k, own ? maxSteps : 0, true, i, false);
+    res = min(res, own ? marched : meshLightMapShadow(i, light, origin, dir, tMin, tMax, k));
+  }
 #else
     res = min(res, shadowPenumbra(origin, n, offset, dir, tMin, tMax, k, maxSteps, true, i, false));
 #endif

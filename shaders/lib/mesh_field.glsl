@@ -23,8 +23,8 @@ vec2 meshInstanceDistanceAt(MeshInstance m, vec3 p) {
 // Instance i's light maps (render/mesh_light_maps.cpp): per light, at each point of a lattice over
 // its box, the closest approach of its field on the way to the light that sets the penumbra there;
 // a texel holds a point with its +x, +y and +xy neighbours (two fetches a trilinear lookup). Its
-// record's texel 9: (the lattice's spacing in voxels, its first texel, meshLightMapRange), a map
-// per light after it.
+// record's texel 9: (the lattice's spacing in voxels, its first texel, the instance's object as the
+// G-buffer has it, meshLightMapRange's y), a map per light after it.
 layout(set = 0, binding = BINDING_MESH_LIGHT_MAP) uniform usamplerBuffer meshLightMap;  // (RG32UI)
 vec4 meshLightLattice(int i) { return texelFetch(meshInstances, meshInstanceRecord(i) + 9); }
 #endif
@@ -104,7 +104,7 @@ vec2 meshLightMapAt(int i, int map, vec3 q) {
   vec4 alongX = mix(vec4(e0.xz, e1.xz), vec4(e0.yw, e1.yw), f.x), distX = mix(vec4(d0.xz, d1.xz), vec4(d0.yw, d1.yw), f.x);
   vec4 alongY = mix(vec4(alongX.xz, distX.xz), vec4(alongX.yw, distX.yw), f.y);  // (e at z0, z1, d at z0, z1)
   vec2 encoded = mix(alongY.xz, alongY.yw, f.z);
-  return vec2(encoded.x, encoded.y * encoded.y) * lattice.zw;  // (the range: the record holds it)
+  return vec2(encoded.x * meshLightMapRange(m).x, encoded.y * encoded.y * lattice.w);  // (w: the range's y)
 }
 
 // What a shadow ray from origin along dir, from tStart to tEnd, with sharpness k, takes of
@@ -117,7 +117,7 @@ float meshLightMapShadow(int i, int light, vec3 origin, vec3 dir, float tStart, 
   vec2 inBox = meshInstanceSegmentLocal(m, o, d);
   float t = max(inBox.x, tStart);
   vec2 nearest = meshLightMapAt(i, light, o + d * t);
-  float shadow = nearest.x < 0.999 * MESH_LATTICE(i).z ? clamp(k * nearest.x / max(t + nearest.y, 1e-6), 0.0, 1.0) : 1.0;
+  float shadow = nearest.x < 0.999 * meshLightMapRange(m).x ? clamp(k * nearest.x / max(t + nearest.y, 1e-6), 0.0, 1.0) : 1.0;
   return t <= min(inBox.y, tEnd) ? shadow : 1.0;
 }
 #endif

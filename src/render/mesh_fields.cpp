@@ -181,8 +181,10 @@ void MeshFields::writeInstances(const Scene& scene) {
     // (The light maps' range, as shaders/lib/mesh_field.glsl's meshLightMapRange has it.)
     float toWorld = f.volume->voxelSize * scale;
     glm::vec2 range(16.0f * toWorld, glm::length(glm::vec3(f.volume->cells) * 8.0f) * toWorld);
+    // (z: its object, as the G-buffer's aux.w has it: a pixel of it marches its field, not the map.)
     writeRecord(&t[1 + MESH_RECORD_TEXELS * (shapeCount + i)], world, f, scale,
-                glm::vec4(float(lightMapSpacing(i)), float(firstMapTexel), range.x, range.y));
+                glm::vec4(float(lightMapSpacing(i)), float(firstMapTexel), float(scene.sdf.size() + size_t(inst.sceneInstance)),
+                          range.y));
     firstMapTexel += lattice.x * lattice.y * lattice.z * lights;
     maxVoxel = std::max(maxVoxel, f.volume->voxelSize * scale);
   }

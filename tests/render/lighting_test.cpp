@@ -194,9 +194,10 @@ TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
 }
 
 // The meshes' light maps (mesh.light_map) give the shadows the march gives: a crate on a floor
-// under a sun and a point light, its shadows on the floor and on itself, with the maps and with
-// the march. A still frame builds no map again; a turned sun builds its own map again (one of the
-// two), and the shadow follows it (a stale map would leave it where it was).
+// under a sun and a point light, its shadows on the floor (from its maps; its own pixels march its
+// field), with the maps and with the march. A still frame builds no map again; a turned sun builds
+// its own map again (one of the two), and the shadow follows it (a stale map would leave it where
+// it was).
 TEST_F(RenderTest, MeshLightMapsCastTheShadowsOfTheMarch) {
   std::string json = R"({
     "camera": {"position": [0.5, 2.2, 2.6], "target": [-0.3, 0.2, 0], "fov_y_deg": 50},
@@ -215,8 +216,17 @@ TEST_F(RenderTest, MeshLightMapsCastTheShadowsOfTheMarch) {
   const int W = 192, H = 128;
   // Where the march's image is darker than the image without the crate's field: its shadows. Of
   // those, how many the maps' image darkens too, and how far the two images are apart.
-  auto compare = [&](const Rgba8Image& maps, const char* sun) {
+  auto compare = [&](const FrameOutputs& withMaps, const char* sun) {
+    const Rgba8Image& maps = withMaps.color;
     Rgba8Image march = render(with(sun, R"("mesh.light_map": "off")"), W, H).color;
+    int ownPixels = 0, ownDiffer = 0;  // (the crate's own pixels march its field)
+    for (size_t i = 0; i < withMaps.layer.pixels.size(); ++i)
+      if (withMaps.layer.pixels[i] == 1.0f) {
+        ++ownPixels;
+        for (int c = 0; c < 3; ++c) ownDiffer += std::abs(int(maps.pixels[4 * i + c]) - int(march.pixels[4 * i + c])) > 1;
+      }
+    EXPECT_GT(ownPixels, 1000);
+    EXPECT_EQ(ownDiffer, 0) << "the crate's own pixels are the march's";
     Rgba8Image none = render(with(sun, R"("mesh.distance_fields": false)"), W, H).color;
     int shadowed = 0, alsoShadowed = 0;
     for (size_t i = 0; i < march.pixels.size(); i += 4) {
@@ -232,9 +242,8 @@ TEST_F(RenderTest, MeshLightMapsCastTheShadowsOfTheMarch) {
   auto f = frame(W, H);
   ASSERT_FALSE(f->setScene(with(sun, R"("mesh.light_map": "on")")));
   f->renderOnce();
-  Rgba8Image maps = f->readback().color;
   EXPECT_EQ(f->meshLightMapsBuilt(), 2) << "one instance, two lights";
-  compare(maps, sun);
+  compare(f->readback(), sun);
   f->renderOnce();
   EXPECT_EQ(f->meshLightMapsBuilt(), 2) << "a still frame builds none";
 
@@ -242,7 +251,29 @@ TEST_F(RenderTest, MeshLightMapsCastTheShadowsOfTheMarch) {
   ASSERT_FALSE(f->setScene(with(turned, R"("mesh.light_map": "on")")));
   f->renderOnce();
   EXPECT_EQ(f->meshLightMapsBuilt(), 3) << "the sun's map again, not the point light's";
-  compare(f->readback().color, turned);
+  compare(f->readback(), turned);
+}
+
+// A mesh's self-shadows are finer than its light maps' lattice (creases, thin parts a voxel
+// wide): its own pixels march its field, so that with the maps they are the march's exactly. The
+// helmet has such shadows; its floor takes them from the maps.
+TEST_F(RenderTest, AMeshsOwnPixelsMarchItsFieldWithTheLightMaps) {
+  Scene helmet = load("content/scenes/helmet.json");
+  helmet.settings.quality = "reference";
+  const int W = 192, H = 108;
+  Scene withMaps = helmet, without = helmet;
+  withMaps.settings.meshLightMap = "on";
+  without.settings.meshLightMap = "off";
+  FrameOutputs maps = render(withMaps, W, H), march = render(without, W, H);
+  int own = 0, differ = 0;
+  for (size_t i = 0; i < maps.layer.pixels.size(); ++i)
+    if (maps.layer.pixels[i] == 1.0f) {
+      ++own;
+      for (int c = 0; c < 3; ++c) differ += std::abs(int(maps.color.pixels[4 * i + c]) - int(march.color.pixels[4 * i + c])) > 1;
+    }
+  EXPECT_GT(own, 2000);
+  EXPECT_EQ(differ, 0) << "the helmet's own pixels are the march's";
+  EXPECT_GT(psnr(maps.color, march.color), 40.0) << "and the rest, from the maps, close to it";
 }
 
 }  // namespace hybrid::test
