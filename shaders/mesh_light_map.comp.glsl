@@ -55,9 +55,9 @@ void main() {
       offset = d.x + outward;
     }
     LightRay r = lightRay(frame.lights[pass.which.y], p);
-    vec2 nearest;
+    vec3 nearest;
     shadowPenumbra(p, normal, offset, r.dir, 0.0, r.dist, r.k, int(frame.shadow.x), true, instance, false, nearest);
-    lattice[i] = meshLightMapEncode(m, nearest);
+    lattice[i] = meshLightMapEncode(m, nearest.xy);
     return;
   }
   ivec3 last = n - 1;

@@ -192,13 +192,13 @@ vec3 sdfNormal(vec3 p, float h) {
 // The penumbra factor (0: hard shadow) of one field; softShadow combines the fields'. `nearest`:
 // the estimated closest approach that sets it and its distance along the ray, (dd, t - y) ((0, t)
 // for a hit, x 1e30 for none), from which a receiver farther back along the ray takes its own
-// penumbra (the meshes' light maps, lib/mesh_field.glsl).
+// penumbra (the meshes' light maps, lib/mesh_field.glsl), and (z) where the march stopped.
 float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, float tEnd, float k, int maxSteps,
-                     bool meshField, int instance, bool lightBeyondEnd, out vec2 nearest) {
+                     bool meshField, int instance, bool lightBeyondEnd, out vec3 nearest) {
   float tLight = tEnd;
   FIELD_BEGIN
   float res = 1.0;
-  nearest = vec2(1e30, 0.0);
+  nearest = vec3(1e30, 0.0, tStart);
   float nearestRatio = 1e30;
   float t = tStart;
   float prev = 1e20;
@@ -218,7 +218,7 @@ float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, 
       break;
     }
     if (d < 1e-5 * max(1.0, t)) {
-      nearest = vec2(0.0, t);
+      nearest = vec3(0.0, t, t);
       return 0.0;
     }
     // (A distance that more than doubles in one step breaks the spheres' geometry: a field that is
@@ -228,16 +228,17 @@ float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, 
     float ratio = dd / max(t - y, 1e-6);
     bool counts = e < 0.9 * (offset + t * nl);
     res = counts ? min(res, k * ratio) : res;
-    nearest = counts && ratio < nearestRatio ? vec2(dd, t - y) : nearest;
+    nearest.xy = counts && ratio < nearestRatio ? vec2(dd, t - y) : nearest.xy;
     nearestRatio = counts ? min(nearestRatio, ratio) : nearestRatio;
     prev = e;
     t += d;
   }
+  nearest.z = t;
   return clamp(res, 0.0, 1.0);
 }
 float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, float tEnd, float k, int maxSteps,
                      bool meshField, int instance, bool lightBeyondEnd) {
-  vec2 unused;
+  vec3 unused;
   return shadowPenumbra(origin, n, offset, dir, tStart, tEnd, k, maxSteps, meshField, instance, lightBeyondEnd, unused);
 }
 
@@ -245,8 +246,11 @@ float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, 
 // every mesh instance's field inside its box first (short marches, none for a ray that misses the
 // box), then the map unless a mesh already hid the light, up to where the scene ends (sceneRayEnd:
 // the light is then beyond it). With MESH_LIGHT_MAPS an instance's light map in place of its
-// march, but on the instance's own pixels (its self-shadows are finer than its map: creases and
-// thin parts' shadows a voxel wide).
+// march; on the instance's own pixels after MESH_OWN_STEPS steps of it (its self-shadows are
+// finer than its map: creases and thin parts' shadows a voxel wide).
+#ifndef MESH_OWN_STEPS
+#define MESH_OWN_STEPS 3  // (helmet, interactive, PSNR still / fly:2 worst / lighting against the pass without fields: 0 steps 38.7 dB / 29.6 dB / 1.51x; 3: 40.15 / 30.05 / 1.65x; all: 40.35 / 30.11 / 1.79x)
+#endif
 float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float tMax, float k, int maxSteps, int light,
                  float object) {
   float res = 1.0;
@@ -254,9 +258,10 @@ float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float 
   for (int i = 0; i < MESH_INSTANCES; ++i)
 #ifdef MESH_LIGHT_MAPS
   {
-    bool own = MESH_LATTICE(i).z == object;
-    float marched = shadowPenumbra(origin, n, offset, dir, tMin, tMax, k, own ? maxSteps : 0, true, i, false);
-    res = min(res, own ? marched : meshLightMapShadow(i, light, origin, dir, tMin, tMax, k));
+    vec3 stopped;
+    float near = shadowPenumbra(origin, n, offset, dir, tMin, tMax, k, MESH_LATTICE(i).z == object ? MESH_OWN_STEPS : 0,
+                                true, i, false, stopped);
+    res = min(res, min(near, meshLightMapShadow(i, light, origin, dir, stopped.z, tMax, k)));
   }
 #else
     res = min(res, shadowPenumbra(origin, n, offset, dir, tMin, tMax, k, maxSteps, true, i, false));

@@ -255,9 +255,10 @@ TEST_F(RenderTest, MeshLightMapsCastTheShadowsOfTheMarch) {
 }
 
 // A mesh's self-shadows are finer than its light maps' lattice (creases, thin parts a voxel
-// wide): its own pixels march its field, so that with the maps they are the march's exactly. The
-// helmet has such shadows; its floor takes them from the maps.
-TEST_F(RenderTest, AMeshsOwnPixelsMarchItsFieldWithTheLightMaps) {
+// wide): its own pixels march the first steps of its field, the rest of the way from its map. The
+// helmet has such shadows (its floor takes its shadow from the maps alone). Without those steps
+// the image is 42.4 dB from the march's; with them 47.5 (at this commit).
+TEST_F(RenderTest, AMeshsOwnPixelsMarchItsNearFieldWithTheLightMaps) {
   Scene helmet = load("content/scenes/helmet.json");
   helmet.settings.quality = "reference";
   const int W = 192, H = 108;
@@ -265,15 +266,10 @@ TEST_F(RenderTest, AMeshsOwnPixelsMarchItsFieldWithTheLightMaps) {
   withMaps.settings.meshLightMap = "on";
   without.settings.meshLightMap = "off";
   FrameOutputs maps = render(withMaps, W, H), march = render(without, W, H);
-  int own = 0, differ = 0;
-  for (size_t i = 0; i < maps.layer.pixels.size(); ++i)
-    if (maps.layer.pixels[i] == 1.0f) {
-      ++own;
-      for (int c = 0; c < 3; ++c) differ += std::abs(int(maps.color.pixels[4 * i + c]) - int(march.color.pixels[4 * i + c])) > 1;
-    }
-  EXPECT_GT(own, 2000);
-  EXPECT_EQ(differ, 0) << "the helmet's own pixels are the march's";
-  EXPECT_GT(psnr(maps.color, march.color), 40.0) << "and the rest, from the maps, close to it";
+  int own = 0;
+  for (float layer : maps.layer.pixels) own += layer == 1.0f;
+  EXPECT_GT(own, 2000) << "the helmet in view";
+  EXPECT_GT(psnr(maps.color, march.color), 45.0);
 }
 
 }  // namespace hybrid::test
