@@ -52,11 +52,19 @@ for i in "${!parts[@]}"; do
   done
 done
 
-# The meshes' distance fields (what the lighting rays see of the meshes): with against without.
+# The meshes' distance fields (what the lighting rays see of the meshes): with against without;
+# in interactive also without the light maps and the reflection rays' step cap in a field.
 for quality in reference interactive; do
   echo "make_interactive_docs: mesh fields $quality" >&2
   bench "$out/fields_$quality.json" "$here/content/scenes/helmet.json" --set quality=$quality --compare mesh.distance_fields=false
 done
+echo "make_interactive_docs: mesh fields interactive, marched" >&2
+bench "$out/fields_marched.json" "$here/content/scenes/helmet.json" --set quality=interactive --set mesh.light_map=off \
+  --set reflection.mesh_steps=4096 --compare mesh.distance_fields=false
+bench "$out/fields_marched_still.json" "$here/content/scenes/helmet.json" --set mesh.light_map=off \
+  --set reflection.mesh_steps=4096 --compare quality=reference
+bench "$out/fields_marched_moving.json" "$here/content/scenes/helmet.json" --path fly:2 --set mesh.light_map=off \
+  --set reflection.mesh_steps=4096 --compare quality=reference
 
 # The lighting's tiles (lighting.tiles): each tile drawn with the variant of the lighting shader it
 # needs, against one shader for every pixel.
@@ -191,14 +199,23 @@ print("## The meshes' distance fields (helmet scene)\n")
 print("The lighting pass with the meshes' fields against the same pass without them (`--compare "
       "mesh.distance_fields=false`, the two frames interleaved in one process): each shadow and reflection "
       "ray marches each mesh instance inside its box apart from the SDF map, on the tiles whose rays can reach "
-      "it (on the helmet scene nearly all: its point light's shadows and the AO around it).\n")
-print("| configuration | lighting ms with fields | without | ratio | total ms with | without |")
-print("|---|---|---|---|---|---|")
-for quality in ["reference", "interactive"]:
+      "it (on the helmet scene nearly all: its point light's shadows and the AO around it). In interactive, a "
+      "shadow ray reads each instance's light map instead (`mesh.light_map`; the instance's own pixels march "
+      "the first three steps of its field first) and a reflection ray takes at most 24 steps in a field "
+      "(`reflection.mesh_steps`); \"marched\" is interactive with both off (`--set mesh.light_map=off --set "
+      "reflection.mesh_steps=4096`). PSNR: the still image against the reference; moving: the worst frame of "
+      "`--path fly:2` against the reference at each frame's camera.\n")
+print("| configuration | lighting ms with fields | without | ratio | total ms with | without | PSNR still dB | moving worst dB |")
+print("|---|---|---|---|---|---|---|---|")
+moving = {"interactive": load("helmet_fly"), "marched": load("fields_marched_moving")}
+still = {"interactive": load("helmet_still"), "marched": load("fields_marched_still")}
+for quality in ["reference", "interactive", "marched"]:
     j = load(f"fields_{quality}")
     b = j["compare"]["baseline"]
+    s = psnr(still[quality], "worst") if quality in still else "—"
+    m = psnr(moving[quality], "worst") if quality in moving else "—"
     print(f"| {quality} | {j['passes']['lighting']:.1f} | {b['passes']['lighting']:.1f} | "
-          f"{j['passes']['lighting'] / b['passes']['lighting']:.2f}x | {j['total_ms']:.1f} | {b['total_ms']:.1f} |")
+          f"{j['passes']['lighting'] / b['passes']['lighting']:.2f}x | {j['total_ms']:.1f} | {b['total_ms']:.1f} | {s} | {m} |")
 print()
 print("## The course, played (content/game/course.json)\n")
 print("`hybrid demo content/game/course.json --headless --script content/game/course_run.json --frames 140 "
