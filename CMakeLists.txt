@@ -83,6 +83,7 @@ hybrid_embed_sources(hybrid_shader_sources
   shaders/lib/camera.glsl
   shaders/lib/march.glsl
   shaders/lib/lights.glsl
+  shaders/lib/lattice.glsl
   shaders/lib/brdf.glsl
   shaders/lib/sky.glsl
   shaders/lib/cull_grid.glsl

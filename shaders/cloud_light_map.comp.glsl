@@ -11,6 +11,7 @@ layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUnifo
 layout(local_size_x = 64) in;
 const bool CLOUD_LIGHT_MAP = false;  // (this pass marches)
 #include "lib/clouds.glsl"
+#include "lib/lattice.glsl"
 
 layout(set = 0, binding = BINDING_CLOUD_LIGHT_SCRATCH, std430) buffer Scratch { float lattice[]; };
 layout(set = 0, binding = BINDING_CLOUD_LIGHT_OUT, std430) writeonly buffer Map { uvec2 map[]; };
@@ -34,10 +35,6 @@ void main() {
     lattice[i] = indexOpticalDepth(c, q, u, int(ceil(chord * pass.toLight.w)), true);
     return;
   }
-  ivec3 last = n - 1;
-  float v = lattice[i];
-  float vx = lattice[min(at.x + 1, last.x) + n.x * (at.y + n.y * at.z)];
-  float vy = lattice[at.x + n.x * (min(at.y + 1, last.y) + n.y * at.z)];
-  float vxy = lattice[min(at.x + 1, last.x) + n.x * (min(at.y + 1, last.y) + n.y * at.z)];
-  map[pass.which.y + i] = uvec2(packHalf2x16(vec2(v, vx)), packHalf2x16(vec2(vy, vxy)));
+  ivec4 k = latticeTexelPoints(at, n);
+  map[pass.which.y + i] = uvec2(packHalf2x16(vec2(lattice[k.x], lattice[k.y])), packHalf2x16(vec2(lattice[k.z], lattice[k.w])));
 }

@@ -17,6 +17,7 @@ float map(vec3 p) { return 1e30; }
 #include "lib/mesh_field.glsl"
 #include "lib/march.glsl"
 #include "lib/lights.glsl"
+#include "lib/lattice.glsl"
 
 layout(set = 0, binding = BINDING_MESH_LIGHT_SCRATCH, std430) buffer Scratch { vec2 lattice[]; };
 layout(set = 0, binding = BINDING_MESH_LIGHT_OUT, std430) writeonly buffer Map { uvec2 lightMap[]; };
@@ -60,10 +61,7 @@ void main() {
     lattice[i] = meshLightMapEncode(m, nearest.xy);
     return;
   }
-  ivec3 last = n - 1;
-  vec2 v = lattice[i];
-  vec2 vx = lattice[min(at.x + 1, last.x) + n.x * (at.y + n.y * at.z)];
-  vec2 vy = lattice[at.x + n.x * (min(at.y + 1, last.y) + n.y * at.z)];
-  vec2 vxy = lattice[min(at.x + 1, last.x) + n.x * (min(at.y + 1, last.y) + n.y * at.z)];
+  ivec4 k = latticeTexelPoints(at, n);
+  vec2 v = lattice[k.x], vx = lattice[k.y], vy = lattice[k.z], vxy = lattice[k.w];
   lightMap[pass.which.z + i] = uvec2(packUnorm4x8(vec4(v.x, vx.x, vy.x, vxy.x)), packUnorm4x8(vec4(v.y, vx.y, vy.y, vxy.y)));
 }
