@@ -13,6 +13,9 @@ namespace hybrid {
 struct FrameTiming {
   std::vector<std::pair<std::string, double>> passes;  // median GPU ms per pass, in frame order
   double totalMs = 0;                                  // median of the per-frame sums
+  // What the first warm-up frame built once for the frames after it (the light maps: *_maps
+  // passes), GPU ms: not the frame's cost, but what a change of light or object costs again.
+  std::vector<std::pair<std::string, double>> builds;
 };
 // Warm-up frames (first-use costs are not the frame's; below render scale 1, one per phase, so the
 // history is full), then the medians of `frames` frames. `before(f)` runs before timed frame f is

@@ -26,9 +26,14 @@ double median(std::vector<double> v) {
 std::vector<FrameTiming> timeFramesInterleaved(const std::vector<Frame*>& frames, int count,
                                               const std::function<void(int, size_t)>& before,
                                               const std::function<void(int, size_t)>& after) {
-  for (Frame* frame : frames) {
-    int stride = frame->sampling().stride;
-    for (int i = 0; i < std::max(1, stride * stride); ++i) frame->renderOnce();  // warm-up
+  std::vector<FrameTiming> timings(frames.size());
+  for (size_t k = 0; k < frames.size(); ++k) {
+    int stride = frames[k]->sampling().stride;
+    for (int i = 0; i < std::max(1, stride * stride); ++i) {  // warm-up
+      frames[k]->renderOnce();
+      for (auto& [name, ms] : frames[k]->passTimes())
+        if (i == 0 && name.size() > 5 && name.compare(name.size() - 5, 5, "_maps") == 0) timings[k].builds.push_back({name, ms});
+    }
   }
   struct Samples {
     std::map<std::string, std::vector<double>> passes;
@@ -50,7 +55,6 @@ std::vector<FrameTiming> timeFramesInterleaved(const std::vector<Frame*>& frames
       }
       s.totals.push_back(total);
     }
-  std::vector<FrameTiming> timings(frames.size());
   for (size_t k = 0; k < frames.size(); ++k) {
     for (const std::string& name : samples[k].order) timings[k].passes.push_back({name, median(samples[k].passes[name])});
     timings[k].totalMs = median(samples[k].totals);
@@ -361,6 +365,10 @@ int cmdBench(const std::vector<std::string>& args) {
   j["frames"] = frames;
   j["passes"] = nlohmann::ordered_json::object();
   for (auto& [name, ms] : timing.passes) j["passes"][name] = ms;
+  if (!timing.builds.empty()) {
+    j["built_once"] = nlohmann::ordered_json::object();
+    for (auto& [name, ms] : timing.builds) j["built_once"][name] = ms;
+  }
   j["total_ms"] = timing.totalMs;
   j["steps_per_pixel"] = steps;
   j["evals_per_pixel"] = evals;
@@ -413,6 +421,8 @@ int cmdBench(const std::vector<std::string>& args) {
     std::printf("%s on %s, %dx%d, median of %d frames\n", scenePath.c_str(), (*ctx)->deviceName.c_str(), wh->first,
                 wh->second, frames);
     for (auto& [name, ms] : timing.passes) std::printf("  %-10s %8.2f ms\n", name.c_str(), ms);
+    for (auto& [name, ms] : timing.builds)
+      std::printf("  %-10s %8.2f ms, once (the first warm-up frame: again when a light or an object moves)\n", name.c_str(), ms);
     std::printf("  %-10s %8.2f ms\n  steps/pixel %.2f\n  primitive evaluations/pixel %.1f\n", "total",
                 timing.totalMs, steps, evals);
     if (j.contains("cloud_reads_per_pixel"))
