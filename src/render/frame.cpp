@@ -1036,6 +1036,10 @@ VkPipeline Frame::temporalPipeline(int mode, bool surfaceDepth, int stride, int 
   return p;
 }
 
+size_t Frame::meshLightMapBytes() const {
+  return meshes_ && meshes_->fields() ? meshes_->fields()->lightMapBytes() : 0;
+}
+
 std::array<uint32_t, LIGHTING_VARIANTS> Frame::lightingTiles() const {
   std::array<uint32_t, LIGHTING_VARIANTS> counts{};
   const uint32_t* draws = tiledLighting_ ? static_cast<const uint32_t*>(tiledLighting_->lightingTiles.mapped) : nullptr;

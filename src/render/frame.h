@@ -73,6 +73,7 @@ class Frame {
   // The clouds' light maps built since the frame was made (a sun's or a cloud's turn builds them).
   int cloudLightMapsBuilt() const { return cloudLightMapsBuilt_; }
   int meshLightMapsBuilt() const { return meshLightMapsBuilt_; }  // (mesh.light_map) since the frame was made
+  size_t meshLightMapBytes() const;  // what the meshes' light maps take on the GPU
   int cloudSkyMapsDrawn() const { return cloudSkyMapsDrawn_; }
   // The last frame's lighting tiles (after it finished) drawn with each variant of the lighting
   // shader (LIGHTING_VARIANT_* bits; lighting.tiles); all 0 when the lighting was not tiled.

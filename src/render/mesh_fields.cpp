@@ -177,13 +177,13 @@ void MeshFields::writeInstances(const Scene& scene) {
                        glm::dmat4(inst.modelWorld);
     world[3] += glm::dvec4(mi.position - origin, 0.0);
     float scale = float(smallestSingularValue(glm::dmat3(world)));
-    glm::ivec3 lattice = lightMapLattice(i);
+    glm::ivec3 lattice = lightMapLattice(i, lights);
     // (The light maps' range, as shaders/lib/mesh_field.glsl's meshLightMapRange has it.)
     float toWorld = f.volume->voxelSize * scale;
     glm::vec2 range(16.0f * toWorld, glm::length(glm::vec3(f.volume->cells) * 8.0f) * toWorld);
     // (z: its object, as the G-buffer's aux.w has it: a pixel of it marches its field, not the map.)
     writeRecord(&t[1 + MESH_RECORD_TEXELS * (shapeCount + i)], world, f, scale,
-                glm::vec4(float(lightMapSpacing(i)), float(firstMapTexel), float(scene.sdf.size() + size_t(inst.sceneInstance)),
+                glm::vec4(float(lightMapSpacing(i, lights)), float(firstMapTexel), float(scene.sdf.size() + size_t(inst.sceneInstance)),
                           range.y));
     firstMapTexel += lattice.x * lattice.y * lattice.z * lights;
     maxVoxel = std::max(maxVoxel, f.volume->voxelSize * scale);

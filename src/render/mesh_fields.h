@@ -39,9 +39,9 @@ class MeshFields {
   glm::vec4 header() const { return header_; }
 
   // The light maps: a lattice per instance (its spacing in voxels, a power of two that keeps it
-  // within kLightMapPoints), one map per light. Fit: allocated for the scene's lights and
+  // within kLightMapPoints and all of them within kLightMapTexels), one map per light. Fit: allocated for the scene's lights and
   // configuration (else allocateLightMaps, and the descriptors rewritten).
-  static constexpr int kLightMapPoints = 1 << 21;
+  static constexpr size_t kLightMapPoints = size_t(1) << 21, kLightMapTexels = size_t(1) << 23;  // (64 MiB)
   struct LightMapBuild {
     int instance, light, firstTexel, points;
   };
@@ -50,6 +50,7 @@ class MeshFields {
   // The maps whose light or instance moved (or that were never built) since the last call.
   std::vector<LightMapBuild> staleLightMaps(const Scene& scene);
   VkBufferView lightMapView() const { return lightMap_.view; }
+  size_t lightMapBytes() const { return lightMapCapacity_ * 8; }
   VkBuffer lightMapBuffer() const { return lightMap_.buffer; }
   VkBuffer lightScratchBuffer() const { return lightScratch_.buffer; }
 
@@ -70,14 +71,15 @@ class MeshFields {
 
  private:
   explicit MeshFields(Context& ctx) : ctx_(ctx) {}
-  int lightMapSpacing(size_t instance) const;       // voxels between lattice points
-  glm::ivec3 lightMapLattice(size_t instance) const;  // lattice points along each axis
+  int lightMapSpacing(size_t instance, int lights) const;       // voxels between lattice points
+  glm::ivec3 lightMapLattice(size_t instance, int lights) const;  // lattice points along each axis
   size_t lightMapTexels(const Scene& scene) const;    // every instance's maps (0: none built)
   Context& ctx_;
   Buffer instances_, cells_, bricks_;
   glm::vec4 header_{0};
   Buffer lightMap_, lightScratch_;    // (at least one texel each, so that every binding is valid)
   size_t lightMapCapacity_ = 0;       // texels the maps were allocated for
+  mutable glm::ivec2 leastSpacing_{-1, 1};  // (light count, the spacing every lattice has at least)
   std::vector<std::vector<float>> lightMapBuiltFor_;  // per instance and light: what its map was built for
 };
 

@@ -16,34 +16,51 @@ int lightCount(const Scene& scene) { return int(std::min<size_t>(scene.lights.si
 
 }  // namespace
 
-int MeshFields::lightMapSpacing(size_t instance) const {
+namespace {
+size_t latticePoints(glm::ivec3 voxels, int spacing) {
+  return size_t(voxels.x / spacing + 1) * size_t(voxels.y / spacing + 1) * size_t(voxels.z / spacing + 1);
+}
+}  // namespace
+
+// (A power of two up to a brick: it divides a brick's voxels. At least what keeps every map within
+// kLightMapPoints, and all of them together within kLightMapTexels.)
+int MeshFields::lightMapSpacing(size_t instance, int lights) const {
+  if (leastSpacing_.x != lights) {  // (the same for every instance: found once per light count)
+    int least = 1;
+    for (;; least *= 2) {
+      size_t total = 0;
+      for (const Instance& inst : instances)
+        total += latticePoints(fields[inst.field].volume->cells * BrickVolume::kBrick, least) * size_t(lights);
+      if (total <= kLightMapTexels || least == BrickVolume::kBrick) break;
+    }
+    leastSpacing_ = glm::ivec2(lights, least);
+  }
+  int spacing = 1, least = leastSpacing_.y;
   glm::ivec3 voxels = fields[instances[instance].field].volume->cells * BrickVolume::kBrick;
-  int spacing = 1;  // (a power of two up to a brick: it divides a brick's voxels)
-  while (spacing < BrickVolume::kBrick &&
-         size_t(voxels.x / spacing + 1) * (voxels.y / spacing + 1) * (voxels.z / spacing + 1) > kLightMapPoints)
-    spacing *= 2;
+  while (spacing < BrickVolume::kBrick && (spacing < least || latticePoints(voxels, spacing) > kLightMapPoints)) spacing *= 2;
   return spacing;
 }
 
-glm::ivec3 MeshFields::lightMapLattice(size_t instance) const {
-  return fields[instances[instance].field].volume->cells * (BrickVolume::kBrick / lightMapSpacing(instance)) + 1;
+glm::ivec3 MeshFields::lightMapLattice(size_t instance, int lights) const {
+  return fields[instances[instance].field].volume->cells * (BrickVolume::kBrick / lightMapSpacing(instance, lights)) + 1;
 }
 
 size_t MeshFields::lightMapTexels(const Scene& scene) const {
   if (!samplingOf(scene.settings).meshLightMap || !scene.settings.shadows) return 0;
   size_t texels = 0;
+  const int lights = lightCount(scene);
   for (size_t i = 0; i < instances.size(); ++i) {
-    glm::ivec3 n = lightMapLattice(i);
+    glm::ivec3 n = lightMapLattice(i, lights);
     texels += size_t(n.x) * n.y * n.z;
   }
-  return texels * size_t(lightCount(scene));
+  return texels * size_t(lights);
 }
 
 void MeshFields::allocateLightMaps(const Scene& scene) {
   size_t largest = 1;  // (the scratch holds one map's lattice at a time)
   if (lightMapTexels(scene) > 0)
     for (size_t i = 0; i < instances.size(); ++i) {
-      glm::ivec3 n = lightMapLattice(i);
+      glm::ivec3 n = lightMapLattice(i, lightCount(scene));
       largest = std::max(largest, size_t(n.x) * n.y * n.z);
     }
   destroyBuffer(ctx_, lightMap_);
@@ -66,7 +83,7 @@ std::vector<MeshFields::LightMapBuild> MeshFields::staleLightMaps(const Scene& s
   const RenderSettings& s = scene.settings;
   int first = 0;
   for (size_t i = 0; i < instances.size(); ++i) {
-    glm::ivec3 n = lightMapLattice(i);
+    glm::ivec3 n = lightMapLattice(i, lights);
     int points = n.x * n.y * n.z;
     const MeshInstance& mi = scene.meshes[instances[i].sceneInstance];
     // The instance's local space (the render origin cancels: the light and the instance are moved by it alike).

@@ -272,4 +272,35 @@ TEST_F(RenderTest, AMeshsOwnPixelsMarchItsNearFieldWithTheLightMaps) {
   EXPECT_GT(psnr(maps.color, march.color), 45.0);
 }
 
+// Light maps within their budget: four crates with fields of 96 voxels and two lights would take
+// 9.3 M lattice points at a voxel apart, more than the maps' 64 MiB hold; every lattice is then
+// two voxels apart (an eighth of the points), and the shadows are still the march's.
+TEST_F(RenderTest, ManyMeshesLightMapsStayWithinTheirBudget) {
+  std::string crates;
+  for (int k = 0; k < 4; ++k)
+    crates += std::string(k ? "," : "") + R"({"file": ")" + sourcePath("content/game/crate.gltf") +
+              R"(", "position": [)" + std::to_string(-1.8 + 1.2 * k) + R"(, 0.4, 0], "scale": 0.8})";
+  std::string json = R"({
+    "camera": {"position": [0, 3, 4.5], "target": [0, 0.2, 0], "fov_y_deg": 50},
+    "lights": [{"type": "directional", "direction": [-0.6, -0.7, -0.3], "intensity": 3, "radius": 0.03},
+               {"type": "point", "position": [2.5, 2.5, 2], "intensity": 8, "radius": 0.1}],
+    "sdf": [{"shape": "plane", "material": {"roughness": 0.8}}],
+    "meshes": [)" + crates + R"(],
+    "settings": {"quality": "reference", "ao.mode": "off", "reflection.enabled": false, "mesh.field_resolution": 96,
+                 "mesh.light_map": "MAPS"}})";
+  auto with = [&](const char* maps) {
+    std::string text = json;
+    text.replace(text.find("MAPS"), 4, maps);
+    return parse(text);
+  };
+  const int W = 160, H = 96;
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(with("on")));
+  f->renderOnce();
+  EXPECT_EQ(f->meshLightMapsBuilt(), 8) << "four instances, two lights";
+  EXPECT_LE(f->meshLightMapBytes(), size_t(64) << 20);
+  EXPECT_GT(f->meshLightMapBytes(), size_t(4) << 20) << "(and not far below it)";
+  EXPECT_GT(psnr(f->readback().color, render(with("off"), W, H).color), 35.0);
+}
+
 }  // namespace hybrid::test
