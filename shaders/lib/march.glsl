@@ -248,8 +248,11 @@ float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, 
 // the light is then beyond it). With MESH_LIGHT_MAPS an instance's light map in place of its
 // march; on the instance's own pixels after MESH_OWN_STEPS steps of it (its self-shadows are
 // finer than its map: creases and thin parts' shadows a voxel wide).
+// (Measured on the helmet, interactive: PSNR still, fly:2's worst frame, and the lighting against
+// the pass without fields: 0 steps 38.7 dB, 29.6 dB, 1.51x; 3 steps 40.15, 30.05, 1.65x; every
+// step 40.35, 30.11, 1.79x.)
 #ifndef MESH_OWN_STEPS
-#define MESH_OWN_STEPS 3  // (helmet, interactive, PSNR still / fly:2 worst / lighting against the pass without fields: 0 steps 38.7 dB / 29.6 dB / 1.51x; 3: 40.15 / 30.05 / 1.65x; all: 40.35 / 30.11 / 1.79x)
+#define MESH_OWN_STEPS 3
 #endif
 float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float tMax, float k, int maxSteps, int light,
                  float object) {

@@ -17,8 +17,6 @@ vec2 meshInstanceDistanceAt(MeshInstance m, vec3 p) {
   vec3 q = vec3(dot(m.row0, p4), dot(m.row1, p4), dot(m.row2, p4));
   return brickDistance(m.field, q) * m.field.first.w;
 }
-// A few instances' records are read once per pixel (loadMeshInstances, at the start of the
-// lighting pass) rather than at every ray's start: on llvmpipe a fetch is dear.
 #ifdef MESH_LIGHT_MAPS
 // Instance i's light maps (render/mesh_light_maps.cpp): per light, at each point of a lattice over
 // its box, the closest approach of its field on the way to the light that sets the penumbra there;
@@ -28,6 +26,8 @@ vec2 meshInstanceDistanceAt(MeshInstance m, vec3 p) {
 layout(set = 0, binding = BINDING_MESH_LIGHT_MAP) uniform usamplerBuffer meshLightMap;  // (RG32UI)
 vec4 meshLightLattice(int i) { return texelFetch(meshInstances, meshInstanceRecord(i) + 9); }
 #endif
+// A few instances' records are read once per pixel (loadMeshInstances, at the start of the
+// lighting pass) rather than at every ray's start: on llvmpipe a fetch is dear.
 #if MESH_INSTANCES > 0 && MESH_INSTANCES <= 4
 MeshInstance cachedMeshInstances[MESH_INSTANCES];
 #ifdef MESH_LIGHT_MAPS
