@@ -91,7 +91,7 @@ const std::vector<Entry>& entries() {
        &R::reflectionMaxRoughness, 0, 1},
       {{"reflection.mesh_steps", "int",
         "a reflection ray's step cap inside each mesh's field (past it, the ray has missed the mesh and goes on in the "
-        "map; 0 = the quality's: reflection.max_steps in reference, 12 in interactive)"},
+        "map; 0 = the quality's: reflection.max_steps in reference, 24 in interactive)"},
        &R::reflectionMeshSteps, 0, 4096},
       {{"tonemap.exposure", "float", "exposure multiplier"}, &R::exposure, 1e-4, 1e4},
       {{"mesh.distance_fields", "bool",
@@ -100,9 +100,10 @@ const std::vector<Entry>& entries() {
       {{"mesh.field_resolution", "int", "distance-field voxels along a mesh's longest side"},
        &R::meshFieldResolution, 8, 512},  // (512: about 8 s and 100-200 MiB a mesh; beyond, minutes)
       {{"mesh.light_map", "auto|on|off",
-        "each mesh instance's soft shadow toward each light precomputed on a lattice over its field's box (rebuilt "
-        "when the light or the instance moves), so a shadow ray's part in a mesh's field is one lookup, not a march "
-        "(auto = on in interactive)"},
+        "each mesh instance's soft shadow toward each light precomputed on a lattice over its field's box (the "
+        "closest approach on the way to the light, rebuilt when the light or the instance moves), so a shadow ray's "
+        "part in a mesh's field is one lookup, not a march; the mesh's own pixels march 3 steps of it first (auto = "
+        "on in interactive)"},
        &R::meshLightMap, 0, 0},
       {{"clouds.steps", "int",
         "march steps across a cloud volume's box diagonal, empty cells skipped (0 = the quality's: 64 reference, 32 "
