@@ -369,6 +369,7 @@ int cmdBench(const std::vector<std::string>& args) {
     j["built_once"] = nlohmann::ordered_json::object();
     for (auto& [name, ms] : timing.builds) j["built_once"][name] = ms;
   }
+  if (size_t bytes = (*frame)->meshLightMapBytes(); bytes > 8) j["mesh_light_map_mib"] = double(bytes) / 1048576.0;
   j["total_ms"] = timing.totalMs;
   j["steps_per_pixel"] = steps;
   j["evals_per_pixel"] = evals;
@@ -423,6 +424,8 @@ int cmdBench(const std::vector<std::string>& args) {
     for (auto& [name, ms] : timing.passes) std::printf("  %-10s %8.2f ms\n", name.c_str(), ms);
     for (auto& [name, ms] : timing.builds)
       std::printf("  %-10s %8.2f ms, once (the first warm-up frame: again when a light or an object moves)\n", name.c_str(), ms);
+    if (j.contains("mesh_light_map_mib"))
+      std::printf("  the meshes' light maps: %.1f MiB\n", j["mesh_light_map_mib"].get<double>());
     std::printf("  %-10s %8.2f ms\n  steps/pixel %.2f\n  primitive evaluations/pixel %.1f\n", "total",
                 timing.totalMs, steps, evals);
     if (j.contains("cloud_reads_per_pixel"))
