@@ -14,7 +14,8 @@ glm::vec3 animatedRotationDeg(const SdfNode& node, double t);
 // loaded). Only values change, so the renderer uploads them without a new shader.
 void animateScene(Scene& scene, const Scene& base, double t);
 
-// World-from-local of a top-level node at time t (rotation, uniform scale, translation).
+// A node's transform at time t (rotation, uniform scale, translation): world-from-local for a
+// top-level node, parent-from-local for one below.
 glm::dmat4 rootTransform(const SdfNode& node, double t);
 
 bool nodeAnimates(const SdfNode& node);  // it or a node below it

@@ -138,6 +138,41 @@ int CollisionWorld::nearestRoot(glm::dvec3 p) const {
   return best;
 }
 
+// A moving node carries what touches it: the velocity at p of the nearest surface's node, moved by
+// the transforms of its chain from the top level down. The chain follows the nearest child of each
+// combining operator, in the program's tree and the scene's alike (a domain operator's children
+// move with it: the chain stops there).
+glm::dvec3 CollisionWorld::surfaceVelocity(glm::dvec3 p) const {
+  int root = nearestRoot(p);
+  if (root < 0) return glm::dvec3(0.0);
+  std::vector<const SdfNode*> chain = {&base_.sdf[root]};
+  int index = program_->roots[root];
+  glm::dvec3 q = p - program_->origin;  // (in the root's parent space)
+  while (nodeClass(program_->nodes[index].kind) == NodeClass::combine) {
+    const FlatNode& n = program_->nodes[index];
+    const SdfNode& s = *chain.back();
+    if (n.children.empty() || n.children.size() != s.children.size()) break;
+    q = eval_->localPoint(index, q);
+    size_t nearest = 0;
+    double d = 1e30;
+    for (size_t k = 0; k < n.children.size(); ++k)
+      if (double dk = eval_->nodeDistance(n.children[k], q); dk < d) d = dk, nearest = k;
+    index = n.children[nearest];
+    chain.push_back(&s.children[nearest]);
+  }
+  bool moves = false;
+  for (const SdfNode* s : chain) moves = moves || s->animation.any();
+  if (!moves) return glm::dvec3(0.0);
+  auto world = [&](double t) {
+    glm::dmat4 m(1.0);
+    for (const SdfNode* s : chain) m = m * rootTransform(*s, t);
+    return m;
+  };
+  const double dt = 1e-3;
+  glm::dvec3 moved(world(time_ + dt) * glm::inverse(world(time_)) * glm::dvec4(p, 1));
+  return (moved - p) / dt;
+}
+
 Contact CollisionWorld::contact(glm::dvec3 p, double radius) const {
   Contact c;
   if (!program_->roots.empty()) {
@@ -147,14 +182,7 @@ Contact CollisionWorld::contact(glm::dvec3 p, double radius) const {
                  eval_->distance(p + glm::dvec3(0, h, 0)) - eval_->distance(p - glm::dvec3(0, h, 0)),
                  eval_->distance(p + glm::dvec3(0, 0, h)) - eval_->distance(p - glm::dvec3(0, 0, h)));
     if (glm::length(g) > 1e-12) c.normal = glm::normalize(g);
-    // A moving top-level node carries what touches it: the velocity of its point at p.
-    int root = animates_ ? nearestRoot(p) : -1;
-    if (root >= 0 && base_.sdf[root].animation.any()) {
-      const double dt = 1e-3;
-      glm::dmat4 now = rootTransform(base_.sdf[root], time_), next = rootTransform(base_.sdf[root], time_ + dt);
-      glm::dvec3 moved(next * glm::inverse(now) * glm::dvec4(p, 1));
-      c.surfaceVelocity = (moved - p) / dt;
-    }
+    if (animates_) c.surfaceVelocity = surfaceVelocity(p);
   }
   meshContact(p, radius, c);
   return c;

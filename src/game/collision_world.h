@@ -48,6 +48,7 @@ class CollisionWorld {
   double meshDistance(glm::dvec3 p) const;
   bool meshContact(glm::dvec3 p, double radius, Contact& best) const;
   int nearestRoot(glm::dvec3 p) const;
+  glm::dvec3 surfaceVelocity(glm::dvec3 p) const;  // of the animated nodes' surface nearest p
 
   Scene base_;                    // as loaded, mesh shapes resolved: what setTime animates
   Scene animated_;

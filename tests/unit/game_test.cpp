@@ -181,6 +181,20 @@ TEST(Game, AMovingPlatformCarriesTheMarble) {
   EXPECT_NEAR(drawn.sdf[0].position.x, 2.0, 1e-6);  // drawn where it collides
 }
 
+TEST(Game, AMovingPlatformInsideAGroupCarriesTheMarble) {
+  // The same platform, a union's child (beside a still pillar) under a turned and moved group: the
+  // chain of transforms down to the nearest node moves the marble.
+  auto game = gameOf(R"({"sdf": [{"op": "union", "position": [1, 0, 0], "rotation_deg": [0, 90, 0], "children": [
+      {"shape": "box", "position": [0, -0.1, 0], "half_size": [1.5, 0.1, 1.5], "animate": {"offset": [0, 0, -2], "period_s": 4}},
+      {"shape": "box", "position": [0, 1, 6], "half_size": [0.3, 1, 0.3]}]}],
+    "game": {"marble": {"position": [1, 0.25, 0], "radius": 0.25}, "goal": {"position": [0, 0, -100], "radius": 1}}})");
+  ASSERT_TRUE(game);
+  for (int i = 0; i < 120; ++i) game->update({}, 1.0 / 60);  // two seconds: the platform is 2 m along the group's -z, world x
+  EXPECT_NEAR(game->marble().position.x, 1.0 - 2.0, 0.1);
+  EXPECT_NEAR(game->marble().position.z, 0.0, 0.1);
+  EXPECT_NEAR(game->marble().position.y, 0.25, 0.01);
+}
+
 TEST(Game, SceneKeysRoundTripAndBadOnesNameTheirPlace) {
   Scene s = sceneOf(R"({"sdf": [{"shape": "sphere", "radius": 1, "animate": {"spin_deg_per_s": [0, 90, 0]}}],
     "game": {"marble": {"position": [0, 2, 0], "radius": 0.3, "material": {"color": [1, 0, 0]}},
