@@ -251,9 +251,7 @@ float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, 
 // (Measured on the helmet, interactive: PSNR still, fly:2's worst frame, and the lighting against
 // the pass without fields: 0 steps 38.7 dB, 29.6 dB, 1.51x; 3 steps 40.15, 30.05, 1.65x; every
 // step 40.35, 30.11, 1.79x.)
-#ifndef MESH_OWN_STEPS
-#define MESH_OWN_STEPS 3
-#endif
+const int MESH_OWN_STEPS = 3;
 float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float tMax, float k, int maxSteps, int light,
                  float object) {
   float res = 1.0;

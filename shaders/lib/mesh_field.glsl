@@ -22,7 +22,7 @@ vec2 meshInstanceDistanceAt(MeshInstance m, vec3 p) {
 // its box, the closest approach of its field on the way to the light that sets the penumbra there;
 // a texel holds a point with its +x, +y and +xy neighbours (two fetches a trilinear lookup). Its
 // record's texel 9: (the lattice's spacing in voxels, its first texel, the instance's object as the
-// G-buffer has it, meshLightMapRange's y), a map per light after it.
+// G-buffer has it, 0), a map per light after it.
 layout(set = 0, binding = BINDING_MESH_LIGHT_MAP) uniform usamplerBuffer meshLightMap;  // (RG32UI)
 vec4 meshLightLattice(int i) { return texelFetch(meshInstances, meshInstanceRecord(i) + 9); }
 #endif
@@ -104,7 +104,7 @@ vec2 meshLightMapAt(int i, int map, vec3 q) {
   vec4 alongX = mix(vec4(e0.xz, e1.xz), vec4(e0.yw, e1.yw), f.x), distX = mix(vec4(d0.xz, d1.xz), vec4(d0.yw, d1.yw), f.x);
   vec4 alongY = mix(vec4(alongX.xz, distX.xz), vec4(alongX.yw, distX.yw), f.y);  // (e at z0, z1, d at z0, z1)
   vec2 encoded = mix(alongY.xz, alongY.yw, f.z);
-  return vec2(encoded.x * meshLightMapRange(m).x, encoded.y * encoded.y * lattice.w);  // (w: the range's y)
+  return vec2(encoded.x, encoded.y * encoded.y) * meshLightMapRange(m);
 }
 
 // What a shadow ray from origin along dir, from tStart to tEnd, with sharpness k, takes of

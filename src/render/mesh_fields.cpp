@@ -171,26 +171,28 @@ void MeshFields::writeInstances(const Scene& scene) {
   for (size_t i = 0; i < instances.size(); ++i) {
     const Instance& inst = instances[i];
     const Field& f = fields[inst.field];
-    const MeshInstance& mi = scene.meshes[inst.sceneInstance];
-    // World (relative to the render origin, as the SDF map's points) from the mesh's local space.
-    glm::dmat4 world = glm::dmat4(glm::mat4(rotationFromDegrees(mi.rotationDeg)) * glm::scale(glm::mat4(1), glm::vec3(mi.scale))) *
-                       glm::dmat4(inst.modelWorld);
-    world[3] += glm::dvec4(mi.position - origin, 0.0);
+    // (Relative to the render origin, as the SDF map's points.)
+    glm::dmat4 world = instanceWorld(scene, i);
+    world[3] -= glm::dvec4(origin, 0.0);
     float scale = float(smallestSingularValue(glm::dmat3(world)));
     glm::ivec3 lattice = lightMapLattice(i, lights);
-    // (The light maps' range, as shaders/lib/mesh_field.glsl's meshLightMapRange has it.)
-    float toWorld = f.volume->voxelSize * scale;
-    glm::vec2 range(16.0f * toWorld, glm::length(glm::vec3(f.volume->cells) * 8.0f) * toWorld);
     // (z: its object, as the G-buffer's aux.w has it: a pixel of it marches its field, not the map.)
     writeRecord(&t[1 + MESH_RECORD_TEXELS * (shapeCount + i)], world, f, scale,
-                glm::vec4(float(lightMapSpacing(i, lights)), float(firstMapTexel), float(scene.sdf.size() + size_t(inst.sceneInstance)),
-                          range.y));
+                glm::vec4(float(lightMapSpacing(i, lights)), float(firstMapTexel),
+                          float(scene.sdf.size() + size_t(inst.sceneInstance)), 0.0f));
     firstMapTexel += lattice.x * lattice.y * lattice.z * lights;
     maxVoxel = std::max(maxVoxel, f.volume->voxelSize * scale);
   }
   t[0] = glm::vec4(float(instances.size()), maxVoxel, float(shapeCount), 0);
   header_ = t[0];
   std::memcpy(instances_.mapped, t.data(), t.size() * sizeof(glm::vec4));
+}
+
+glm::dmat4 MeshFields::instanceWorld(const Scene& scene, size_t i) const {
+  const MeshInstance& mi = scene.meshes[instances[i].sceneInstance];
+  return glm::translate(glm::dmat4(1.0), mi.position) *
+         glm::dmat4(glm::mat4(rotationFromDegrees(mi.rotationDeg)) * glm::scale(glm::mat4(1), glm::vec3(mi.scale))) *
+         glm::dmat4(instances[i].modelWorld);
 }
 
 MeshFields::~MeshFields() {

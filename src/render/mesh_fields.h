@@ -4,10 +4,11 @@
 // cells in another, and a record per drawn instance (world-to-local, the field's box and
 // cells, a conservative scale to world units, and a flat material for what reflections see),
 // rewritten when transforms change. Layout: shaders/lib/mesh_field.glsl.
-// With mesh.light_map, also each instance's light maps (render/mesh_light_maps.cpp): its own soft
-// shadow toward each light on a lattice over its field's box, so that a shadow ray's part in the
-// mesh is one lookup instead of a march. Built by shaders/mesh_light_map.comp.glsl when the light
-// or the instance moved.
+// With mesh.light_map, also each instance's light maps (render/mesh_light_maps.cpp): on a lattice
+// over its field's box, the closest approach of its field on the way to each light, so that a
+// shadow ray's part in the mesh is one lookup instead of a march. Built by
+// shaders/mesh_light_map.comp.glsl when the light or the instance moved.
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,8 +40,9 @@ class MeshFields {
   glm::vec4 header() const { return header_; }
 
   // The light maps: a lattice per instance (its spacing in voxels, a power of two that keeps it
-  // within kLightMapPoints and all of them within kLightMapTexels), one map per light. Fit: allocated for the scene's lights and
-  // configuration (else allocateLightMaps, and the descriptors rewritten).
+  // within kLightMapPoints and all of them within kLightMapTexels), one map per light. Fit:
+  // allocated for the scene's lights and configuration (else allocateLightMaps, and the
+  // descriptors rewritten).
   static constexpr size_t kLightMapPoints = size_t(1) << 21, kLightMapTexels = size_t(1) << 23;  // (64 MiB)
   struct LightMapBuild {
     int instance, light, firstTexel, points;
@@ -71,6 +73,7 @@ class MeshFields {
 
  private:
   explicit MeshFields(Context& ctx) : ctx_(ctx) {}
+  glm::dmat4 instanceWorld(const Scene& scene, size_t instance) const;  // world-from-local (world coordinates)
   int lightMapSpacing(size_t instance, int lights) const;       // voxels between lattice points
   glm::ivec3 lightMapLattice(size_t instance, int lights) const;  // lattice points along each axis
   size_t lightMapTexels(const Scene& scene) const;    // every instance's maps (0: none built)
@@ -80,7 +83,8 @@ class MeshFields {
   Buffer lightMap_, lightScratch_;    // (at least one texel each, so that every binding is valid)
   size_t lightMapCapacity_ = 0;       // texels the maps were allocated for
   mutable glm::ivec2 leastSpacing_{-1, 1};  // (light count, the spacing every lattice has at least)
-  std::vector<std::vector<float>> lightMapBuiltFor_;  // per instance and light: what its map was built for
+  // Per instance and light: what its map was built for (NaN: never built).
+  std::vector<std::array<float, 8>> lightMapBuiltFor_;
 };
 
 // Resources for a scene without mesh fields (no instance, one empty cell, one value), so every

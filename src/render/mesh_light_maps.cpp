@@ -3,7 +3,7 @@
 // builds them; lib/mesh_field.glsl reads them). A map is built again when what it was built for
 // changes: the light seen from the instance (its direction or position in the instance's space,
 // its size), the instance's scale or the shadow settings.
-#include <glm/gtc/matrix_transform.hpp>
+#include <cmath>
 
 #include "render/mesh_fields.h"
 #include "scene/camera.h"
@@ -14,9 +14,6 @@ namespace {
 
 int lightCount(const Scene& scene) { return int(std::min<size_t>(scene.lights.size(), MAX_LIGHTS)); }
 
-}  // namespace
-
-namespace {
 size_t latticePoints(glm::ivec3 voxels, int spacing) {
   return size_t(voxels.x / spacing + 1) * size_t(voxels.y / spacing + 1) * size_t(voxels.z / spacing + 1);
 }
@@ -79,26 +76,25 @@ std::vector<MeshFields::LightMapBuild> MeshFields::staleLightMaps(const Scene& s
   std::vector<LightMapBuild> out;
   if (lightMapCapacity_ == 0) return out;
   const int lights = lightCount(scene);
-  lightMapBuiltFor_.resize(instances.size() * size_t(lights));
+  std::array<float, 8> never;
+  never.fill(NAN);
+  lightMapBuiltFor_.resize(instances.size() * size_t(lights), never);
   const RenderSettings& s = scene.settings;
   int first = 0;
   for (size_t i = 0; i < instances.size(); ++i) {
     glm::ivec3 n = lightMapLattice(i, lights);
     int points = n.x * n.y * n.z;
-    const MeshInstance& mi = scene.meshes[instances[i].sceneInstance];
     // The instance's local space (the render origin cancels: the light and the instance are moved by it alike).
-    glm::dmat4 world = glm::translate(glm::dmat4(1.0), mi.position) *
-                       glm::dmat4(glm::mat4(rotationFromDegrees(mi.rotationDeg)) * glm::scale(glm::mat4(1), glm::vec3(mi.scale))) *
-                       glm::dmat4(instances[i].modelWorld);
+    glm::dmat4 world = instanceWorld(scene, i);
     glm::dmat4 local = glm::inverse(world);
     float scale = float(glm::length(glm::dvec3(world[0])));
     for (int l = 0; l < lights; ++l) {
       const Light& light = scene.lights[l];
       bool directional = light.type == Light::Type::directional;
       glm::dvec4 seen = directional ? local * glm::dvec4(glm::dvec3(light.direction), 0.0) : local * glm::dvec4(light.position, 1.0);
-      std::vector<float> key = {scale, float(directional), float(seen.x), float(seen.y), float(seen.z), light.radius,
-                                s.shadowSoftness, float(s.shadowMaxSteps)};
-      std::vector<float>& built = lightMapBuiltFor_[i * size_t(lights) + size_t(l)];
+      std::array<float, 8> key = {scale, float(directional), float(seen.x), float(seen.y), float(seen.z), light.radius,
+                                  s.shadowSoftness, float(s.shadowMaxSteps)};
+      std::array<float, 8>& built = lightMapBuiltFor_[i * size_t(lights) + size_t(l)];
       if (built != key) out.push_back({int(i), l, first + points * l, points});
       built = key;
     }
