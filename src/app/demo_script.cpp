@@ -14,7 +14,7 @@ using json = nlohmann::json;
 const std::vector<std::string>& scriptKeyNames() {
   static const std::vector<std::string> names = {"W", "A", "S", "D", "Q", "E", "R", "M", "UP", "DOWN", "LEFT", "RIGHT",
                                                  "SPACE", "TAB", "F1", "SHIFT", "P", "CTRL", "Z", "Y", "N", "DELETE",
-                                                 "1", "2", "3"};
+                                                 "1", "2", "3", "L"};
   return names;
 }
 

@@ -129,7 +129,7 @@ int glfwKeyOf(const std::string& name) {
       {"LEFT", GLFW_KEY_LEFT}, {"RIGHT", GLFW_KEY_RIGHT}, {"SPACE", GLFW_KEY_SPACE}, {"TAB", GLFW_KEY_TAB},
       {"F1", GLFW_KEY_F1}, {"SHIFT", GLFW_KEY_LEFT_SHIFT}, {"P", GLFW_KEY_P}, {"CTRL", GLFW_KEY_LEFT_CONTROL},
       {"Z", GLFW_KEY_Z}, {"Y", GLFW_KEY_Y}, {"N", GLFW_KEY_N}, {"DELETE", GLFW_KEY_DELETE}, {"1", GLFW_KEY_1},
-      {"2", GLFW_KEY_2}, {"3", GLFW_KEY_3}};
+      {"2", GLFW_KEY_2}, {"3", GLFW_KEY_3}, {"L", GLFW_KEY_L}};
   for (auto& [n, k] : keys)
     if (name == n) return k;
   return GLFW_KEY_UNKNOWN;
@@ -175,25 +175,28 @@ void drawGameHud(const Game& game, const DemoStats& stats, const std::string& co
   ImGui::End();
 }
 
-// The gizmo of the selected node, on ImGui's draw list. Move: an arrow per world axis (drag along
-// it) and a square per axis plane (drag in it); rotate: a turn about the axis whose handle is
-// dragged; scale: any handle, by how much farther from the centre the mouse goes. A press
+// The gizmo of the selected node, on ImGui's draw list, on the world's axes or the node's own
+// (L). Move: an arrow per axis (drag along it) and a square per axis plane (drag in it); rotate: a
+// ring per axis (the ring's point under the cursor follows it); scale (uniform, as a distance
+// field's scale must be): any handle, by how much farther from the centre the mouse goes. A press
 // elsewhere in the view picks the node under the cursor.
 struct Gizmo {
   enum class Mode { move, rotate, scale } mode = Mode::move;
-  int handle = -1;  // being dragged: 0-2 an axis, 3-5 the plane normal to axis handle - 3
+  bool local = false;
+  int handle = -1;  // being dragged: 0-2 an axis (or its ring), 3-5 the plane normal to axis handle - 3
   glm::dvec2 start{0.0};
   glm::dvec3 origin{0.0}, startPosition{0.0};
+  glm::dmat3 startAxes{1.0};  // (the frame at the press: a local rotation turns the node's axes as it goes)
   glm::vec3 startRotation{0.0f};
   float startScale = 1;
 
   static constexpr double kHandlePixels = 10;
-  static glm::dvec3 axisOf(int i) { return glm::dvec3(i == 0, i == 1, i == 2); }
 
   void choose(const KeyInput& keys) {
     if (keys.hit("1")) mode = Mode::move;
     if (keys.hit("2")) mode = Mode::rotate;
     if (keys.hit("3")) mode = Mode::scale;
+    if (keys.hit("L")) local = !local;
   }
 
   // Returns whether the scene changed.
@@ -211,10 +214,13 @@ struct Gizmo {
       ImGui::RadioButton("rotate (2)", &m, 1);
       ImGui::SameLine();
       ImGui::RadioButton("scale (3)", &m, 2);
+      ImGui::SameLine();
+      ImGui::Checkbox("local axes (L)", &local);
       mode = Mode(m);
       ImGui::End();
     }
     glm::dvec3 o = node ? nodeWorldOrigin(scene, editor.selection) : glm::dvec3(0.0);
+    glm::dmat3 axes = handle >= 0 ? startAxes : node && local ? nodeWorldAxes(scene, editor.selection) : glm::dmat3(1.0);
     double depth = 0;
     glm::dvec2 centre = projectToView(camera, w, h, o, &depth);
     double length = 0.15 * glm::length(o - camera.position);
@@ -225,13 +231,20 @@ struct Gizmo {
       const ImU32 colours[3] = {IM_COL32(230, 60, 60, 255), IM_COL32(60, 210, 60, 255), IM_COL32(70, 110, 240, 255)};
       auto at = [](glm::dvec2 p) { return ImVec2(float(p.x), float(p.y)); };
       for (int i = 0; i < 3; ++i) {
-        handles[i] = projectToView(camera, w, h, o + axisOf(i) * length);
-        draw->AddLine(at(centre), at(handles[i]), colours[i], handle == i ? 4.0f : 2.5f);
-        if (mode == Mode::rotate) draw->AddCircle(at(handles[i]), float(kHandlePixels), colours[i], 16, 2.5f);
-        else if (mode == Mode::scale) draw->AddRectFilled(at(handles[i] - 5.0), at(handles[i] + 5.0), colours[i]);
+        float width = handle == i ? 4.0f : 2.5f;
+        if (mode == Mode::rotate) {
+          std::vector<glm::dvec2> ring = ringOutline(camera, w, h, o, axes[i], length);
+          std::vector<ImVec2> points;
+          for (glm::dvec2 p : ring) points.push_back(at(p));
+          draw->AddPolyline(points.data(), int(points.size()), colours[i], 0, width);
+          continue;
+        }
+        handles[i] = projectToView(camera, w, h, o + axes[i] * length);
+        draw->AddLine(at(centre), at(handles[i]), colours[i], width);
+        if (mode == Mode::scale) draw->AddRectFilled(at(handles[i] - 5.0), at(handles[i] + 5.0), colours[i]);
         else draw->AddCircleFilled(at(handles[i]), float(kHandlePixels * 0.6), colours[i]);
         // The plane normal to axis i: a square between the other two.
-        handles[3 + i] = projectToView(camera, w, h, o + (axisOf((i + 1) % 3) + axisOf((i + 2) % 3)) * (0.35 * length));
+        handles[3 + i] = projectToView(camera, w, h, o + (axes[(i + 1) % 3] + axes[(i + 2) % 3]) * (0.35 * length));
         if (mode == Mode::move) draw->AddRectFilled(at(handles[3 + i] - 5.0), at(handles[3 + i] + 5.0), colours[i] & 0xA0FFFFFF);
       }
     }
@@ -244,26 +257,33 @@ struct Gizmo {
       glm::vec3 r0 = node->rotationDeg;
       float s0 = node->scale;
       if (mode == Mode::move && handle < 3) {
-        double d = axisDragDistance(camera, w, h, origin, axisOf(handle), start, mouse);
-        node->position = startPosition + worldDeltaInParent(scene, editor.selection, axisOf(handle) * d);
+        double d = axisDragDistance(camera, w, h, origin, axes[handle], start, mouse);
+        node->position = startPosition + worldDeltaInParent(scene, editor.selection, axes[handle] * d);
       } else if (mode == Mode::move) {
-        glm::dvec3 d = planeDragDelta(camera, w, h, origin, axisOf(handle - 3), start, mouse);
+        glm::dvec3 d = planeDragDelta(camera, w, h, origin, axes[handle - 3], start, mouse);
         node->position = startPosition + worldDeltaInParent(scene, editor.selection, d);
       } else if (mode == Mode::rotate) {
-        double angle = rotationDragAngle(camera, w, h, origin, axisOf(handle), start, mouse);
-        node->rotationDeg = rotatedDegrees(scene, editor.selection, axisOf(handle), angle, startRotation);
+        double angle = ringDragAngle(camera, w, h, origin, axes[handle], start, mouse);
+        node->rotationDeg = rotatedDegrees(scene, editor.selection, axes[handle], angle, startRotation);
       } else {
         node->scale = float(std::clamp(startScale * scaleDragFactor(camera, w, h, origin, start, mouse), 0.01, 1000.0));
       }
       return node->position != p0 || node->rotationDeg != r0 || node->scale != s0;
     }
     if (!mouseFree || !ImGui::IsMouseClicked(ImGuiMouseButton_Left)) return false;
-    for (int i = 0; shown && i < (mode == Mode::move ? 6 : 3); ++i)
-      if (glm::length(handles[i] - mouse) <= kHandlePixels) {
-        handle = i, start = mouse, origin = o;
-        startPosition = node->position, startRotation = node->rotationDeg, startScale = node->scale;
-        return false;
-      }
+    // The handle nearest the press, within reach.
+    int nearest = -1;
+    double reach = kHandlePixels;
+    for (int i = 0; shown && i < (mode == Mode::move ? 6 : 3); ++i) {
+      double d = mode == Mode::rotate ? ringDistancePixels(camera, w, h, o, axes[i], length, mouse)
+                                      : glm::length(handles[i] - mouse);
+      if (d <= reach) reach = d, nearest = i;
+    }
+    if (nearest >= 0) {
+      handle = nearest, start = mouse, origin = o, startAxes = axes;
+      startPosition = node->position, startRotation = node->rotationDeg, startScale = node->scale;
+      return false;
+    }
     auto picked = pickNode(scene, w, h, mouse);
     editor.selection = picked ? *picked : NodePath{};
     return false;

@@ -127,6 +127,48 @@ double rotationDragAngle(const Camera& camera, int w, int h, glm::dvec3 origin, 
   return glm::dot(axis, camera.position - origin) >= 0 ? swept : -swept;
 }
 
+std::vector<glm::dvec2> ringOutline(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 axis, double radius,
+                                    int segments) {
+  // Two unit vectors spanning the ring's plane.
+  glm::dvec3 u = glm::normalize(glm::cross(axis, std::fabs(axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+  glm::dvec3 v = glm::cross(axis, u);
+  std::vector<glm::dvec2> points;
+  for (int i = 0; i <= segments; ++i) {
+    double a = 2 * M_PI * i / segments, depth = 0;
+    glm::dvec2 p = projectToView(camera, w, h, origin + radius * (std::cos(a) * u + std::sin(a) * v), &depth);
+    if (depth > camera.near) points.push_back(p);
+  }
+  return points;
+}
+
+double ringDistancePixels(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 axis, double radius,
+                          glm::dvec2 pixel) {
+  std::vector<glm::dvec2> ring = ringOutline(camera, w, h, origin, axis, radius);
+  double nearest = ring.size() == 1 ? glm::length(ring[0] - pixel) : INFINITY;
+  for (size_t i = 1; i < ring.size(); ++i) {
+    glm::dvec2 a = ring[i - 1], ab = ring[i] - a;
+    double t = glm::dot(ab, ab) > 0 ? std::clamp(glm::dot(pixel - a, ab) / glm::dot(ab, ab), 0.0, 1.0) : 0.0;
+    nearest = std::min(nearest, glm::length(a + ab * t - pixel));
+  }
+  return nearest;
+}
+
+double ringDragAngle(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 axis, glm::dvec2 from,
+                     glm::dvec2 to) {
+  auto onPlane = [&](glm::dvec2 pixel, glm::dvec3* out) {
+    Ray r = viewRay(camera, w, h, pixel);
+    double den = glm::dot(r.direction, axis);
+    if (std::fabs(den) < 0.17) return false;  // (sin 10 degrees: edge-on, a small move of the mouse is a large turn)
+    double t = glm::dot(origin - r.origin, axis) / den;
+    if (t <= 0) return false;
+    *out = r.origin + r.direction * t - origin;
+    return glm::length(*out) > 1e-9;
+  };
+  glm::dvec3 a, b;
+  if (!onPlane(from, &a) || !onPlane(to, &b)) return rotationDragAngle(camera, w, h, origin, axis, from, to);
+  return std::atan2(glm::dot(axis, glm::cross(a, b)), glm::dot(a, b));
+}
+
 double scaleDragFactor(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec2 from, glm::dvec2 to) {
   glm::dvec2 c = projectToView(camera, w, h, origin);
   double a = glm::length(from - c), b = glm::length(to - c);
@@ -152,6 +194,12 @@ glm::vec3 rotatedDegrees(const Scene& scene, const NodePath& path, glm::dvec3 wo
   glm::dmat3 turn(glm::rotate(glm::dmat4(1.0), radians, worldAxis));
   glm::dmat3 r = glm::transpose(parent) * turn * parent * glm::dmat3(rotationFromDegrees(startDeg));
   return glm::vec3(eulerDegreesOf(r));
+}
+
+glm::dmat3 nodeWorldAxes(const Scene& scene, const NodePath& path) {
+  glm::dmat3 m(chain(scene, path, path.size(), true));
+  for (int i = 0; i < 3; ++i) m[i] = glm::normalize(m[i]);
+  return m;
 }
 
 glm::dvec3 worldDeltaInParent(const Scene& scene, const NodePath& path, glm::dvec3 worldDelta) {

@@ -3,6 +3,7 @@
 // the program the GPU draws), and how far a gizmo drag moves a node along an axis.
 #include <glm/glm.hpp>
 #include <optional>
+#include <vector>
 
 #include "app/scene_editor.h"
 #include "scene/scene.h"
@@ -37,6 +38,19 @@ glm::dvec3 planeDragDelta(const Camera& camera, int w, int h, glm::dvec3 origin,
 // on screen, in radians, signed so that it turns the way the mouse went as seen from the camera.
 double rotationDragAngle(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 axis, glm::dvec2 from,
                          glm::dvec2 to);
+// A rotation ring about `axis` (unit, world) of `radius` around `origin`, as the view shows it:
+// `segments` + 1 points (the first repeated last); points behind the eye are left out.
+std::vector<glm::dvec2> ringOutline(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 axis, double radius,
+                                    int segments = 64);
+// How far (pixels) `pixel` is from that outline (infinite when none of it is in front of the eye).
+double ringDistancePixels(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 axis, double radius,
+                          glm::dvec2 pixel);
+// A drag of a rotation ring: the angle (radians, right-handed about `axis`) between the points of
+// the ring's plane under the two mouse positions, so the ring's point under the cursor stays under
+// it. Where the plane is nearly edge-on to a ray (within about 10 degrees), the screen sweep of
+// rotationDragAngle instead.
+double ringDragAngle(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec3 axis, glm::dvec2 from,
+                     glm::dvec2 to);
 // A scale drag: how much farther from the origin's point the mouse is (to over from).
 double scaleDragFactor(const Camera& camera, int w, int h, glm::dvec3 origin, glm::dvec2 from, glm::dvec2 to);
 
@@ -45,6 +59,10 @@ double scaleDragFactor(const Camera& camera, int w, int h, glm::dvec3 origin, gl
 glm::vec3 rotatedDegrees(const Scene& scene, const NodePath& path, glm::dvec3 worldAxis, double radians, glm::vec3 startDeg);
 // Rz * Ry * Rx angles (degrees, each in (-180, 180]) of a rotation matrix.
 glm::dvec3 eulerDegreesOf(const glm::dmat3& r);
+
+// The node's own axes in the world (unit columns: its parents' rotations and its own), the
+// gizmo's local frame; through a domain operator, that operator's axes.
+glm::dmat3 nodeWorldAxes(const Scene& scene, const NodePath& path);
 
 // A move in the world of the node at `path` as a change of its position (in its parent's space).
 glm::dvec3 worldDeltaInParent(const Scene& scene, const NodePath& path, glm::dvec3 worldDelta);

@@ -89,9 +89,9 @@ static const CommandUsage kCommands[] = {
      "                      gets psnr_db, rmse_srgb and reference_gpu_ms of those frames (gpu_ms of every\n"
      "                      frame), and the run ends with its GPU median per pass and its worst and mean error\n"
      "Play: WASD/arrows roll, Space jumps, Q/E or a right drag turn, R restarts, M marches or splats, F1 the keys.\n"
-     "Edit: a click selects, the gizmo moves, rotates or scales (1, 2, 3), Ctrl+Z/Ctrl+Y undo and redo,\n"
-     "Ctrl+D duplicates, Delete removes, N adds a sphere, Ctrl+S saves; WASD/QE fly, Shift faster, right\n"
-     "mouse looks, P compares with the reference.\n"},
+     "Edit: a click selects, the gizmo moves, rotates (rings) or scales (1, 2, 3) on world or local axes (L),\n"
+     "Ctrl+Z/Ctrl+Y undo and redo, Ctrl+D duplicates, Delete removes, N adds a sphere, Ctrl+S saves;\n"
+     "WASD/QE fly, Shift faster, right mouse looks, P compares with the reference.\n"},
     {"render", "  hybrid render SCENE --size WxH --out FILE.png [--aov NAME=FILE.pfm ...] [--set KEY=VALUE ...]\n",
      "Renders SCENE once, quality=reference unless the scene or --set says otherwise.\n"
      "  --size WxH            output size, each side 1 to 8192 (640x360)\n"

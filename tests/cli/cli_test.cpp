@@ -398,7 +398,7 @@ TEST(Cli, DemoBadScriptsAreRefusedInOneLineWithoutALog) {
     std::string script, message;
   } cases[] = {
       {R"({"events": [{"frame": 0, "down": ["X"]}]})",
-       "/events/0/down/0: unknown key \"X\" (W A S D Q E R M UP DOWN LEFT RIGHT SPACE TAB F1 SHIFT P CTRL Z Y N DELETE 1 2 3)"},
+       "/events/0/down/0: unknown key \"X\" (W A S D Q E R M UP DOWN LEFT RIGHT SPACE TAB F1 SHIFT P CTRL Z Y N DELETE 1 2 3 L)"},
       {R"({"events": [{"frame": -1, "down": ["W"]}]})", "/events/0/frame: must be a frame number (an integer from 0)"},
       {R"({"events": [{"frame": 2, "mouse": [1], "button": "left"}]})", "/events/0/mouse: must be [x, y] in window pixels"},
       {R"({"events": [{"frame": 2, "mouse": [1, 2], "action": "click"}]})", "/events/0/action: must be press, release or move"},
@@ -492,4 +492,21 @@ TEST(Cli, EditorScriptsAddUndoAndDragInAWindow) {
   ASSERT_EQ(bigger->sdf.size(), moved->sdf.size() + 1);
   EXPECT_NEAR(bigger->sdf.back().scale, 1.5, 1e-3);
   EXPECT_NEAR(glm::length(bigger->sdf.back().position - p), 0.0, 1e-4);
+  // Rotate mode (2): the z ring's point at 45 degrees dragged along the ring to 85 turns the node
+  // 40 degrees about z; the ring is the gizmo's length (0.15 of the distance) around the centre.
+  auto onRing = [&](double deg) {
+    double a = glm::radians(deg);
+    return hybrid::projectToView(cam, 1280, 720, p + 0.45 * glm::dvec3(std::cos(a), std::sin(a), 0));
+  };
+  std::string turned = windowRun(scene, press(10, R"("N")") + ", " + press(12, R"("2")") + ", " + at(14, onRing(45), "move") + ", " +
+                                            at(16, onRing(45), "press") + ", " + at(19, onRing(65), "move") + ", " +
+                                            at(22, onRing(85), "move") + ", " + at(25, onRing(85), "release") + ", " +
+                                            press(28, R"("CTRL", "S")"),
+                                 34, tmp("editor-5.png"));
+  auto rotated = hybrid::parseScene(turned, scene);
+  ASSERT_TRUE(rotated);
+  ASSERT_EQ(rotated->sdf.size(), bigger->sdf.size() + 1);
+  EXPECT_NEAR(rotated->sdf.back().rotationDeg.z, 40.0, 0.5) << "the ring turned by the angle dragged along it";
+  EXPECT_NEAR(rotated->sdf.back().rotationDeg.x, 0.0, 0.01);
+  EXPECT_NEAR(rotated->sdf.back().rotationDeg.y, 0.0, 0.01);
 }

@@ -165,6 +165,61 @@ TEST(Editor, PlaneRotationAndScaleDragsDoWhatTheHandleSays) {
   EXPECT_NEAR(scaleDragFactor(c, 640, 360, origin, o + glm::dvec2(40, 0), o + glm::dvec2(0, 60)), 1.5, 1e-9);
 }
 
+// Rotation rings: a press on the ring's point at angle a, dragged to its point at angle b, turns
+// by b - a about the axis (right-handed), from views at several slants; the press finds the ring
+// as drawn. The node's own axes (its parents' turns and its own) are the local gizmo's frame.
+TEST(Editor, ARingDragTurnsByTheAngleBetweenItsPointsAndLocalAxesFollowTheNode) {
+  glm::dvec3 origin(0.3, 0.2, -0.4);
+  for (glm::dvec3 eye : {glm::dvec3(0, 1.5, 6), glm::dvec3(4, 3, 2), glm::dvec3(-3, -2, -5)}) {
+    Camera c;
+    c.position = eye;
+    c.target = origin;
+    for (glm::dvec3 axis : {glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::normalize(glm::dvec3(1, 2, -1))}) {
+      glm::dvec3 u = glm::normalize(glm::cross(axis, std::fabs(axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+      glm::dvec3 v = glm::cross(axis, u);
+      auto ringAt = [&](double a) { return projectToView(c, 640, 360, origin + 0.8 * (std::cos(a) * u + std::sin(a) * v)); };
+      glm::dvec3 toEye = glm::normalize(eye - origin);
+      if (std::fabs(glm::dot(toEye, axis)) < 0.3) continue;  // (edge-on: the screen sweep's case)
+      for (double a : {0.3, 2.0, -1.2}) {
+        EXPECT_LT(ringDistancePixels(c, 640, 360, origin, axis, 0.8, ringAt(a)), 0.5);
+        EXPECT_GT(ringDistancePixels(c, 640, 360, origin, axis, 0.8, projectToView(c, 640, 360, origin)), 10.0);
+        double b = a + 0.7;
+        EXPECT_NEAR(ringDragAngle(c, 640, 360, origin, axis, ringAt(a), ringAt(b)), 0.7, 1e-6);
+        EXPECT_NEAR(ringDragAngle(c, 640, 360, origin, axis, ringAt(b), ringAt(a)), -0.7, 1e-6);
+      }
+    }
+  }
+  // Edge-on, the drag still turns (the screen sweep) and by a bounded amount.
+  Camera side;
+  side.position = {0, 0, 5};
+  side.target = {0, 0, 0};
+  glm::dvec2 o = projectToView(side, 640, 360, {0, 0, 0});
+  double edgeOn = ringDragAngle(side, 640, 360, {0, 0, 0}, {1, 0, 0}, o + glm::dvec2(0, -50), o + glm::dvec2(50, 0));
+  EXPECT_NEAR(std::fabs(edgeOn), M_PI / 2, 1e-9);
+
+  Scene s;
+  SdfNode parent = defaultNode(NodeKind::op_union);
+  parent.rotationDeg = {0, 90, 0};
+  parent.scale = 2;
+  parent.children.push_back(defaultNode(NodeKind::box));
+  parent.children[0].rotationDeg = {0, 0, 90};
+  s.sdf.push_back(parent);
+  glm::dmat3 axes = nodeWorldAxes(s, {0, 0});
+  // World = Ry(90) * Rz(90) (rotations held in floats: 1e-6): x -> y -> y, z -> z -> +x.
+  EXPECT_NEAR(glm::length(axes[0] - glm::dvec3(0, 1, 0)), 0.0, 1e-6);
+  EXPECT_NEAR(glm::length(axes[2] - glm::dvec3(1, 0, 0)), 0.0, 1e-6);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(glm::length(axes[i]), 1.0, 1e-12);  // (the parent's scale left out)
+  // A move along the local x axis changes the child's position (in its parent's space) along the
+  // parent's view of that axis, by the world distance over the parent's scale.
+  glm::dvec3 moved = worldDeltaInParent(s, {0, 0}, axes[0] * 1.0);
+  EXPECT_NEAR(glm::length(moved - glm::dvec3(0, 0.5, 0)), 0.0, 1e-6);
+  // A local ring turn about the child's own z is a turn of its own about z, whatever its parents.
+  glm::vec3 turned = rotatedDegrees(s, {0, 0}, axes[2], glm::radians(30.0), {0, 0, 90});
+  EXPECT_NEAR(turned.z, 120.0, 1e-3);
+  EXPECT_NEAR(turned.x, 0.0, 1e-3);
+  EXPECT_NEAR(turned.y, 0.0, 1e-3);
+}
+
 // The file picker lists a folder's subfolders, then the files a scene can add, each by name (the
 // parent first); a picked file is stored relative to the scene's folder; a missing folder is one
 // line naming it.
