@@ -3,12 +3,14 @@
 #include <imgui.h>
 #include <vulkan/vulkan.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <functional>
 
+#include "app/editor_tools.h"
 #include "app/file_browser.h"
 
 namespace hybrid {
@@ -68,6 +70,61 @@ bool dragPosition(glm::dvec3& p) {
 }
 
 // Positive parameters stay positive; the loader's rules, enforced by the widgets' ranges.
+// A custom function's GLSL with its line numbers; its compile error (when the renderer's last one
+// is this node's) marks its line in the gutter and the text, and is written after that line's text.
+// The text box is as tall as the source, so the child window scrolls the gutter and the text together.
+bool editCustomSource(SdfNode& n, const std::string& error) {
+  static char source[8192];
+  std::snprintf(source, sizeof source, "%s", n.source.c_str());
+  std::optional<SourceError> bad = customSourceError(error, n.path);
+  std::vector<std::string> lines(1);
+  for (char c : n.source) {
+    if (c == '\n') lines.emplace_back();
+    else lines.back().push_back(c);
+  }
+  if (bad && bad->line > int(lines.size())) bad->line = int(lines.size());  // (past the end: the last line)
+  std::string note = bad ? "<- " + bad->message : "";
+  const ImGuiStyle& style = ImGui::GetStyle();
+  float lineHeight = ImGui::GetFontSize(), gap = ImGui::CalcTextSize("  ").x;
+  float gutter = ImGui::CalcTextSize("000").x + 2 * style.FramePadding.x;
+  // Wide enough for every line and the error after its line, so the child scrolls to all of it.
+  float widest = 200;
+  for (size_t i = 0; i < lines.size(); ++i)
+    widest = std::max(widest, ImGui::CalcTextSize(lines[i].c_str()).x + (bad && bad->line == int(i) + 1 ? gap + ImGui::CalcTextSize(note.c_str()).x : 0));
+  bool edited = false;
+  ImGui::BeginChild("glsl", ImVec2(-1, lineHeight * 10 + 2 * style.FramePadding.y + 4), true,
+                    ImGuiWindowFlags_HorizontalScrollbar);
+  ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImGui::SetCursorPosX(ImGui::GetCursorPosX() + gutter);
+  ImVec2 box(std::max(ImGui::GetContentRegionAvail().x, widest + 2 * style.FramePadding.x + gap),
+             (float(lines.size()) + 1) * lineHeight + 2 * style.FramePadding.y);
+  if (ImGui::InputTextMultiline("##source", source, sizeof source, box, ImGuiInputTextFlags_AllowTabInput))
+    n.source = source, edited = true;
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  float textTop = origin.y + style.FramePadding.y, textLeft = ImGui::GetItemRectMin().x + style.FramePadding.x;
+  const ImU32 red = IM_COL32(255, 90, 90, 255);
+  for (int i = 1; i <= int(lines.size()); ++i) {
+    char number[16];
+    std::snprintf(number, sizeof number, "%3d", i);
+    draw->AddText(ImVec2(origin.x, textTop + (i - 1) * lineHeight), bad && bad->line == i ? red : IM_COL32(140, 140, 140, 255), number);
+  }
+  if (bad) {
+    float y = textTop + (bad->line - 1) * lineHeight;
+    ImVec2 from(textLeft - 2, y), to(ImGui::GetItemRectMax().x, y + lineHeight);
+    draw->AddRectFilled(from, to, IM_COL32(255, 60, 60, 50));
+    draw->AddText(ImVec2(textLeft + ImGui::CalcTextSize(lines[bad->line - 1].c_str()).x + gap, y), red, note.c_str());
+    if (ImGui::IsMouseHoveringRect(ImVec2(origin.x, y), to)) ImGui::SetTooltip("line %d: %s", bad->line, bad->message.c_str());
+  }
+  ImGui::EndChild();
+  if (bad) {
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "line %d: %s", bad->line, bad->message.c_str());
+    // A new error scrolls the panel to it once (the editor may sit below the panel's end).
+    static std::string shown;
+    if (shown != error) ImGui::SetScrollHereY(1.0f), shown = error;
+  }
+  return edited;
+}
+
 bool editNode(Scene& scene, SdfNode& n) {
   bool c = dragPosition(n.position);
   c |= ImGui::DragFloat3("rotation", &n.rotationDeg.x, 0.5f);
@@ -309,11 +366,7 @@ DemoActions drawDemoUi(SceneEditor& editor, const std::string& scenePath, const 
       std::snprintf(name, sizeof name, "%s", sel->name.c_str());
       if (ImGui::InputText("name", name, sizeof name)) sel->name = name, act.edited = true;
       act.edited |= editNode(scene, *sel);
-      if (sel->kind == NodeKind::custom) {  // its compile errors show above, at their line
-        static char source[8192];
-        std::snprintf(source, sizeof source, "%s", sel->source.c_str());
-        if (ImGui::InputTextMultiline("glsl", source, sizeof source, ImVec2(-1, 120))) sel->source = source, act.edited = true;
-      }
+      if (sel->kind == NodeKind::custom) act.edited |= editCustomSource(*sel, error);
       if (ImGui::Button("Duplicate (Ctrl+D)")) act.duplicate = true;
       ImGui::SameLine();
       if (ImGui::Button("Delete (Del)")) act.remove = true;

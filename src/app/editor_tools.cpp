@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string_view>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "compile/sdf_eval.h"
@@ -209,6 +211,18 @@ glm::dvec3 worldDeltaInParent(const Scene& scene, const NodePath& path, glm::dve
 
 glm::dvec3 nodeWorldOrigin(const Scene& scene, const NodePath& path) {
   return glm::dvec3(chain(scene, path, path.size(), true)[3]);
+}
+
+std::optional<SourceError> customSourceError(const std::string& error, const std::string& nodePath) {
+  if (nodePath.empty()) return std::nullopt;
+  std::string marker = ": " + nodePath + "/glsl: line ";
+  size_t at = error.find(marker);
+  if (at == std::string::npos) return std::nullopt;
+  const char* text = error.c_str() + at + marker.size();
+  char* end = nullptr;
+  long line = std::strtol(text, &end, 10);
+  if (end == text || line < 1 || std::string_view(end).substr(0, 2) != ": ") return std::nullopt;
+  return SourceError{int(line), std::string(end + 2)};
 }
 
 }  // namespace hybrid

@@ -3,6 +3,7 @@
 // the program the GPU draws), and how far a gizmo drag moves a node along an axis.
 #include <glm/glm.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "app/scene_editor.h"
@@ -70,5 +71,13 @@ glm::dvec3 worldDeltaInParent(const Scene& scene, const NodePath& path, glm::dve
 // A top-level node's position in the world; a nested node's origin in the world (its parents'
 // transforms applied; through a domain operator: that operator's origin).
 glm::dvec3 nodeWorldOrigin(const Scene& scene, const NodePath& path);
+
+// A custom function's compile error as the renderer reports it ("FILE: /sdf/2/glsl: line 3: what"),
+// when it is the node at `nodePath`'s: its line in the node's own source (from 1) and what is wrong.
+struct SourceError {
+  int line = 0;
+  std::string message;
+};
+std::optional<SourceError> customSourceError(const std::string& error, const std::string& nodePath);
 
 }  // namespace hybrid

@@ -190,7 +190,7 @@ bool SceneEditor::unsaved() const { return sceneToJson(scene_) != savedText_; }
 
 void SceneEditor::replace(Scene scene) {
   scene_ = std::move(scene);
-  selection.clear();
+  if (!node(selection)) selection.clear();  // (a file edited elsewhere keeps its node selected)
   commit();
   savedText_ = sceneToJson(scene_);
 }

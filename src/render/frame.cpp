@@ -560,7 +560,12 @@ std::optional<Error> Frame::poll() {
   Pending p = std::move(*pending_);
   pending_.reset();
   auto built = p.result.get();
-  if (!built) return built.error();
+  if (!built) {
+    // Forget the failed scene's keys: requested again, it is compiled again (and its error said
+    // again), not taken for the drawing pipelines' scene with new values.
+    staticKey_.clear(), liveKey_.clear();
+    return built.error();
+  }
   lastCompileMs_ = (*built)->compileMs;
   if (p.baked) {
     replace(baked_, std::move(*built));

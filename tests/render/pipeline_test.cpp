@@ -166,7 +166,24 @@ TEST_F(RenderTest, CustomFunctionErrorNamesNodeAndLine) {
   ASSERT_TRUE(error);
   EXPECT_EQ(error->where, "/sdf/1/children/0/glsl");
   f->renderOnce();
-  EXPECT_GT(meanDepth(f->readback()), 0);
+  double sphereDepth = meanDepth(f->readback());
+  EXPECT_GT(sphereDepth, 0);
+  // The same scene requested again (the window reads the file again) fails again, and the good
+  // scene's pipelines, baked meanwhile, are not handed the failed scene's values.
+  f->settle();
+  waitForBuild(*f);
+  ASSERT_TRUE(f->drawingBaked());
+  ASSERT_FALSE(f->requestScene(scene));
+  EXPECT_TRUE(f->compiling()) << "the failed scene is compiled again, so its error is reported again";
+  error.reset();
+  while (f->compiling() && !error) {
+    error = f->poll();
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(120));
+  }
+  ASSERT_TRUE(error);
+  EXPECT_EQ(error->where, "/sdf/1/children/0/glsl");
+  f->renderOnce();
+  EXPECT_NEAR(meanDepth(f->readback()), sphereDepth, 1e-6);
 }
 
 // Values compiled in as constants draw the same image as values read from the uniform buffer.

@@ -220,6 +220,22 @@ TEST(Editor, ARingDragTurnsByTheAngleBetweenItsPointsAndLocalAxesFollowTheNode) 
   EXPECT_NEAR(turned.y, 0.0, 1e-3);
 }
 
+// The editor marks a custom function's compile error at its line: the renderer's message is read
+// back into the node's own line and what is wrong, and only for that node.
+TEST(Editor, ACustomFunctionsErrorIsFoundAtItsLine) {
+  std::string error = "/tmp/a.json: /sdf/1/children/0/glsl: line 2: 'radius' : undeclared identifier";
+  auto e = customSourceError(error, "/sdf/1/children/0");
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->line, 2);
+  EXPECT_EQ(e->message, "'radius' : undeclared identifier");
+  EXPECT_FALSE(customSourceError(error, "/sdf/1"));
+  EXPECT_FALSE(customSourceError(error, "/sdf/1/children/1"));
+  EXPECT_FALSE(customSourceError(error, "/children/0"));  // (a path's tail is not the node)
+  EXPECT_FALSE(customSourceError(error, ""));
+  EXPECT_FALSE(customSourceError("/tmp/a.json: /sdf/1/children/0/glsl: line x: what", "/sdf/1/children/0"));
+  EXPECT_FALSE(customSourceError("/tmp/a.json: generated shader: line 2: what", "/sdf/1/children/0"));
+}
+
 // The file picker lists a folder's subfolders, then the files a scene can add, each by name (the
 // parent first); a picked file is stored relative to the scene's folder; a missing folder is one
 // line naming it.
