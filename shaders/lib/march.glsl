@@ -259,10 +259,12 @@ float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float 
   for (int i = 0; i < MESH_INSTANCES; ++i)
 #ifdef MESH_LIGHT_MAPS
   {
+    // (A stale map, texel 9.w: the instance or its light is moving; its field is marched whole.)
+    vec4 lattice = MESH_LATTICE(i);
     vec3 stopped;
-    float near = shadowPenumbra(origin, n, offset, dir, tMin, tMax, k, MESH_LATTICE(i).z == object ? MESH_OWN_STEPS : 0,
-                                true, i, false, stopped);
-    res = min(res, min(near, meshLightMapShadow(i, light, origin, dir, stopped.z, tMax, k)));
+    float near = shadowPenumbra(origin, n, offset, dir, tMin, tMax, k,
+                                lattice.w > 0.0 ? maxSteps : lattice.z == object ? MESH_OWN_STEPS : 0, true, i, false, stopped);
+    res = min(res, min(near, lattice.w > 0.0 ? 1.0 : meshLightMapShadow(i, light, origin, dir, stopped.z, tMax, k)));
   }
 #else
     res = min(res, shadowPenumbra(origin, n, offset, dir, tMin, tMax, k, maxSteps, true, i, false));

@@ -22,7 +22,7 @@ vec2 meshInstanceDistanceAt(MeshInstance m, vec3 p) {
 // its box, the closest approach of its field on the way to the light that sets the penumbra there;
 // a texel holds a point with its +x, +y and +xy neighbours (two fetches a trilinear lookup). Its
 // record's texel 9: (the lattice's spacing in voxels, its first texel, the instance's object as the
-// G-buffer has it, 0), a map per light after it.
+// G-buffer has it, 1 while its maps are stale: render/mesh_light_maps.cpp), a map per light after it.
 layout(set = 0, binding = BINDING_MESH_LIGHT_MAP) uniform usamplerBuffer meshLightMap;  // (RG32UI)
 vec4 meshLightLattice(int i) { return texelFetch(meshInstances, meshInstanceRecord(i) + 9); }
 #endif

@@ -179,7 +179,7 @@ void MeshFields::writeInstances(const Scene& scene) {
     // (z: its object, as the G-buffer's aux.w has it: a pixel of it marches its field, not the map.)
     writeRecord(&t[1 + MESH_RECORD_TEXELS * (shapeCount + i)], world, f, scale,
                 glm::vec4(float(lightMapSpacing(i, lights)), float(firstMapTexel),
-                          float(scene.sdf.size() + size_t(inst.sceneInstance)), 0.0f));
+                          float(scene.sdf.size() + size_t(inst.sceneInstance)), lightMapsMarched(i) ? 1.0f : 0.0f));
     firstMapTexel += lattice.x * lattice.y * lattice.z * lights;
     maxVoxel = std::max(maxVoxel, f.volume->voxelSize * scale);
   }

@@ -49,8 +49,12 @@ class MeshFields {
   };
   bool lightMapsFit(const Scene& scene) const { return lightMapTexels(scene) == lightMapCapacity_; }
   void allocateLightMaps(const Scene& scene);
-  // The maps whose light or instance moved (or that were never built) since the last call.
+  // The maps to build this frame: those never built, and those whose light or instance moved and
+  // then held still for a frame. While they move (what a map was built for changed since the last
+  // call too), an instance's maps are not built every frame but marked stale in its record, and
+  // its shadow rays march its field whole (a mesh dragged in the editor, a turning light).
   std::vector<LightMapBuild> staleLightMaps(const Scene& scene);
+  bool lightMapsMarched(size_t instance) const { return instance < marched_.size() && marched_[instance]; }
   VkBufferView lightMapView() const { return lightMap_.view; }
   size_t lightMapBytes() const { return lightMapCapacity_ * 8; }
   VkBuffer lightMapBuffer() const { return lightMap_.buffer; }
@@ -83,8 +87,11 @@ class MeshFields {
   Buffer lightMap_, lightScratch_;    // (at least one texel each, so that every binding is valid)
   size_t lightMapCapacity_ = 0;       // texels the maps were allocated for
   mutable glm::ivec2 leastSpacing_{-1, 1};  // (light count, the spacing every lattice has at least)
-  // Per instance and light: what its map was built for (NaN: never built).
-  std::vector<std::array<float, 8>> lightMapBuiltFor_;
+  // Per instance and light: what its map was built for (NaN: never built), and what it was asked
+  // for at the last call; per instance: whether its maps are stale (its records' texel 9.w).
+  std::vector<std::array<float, 8>> lightMapBuiltFor_, lightMapAskedFor_;
+  std::vector<bool> marched_;
+  void writeMarched(size_t instance);
 };
 
 // Resources for a scene without mesh fields (no instance, one empty cell, one value), so every

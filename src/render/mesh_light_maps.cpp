@@ -2,7 +2,8 @@
 // toward the light at each point of a lattice over its field's box (shaders/mesh_light_map.comp.glsl
 // builds them; lib/mesh_field.glsl reads them). A map is built again when what it was built for
 // changes: the light seen from the instance (its direction or position in the instance's space,
-// its size), the instance's scale or the shadow settings.
+// its size), the instance's scale or the shadow settings; once it holds still for a frame (while it
+// moves, the instance's shadow rays march its field).
 #include <cmath>
 
 #include "render/mesh_fields.h"
@@ -79,6 +80,8 @@ std::vector<MeshFields::LightMapBuild> MeshFields::staleLightMaps(const Scene& s
   std::array<float, 8> never;
   never.fill(NAN);
   lightMapBuiltFor_.resize(instances.size() * size_t(lights), never);
+  lightMapAskedFor_.resize(instances.size() * size_t(lights), never);
+  marched_.resize(instances.size(), false);
   const RenderSettings& s = scene.settings;
   int first = 0;
   for (size_t i = 0; i < instances.size(); ++i) {
@@ -88,6 +91,7 @@ std::vector<MeshFields::LightMapBuild> MeshFields::staleLightMaps(const Scene& s
     glm::dmat4 world = instanceWorld(scene, i);
     glm::dmat4 local = glm::inverse(world);
     float scale = float(glm::length(glm::dvec3(world[0])));
+    bool stale = false;
     for (int l = 0; l < lights; ++l) {
       const Light& light = scene.lights[l];
       bool directional = light.type == Light::Type::directional;
@@ -95,12 +99,27 @@ std::vector<MeshFields::LightMapBuild> MeshFields::staleLightMaps(const Scene& s
       std::array<float, 8> key = {scale, float(directional), float(seen.x), float(seen.y), float(seen.z), light.radius,
                                   s.shadowSoftness, float(s.shadowMaxSteps)};
       std::array<float, 8>& built = lightMapBuiltFor_[i * size_t(lights) + size_t(l)];
-      if (built != key) out.push_back({int(i), l, first + points * l, points});
+      std::array<float, 8>& asked = lightMapAskedFor_[i * size_t(lights) + size_t(l)];
+      bool neverBuilt = std::isnan(built[0]), moving = key != asked;
+      asked = key;
+      if (built == key) continue;
+      if (moving && !neverBuilt) {  // (a build every frame of a drag: 40-90 ms each)
+        stale = true;
+        continue;
+      }
+      out.push_back({int(i), l, first + points * l, points});
       built = key;
     }
+    if (marched_[i] != stale) marched_[i] = stale, writeMarched(i);
     first += points * lights;
   }
   return out;
+}
+
+void MeshFields::writeMarched(size_t instance) {
+  // (Texel 9.w of the instance's record, in the mapped buffer: the last frame is done with it.)
+  glm::vec4* record = static_cast<glm::vec4*>(instances_.mapped) + 1 + MESH_RECORD_TEXELS * (shapeCount + instance);
+  record[9].w = marched_[instance] ? 1.0f : 0.0f;
 }
 
 }  // namespace hybrid

@@ -195,9 +195,9 @@ TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
 
 // The meshes' light maps (mesh.light_map) give the shadows the march gives: a crate on a floor
 // under a sun and a point light, its shadows on the floor (from its maps; its own pixels march its
-// field), with the maps and with the march. A still frame builds no map again; a turned sun builds
-// its own map again (one of the two), and the shadow follows it (a stale map would leave it where
-// it was).
+// field), with the maps and with the march. A still frame builds no map again; a turning sun
+// builds none while it turns (the march draws its shadows meanwhile), then its own map again (one of
+// the two) once it holds still, and the shadow follows it (a stale map would leave it where it was).
 TEST_F(RenderTest, MeshLightMapsCastTheShadowsOfTheMarch) {
   std::string json = R"({
     "camera": {"position": [0.5, 2.2, 2.6], "target": [-0.3, 0.2, 0], "fov_y_deg": 50},
@@ -247,11 +247,20 @@ TEST_F(RenderTest, MeshLightMapsCastTheShadowsOfTheMarch) {
   f->renderOnce();
   EXPECT_EQ(f->meshLightMapsBuilt(), 2) << "a still frame builds none";
 
-  const char* turned = "0.6, -0.7, -0.3";
-  ASSERT_FALSE(f->setScene(with(turned, R"("mesh.light_map": "on")")));
+  // The sun turning: frames in which it moved since the last build none (a drag would build a map
+  // every frame); the crate's shadow rays march its field meanwhile, so they are the march's image.
+  const char* turning[] = {"0.2, -0.7, -0.3", "0.4, -0.7, -0.3", "0.6, -0.7, -0.3"};
+  for (const char* sunNow : turning) {
+    ASSERT_FALSE(f->setScene(with(sunNow, R"("mesh.light_map": "on")")));
+    f->renderOnce();
+    EXPECT_EQ(f->meshLightMapsBuilt(), 2) << "no map built while its light moves";
+    EXPECT_GT(psnr(f->readback().color, render(with(sunNow, R"("mesh.light_map": "off")"), W, H).color), 60.0)
+        << "a moving light's shadows are marched";
+  }
+  // Held still for a frame: the sun's map again, not the point light's.
   f->renderOnce();
   EXPECT_EQ(f->meshLightMapsBuilt(), 3) << "the sun's map again, not the point light's";
-  compare(f->readback(), turned);
+  compare(f->readback(), turning[2]);
 }
 
 // A mesh's self-shadows are finer than its light maps' lattice (creases, thin parts a voxel
