@@ -45,6 +45,40 @@ glm::dvec3 SdfEvaluator::localPoint(int index, glm::dvec3 p) const {
           glm::dot(glm::dvec4(P[o + 2]), glm::dvec4(p, 1))};
 }
 
+glm::dvec3 SdfEvaluator::domainPoint(int index, glm::dvec3 q) const {
+  const FlatNode& n = prog_.nodes[index];
+  const glm::vec4* P = prog_.params.data();
+  glm::dvec4 a = n.slots.a >= 0 ? glm::dvec4(P[n.slots.a]) : glm::dvec4(0);
+  glm::dvec4 b = n.slots.b >= 0 ? glm::dvec4(P[n.slots.b]) : glm::dvec4(0);
+  glm::dvec3 a3(a);
+  switch (n.kind) {
+    case NodeKind::twist: return twistY(q, a.x);
+    case NodeKind::bend: return bendX(q, a.x);
+    case NodeKind::mirror: return glm::mix(q, glm::abs(q), a3);
+    case NodeKind::elongate: return q - glm::clamp(q, -a3, a3);
+    case NodeKind::repeat: {
+      glm::dvec3 per(a), cnt(b), id(0);
+      for (int i = 0; i < 3; ++i)
+        if (a[i] > 0) id[i] = repeatCell(q[i], per[i], cnt[i]);
+      glm::dvec3 r = q - per * id, best = r;
+      if (n.repeatMode == RepeatMode::own_cell) return r;
+      double nearest = 1e30;  // (the neighbour cells' copies, as node() takes the nearest)
+      for (int kx = -1; kx <= 1; ++kx)
+        for (int ky = -1; ky <= 1; ++ky)
+          for (int kz = -1; kz <= 1; ++kz) {
+            glm::dvec3 kk(kx, ky, kz);
+            bool used = true;
+            for (int i = 0; i < 3; ++i) used = used && (kk[i] == 0 || (a[i] > 0 && repeatHas(id[i] + kk[i], cnt[i])));
+            if (!used) continue;
+            double d = node(n.children[0], r - per * kk).d;
+            if (d < nearest) nearest = d, best = r - per * kk;
+          }
+      return best;
+    }
+    default: return q;
+  }
+}
+
 // Mirrors the generated code of sdf_codegen.cpp, node kind by node kind.
 SdfEvaluator::DM SdfEvaluator::node(int index, glm::dvec3 p) const {
   const FlatNode& n = prog_.nodes[index];

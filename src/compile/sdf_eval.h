@@ -23,6 +23,10 @@ class SdfEvaluator {
   // A point of a node's parent space in its own (its transform applied): where a combining
   // operator's children are evaluated.
   glm::dvec3 localPoint(int index, glm::dvec3 p) const;
+  // A domain operator's point of its own space q (localPoint's) in its child's: where it evaluates
+  // its child (twisted, bent, mirrored, elongated; repeated: in the cell whose copy is nearest).
+  // Other nodes: q.
+  glm::dvec3 domainPoint(int index, glm::dvec3 q) const;
 
  private:
   struct DM {

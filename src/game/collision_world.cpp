@@ -138,39 +138,72 @@ int CollisionWorld::nearestRoot(glm::dvec3 p) const {
   return best;
 }
 
-// A moving node carries what touches it: the velocity at p of the nearest surface's node, moved by
-// the transforms of its chain from the top level down. The chain follows the nearest child of each
-// combining operator, in the program's tree and the scene's alike (a domain operator's children
-// move with it: the chain stops there).
+// A moving node carries what touches it: the velocity at p of the nearest surface's node. The
+// chain from the top level down follows the nearest child of each combining operator and the child
+// of each domain operator, in the program's tree and the scene's alike. p is taken down the chain
+// at t (each node's transform, and a domain operator's map: twisted, repeated, ...) to the point of
+// the last node it touches; that point, fixed on the node, is taken back up at t + dt (the nodes'
+// transforms then, and each domain map's change undone through its Jacobian there).
 glm::dvec3 CollisionWorld::surfaceVelocity(glm::dvec3 p) const {
   int root = nearestRoot(p);
   if (root < 0) return glm::dvec3(0.0);
-  std::vector<const SdfNode*> chain = {&base_.sdf[root]};
-  int index = program_->roots[root];
-  glm::dvec3 q = p - program_->origin;  // (in the root's parent space)
-  while (nodeClass(program_->nodes[index].kind) == NodeClass::combine) {
-    const FlatNode& n = program_->nodes[index];
-    const SdfNode& s = *chain.back();
-    if (n.children.empty() || n.children.size() != s.children.size()) break;
-    q = eval_->localPoint(index, q);
-    size_t nearest = 0;
-    double d = 1e30;
-    for (size_t k = 0; k < n.children.size(); ++k)
-      if (double dk = eval_->nodeDistance(n.children[k], q); dk < d) d = dk, nearest = k;
-    index = n.children[nearest];
-    chain.push_back(&s.children[nearest]);
-  }
-  bool moves = false;
-  for (const SdfNode* s : chain) moves = moves || s->animation.any();
-  if (!moves) return glm::dvec3(0.0);
-  auto world = [&](double t) {
-    glm::dmat4 m(1.0);
-    for (const SdfNode* s : chain) m = m * rootTransform(*s, t);
-    return m;
+  struct Level {
+    const SdfNode* node;
+    int index;          // in the program
+    glm::dvec3 above;   // the point in the node's parent space, at t
+    glm::dvec3 local;   // in its own space, before its domain map
   };
+  std::vector<Level> chain;
+  const SdfNode* s = &base_.sdf[root];
+  int index = program_->roots[root];
+  glm::dvec3 x = p - program_->origin;  // (in the root's parent space)
+  bool moves = false;
+  for (;;) {
+    const FlatNode& n = program_->nodes[index];
+    glm::dvec3 local = eval_->localPoint(index, x);
+    chain.push_back({s, index, x, local});
+    moves = moves || s->animation.any();
+    NodeClass c = nodeClass(n.kind);
+    if (c == NodeClass::shape || n.children.empty() || n.children.size() != s->children.size()) break;
+    x = eval_->domainPoint(index, local);  // (a combining operator's children: local itself)
+    size_t next = 0;
+    double d = 1e30;
+    for (size_t k = 0; c == NodeClass::combine && k < n.children.size(); ++k)
+      if (double dk = eval_->nodeDistance(n.children[k], x); dk < d) d = dk, next = k;
+    index = n.children[next];
+    s = &s->children[next];
+  }
+  if (!moves) return glm::dvec3(0.0);
   const double dt = 1e-3;
-  glm::dvec3 moved(world(time_ + dt) * glm::inverse(world(time_)) * glm::dvec4(p, 1));
-  return (moved - p) / dt;
+  // Back up: the point fixed on the deepest node, where the chain puts it at t + dt.
+  glm::dvec3 down = chain.back().local;
+  for (size_t k = chain.size(); k-- > 0;) {
+    const Level& L = chain[k];
+    glm::dvec3 local = down;
+    if (k + 1 < chain.size() && nodeClass(program_->nodes[L.index].kind) == NodeClass::domain) {
+      // The child's point moved by delta in the map's output: the own-space point that the map
+      // takes there, to first order (the Jacobian by central differences; a direction the map
+      // flattens, as elongate's, does not move).
+      glm::dvec3 delta = down - eval_->domainPoint(L.index, L.local);
+      glm::dmat3 J;
+      const double h = 1e-5;
+      for (int a = 0; a < 3; ++a) {
+        glm::dvec3 e(0.0);
+        e[a] = h;
+        J[a] = (eval_->domainPoint(L.index, L.local + e) - eval_->domainPoint(L.index, L.local - e)) / (2 * h);
+      }
+      glm::dvec3 step(0.0);
+      if (std::fabs(glm::determinant(J)) > 1e-9) step = glm::inverse(J) * delta;
+      else
+        for (int a = 0; a < 3; ++a) step[a] = std::fabs(J[a][a]) > 1e-6 ? delta[a] / J[a][a] : 0.0;
+      local = L.local + step;
+    }
+    // (Its transform at t + dt, applied to its own-space point; at t it took L.above to L.local.)
+    glm::dmat4 then = rootTransform(*L.node, time_ + dt), now = rootTransform(*L.node, time_);
+    down = glm::dvec3(then * glm::inverse(now) * glm::dvec4(L.above, 1.0)) +
+           glm::dmat3(then) * (local - L.local);
+  }
+  return (down - (p - program_->origin)) / dt;
 }
 
 Contact CollisionWorld::contact(glm::dvec3 p, double radius) const {

@@ -195,6 +195,29 @@ TEST(Game, AMovingPlatformInsideAGroupCarriesTheMarble) {
   EXPECT_NEAR(game->marble().position.y, 0.25, 0.01);
 }
 
+TEST(Game, AMovingPlatformBelowADomainOperatorCarriesTheMarble) {
+  // A platform below a mirror (its copy at x = -2) and below a repeat (its copies 5 m apart along
+  // x): the marble on a copy moves with it, the domain map's change taken back up through its
+  // Jacobian (the mirror's flips x; the platforms move along z, which it keeps).
+  auto played = [](const std::string& domainOp, glm::dvec3 start) {
+    auto game = gameOf(R"({"sdf": [)" + domainOp + R"(
+        {"shape": "box", "position": [2, -0.1, 0], "half_size": [1, 0.1, 1], "animate": {"offset": [0.5, 0, -2], "period_s": 4}}]}],
+      "game": {"marble": {"position": [)" + std::to_string(start.x) + ", " + std::to_string(start.y) + ", " + std::to_string(start.z) +
+                       R"(], "radius": 0.25}, "goal": {"position": [0, 0, -100], "radius": 1}}})");
+    EXPECT_TRUE(game);
+    for (int i = 0; game && i < 120; ++i) game->update({}, 1.0 / 60);  // two seconds: the platform there, 0.5 m along x, 2 m along -z
+    return game ? game->marble().position : glm::dvec3(NAN);
+  };
+  glm::dvec3 mirrored = played(R"({"op": "mirror", "axes": "x", "children": [)", {-2, 0.25, 0});
+  EXPECT_NEAR(mirrored.x, -2.5, 0.1) << "the mirrored copy moves to -x as the platform moves to +x";
+  EXPECT_NEAR(mirrored.z, -2.0, 0.1);
+  EXPECT_NEAR(mirrored.y, 0.25, 0.01);
+  glm::dvec3 repeated = played(R"({"op": "repeat", "period": [5, 0, 0], "count": [3, 0, 0], "children": [)", {7, 0.25, 0});
+  EXPECT_NEAR(repeated.x, 7.5, 0.1);
+  EXPECT_NEAR(repeated.z, -2.0, 0.1);
+  EXPECT_NEAR(repeated.y, 0.25, 0.01);
+}
+
 TEST(Game, SceneKeysRoundTripAndBadOnesNameTheirPlace) {
   Scene s = sceneOf(R"({"sdf": [{"shape": "sphere", "radius": 1, "animate": {"spin_deg_per_s": [0, 90, 0]}}],
     "game": {"marble": {"position": [0, 2, 0], "radius": 0.3, "material": {"color": [1, 0, 0]}},
