@@ -25,9 +25,18 @@
     tEnd = min(tEnd, inBox.y);        \
   }
 #define FIELD_AT(p) (meshField ? meshInstanceDistanceAt(fieldMesh, p) : vec2(map(p)))
+#define SHADOW_FIELD_AT(p) (meshField ? meshInstanceDistanceAt(fieldMesh, p) : vec2(SHADOW_MAP(p)))
 #else
 #define FIELD_BEGIN
 #define FIELD_AT(p) vec2(map(p))
+#define SHADOW_FIELD_AT(p) vec2(SHADOW_MAP(p))
+#endif
+// Shadow rays in a scene with glass march its opaque nodes (mapOpaque) and its glass apart
+// (glassShadow): light passes through glass.
+#ifdef TRANSMISSION
+#define SHADOW_MAP mapOpaque
+#else
+#define SHADOW_MAP map
 #endif
 
 const int HIT_REFINE_STEPS = 3;
@@ -211,7 +220,7 @@ float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, 
     if (atLight ? (meshField || tEnd >= 1e6 || lightBeyondEnd) : i >= maxSteps) break;
     // The step's distance (a bound) and the penumbra's (an estimate: a mesh field's bound far from
     // its narrow band is not one).
-    vec2 both = FIELD_AT(origin + dir * (atLight ? tLight : t));
+    vec2 both = SHADOW_FIELD_AT(origin + dir * (atLight ? tLight : t));
     float d = both.x, e = both.y;
     if (atLight) {
       if (e < 0.9 * (offset + tLight * nl)) res = min(res, k * e / tLight);
@@ -252,6 +261,43 @@ float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, 
 // the pass without fields: 0 steps 38.7 dB, 29.6 dB, 1.51x; 3 steps 40.15, 30.05, 1.65x; every
 // step 40.35, 30.11, 1.79x.)
 const int MESH_OWN_STEPS = 3;
+#ifdef TRANSMISSION
+// What the glass lets through toward the light, marched apart from the opaque nodes. A ray that
+// meets it passes the material's transmission times what Fresnel (Schlick, at the entry's angle,
+// in and out) lets through: a glass ball's shadow is light, with a dark rim where the light grazes
+// it. A ray that passes near it takes the penumbra as opaque shapes give it (dark toward the rim).
+// (The light the glass focuses, its caustic, is not drawn.)
+float glassShadow(vec3 origin, vec3 dir, float tStart, float tEnd, float k, int maxSteps) {
+  // Within the sphere holding the glass, grown by half for the penumbra of the rays that pass near
+  // it (a ray that misses it marches none).
+  vec4 s = frame.glassSphere;
+  if (s.w >= 0.0) {
+    vec3 oc = origin - s.xyz;
+    float b = dot(oc, dir), disc = b * b - dot(oc, oc) + 2.25 * s.w * s.w, r = sqrt(max(disc, 0.0));
+    tStart = max(tStart, -b - r);
+    tEnd = disc < 0.0 ? tStart : min(tEnd, -b + r);
+  }
+  float res = 1.0, t = tStart;
+  for (int i = 0; i < maxSteps && t < tEnd; ++i) {
+    vec3 p = origin + dir * t;
+    vec2 g = mapGlass(p);
+    if (g.x < 1e-4 * max(1.0, t)) {
+      const vec2 h = vec2(1e-3, -1e-3);  // (the tetrahedron's four taps)
+      vec3 normal = normalize(h.xyy * mapGlass(p + h.xyy).x + h.yyx * mapGlass(p + h.yyx).x +
+                              h.yxy * mapGlass(p + h.yxy).x + h.xxx * mapGlass(p + h.xxx).x);
+      vec4 glass = MATERIAL(3 * int(g.y) + 2);  // (transmission, ior)
+      float f0 = (glass.y - 1.0) / (glass.y + 1.0);
+      f0 *= f0;
+      float c = 1.0 - abs(dot(normal, dir));
+      float fresnel = f0 + (1.0 - f0) * c * c * c * c * c;
+      return glass.x * (1.0 - fresnel) * (1.0 - fresnel);
+    }
+    res = min(res, k * g.x / max(t, 1e-6));
+    t += g.x;
+  }
+  return res;
+}
+#endif
 float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float tMax, float k, int maxSteps, int light,
                  float object) {
   float res = 1.0;
@@ -272,6 +318,9 @@ float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float 
 #endif
   float tEnd = sceneRayEnd(origin, dir, tMax);
   res = min(res, shadowPenumbra(origin, n, offset, dir, tMin, tEnd, k, res > 0.0 ? maxSteps : 0, false, 0, tEnd < tMax));
+#ifdef TRANSMISSION
+  res = min(res, glassShadow(origin, dir, tMin, tEnd, k, res > 0.0 ? maxSteps : 0));
+#endif
   return res * res * (3.0 - 2.0 * res);
 }
 

@@ -173,6 +173,9 @@ struct FrameUniforms {
   // top-level planes (xyz unit normal, w offset; a zero normal: none). Rays end where the scene does.
   vec4 sceneSphere;
   vec4 scenePlanes[2];
+  // A sphere holding the glass (the transmissive top-level nodes; w < 0: unbounded): where shadow
+  // rays march it (lib/march.glsl's glassShadow).
+  vec4 glassSphere;
   GpuLight lights[MAX_LIGHTS];
 };
 
@@ -220,7 +223,7 @@ static_assert(sizeof(SplatCounters) == 160);
 static_assert(sizeof(GpuMaterial) == 15 * 16);
 static_assert(sizeof(MeshPush) == 128);
 static_assert(sizeof(GpuLight) == 32);
-static_assert(sizeof(FrameUniforms) == 2 * 64 + 23 * 16 + MAX_LIGHTS * 32);
+static_assert(sizeof(FrameUniforms) == 2 * 64 + 24 * 16 + MAX_LIGHTS * 32);
 }  // namespace hybrid::gpu
 #endif
 #endif

@@ -371,7 +371,19 @@ struct Generator {
       glass += (glass.empty() ? "" : " || ") + std::string("k == ") + std::to_string(k) + ".0";
       result.transmissiveRoots.push_back(int(k));
     }
-    if (!glass.empty()) out << "#define TRANSMISSION\nbool transmissiveRoot(float k) { return " << glass << "; }\n";
+    if (!glass.empty()) {
+      out << "#define TRANSMISSION\nbool transmissiveRoot(float k) { return " << glass << "; }\n";
+      // Shadow rays march the opaque nodes and the glass apart (lib/march.glsl's glassShadow).
+      std::vector<bool> isGlass(prog.roots.size(), false);
+      for (int k : result.transmissiveRoots) isGlass[k] = true;
+      out << "float mapOpaque(vec3 p) {\n  float d = 1e30;\n";
+      for (size_t k = 0; k < prog.roots.size(); ++k)
+        if (!isCulled[k] && !isGlass[k]) out << "  d = min(d, n" << prog.roots[k] << "(p));\n";
+      if (!culled.empty()) out << "  d = min(d, mapCulled(p));\n";
+      out << "  return d;\n}\nvec2 mapGlass(vec3 p) {\n  vec2 d = vec2(1e30, 0.0);\n";
+      for (int k : result.transmissiveRoots) out << "  { vec2 e = m" << prog.roots[k] << "(p); if (e.x < d.x) d = e; }\n";
+      out << "  return d;\n}\n";
+    }
     result.glsl = out.str();
   }
 };

@@ -6,14 +6,6 @@
 
 namespace hybrid {
 
-namespace {
-
-bool usesA(NodeKind k) {
-  return k != NodeKind::op_union && k != NodeKind::op_intersect && k != NodeKind::op_subtract;
-}
-bool usesB(NodeKind k) { return k == NodeKind::capsule || k == NodeKind::repeat || k == NodeKind::custom; }
-bool usesC(NodeKind k) { return k == NodeKind::twist || k == NodeKind::bend || k == NodeKind::repeat; }
-
 Bound enclose(const Bound& a, const Bound& b) {
   if (!a.finite() || !b.finite()) return {};
   glm::vec3 d = b.centre - a.centre;
@@ -23,6 +15,14 @@ Bound enclose(const Bound& a, const Bound& b) {
   float r = 0.5f * (dist + a.radius + b.radius);
   return {a.centre + d * ((r - a.radius) / std::max(dist, 1e-30f)), r};
 }
+
+namespace {
+
+bool usesA(NodeKind k) {
+  return k != NodeKind::op_union && k != NodeKind::op_intersect && k != NodeKind::op_subtract;
+}
+bool usesB(NodeKind k) { return k == NodeKind::capsule || k == NodeKind::repeat || k == NodeKind::custom; }
+bool usesC(NodeKind k) { return k == NodeKind::twist || k == NodeKind::bend || k == NodeKind::repeat; }
 
 Bound grow(Bound b, float by) {
   if (b.finite()) b.radius += by;

@@ -27,6 +27,7 @@ struct Bound {  // a bounding sphere in the node's parent space; radius < 0 mean
   float radius = -1;
   bool finite() const { return radius >= 0; }
 };
+Bound enclose(const Bound& a, const Bound& b);  // the sphere holding both (unbounded if either is)
 
 enum class RepeatMode { own_cell, neighbours };
 

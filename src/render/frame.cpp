@@ -858,6 +858,12 @@ void Frame::updateSampling() {
   u.meshFields = fields ? fields->header() : glm::vec4(0.0f);
   u.meshFields.w = float(std::min(sampling_.reflectionMeshSteps, scene_.settings.reflectionMaxSteps));
   u.sceneSphere = sceneExtent_.bounded ? sceneExtent_.sphere : glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
+  Bound glass;
+  for (size_t i = 0; i < glassSpheres_.size(); ++i) {
+    Bound b{glm::vec3(glassSpheres_[i]), glassSpheres_[i].w};
+    glass = i == 0 ? b : enclose(glass, b);
+  }
+  u.glassSphere = glm::vec4(glass.centre, glass.radius);
   for (int i = 0; i < SceneExtent::kMaxPlanes; ++i) u.scenePlanes[i] = sceneExtent_.planes[i];
   if (hasClouds()) {
     u.cloudAmbient.w = float(cloudSkyRadius_);

@@ -126,6 +126,38 @@ TEST_F(RenderTest, AGlassBallRefractsAndInvertsWhatIsBehindIt) {
   EXPECT_EQ(ball.layer.pixels[48 * w + 64], 2.0f);  // the ball is the surface there (glass is a surface)
 }
 
+// Light passes through glass: the floor in an opaque ball's shadow is dark; in the same ball's
+// shadow made of glass it takes the light that Fresnel lets through (most of it; dark toward the
+// rim, where the light grazes the ball). Floor pixels only (those where the floor is the surface
+// in both images).
+TEST_F(RenderTest, AGlassBallsShadowLetsTheLightThrough) {
+  auto sceneWith = [&](const char* transmission) {
+    return parse(std::string(R"({"camera": {"position": [0, 2.5, 2.5], "target": [0, 0, 0], "fov_y_deg": 45},
+      "lights": [{"type": "directional", "direction": [0.5, -1, 0.3], "intensity": 3, "radius": 0.01}],
+      "sdf": [{"shape": "plane", "material": {"color": [0.8, 0.8, 0.8], "roughness": 0.7}},
+              {"shape": "sphere", "position": [0, 0.5, 0], "radius": 0.4,
+               "material": {"color": [0.95, 0.97, 1], "roughness": 0.03, "ior": 1.5, "transmission": )") + transmission + "}}]}");
+  };
+  const int w = 160, h = 120;
+  FrameOutputs glass = render(sceneWith("1"), w, h), opaque = render(sceneWith("0"), w, h);
+  Scene bare = sceneWith("0");
+  bare.sdf.pop_back();
+  FrameOutputs floor = render(bare, w, h);
+  int shadowed = 0;
+  double lit = 0, glassLit = 0, opaqueLit = 0;
+  for (size_t i = 0; i < floor.depth.pixels.size(); ++i) {
+    bool floorInBoth = std::fabs(glass.depth.pixels[i] - floor.depth.pixels[i]) < 1e-4f * floor.depth.pixels[i] &&
+                       std::fabs(opaque.depth.pixels[i] - floor.depth.pixels[i]) < 1e-4f * floor.depth.pixels[i];
+    double f = floor.linear.pixels[3 * i + 1], o = opaque.linear.pixels[3 * i + 1], g = glass.linear.pixels[3 * i + 1];
+    if (!floorInBoth || o > 0.3 * f) continue;  // (the opaque ball's shadow)
+    ++shadowed, lit += f, glassLit += g, opaqueLit += o;
+  }
+  ASSERT_GT(shadowed, 300) << "the ball's shadow is in view";
+  EXPECT_LT(opaqueLit, 0.3 * lit);
+  EXPECT_GT(glassLit, 0.6 * lit) << "most of the light passes the glass";
+  EXPECT_LT(glassLit, 0.97 * lit) << "Fresnel keeps some of it: the rim is dark";
+}
+
 }  // namespace hybrid::test
 
 namespace hybrid::test {
