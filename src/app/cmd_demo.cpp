@@ -105,6 +105,7 @@ static int runDemoHeadless(DemoRun& run, const DemoOptions& o) {
       std::vector<double>& times = passMs[pass];
       times.resize(size_t(i), 0.0);  // (0 in the frames it did not run)
       times.push_back(ms), total += ms;
+      extra["passes_ms"][pass] = std::round(ms * 1000) / 1000;
     }
     gpuMs.push_back(total);
     extra["gpu_ms"] = std::round(total * 1000) / 1000;

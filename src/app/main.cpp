@@ -86,7 +86,7 @@ static const CommandUsage kCommands[] = {
      "  --log FILE.jsonl    one JSON object per frame: frame, time, frame_ms, state, marble, mode\n"
      "  --fixed-dt S        the simulation advances S seconds a frame, whatever the frame took\n"
      "  --reference N       offscreen: every Nth frame also drawn in the reference configuration; the log\n"
-     "                      gets psnr_db, rmse_srgb and reference_gpu_ms of those frames (gpu_ms of every\n"
+     "                      gets psnr_db, rmse_srgb and reference_gpu_ms of those frames (gpu_ms, passes_ms of every\n"
      "                      frame), and the run ends with its GPU median per pass and its worst and mean error\n"
      "Play: WASD/arrows roll, Space jumps, Q/E or a right drag turn, R restarts, M marches or splats, F1 the keys.\n"
      "Edit: a click selects, the gizmo moves, rotates (rings) or scales (1, 2, 3) on world or local axes (L),\n"

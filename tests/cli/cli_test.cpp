@@ -374,6 +374,10 @@ TEST(Cli, DemoScriptedRunWinsTheShippedCourse) {
   // image is not the reference's) and near it (a frame compared with another camera's is ~12 dB).
   for (size_t i = 0; i < rows.size(); ++i) {
     EXPECT_GT(runs[1][i]["gpu_ms"].get<double>(), 0.0) << "frame " << i;
+    double passes = 0;  // (each pass's time, which add up to the frame's)
+    for (auto& [pass, ms] : runs[1][i]["passes_ms"].items()) passes += ms.get<double>();
+    EXPECT_NEAR(passes, runs[1][i]["gpu_ms"].get<double>(), 0.01) << "frame " << i;
+    EXPECT_TRUE(runs[1][i]["passes_ms"].contains("lighting")) << "frame " << i;
     EXPECT_EQ(runs[1][i].contains("psnr_db"), i % 40 == 0) << "frame " << i;
     EXPECT_FALSE(rows[i].contains("psnr_db"));
     if (i % 40 == 0) {
