@@ -8,6 +8,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <unordered_map>
 
 #include "core/hash.h"
@@ -20,17 +21,43 @@ namespace {
 std::mutex g_mutex;  // glslang's process init and our cache
 std::unordered_map<uint64_t, std::vector<uint32_t>> g_cache;
 
+// The path of a line `#include "path"` (spaces allowed around its parts), else empty. (By hand,
+// not a regex: a scene's request expands every variant's includes, thousands of lines, and a regex
+// a line took it 1.4 ms of the frame's CPU time.)
+std::string includedPath(std::string_view line) {
+  size_t i = 0;
+  auto spaces = [&] {
+    size_t from = i;
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    return i > from;
+  };
+  spaces();
+  if (i == line.size() || line[i] != '#') return {};
+  ++i;
+  spaces();
+  if (line.substr(i, 7) != "include") return {};
+  i += 7;
+  if (!spaces() || i == line.size() || line[i] != '"') return {};
+  size_t close = line.find('"', i + 1);
+  if (close == std::string_view::npos || close == i + 1) return {};
+  std::string path(line.substr(i + 1, close - i - 1));
+  i = close + 1;
+  spaces();
+  return i == line.size() ? path : std::string();
+}
+
 void expand(const std::string& source, std::set<std::string>& seen, std::string& out, std::optional<Error>& error) {
-  std::istringstream in(source);
-  std::string line;
-  static const std::regex include(R"(^\s*#\s*include\s+"([^"]+)\"\s*$)");
-  std::smatch m;
-  while (std::getline(in, line)) {
-    if (!std::regex_match(line, m, include)) {
-      out += line + "\n";
+  size_t start = 0;
+  while (start < source.size()) {
+    size_t end = source.find('\n', start);
+    if (end == std::string::npos) end = source.size();
+    std::string_view line(source.data() + start, end - start);
+    start = end + 1;
+    std::string path = includedPath(line);
+    if (path.empty()) {
+      out.append(line).push_back('\n');
       continue;
     }
-    std::string path = m[1];
     if (seen.count(path)) continue;
     seen.insert(path);
     const EmbeddedSource* found = nullptr;
