@@ -156,13 +156,18 @@ TEST_F(RenderTest, CustomFunctionErrorNamesNodeAndLine) {
   EXPECT_NE(e->what.find("radius"), std::string::npos) << e->what;
   // A failed request leaves the last good scene drawing.
   ASSERT_FALSE(f->setScene(parse(kSphere), false));
+  // The build's error, once it is done (none: it compiled).
+  auto buildError = [&] {
+    auto start = std::chrono::steady_clock::now();
+    std::optional<Error> error;
+    while (f->compiling() && !error) {
+      error = f->poll();
+      if (std::chrono::steady_clock::now() - start > std::chrono::seconds(60)) break;
+    }
+    return error;
+  };
   ASSERT_FALSE(f->requestScene(scene));
-  auto start = std::chrono::steady_clock::now();
-  std::optional<Error> error;
-  while (f->compiling() && !error) {
-    error = f->poll();
-    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
-  }
+  std::optional<Error> error = buildError();
   ASSERT_TRUE(error);
   EXPECT_EQ(error->where, "/sdf/1/children/0/glsl");
   f->renderOnce();
@@ -175,11 +180,7 @@ TEST_F(RenderTest, CustomFunctionErrorNamesNodeAndLine) {
   ASSERT_TRUE(f->drawingBaked());
   ASSERT_FALSE(f->requestScene(scene));
   EXPECT_TRUE(f->compiling()) << "the failed scene is compiled again, so its error is reported again";
-  error.reset();
-  while (f->compiling() && !error) {
-    error = f->poll();
-    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(120));
-  }
+  error = buildError();
   ASSERT_TRUE(error);
   EXPECT_EQ(error->where, "/sdf/1/children/0/glsl");
   f->renderOnce();
