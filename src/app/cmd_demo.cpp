@@ -92,6 +92,7 @@ static int runDemoHeadless(DemoRun& run, const DemoOptions& o) {
   for (int i = 0; i < o.frames; ++i) {
     auto start = std::chrono::steady_clock::now();
     run.advance(i, o.fixedDt > 0 ? o.fixedDt : lastMs / 1000);
+    if (run.resize()) f.resize(*run.resize());  // (offscreen: the frame itself)
     Scene drawn = run.sceneToDraw();
     if (!run.valuesChanged(drawn)) f.setCamera(drawn.camera);
     else if (Status e = f.requestScene(drawn)) return reportError(*e);

@@ -44,6 +44,7 @@ class DemoRun {
   Game* game() { return game_.get(); }
   const KeyInput& keys() const { return keys_; }
   const std::vector<MouseEvent>& mouse() const { return mouse_; }
+  const std::optional<VkExtent2D>& resize() const { return resize_; }  // this frame's, from the script
 
   Scene scene;  // as loaded (the editor edits it); its settings are the game's too
 
@@ -53,6 +54,7 @@ class DemoRun {
   std::unique_ptr<Game> game_;
   KeyInput keys_;                 // the script's held keys
   std::vector<MouseEvent> mouse_;  // this frame's
+  std::optional<VkExtent2D> resize_;
   double time_ = 0;               // simulated seconds
   std::string lastValues_;
 };

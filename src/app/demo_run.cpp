@@ -33,7 +33,8 @@ Status DemoRun::restartGame() {
 KeyInput DemoRun::advance(int index, double dt, const KeyInput* windowKeys, bool play) {
   keys_.pressed.clear();
   mouse_.clear();
-  if (script_) script_->apply(index, keys_, mouse_);
+  resize_.reset();
+  if (script_) script_->apply(index, keys_, mouse_, &resize_);
   KeyInput keys = keys_;
   if (windowKeys) {
     keys.down.insert(windowKeys->down.begin(), windowKeys->down.end());

@@ -52,7 +52,7 @@ Expected<DemoScript> DemoScript::load(const std::string& path) {
     std::string where = "/events/" + std::to_string(i);
     if (!e.is_object()) return Error{path, where, "must be an object"};
     for (auto& [k, v] : e.items())
-      if (k != "frame" && k != "down" && k != "up" && k != "mouse" && k != "button" && k != "action")
+      if (k != "frame" && k != "down" && k != "up" && k != "mouse" && k != "button" && k != "action" && k != "resize")
         return Error{path, where + "/" + k, "unknown key"};
     if (!e.contains("frame") || !e["frame"].is_number_integer() || e["frame"].get<long long>() < 0 ||
         e["frame"].get<long long>() > 100000000)
@@ -60,6 +60,13 @@ Expected<DemoScript> DemoScript::load(const std::string& path) {
     Events& at = s.events_[e["frame"].get<int>()];
     if (Status err = keys(e, "down", where, at.down)) return *err;
     if (Status err = keys(e, "up", where, at.up)) return *err;
+    if (e.contains("resize")) {
+      const json& r = e["resize"];
+      auto side = [](const json& v) { return v.is_number_integer() && v.get<long long>() >= 16 && v.get<long long>() <= 8192; };
+      if (!r.is_array() || r.size() != 2 || !side(r[0]) || !side(r[1]))
+        return Error{path, where + "/resize", "must be [width, height] in pixels, each 16 to 8192"};
+      at.resize = VkExtent2D{r[0].get<uint32_t>(), r[1].get<uint32_t>()};
+    }
     if (e.contains("mouse")) {
       const json& m = e["mouse"];
       if (!m.is_array() || m.size() != 2 || !m[0].is_number() || !m[1].is_number())
@@ -85,9 +92,10 @@ Expected<DemoScript> DemoScript::load(const std::string& path) {
   return s;
 }
 
-void DemoScript::apply(int frame, KeyInput& keys, std::vector<MouseEvent>& mouse) const {
+void DemoScript::apply(int frame, KeyInput& keys, std::vector<MouseEvent>& mouse, std::optional<VkExtent2D>* resize) const {
   auto it = events_.find(frame);
   if (it == events_.end()) return;
+  if (resize && it->second.resize) *resize = it->second.resize;
   for (const std::string& k : it->second.down)
     if (keys.down.insert(k).second) keys.pressed.insert(k);
   for (const std::string& k : it->second.up) keys.down.erase(k);

@@ -2,10 +2,14 @@
 // Scripted demo runs (tests, users' recordings): `--script FILE.json` feeds key and mouse events
 // by frame, `--log FILE.jsonl` writes one JSON object per frame.
 //   {"events": [{"frame": 0, "down": ["W"]}, {"frame": 90, "up": ["W"]},
-//               {"frame": 120, "mouse": [320, 200], "button": "left", "action": "press"}]}
+//               {"frame": 120, "mouse": [320, 200], "button": "left", "action": "press"},
+//               {"frame": 150, "resize": [960, 540]}]}
 #include <cstdio>
 #include <map>
+#include <vulkan/vulkan.h>
+
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,14 +31,16 @@ class DemoScript {
  public:
   // Errors name the file and the JSON pointer of the bad value.
   static Expected<DemoScript> load(const std::string& path);
-  // The held keys after frame `frame`'s events, and those pressed by them; mouse events of the frame.
-  void apply(int frame, KeyInput& keys, std::vector<MouseEvent>& mouse) const;
+  // The held keys after frame `frame`'s events, and those pressed by them; mouse events of the
+  // frame; its resize (the window's size, or an offscreen run's frame), if any.
+  void apply(int frame, KeyInput& keys, std::vector<MouseEvent>& mouse, std::optional<VkExtent2D>* resize = nullptr) const;
   int lastFrame() const { return events_.empty() ? 0 : events_.rbegin()->first; }
 
  private:
   struct Events {
     std::vector<std::string> down, up;
     std::vector<MouseEvent> mouse;
+    std::optional<VkExtent2D> resize;
   };
   std::map<int, Events> events_;
 };

@@ -391,6 +391,7 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
   auto last = std::chrono::steady_clock::now(), changeStart = last, lastEdit = last;
   while (!glfwWindowShouldClose(window) && (options.frames == 0 || frameIndex < options.frames)) {
     glfwPollEvents();
+    nlohmann::json logExtra;  // (the window's size and the frame's; P's comparison, the frame it ran)
     auto now = std::chrono::steady_clock::now();
     double dt = std::chrono::duration<double>(now - last).count();
     last = now;
@@ -428,6 +429,8 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
     KeyInput all = run.advance(frameIndex, options.fixedDt > 0 ? options.fixedDt : dt, playing ? &keys : nullptr, playing);
     all.down.insert(keys.down.begin(), keys.down.end());  // (in edit mode the game sees no window keys)
     all.pressed.insert(keys.pressed.begin(), keys.pressed.end());
+    // A script's resize: the window asks for it, and the swapchain follows when it has its new size.
+    if (run.resize()) glfwSetWindowSize(window, int(run.resize()->width), int(run.resize()->height));
     for (const MouseEvent& m : run.mouse()) {  // a script's mouse: given to ImGui from the next frame on
       scriptMouse = glm::dvec2(m.x, m.y);
       int button = m.button == "right" ? 1 : m.button == "middle" ? 2 : 0;
@@ -548,7 +551,7 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
     if (auto e = frame->poll()) error = e->message();
     // P: the reference configuration renders this camera once, and the last frame is measured
     // against it (display-referred). It blocks for its compile and frame.
-    if (act.compareWithReference || (!io.WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_P))) {
+    if (act.compareWithReference || (!io.WantCaptureKeyboard && all.hit("P"))) {
       vkDeviceWaitIdle(ctx.device);
       Scene reference = frame->scene();
       makeReference(reference.settings);
@@ -564,6 +567,8 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
           referenceFrame->renderOnce();
           DisplayError d = displayError(referenceFrame->readback().color, frame->readback().color);
           stats.referencePsnrDb = d.psnrDb, stats.referenceRmse = d.rmse;
+          logExtra["reference_psnr_db"] = std::round(std::min(d.psnrDb, 99.0) * 100) / 100;
+          logExtra["reference_rmse_srgb"] = std::round(d.rmse * 1e5) / 1e5;
           stats.referenceMs = 0;
           for (auto& [name, ms] : referenceFrame->passTimes()) stats.referenceMs += ms;
         }
@@ -633,7 +638,9 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
     if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) resize = true;
     else VK_CHECK(r);
     firstFrame = false;
-    run.logFrame(frameIndex, stats.frameMs);
+    logExtra["window"] = {sc.extent.width, sc.extent.height};
+    logExtra["render_size"] = {frame->targets().extent.width, frame->targets().extent.height};
+    run.logFrame(frameIndex, stats.frameMs, logExtra);
     ++frameIndex;
   }
   if (Status e = run.finish()) reportError(*e, kExitFailure);

@@ -81,7 +81,7 @@ static const CommandUsage kCommands[] = {
      "unless the scene says otherwise. A scene with a \"game\" key is played; Tab switches play and edit.\n"
      "With no display, or --headless, runs offscreen and writes the last frame to --out (hybrid-demo.png).\n"
      "  --size WxH          the offscreen frame (1280x720)\n"
-     "  --script FILE.json  key and mouse events by frame: {\"events\": [{\"frame\": 0, \"down\": [\"W\"]}, ...]}\n"
+     "  --script FILE.json  key, mouse and resize events by frame: {\"events\": [{\"frame\": 0, \"down\": [\"W\"]}, ...]}\n"
      "  --frames N          run N frames, then exit (needed by --script and --log)\n"
      "  --log FILE.jsonl    one JSON object per frame: frame, time, frame_ms, state, marble, mode\n"
      "  --fixed-dt S        the simulation advances S seconds a frame, whatever the frame took\n"

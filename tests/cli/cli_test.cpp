@@ -514,3 +514,50 @@ TEST(Cli, EditorScriptsAddUndoAndDragInAWindow) {
   EXPECT_NEAR(rotated->sdf.back().rotationDeg.x, 0.0, 0.01);
   EXPECT_NEAR(rotated->sdf.back().rotationDeg.y, 0.0, 0.01);
 }
+
+// The window's other paths under a script, validation on: a resize (the swapchain and the frame
+// follow: the log says both sizes), P (the reference configuration drawn at this camera and
+// compared: its error in that frame's log line), and a resize back; the last frame written at the
+// last size. Offscreen, a resize is the frame's.
+TEST(Cli, TheWindowResizesAndComparesWithTheReference) {
+  std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/csg.json";
+  std::string script = tmp("window-script.json"), log = tmp("window.jsonl"), png = tmp("window.png");
+  std::ofstream(script) << R"({"events": [{"frame": 6, "resize": [800, 450]}, {"frame": 16, "down": ["P"]},
+      {"frame": 17, "up": ["P"]}, {"frame": 24, "resize": [1280, 720]}]})";
+  std::string display = std::getenv("DISPLAY") ? "" : "xvfb-run -a -s '-screen 0 1280x720x24' ";
+  Result r = run("demo " + scene + " --script " + script + " --frames 34 --log " + log + " --out " + png, display);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(log);
+  std::vector<nlohmann::json> rows;
+  for (std::string line; std::getline(in, line);) rows.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(rows.size(), 34u);
+  auto size = [](const nlohmann::json& v) { return std::to_string(v[0].get<int>()) + "x" + std::to_string(v[1].get<int>()); };
+  EXPECT_EQ(size(rows[2]["window"]), "1280x720");
+  EXPECT_EQ(size(rows[2]["render_size"]), "640x360");  // (the window's output scale, 0.5)
+  EXPECT_EQ(size(rows[14]["window"]), "800x450") << "resized at frame 6";
+  EXPECT_EQ(size(rows[14]["render_size"]), "400x225");
+  int compared = 0;
+  for (const auto& row : rows)
+    if (row.contains("reference_psnr_db")) {
+      ++compared;
+      EXPECT_GT(row["reference_psnr_db"].get<double>(), 25.0);  // (interactive against reference: near, not equal)
+      EXPECT_LT(row["reference_psnr_db"].get<double>(), 99.0);
+      EXPECT_EQ(size(row["render_size"]), "400x225");
+    }
+  EXPECT_EQ(compared, 1) << "P pressed once";
+  EXPECT_EQ(size(rows.back()["window"]), "1280x720");
+  auto image = hybrid::readImage(png);
+  ASSERT_TRUE(image);
+  EXPECT_EQ(std::to_string(image->width) + "x" + std::to_string(image->height), "640x360");
+
+  std::ofstream(script) << R"({"events": [{"frame": 2, "resize": [96, 64]}]})";
+  r = run("demo " + scene + " --headless --size 64x48 --script " + script + " --frames 4 --out " + png);
+  ASSERT_EQ(r.code, 0) << r.output;
+  image = hybrid::readImage(png);
+  ASSERT_TRUE(image);
+  EXPECT_EQ(std::to_string(image->width) + "x" + std::to_string(image->height), "96x64");
+  std::ofstream(script) << R"({"events": [{"frame": 2, "resize": [8, 64]}]})";
+  r = run("demo " + scene + " --headless --script " + script + " --frames 4 --out " + png);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.output, "error: " + script + ": /events/0/resize: must be [width, height] in pixels, each 16 to 8192\n");
+}
