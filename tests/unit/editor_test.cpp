@@ -236,6 +236,28 @@ TEST(Editor, ACustomFunctionsErrorIsFoundAtItsLine) {
   EXPECT_FALSE(customSourceError("/tmp/a.json: generated shader: line 2: what", "/sdf/1/children/0"));
 }
 
+// The file changed on disk and read again (the window's reload): one step, undone to the scene
+// before it; it is what is saved now (not unsaved); the selected node stays selected while its
+// path is still there, and a path that is gone is dropped.
+TEST(Editor, AFileReadAgainIsOneUndoableStepAndKeepsTheSelection) {
+  Scene before = sceneOf(R"({"sdf": [{"shape": "sphere", "radius": 1}, {"shape": "box", "half_size": [1, 1, 1], "position": [2, 0, 0]}]})");
+  Scene after = sceneOf(R"({"sdf": [{"shape": "sphere", "radius": 2}, {"shape": "box", "half_size": [1, 1, 1], "position": [3, 0, 0]}]})");
+  SceneEditor editor(before);
+  editor.selection = {1};
+  editor.replace(after);
+  EXPECT_FALSE(editor.unsaved()) << "the file's own contents";
+  EXPECT_EQ(editor.selection, NodePath{1});
+  EXPECT_FLOAT_EQ(editor.scene().sdf[0].a.x, 2.0f);
+  ASSERT_TRUE(editor.undo());
+  EXPECT_FLOAT_EQ(editor.scene().sdf[0].a.x, 1.0f);
+  EXPECT_DOUBLE_EQ(editor.scene().sdf[1].position.x, 2.0);
+  ASSERT_TRUE(editor.redo());
+  EXPECT_DOUBLE_EQ(editor.scene().sdf[1].position.x, 3.0);
+  editor.selection = {1};
+  editor.replace(sceneOf(R"({"sdf": [{"shape": "sphere", "radius": 1}]})"));
+  EXPECT_TRUE(editor.selection.empty()) << "node 1 is gone";
+}
+
 // The file picker lists a folder's subfolders, then the files a scene can add, each by name (the
 // parent first); a picked file is stored relative to the scene's folder; a missing folder is one
 // line naming it.
