@@ -158,7 +158,9 @@ void drawGameHud(const Game& game, const DemoStats& stats, const std::string& co
     ImGui::Text("checkpoints %d / %zu", game.checkpointsPassed(), game.spec().checkpoints.size());
   if (game.state() == GameState::won) ImGui::TextColored(ImVec4(0.3f, 1, 0.4f, 1), "Goal! R plays again");
   if (game.state() == GameState::fell) ImGui::TextColored(ImVec4(1, 0.5f, 0.3f, 1), "Fell: back to the checkpoint");
-  ImGui::Text("%.1f fps (%.1f ms)", stats.frameMs > 0 ? 1000 / stats.frameMs : 0.0, stats.frameMs);
+  double gpu = 0;  // (the frame's passes; the rest of the frame time is the window's: upscale, UI, present)
+  for (const auto& [pass, ms] : stats.passMs) gpu += ms;
+  ImGui::Text("%.1f fps (%.1f ms, the frame's GPU %.1f ms)", stats.frameMs > 0 ? 1000 / stats.frameMs : 0.0, stats.frameMs, gpu);
   ImGui::TextDisabled("%s", configuration.c_str());
   ImGui::TextDisabled("F1 keys");
   if (!error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", error.c_str());
