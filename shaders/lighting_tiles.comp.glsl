@@ -105,8 +105,9 @@ bool coneMeets(vec3 c, float r, vec3 axis, float cosAngle, vec4 sphere) {
 }
 
 // Tile t's variant: the full one's bits where the tiles do not split, else what its rays need (-1:
-// nothing lit).
-int sortTile(int t, ivec2 size, ivec2 count) {
+// nothing lit); with LIGHTING_VARIANT_ONE_MESH, `mesh` is the one instance its rays can reach.
+int sortTile(int t, ivec2 size, ivec2 count, out int mesh) {
+  mesh = 0;
   int at = t * LIGHTING_TILE_BOUND_UINTS;
   uint dMax = bounds[at];
   if (dMax == 0u) return -1;
@@ -135,8 +136,9 @@ int sortTile(int t, ivec2 size, ivec2 count) {
     for (int k = 0; (bins & (1u << b)) != 0u && k < 4; ++k) cosAngle = min(cosAngle, dot(axis, binCorner(b, k)));
   int flags = int(frame.options.z);  // LIGHTING_RAYS_*: what the lighting shader marches
   float aoReach = (flags & LIGHTING_RAYS_AO) != 0 ? 2.0 * frame.ambientOcclusion.y : -1e30;
-  bool any = false;
+  int reached = 0;  // (instances this tile's rays can reach; mesh: the last of them)
   for (int i = 0; i < int(frame.meshFields.x); ++i) {
+    bool any = false;
     MeshInstance m = meshInstance(i);
     mat3x4 rows = mat3x4(m.row0, m.row1, m.row2);
     vec3 local = vec4(c, 1.0) * rows;
@@ -152,9 +154,12 @@ int sortTile(int t, ivec2 size, ivec2 count) {
       any = any || segmentMeets(boxLo, boxHi, local, vec4(toward / max(length(toward), 1e-20), 0.0) * rows, end);
     }
     any = any || reflects && coneMeets(c, radius, axis, cosAngle, texelFetch(meshInstances, meshInstanceRecord(i) + 8));
+    reached += any ? 1 : 0;
+    mesh = any ? i : mesh;
   }
-  int split = int(frame.options.w) & 3, full = int(frame.options.w) >> 2;
-  int needs = (any ? LIGHTING_VARIANT_FIELDS : 0) | (reflects ? LIGHTING_VARIANT_REFLECTIONS : 0);
+  int split = int(frame.options.w) & 7, full = int(frame.options.w) >> 3;
+  int needs = (reached > 0 ? LIGHTING_VARIANT_FIELDS : 0) | (reached == 1 ? LIGHTING_VARIANT_ONE_MESH : 0) |
+              (reflects ? LIGHTING_VARIANT_REFLECTIONS : 0);
   return (full & ~split) | (needs & split);
 }
 
@@ -162,10 +167,11 @@ int sortTile(int t, ivec2 size, ivec2 count) {
 // quarter pixel: the centre of a tile cut by the target's edge stays inside, and a point covers the
 // same pixel centres).
 void listTile(int t, ivec2 size, ivec2 count) {
-  int variant = sortTile(t, size, count);
+  int mesh;
+  int variant = sortTile(t, size, count, mesh);
   vec2 centre = (vec2(t % count.x, t / count.x) * float(LIGHTING_TILE) + 0.5 * float(LIGHTING_TILE) - 0.25) / vec2(size) * 2.0 - 1.0;
   if (variant >= 0)
-    tiles.point[variant * count.x * count.y + atomicAdd(tiles.draws[variant].y, 1u)] = vec4(centre, float(LIGHTING_TILE), 0.0);
+    tiles.point[variant * count.x * count.y + atomicAdd(tiles.draws[variant].y, 1u)] = vec4(centre, float(LIGHTING_TILE), float(mesh));
 }
 
 void main() {

@@ -5,7 +5,12 @@
 #include "lib/brick_field.glsl"
 
 // Where instance i's record starts (the mesh shapes' come first).
+#ifdef MESH_ONE_INSTANCE  // (a lighting tile whose rays reach one instance: MESH_INSTANCES is 1, i is 0)
+layout(location = 0) flat in int tileMesh;
+int meshInstanceRecord(int i) { return 1 + MESH_RECORD_TEXELS * (int(frame.meshFields.z) + tileMesh + i); }
+#else
 int meshInstanceRecord(int i) { return 1 + MESH_RECORD_TEXELS * (int(frame.meshFields.z) + i); }
+#endif
 
 // Instance i: its record's world-to-local rows and field.
 struct MeshInstance {

@@ -103,10 +103,12 @@ using uvec4 = glm::uvec4;
 #define LIGHTING_TILE 8  // the lighting pass's pixels per side of a tile (with the mesh fields or without)
 #define LIGHTING_TILE_BOUND_UINTS 3  // a tile's depth range and reflection directions (shaders/lighting_tiles.comp.glsl)
 // The lighting shader's variants (bits; FrameUniforms::options.w: those its tiles split by, and
-// the full one's, two bits up): with the meshes' fields, with reflection rays marched.
+// the full one's, three bits up): with the meshes' fields (of every instance, or of the one the
+// tile's rays can reach), with reflection rays marched.
 #define LIGHTING_VARIANT_FIELDS 1
 #define LIGHTING_VARIANT_REFLECTIONS 2
-#define LIGHTING_VARIANTS 4
+#define LIGHTING_VARIANT_ONE_MESH 4  // (with FIELDS: the tile's rays can reach one instance, the point's w)
+#define LIGHTING_VARIANTS 8
 // What the lighting shader marches (FrameUniforms::options.z, bits): its tiles' test needs to know.
 #define LIGHTING_RAYS_SHADOW 1
 #define LIGHTING_RAYS_REFLECTION 2

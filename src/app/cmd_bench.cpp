@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 #include <glm/gtc/matrix_transform.hpp>
 #include <optional>
 #include <cstdio>
@@ -379,10 +380,12 @@ int cmdBench(const std::vector<std::string>& args) {
                   {"dropped_cells", (*frame)->splatCellsDropped()}, {"samplings", (*frame)->splatSamplings()},
                   {"sampled_cells", (*frame)->splatSampledCells()}, {"kept_points", (*frame)->splatKeptPoints()}};
   // The lighting's tiles per variant of its shader: with the meshes' fields, with reflection rays.
-  if (auto tiles = (*frame)->lightingTiles(); tiles[0] + tiles[1] + tiles[2] + tiles[3] > 0)
-    j["lighting_tiles"] = {{"fields_and_reflections", tiles[LIGHTING_VARIANT_FIELDS | LIGHTING_VARIANT_REFLECTIONS]},
-                           {"fields", tiles[LIGHTING_VARIANT_FIELDS]},
-                           {"reflections", tiles[LIGHTING_VARIANT_REFLECTIONS]}, {"neither", tiles[0]}};
+  // (Fields: of every instance or of one, LIGHTING_VARIANT_ONE_MESH, counted apart too.)
+  auto tiles = (*frame)->lightingTiles();
+  const int F = LIGHTING_VARIANT_FIELDS, R = LIGHTING_VARIANT_REFLECTIONS, ONE = LIGHTING_VARIANT_ONE_MESH;
+  if (uint32_t all = std::accumulate(tiles.begin(), tiles.end(), 0u); all > 0)
+    j["lighting_tiles"] = {{"fields_and_reflections", tiles[F | R] + tiles[F | R | ONE]}, {"fields", tiles[F] + tiles[F | ONE]},
+                           {"reflections", tiles[R]}, {"neither", tiles[0]}, {"one_mesh", tiles[F | ONE] + tiles[F | R | ONE]}};
   j["pipeline_compile_ms"] = (*frame)->lastCompileMs();
   j["quality"] = {{"config", scene->settings.quality}, {"render_scale", 1.0 / sampling.stride}, {"temporal", sampling.temporal}};
   j["path"] = path.kind == CameraPath::Kind::still ? "still" : path.text;
@@ -432,9 +435,10 @@ int cmdBench(const std::vector<std::string>& args) {
       std::printf("  cloud density lookups/pixel %.1f\n", j["cloud_reads_per_pixel"].get<double>());
     if (j.contains("lighting_tiles")) {
       const auto& l = j["lighting_tiles"];
-      std::printf("  lighting tiles: %u with mesh fields and reflection rays, %u with fields, %u with reflections, %u neither\n",
+      std::printf("  lighting tiles: %u with mesh fields and reflection rays, %u with fields, %u with reflections, %u neither"
+                  " (of the fields' tiles, %u reach one mesh)\n",
                   l["fields_and_reflections"].get<unsigned>(), l["fields"].get<unsigned>(), l["reflections"].get<unsigned>(),
-                  l["neither"].get<unsigned>());
+                  l["neither"].get<unsigned>(), l["one_mesh"].get<unsigned>());
     }
     if (j.contains("splat"))
       std::printf("  splat points %zu (%zu beyond the budget), sampled %d times\n", j["splat"]["points"].get<size_t>(),

@@ -128,12 +128,19 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
                                                    (samplingOf(scene.settings).cloudSkyMap ? "#define CLOUD_SKY_MAP\n" : "");
   // The lighting with or without the fields and the reflection rays' march (LIGHTING_VARIANT_*
   // bits; without the march, reflections see the sky as a ray that leaves).
+  // One mesh: its fields' loops run over the one instance the tile's rays can reach (the tile's
+  // point says which), not over every instance.
+  std::string oneField = meshFields ? "#define MESH_FIELDS\n#define MESH_INSTANCES 1\n#define MESH_ONE_INSTANCE\n" +
+                                          std::string(lightMaps ? "#define MESH_LIGHT_MAPS\n" : "") +
+                                          "#include \"lib/mesh_field.glsl\"\n"
+                                    : "";
   auto lighting = [&](int variant) {
     bool withFields = meshFields && (variant & LIGHTING_VARIANT_FIELDS);
     bool skyOnly = scene.settings.reflections && !(variant & LIGHTING_VARIANT_REFLECTIONS);
     return expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes || withFields) +
-                          (withFields ? fields : "") + (skyOnly ? "#undef REFLECTIONS\n#define REFLECTION_SKY\n" : "") +
-                          clouds + entrySource("lighting.frag.glsl"));
+                          (withFields ? (variant & LIGHTING_VARIANT_ONE_MESH ? oneField : fields) : "") +
+                          (skyOnly ? "#undef REFLECTIONS\n#define REFLECTION_SKY\n" : "") + clouds +
+                          entrySource("lighting.frag.glsl"));
   };
   LightingSplit split = lightingSplit(scene);
   auto light = lighting(split.full);
@@ -143,6 +150,7 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
   // Tiled: each variant a tile can sort into (those bits the tiles do not split by are the full one's).
   for (int v = 0; split.split && v < LIGHTING_VARIANTS; ++v) {
     if ((v & ~split.split) != (split.full & ~split.split)) continue;
+    if ((v & LIGHTING_VARIANT_ONE_MESH) && !(v & LIGHTING_VARIANT_FIELDS)) continue;  // (one mesh of none)
     auto variant = v == split.full ? light : lighting(v);
     if (!variant) return variant.error();
     out.lightingTiles[v] = *variant;
@@ -317,7 +325,7 @@ LightingSplit lightingSplit(const Scene& scene) {
   split.full = (fields ? LIGHTING_VARIANT_FIELDS : 0) | (reflections ? LIGHTING_VARIANT_REFLECTIONS : 0);
   if (!s.lightingTiles) return split;
   // (Every surface marches a reflection ray at a roughness limit of 1: nothing to split there.)
-  split.split = (fields ? LIGHTING_VARIANT_FIELDS : 0) |
+  split.split = (fields ? LIGHTING_VARIANT_FIELDS : 0) | (fields && scene.meshes.size() > 1 ? LIGHTING_VARIANT_ONE_MESH : 0) |
                 (reflections && samplingOf(s).reflectionMaxRoughness < 1 ? LIGHTING_VARIANT_REFLECTIONS : 0);
   return split;
 }
@@ -347,7 +355,7 @@ gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
              (s.ao == "normal" ? LIGHTING_RAYS_AO : 0);
   LightingSplit split = lightingSplit(scene);
   u.options = glm::vec4(s.sdfRasterBound ? 1.0f : 0.0f, samplingOf(s).reflectionMaxRoughness, float(rays),
-                        float(split.split | split.full << 2));
+                        float(split.split | split.full << 3));
   u.clouds = glm::vec4(float(scene.volumes.size()), float(samplingOf(s).cloudSteps), float(s.cloudLightSteps), s.cloudSkipEmpty ? 0.0f : 1.0f);
   u.cloudAmbient = glm::vec4(skyAmbient(scene.sky), 0.0f);
   // The plain baseline's fixed epsilon is the footprint at the camera's focus distance (its target).

@@ -184,10 +184,12 @@ TEST_F(RenderTest, BlendedMeshesComposeOverTheScene) {
 }
 // The lighting's tiles (lighting.tiles): a tile whose rays cannot reach a mesh's field draws with
 // a shader that has no fields, one with no pixel smooth enough to march a reflection ray with one
-// that marches none, and the image is the one the full shader draws at every pixel. The scene has
-// each kind of ray that can reach a crate: its shadow on the floor toward a sun and a point light,
-// a gold ball that reflects it, AO beside it; most of the floor is far from it and too rough to
-// reflect. (A crate's shadow and reflection are there: without the fields the image differs.)
+// that marches none, one whose rays reach one crate's field with a shader that reads that one
+// field alone, and the image is the one the full shader draws at every pixel. The scene has each
+// kind of ray that can reach a crate: its shadow on the floor toward a sun and a point light, a
+// gold ball that reflects it, AO beside it; much of the floor is far from both crates and too rough
+// to reflect. (A crate's shadow and reflection are there: without the fields the image differs. A
+// one-field shader reading the first crate's field wherever it is drawn differs on 389 channels.)
 TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
   std::string json = R"({
     "camera": {"position": [0, 9, 6], "target": [0, 0, 0], "fov_y_deg": 50},
@@ -196,7 +198,8 @@ TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
     "sdf": [{"shape": "plane", "material": {"roughness": 0.8}},
             {"shape": "sphere", "radius": 0.4, "position": [1.3, 0.4, 0.2],
              "material": {"color": [1, 0.8, 0.4], "metallic": 1, "roughness": 0.1}}],
-    "meshes": [{"file": ")" + sourcePath("content/game/crate.gltf") + R"(", "position": [0, 0.4, 0], "scale": 0.8}],
+    "meshes": [{"file": ")" + sourcePath("content/game/crate.gltf") + R"(", "position": [0, 0.4, 0], "scale": 0.8},
+               {"file": ")" + sourcePath("content/game/crate.gltf") + R"(", "position": [-2.2, 0.3, 2.2], "scale": 0.6}],
     "settings": {"quality": "reference", "ao.mode": "normal", "reflection.max_roughness": 0.5, SETTINGS}})";
   auto with = [&](const std::string& settings) {
     std::string text = json;
@@ -209,10 +212,12 @@ TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
   f->renderOnce();
   FrameOutputs tiled = f->readback();
   auto tiles = f->lightingTiles();
-  const int FIELDS = LIGHTING_VARIANT_FIELDS, REFLECTIONS = LIGHTING_VARIANT_REFLECTIONS;
-  EXPECT_GT(tiles[FIELDS] + tiles[FIELDS | REFLECTIONS], 0u);
-  EXPECT_GT(tiles[REFLECTIONS] + tiles[FIELDS | REFLECTIONS], 0u) << "the gold ball";
-  EXPECT_GT(tiles[0], tiles[FIELDS] + tiles[REFLECTIONS] + tiles[FIELDS | REFLECTIONS]) << "most of the floor needs neither";
+  const int FIELDS = LIGHTING_VARIANT_FIELDS, REFLECTIONS = LIGHTING_VARIANT_REFLECTIONS, ONE = LIGHTING_VARIANT_ONE_MESH;
+  uint32_t oneMesh = tiles[FIELDS | ONE] + tiles[FIELDS | REFLECTIONS | ONE];
+  uint32_t fields = tiles[FIELDS] + tiles[FIELDS | REFLECTIONS] + oneMesh;
+  EXPECT_GT(oneMesh, 0u) << "the crates are apart: most tiles' rays reach one of them";
+  EXPECT_GT(tiles[REFLECTIONS] + tiles[FIELDS | REFLECTIONS] + tiles[FIELDS | REFLECTIONS | ONE], 0u) << "the gold ball";
+  EXPECT_GT(tiles[0], (fields + tiles[REFLECTIONS]) / 2) << "much of the floor needs neither";
   FrameOutputs everywhere = render(with(R"("lighting.tiles": false)"), W, H);
   FrameOutputs none = render(with(R"("mesh.distance_fields": false)"), W, H);
   ASSERT_EQ(tiled.color.pixels.size(), everywhere.color.pixels.size());
