@@ -7,9 +7,9 @@
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
 layout(set = 0, binding = BINDING_HISTORY_GEOMETRY) uniform usampler2D geometry;  // lib/packing.glsl
 #include "lib/camera.glsl"
+#include "lib/packing.glsl"
 
 void main() {
-  uvec4 g = texelFetch(geometry, ivec2(gl_FragCoord.xy), 0);
-  float z = uintBitsToFloat(g.x);
-  gl_FragDepth = float(g.y) == LAYER_SKY ? 0.0 : reversedDepth(z);  // (the sky: the far plane)
+  uvec2 g = texelFetch(geometry, ivec2(gl_FragCoord.xy), 0).xy;
+  gl_FragDepth = geometryLayer(g) == LAYER_SKY ? 0.0 : reversedDepth(geometryDepth(g));  // (the sky: the far plane)
 }

@@ -37,15 +37,15 @@ layout(set = 0, binding = BINDING_GAUX) uniform sampler2D meshAux;  // (w: the m
 layout(set = 0, binding = BINDING_HISTORY_COLOR) uniform sampler2D historyColor;  // linear filter
 layout(set = 0, binding = BINDING_HISTORY_GEOMETRY) uniform usampler2D historyGeometry;
 layout(set = 0, binding = BINDING_OUTPUT, rgba16f) uniform writeonly image2D historyOut;
-layout(set = 0, binding = BINDING_GEOMETRY_OUT, rgba32ui) uniform writeonly uimage2D geometryOut;
+layout(set = 0, binding = BINDING_GEOMETRY_OUT, rg32ui) uniform writeonly uimage2D geometryOut;
 layout(set = 0, binding = BINDING_SURFACE_DEPTH_OUT, r32f) uniform writeonly image2D surfaceDepthOut;
 // Per top-level SDF node, 3 texels: the rows of the affine map from where a point on it is this
 // frame to where it was in the last (render-origin coordinates; identity for one that stood still).
 layout(set = 0, binding = BINDING_OBJECT_MOTION) uniform samplerBuffer objectMotion;
 
-void storeGeometry(ivec2 q, uvec4 g) {
-  imageStore(geometryOut, q, g);
-  if (SURFACE_DEPTH) imageStore(surfaceDepthOut, q, vec4(float(g.y) == LAYER_SKY ? 0.0 : reversedDepth(uintBitsToFloat(g.x))));
+void storeGeometry(ivec2 q, uvec2 g) {
+  imageStore(geometryOut, q, uvec4(g, 0u, 0u));
+  if (SURFACE_DEPTH) imageStore(surfaceDepthOut, q, vec4(geometryLayer(g) == LAYER_SKY ? 0.0 : reversedDepth(geometryDepth(g))));
 }
 
 const float INF = 1.0 / 0.0;
@@ -59,18 +59,23 @@ struct Surface {
   float distance2;  // from the output pixel to the sample's pixel, squared (output pixels)
 };
 
-// Sample s as the surface it saw, and its output pixel.
+// Sample s as the surface it saw, its output pixel, and its tangent plane's offset along its normal
+// (camera-relative): once per block, not once per pixel that carries it.
 struct Sample {
   vec3 color;
   float layer, object, z;
   vec3 n;
   ivec2 o;
+  float plane;
 };
 Sample loadSample(ivec2 s) {
   uvec4 t = imageLoad(samples, s);
   vec2 rg = unpackHalf2x16(t.x), bl = unpackHalf2x16(t.y);
   vec2 layerObject = sampleLayerObject(bl.y);
-  return Sample(vec3(rg, bl.x), layerObject.x, layerObject.y, uintBitsToFloat(t.z), unpackNormal(t.w), outputPixel(s));
+  ivec2 o = outputPixel(s);
+  vec3 n = unpackNormal(t.w);
+  float z = uintBitsToFloat(t.z);
+  return Sample(vec3(rg, bl.x), layerObject.x, layerObject.y, z, n, o, dot(n, pixelRay(vec2(o)) * z));
 }
 
 // Sample t carried to output pixel q along its tangent plane.
@@ -82,9 +87,8 @@ Surface carry(Sample t, ivec2 q, vec3 rayQ) {
   r.n = t.n;
   float z = t.z;
   r.distance2 = dot(vec2(q - t.o), vec2(q - t.o));
-  vec3 p = pixelRay(vec2(t.o)) * z;  // camera-relative
   float along = dot(r.n, rayQ);
-  float zq = abs(along) > 1e-6 ? dot(r.n, p) / along : z;
+  float zq = abs(along) > 1e-6 ? t.plane / along : z;
   // (Not from a sample on the near plane, inside a solid: no surface there to follow.)
   bool follow = r.distance2 > 0.0 && zq > 0.5 * z && zq < 2.0 * z && z > frame.cameraUp.w * 1.0001;
   r.z = r.layer == LAYER_SKY ? INF : follow ? zq : z;
@@ -119,32 +123,19 @@ vec3 reproject(vec3 rayQ, float z, float object) {
 }
 
 // Whether the last frame saw surface s where it reprojects to (its geometry there: g).
-bool historySees(Surface s, vec3 prev, uvec4 g) {
+bool historySees(Surface s, vec3 prev, uvec2 g) {
   vec2 size = frame.resolution.xy;
   bool inside = prev.z > 0.0 && all(greaterThanEqual(prev.xy, vec2(-0.5))) && all(lessThanEqual(prev.xy, size - 0.5));
-  float depth = uintBitsToFloat(g.x);
-  bool sameSurface = s.layer == LAYER_SKY || (abs(depth - prev.z) < 0.02 * prev.z && dot(unpackNormal(g.z), s.n) > 0.7);
-  return inside && float(g.y) == s.layer && sameSurface;
+  float depth = geometryDepth(g);
+  bool sameSurface = s.layer == LAYER_SKY || (abs(depth - prev.z) < 0.02 * prev.z && dot(geometryNormal(g), s.n) > 0.7);
+  return inside && geometryLayer(g) == s.layer && sameSurface;
 }
 
-// The history at pixel position p (pixel centres at integers), Catmull-Rom filtered from five
-// bilinear reads (Jimenez 2016's cut of the 4x4 kernel): bilinear alone blurs a little more every
-// frame the camera moves.
-vec3 catmullRom(vec2 p) {
-  vec2 centre = floor(p) + 0.5, f = p + 0.5 - centre;
-  vec2 w0 = f * (-0.5 + f * (1.0 - 0.5 * f)), w1 = 1.0 + f * f * (-2.5 + 1.5 * f);
-  vec2 w2 = f * (0.5 + f * (2.0 - 1.5 * f)), w3 = f * f * (-0.5 + 0.5 * f);
-  vec2 w12 = w1 + w2, t12 = centre + w2 / w12;
-  vec2 t0 = (centre - 1.0) * frame.resolution.zw, t3 = (centre + 2.0) * frame.resolution.zw;
-  t12 *= frame.resolution.zw;
-  vec3 c = textureLod(historyColor, vec2(t12.x, t0.y), 0.0).rgb * (w12.x * w0.y) +
-           textureLod(historyColor, vec2(t0.x, t12.y), 0.0).rgb * (w0.x * w12.y) +
-           textureLod(historyColor, t12, 0.0).rgb * (w12.x * w12.y) +
-           textureLod(historyColor, vec2(t3.x, t12.y), 0.0).rgb * (w3.x * w12.y) +
-           textureLod(historyColor, vec2(t12.x, t3.y), 0.0).rgb * (w12.x * w3.y);
-  float weight = w12.x * w0.y + w0.x * w12.y + w12.x * w12.y + w3.x * w12.y + w12.x * w3.y;
-  return max(c / weight, vec3(0.0));
-}
+// The history at pixel position p (pixel centres at integers), bilinear. (Catmull-Rom from five
+// bilinear reads, Jimenez 2016, blurs less each frame the camera moves, but measured on the
+// default scene's orbit:90 over 60 frames it gained 0.1 dB, 33.01 against 32.93 worst, for 0.8 ms of
+// this pass's 5.5 on llvmpipe; the helmet's fly:2 and the course's run alike.)
+vec3 historyAt(vec2 p) { return textureLod(historyColor, (p + 0.5) * frame.resolution.zw, 0.0).rgb; }
 
 // A sample's colour in q's terms: mesh samples come divided by their albedo; at a mesh pixel the
 // others are divided by its albedo too.
@@ -214,10 +205,9 @@ void reconstruct(ivec2 q, Sample t0, Sample t1, Sample t2, Sample t3) {
   vec3 prevA = still ? vec3(q, 0.0) : reproject(rayQ, a.z, a.object);
   vec3 prevB = reproject(rayQ, b.z, b.object);
   ivec2 maxPixel = ivec2(frame.resolution.xy) - 1;
-  uvec4 gA = texelFetch(historyGeometry, clamp(ivec2(round(prevA.xy)), ivec2(0), maxPixel), 0);
-  uvec4 gB = texelFetch(historyGeometry, clamp(ivec2(round(prevB.xy)), ivec2(0), maxPixel), 0);
-  uint epoch = uint(frame.sampledSize.z);
-  bool exact = still && gA.w == epoch;
+  uvec2 gA = texelFetch(historyGeometry, clamp(ivec2(round(prevA.xy)), ivec2(0), maxPixel), 0).xy;
+  uvec2 gB = texelFetch(historyGeometry, clamp(ivec2(round(prevB.xy)), ivec2(0), maxPixel), 0).xy;
+  bool exact = still && geometryEpochTag(gA) == epochTag(uint(frame.sampledSize.z));
   bool seenA = exact || ((reprojecting || still) && historySees(a, prevA, gA));
   bool seenB = (reprojecting || still) && rankB < INF && historySees(b, prevB, gB);
 
@@ -245,10 +235,10 @@ void reconstruct(ivec2 q, Sample t0, Sample t1, Sample t2, Sample t3) {
   if (lo.x > hi.x) lo = vec3(0.0), hi = vec3(INF);
   // One filtered read, where the surface shown was seen (still: exactly q, not a filter's neighbour).
   vec2 prev = seenA ? prevA.xy : prevB.xy;
-  vec3 history = max((still ? texelFetch(historyColor, q, 0).rgb : catmullRom(prev)) - emissiveQ, vec3(0.0)) / albedoQ;
+  vec3 history = max((still ? texelFetch(historyColor, q, 0).rgb : historyAt(prev)) - emissiveQ, vec3(0.0)) / albedoQ;
   vec3 color = exact ? history : seenA || seenB ? clamp(history, lo, hi) : spatial;
   Surface s = seenA || !seenB ? a : b;
-  uvec4 geometry = exact ? gA : packGeometry(s.z, s.layer, s.n, 0u);
+  uvec2 geometry = exact ? gA : packGeometry(s.z, s.layer, s.n, 0u);
   color = color * albedoQ + emissiveQ;
   imageStore(historyOut, q, vec4(color, 1.0));
   storeGeometry(q, geometry);
@@ -284,7 +274,7 @@ void main() {
     vec3 color = vec3(unpackHalf2x16(t.x), bl.x) * (mesh ? max(texelFetch(meshAlbedo, q, 0).rgb, vec3(MIN_ALBEDO)) : vec3(1.0)) +
                  (mesh ? texelFetch(meshEmissive, q, 0).rgb : vec3(0.0));
     imageStore(historyOut, q, vec4(color, 1.0));
-    imageStore(geometryOut, q, uvec4(t.z, uint(bl.y), t.w, uint(frame.sampledSize.z)));  // (its surface depth is as it was)
+    imageStore(geometryOut, q, uvec4(packGeometry(uintBitsToFloat(t.z), bl.y, unpackNormal(t.w), uint(frame.sampledSize.z)), 0u, 0u));  // (its surface depth is as it was)
     return;
   }
   // One invocation per block of k x k output pixels, the block of sample s = b - 1 (the blocks

@@ -1,5 +1,5 @@
-// Packed per-pixel records of the temporal pass: a sample (colour, layer, depth, normal) and the
-// history's geometry, each one RGBA32UI texel, so that a pixel costs one fetch. (Unsigned: halves
+// Packed per-pixel records of the temporal pass: a sample (colour, layer, depth, normal), one
+// RGBA32UI texel, and the history's geometry, one RG32UI texel, so that a pixel costs one fetch. (Unsigned: halves
 // in a float's bits can make a denormal, which llvmpipe flushes to zero.)
 #ifndef HYBRID_PACKING_GLSL
 #define HYBRID_PACKING_GLSL
@@ -35,10 +35,27 @@ vec2 sampleLayerObject(float tagged) {
   float object = floor(tagged * 0.25);
   return vec2(tagged - 4.0 * object, object - 1.0);
 }
-// The history's geometry: x linear view depth (+inf: sky), y layer, z normal, w the epoch in
-// which the pixel was shaded (0: reconstructed), so exact pixels are kept as they are while
-// nothing moves.
-uvec4 packGeometry(float depth, float layer, vec3 n, uint epoch) {
-  return uvec4(floatBitsToUint(depth), uint(layer), layer == LAYER_SKY ? 0u : packNormal(n), epoch);
+// The history's geometry: x linear view depth (+inf: sky); y the normal (octahedral, 12 bits a
+// component: bits 0-23), the layer (bits 24-25) and the tag of the epoch in which the pixel was
+// shaded (bits 26-31; 0: reconstructed), so exact pixels are kept as they are while nothing moves.
+// (Six bits tell epochs apart: a stored tag is 0 or the epoch's it was written in, and the frame
+// after an epoch ends rewrites every pixel. Half the bytes of four words: on llvmpipe the temporal
+// pass's stores and fetches of it were a fifth of its time.)
+uint epochTag(uint epoch) { return epoch == 0u ? 0u : (epoch - 1u) % 63u + 1u; }
+uvec2 packGeometry(float depth, float layer, vec3 n, uint epoch) {
+  n /= abs(n.x) + abs(n.y) + abs(n.z) + 1e-20;
+  vec2 e = n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+  uvec2 u = uvec2(round(clamp(e * 0.5 + 0.5, 0.0, 1.0) * 4095.0));
+  uint normal = layer == LAYER_SKY ? 0u : u.x | (u.y << 12);
+  return uvec2(floatBitsToUint(depth), normal | (uint(layer) << 24) | (epochTag(epoch) << 26));
+}
+float geometryDepth(uvec2 g) { return uintBitsToFloat(g.x); }
+float geometryLayer(uvec2 g) { return float((g.y >> 24) & 3u); }
+uint geometryEpochTag(uvec2 g) { return g.y >> 26; }
+vec3 geometryNormal(uvec2 g) {
+  vec2 e = vec2(uvec2(g.y & 4095u, (g.y >> 12) & 4095u)) / 4095.0 * 2.0 - 1.0;
+  vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
+  if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+  return normalize(n);
 }
 #endif

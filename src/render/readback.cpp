@@ -108,7 +108,7 @@ void Frame::sampledOutputs(FrameOutputs& out) {
   Context& ctx = ctx_;
   VkExtent2D e = targets_.extent, g = sampled_.extent;
   size_t n = size_t(e.width) * e.height;
-  std::vector<uint8_t> geometryBytes = download(ctx, history_.geometry[lastWritten_], VK_IMAGE_LAYOUT_GENERAL, 16);
+  std::vector<uint8_t> geometryBytes = download(ctx, history_.geometry[lastWritten_], VK_IMAGE_LAYOUT_GENERAL, 8);
   std::vector<uint8_t> auxBytes = download(ctx, sampled_.aux, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, 16);
   const Image& linearImage = overHistory() ? targets_.resolved : history_.color[lastWritten_];
   std::vector<uint8_t> linearBytes = download(ctx, linearImage, VK_IMAGE_LAYOUT_GENERAL, 8);
@@ -118,14 +118,15 @@ void Frame::sampledOutputs(FrameOutputs& out) {
   allocateOutputs(out, e);
   int k = sampling_.stride;
   for (size_t i = 0; i < n; ++i) {
-    const uint32_t* t = &geometry[4 * i];
+    const uint32_t* t = &geometry[2 * i];  // (shaders/lib/packing.glsl's packGeometry)
     float depth;
     std::memcpy(&depth, &t[0], 4);
     out.depth.pixels[i] = depth;
-    out.layer.pixels[i] = float(t[1]);
+    uint32_t layer = t[1] >> 24 & 3u;
+    out.layer.pixels[i] = float(layer);
     glm::vec3 normal(0.0f);
-    if (t[1] != 0) {  // octahedral (shaders/lib/packing.glsl)
-      glm::vec2 oct = glm::unpackHalf2x16(t[2]);
+    if (layer != 0) {  // octahedral, 12 bits a component
+      glm::vec2 oct = glm::vec2(float(t[1] & 4095u), float(t[1] >> 12 & 4095u)) / 4095.0f * 2.0f - 1.0f;
       normal = glm::vec3(oct, 1.0f - std::abs(oct.x) - std::abs(oct.y));
       if (normal.z < 0)
         normal = glm::vec3((1.0f - std::abs(oct.y)) * (oct.x >= 0 ? 1.0f : -1.0f),

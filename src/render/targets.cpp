@@ -86,7 +86,7 @@ History createHistory(Context& ctx, VkExtent2D e) {
   const VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   for (int i = 0; i < 2; ++i) {
     h.color[i] = createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT, usage);
-    h.geometry[i] = createImage(ctx, e, VK_FORMAT_R32G32B32A32_UINT, usage);
+    h.geometry[i] = createImage(ctx, e, VK_FORMAT_R32G32_UINT, usage);
   }
   h.surfaceDepth = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, usage);
   // Always GENERAL: written as storage, read as sampled, never in between.

@@ -31,7 +31,7 @@ struct Targets {
 };
 
 // What the temporal pass keeps across frames, at the output size: colour before blended meshes
-// (RGBA16F) and geometry (RGBA32UI, shaders/lib/packing.glsl), twice: one is read
+// (RGBA16F) and geometry (RG32UI, shaders/lib/packing.glsl), twice: one is read
 // while the other is written (once converged, one written in place).
 struct History {
   Image color[2], geometry[2];
