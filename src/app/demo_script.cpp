@@ -131,6 +131,8 @@ void DemoLog::frame(int index, double time, double frameMs, const Game* game, co
     j["checkpoints"] = game->checkpointsPassed();
     j["marble"] = {{"position", vec3(game->marble().position)}, {"velocity", vec3(game->marble().velocity)},
                    {"grounded", game->marble().grounded}};
+    Camera c = game->camera();  // (the view drawn: a frame can be benched at it, bench's --path FILE)
+    j["camera"] = {{"position", vec3(c.position)}, {"target", vec3(c.target)}};
   } else {
     j["state"] = "none";
   }

@@ -310,10 +310,10 @@ Expected<SdfProgram> buildSdfProgram(const Scene& scene, glm::dvec3 origin) {
   for (const SdfNode& n : scene.sdf) {
     size_t first = prog.params.size();
     prog.roots.push_back(b.add(n, 0, origin));
-    if (moves(n)) {
-      prog.dynamicSlots.resize(prog.params.size(), 0);
-      std::fill(prog.dynamicSlots.begin() + first, prog.dynamicSlots.end(), 1);
-    }
+    prog.dynamicSlots.resize(prog.params.size(), 0);
+    if (moves(n)) std::fill(prog.dynamicSlots.begin() + first, prog.dynamicSlots.end(), 1);
+    else if (n.dynamicMaterial)  // (each node's material: its slot base + 3's z, sdf_program.cpp's add)
+      for (int i = prog.roots.back(); i < int(prog.nodes.size()); ++i) prog.dynamicSlots[prog.nodes[i].slots.base + 3] = 1;
   }
   if (b.error) return *b.error;
   prog.dynamicSlots.resize(prog.params.size(), 0);

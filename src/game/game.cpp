@@ -141,14 +141,14 @@ Scene Game::drawnScene() const {
   marble.dynamic = true;
   s.sdf.push_back(marble);
   s.sdf.push_back(ring(spec_.goal.position, spec_.goal.radius, goalMaterial_, "/game/goal"));
-  // (A checkpoint turns blue when passed: dynamic too, so that its material is a value of the
-  // uniform buffer and passing it compiles nothing; a compile left the window drawing with the
-  // slower live shaders for seconds.)
+  // (A checkpoint turns blue when passed: its material is a value of the uniform buffer, so that
+  // passing it compiles nothing; a compile left the window drawing with the slower live shaders
+  // for seconds.)
   for (size_t i = 0; i < spec_.checkpoints.size(); ++i) {
     s.sdf.push_back(ring(spec_.checkpoints[i].position, spec_.checkpoints[i].radius,
                          int(i) <= checkpoint_ ? passedMaterial_ : checkpointMaterial_,
                          "/game/checkpoints/" + std::to_string(i)));
-    s.sdf.back().dynamic = true;
+    s.sdf.back().dynamicMaterial = true;
   }
   return s;
 }

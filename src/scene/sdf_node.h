@@ -67,6 +67,11 @@ struct SdfNode {
   // top-level node with a dynamic node in its subtree keeps its values in the uniform buffer even
   // in the baked variant, so moving it needs no new shader (sdf_program.h's dynamicSlots).
   bool dynamic = false;
+  // Only its material changes from frame to frame (a checkpoint turning when passed): a top-level
+  // node's material slots stay in the uniform buffer, its shape and transform are baked (every
+  // value of a dynamic node read from the buffer made the course's frame 1.1 ms dearer on llvmpipe:
+  // LLVM folds what it can see).
+  bool dynamicMaterial = false;
   std::string name;     // what the editor's tree calls it (the key "name"; "" = its kind)
   std::string path;     // JSON pointer of the node, for error messages
   std::vector<SdfNode> children;

@@ -134,6 +134,48 @@ TEST_F(RenderTest, MovingADynamicNodeKeepsTheBakedPipelines) {
   EXPECT_FALSE(f->drawingBaked());
 }
 
+// A node whose material alone changes (SdfNode::dynamicMaterial, a checkpoint passed): the baked
+// pipelines keep drawing, its material read from the uniform buffer (its shape and transform are
+// constants), and the image is a fresh frame's.
+TEST_F(RenderTest, ADynamicMaterialChangesUnderTheBakedPipelines) {
+  auto sceneWith = [&](int material) {
+    Scene s = parse(R"({"materials": {"red": {"color": [0.9, 0.1, 0.1]}, "blue": {"color": [0.1, 0.2, 0.9]}},
+      "sdf": [{"shape": "box", "half_size": [0.4, 0.4, 0.4], "position": [1, 0.4, -1], "rotation_deg": [0, 30, 0],
+               "material": "red"}, {"shape": "sphere", "radius": 0.5, "position": [-0.4, 0.5, 0], "material": "red"}]})");
+    s.sdf[1].material = material;
+    s.sdf[1].dynamicMaterial = true;
+    return s;
+  };
+  auto program = buildSdfProgram(sceneWith(0), glm::dvec3(0.0));
+  ASSERT_TRUE(program);
+  int base = program->nodes[program->roots[1]].slots.base;
+  EXPECT_FALSE(program->dynamic(base)) << "its transform is baked";
+  EXPECT_TRUE(program->dynamic(base + 3)) << "its material is the buffer's";
+  EXPECT_FALSE(program->dynamic(program->nodes[program->roots[0]].slots.base + 3));
+  auto f = frame(64, 48);
+  ASSERT_FALSE(f->setScene(sceneWith(0), true));
+  ASSERT_TRUE(f->drawingBaked());
+  ASSERT_FALSE(f->requestScene(sceneWith(1)));
+  EXPECT_TRUE(f->lastRequestMovedOnlyDynamicNodes());
+  EXPECT_FALSE(f->compiling());
+  EXPECT_TRUE(f->drawingBaked());
+  f->renderOnce();
+  FrameOutputs changed = f->readback();
+  auto fresh = frame(64, 48);
+  ASSERT_FALSE(fresh->setScene(sceneWith(1), false));
+  fresh->renderOnce();
+  FrameOutputs expected = fresh->readback();
+  // The sphere's pixels are blue now, as the fresh frame draws them.
+  int blue = 0, differ = 0;
+  for (size_t i = 0; i < expected.color.pixels.size() / 4; ++i) {
+    const uint8_t *e = &expected.color.pixels[4 * i], *c = &changed.color.pixels[4 * i];
+    blue += e[2] > 2 * e[0] + 20;
+    for (int k = 0; k < 3; ++k) differ += std::abs(int(e[k]) - int(c[k])) > 1;
+  }
+  EXPECT_GT(blue, 50);
+  EXPECT_EQ(differ, 0);
+}
+
 TEST_F(RenderTest, CustomFunctionRendersLikeTheBuiltIn) {
   FrameOutputs builtin = render(parse(kSphere), 64, 64);
   FrameOutputs custom = render(parse(R"({"sdf": [{"shape": "custom", "position": [0, 0.5, 0],
