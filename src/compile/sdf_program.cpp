@@ -311,7 +311,13 @@ Expected<SdfProgram> buildSdfProgram(const Scene& scene, glm::dvec3 origin) {
     size_t first = prog.params.size();
     prog.roots.push_back(b.add(n, 0, origin));
     prog.dynamicSlots.resize(prog.params.size(), 0);
-    if (moves(n)) std::fill(prog.dynamicSlots.begin() + first, prog.dynamicSlots.end(), 1);
+    bool movesBelow = std::any_of(n.children.begin(), n.children.end(), moves);
+    // A top-level node that moves as a whole (the marble, a spinning pillar): its transform's rows
+    // alone (slots base to base + 2); its shape, its operators and its children's values stay baked
+    // (a twisted pillar whose every value was the buffer's cost the course's frame 0.9 ms). A node
+    // moving below it: every value of the top-level node, bounds and all.
+    if (n.dynamic && !movesBelow) std::fill_n(prog.dynamicSlots.begin() + prog.nodes[prog.roots.back()].slots.base, 3, 1);
+    else if (moves(n)) std::fill(prog.dynamicSlots.begin() + first, prog.dynamicSlots.end(), 1);
     else if (n.dynamicMaterial)  // (each node's material: its slot base + 3's z, sdf_program.cpp's add)
       for (int i = prog.roots.back(); i < int(prog.nodes.size()); ++i) prog.dynamicSlots[prog.nodes[i].slots.base + 3] = 1;
   }

@@ -1,6 +1,7 @@
 #include "game/game.h"
 
 #include <cmath>
+#include <functional>
 
 #include "game/animation.h"
 
@@ -129,8 +130,13 @@ static SdfNode ring(glm::dvec3 position, float radius, int material, const std::
 Scene Game::drawnScene() const {
   Scene s = base_;
   animateScene(s, base_, world_->time());
-  // What moves every frame is dynamic: its values stay in the uniform buffer of the baked shaders.
-  for (SdfNode& n : s.sdf) n.dynamic = nodeAnimates(n);
+  // What moves every frame is dynamic: its values stay in the uniform buffer of the baked shaders
+  // (each animated node itself: a top-level one moves as a whole, its transform the buffer's).
+  std::function<void(SdfNode&)> markMoving = [&](SdfNode& n) {
+    n.dynamic = n.animation.any();
+    for (SdfNode& c : n.children) markMoving(c);
+  };
+  for (SdfNode& n : s.sdf) markMoving(n);
   s.camera = camera();
   SdfNode marble;
   marble.kind = NodeKind::sphere;

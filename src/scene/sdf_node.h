@@ -65,7 +65,9 @@ struct SdfNode {
   NodeAnimation animation;
   // Moved every frame (the game's marble, an animated platform): not part of the scene file. A
   // top-level node with a dynamic node in its subtree keeps its values in the uniform buffer even
-  // in the baked variant, so moving it needs no new shader (sdf_program.h's dynamicSlots).
+  // in the baked variant, so moving it needs no new shader (sdf_program.h's dynamicSlots): a
+  // dynamic top-level node its transform only (it moves as a whole, its shape stays), one with a
+  // dynamic node below it every value.
   bool dynamic = false;
   // Only its material changes from frame to frame (a checkpoint turning when passed): a top-level
   // node's material slots stay in the uniform buffer, its shape and transform are baked (every

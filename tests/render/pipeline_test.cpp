@@ -134,6 +134,61 @@ TEST_F(RenderTest, MovingADynamicNodeKeepsTheBakedPipelines) {
   EXPECT_FALSE(f->drawingBaked());
 }
 
+// A dynamic top-level node turning as a whole (a spinning twisted pillar): only its transform is
+// the uniform buffer's (its twist and its child's box stay constants the compiler folds), the baked
+// pipelines keep drawing, and the image is a fresh frame's at every turn. A dynamic node below a
+// top-level one: every value of that top-level node is the buffer's.
+TEST_F(RenderTest, ATurningDynamicNodeKeepsTheBakedPipelines) {
+  auto sceneAt = [&](float degrees) {
+    Scene s = parse(R"({"sdf": [{"shape": "plane", "normal": [0, 1, 0], "offset": -0.5},
+      {"op": "twist", "rate": 1.5, "position": [0, 0.2, -1], "children": [
+        {"shape": "box", "half_size": [0.3, 0.6, 0.2], "position": [0.1, 0, 0]}]}]})");
+    s.sdf[1].rotationDeg = {0, degrees, 0};
+    s.sdf[1].animation.spinDegPerS = {0, 40, 0};  // (a rigid transform from the start, as the game's)
+    s.sdf[1].dynamic = true;
+    return s;
+  };
+  auto program = buildSdfProgram(sceneAt(0), glm::dvec3(0.0));
+  ASSERT_TRUE(program);
+  const FlatNode& twist = program->nodes[program->roots[1]];
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(program->dynamic(twist.slots.base + k)) << "transform row " << k;
+  EXPECT_FALSE(program->dynamic(twist.slots.base + 3));
+  EXPECT_FALSE(program->dynamic(twist.slots.a)) << "its amount is baked";
+  EXPECT_FALSE(program->dynamic(program->nodes[twist.children[0]].slots.base)) << "its child is baked";
+  Scene nested = sceneAt(0);
+  nested.sdf[1].dynamic = false, nested.sdf[1].children[0].dynamic = true;
+  auto whole = buildSdfProgram(nested, glm::dvec3(0.0));
+  ASSERT_TRUE(whole);
+  EXPECT_TRUE(whole->dynamic(whole->nodes[whole->roots[1]].slots.a));
+
+  auto f = frame(64, 48);
+  ASSERT_FALSE(f->setScene(sceneAt(0), true));
+  ASSERT_TRUE(f->drawingBaked());
+  std::vector<float> lastDepth;
+  for (float degrees : {25.0f, 70.0f}) {
+    ASSERT_FALSE(f->requestScene(sceneAt(degrees)));
+    EXPECT_TRUE(f->lastRequestMovedOnlyDynamicNodes());
+    EXPECT_TRUE(f->drawingBaked());
+    f->renderOnce();
+    FrameOutputs turned = f->readback();
+    auto fresh = frame(64, 48);
+    ASSERT_FALSE(fresh->setScene(sceneAt(degrees), false));
+    fresh->renderOnce();
+    FrameOutputs expected = fresh->readback();
+    int differ = 0, turnedSince = 0;  // (pixels unlike the fresh frame's; pixels the turn changed)
+    for (size_t i = 0; i < turned.depth.pixels.size(); ++i) {
+      differ += std::fabs(turned.depth.pixels[i] - expected.depth.pixels[i]) > 1e-4f ||
+                (std::isfinite(turned.depth.pixels[i]) != std::isfinite(expected.depth.pixels[i]));
+      turnedSince += !lastDepth.empty() && std::fabs(lastDepth[i] - expected.depth.pixels[i]) > 1e-3f;
+    }
+    EXPECT_EQ(differ, 0) << degrees;
+    if (!lastDepth.empty()) {
+      EXPECT_GT(turnedSince, 20) << "the pillar turned";
+    }
+    lastDepth = expected.depth.pixels;
+  }
+}
+
 // A node whose material alone changes (SdfNode::dynamicMaterial, a checkpoint passed): the baked
 // pipelines keep drawing, its material read from the uniform buffer (its shape and transform are
 // constants), and the image is a fresh frame's.
