@@ -278,24 +278,28 @@ float glassShadow(vec3 origin, vec3 dir, float tStart, float tEnd, float k, int 
     tEnd = disc < 0.0 ? tStart : min(tEnd, -b + r);
   }
   float res = 1.0, t = tStart;
+  vec2 g = vec2(1e30, 0.0);
+  bool hit = false;
   for (int i = 0; i < maxSteps && t < tEnd; ++i) {
-    vec3 p = origin + dir * t;
-    vec2 g = mapGlass(p);
-    if (g.x < 1e-4 * max(1.0, t)) {
-      const vec2 h = vec2(1e-3, -1e-3);  // (the tetrahedron's four taps)
-      vec3 normal = normalize(h.xyy * mapGlass(p + h.xyy).x + h.yyx * mapGlass(p + h.yyx).x +
-                              h.yxy * mapGlass(p + h.yxy).x + h.xxx * mapGlass(p + h.xxx).x);
-      vec4 glass = MATERIAL(3 * int(g.y) + 2);  // (transmission, ior)
-      float f0 = (glass.y - 1.0) / (glass.y + 1.0);
-      f0 *= f0;
-      float c = 1.0 - abs(dot(normal, dir));
-      float fresnel = f0 + (1.0 - f0) * c * c * c * c * c;
-      return glass.x * (1.0 - fresnel) * (1.0 - fresnel);
-    }
+    g = mapGlass(origin + dir * t);
+    hit = g.x < 1e-4 * max(1.0, t);
+    if (hit) break;
     res = min(res, k * g.x / max(t, 1e-6));
     t += g.x;
   }
-  return res;
+  // The entry's shading after the loop, once a ray: in its body, every step of every ray near the
+  // glass paid for the normal's four taps (llvmpipe runs a branch's code under a mask; the course's
+  // lighting took 1 ms more).
+  vec3 p = origin + dir * t;
+  const vec2 h = vec2(1e-3, -1e-3);  // (the tetrahedron's four taps)
+  vec3 normal = normalize(h.xyy * mapGlass(p + h.xyy).x + h.yyx * mapGlass(p + h.yyx).x +
+                          h.yxy * mapGlass(p + h.yxy).x + h.xxx * mapGlass(p + h.xxx).x);
+  vec4 glass = MATERIAL(3 * int(g.y) + 2);  // (transmission, ior)
+  float f0 = (glass.y - 1.0) / (glass.y + 1.0);
+  f0 *= f0;
+  float c = 1.0 - abs(dot(normal, dir));
+  float fresnel = f0 + (1.0 - f0) * c * c * c * c * c;
+  return hit ? glass.x * (1.0 - fresnel) * (1.0 - fresnel) : res;
 }
 #endif
 float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float tMax, float k, int maxSteps, int light,
