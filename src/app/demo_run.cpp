@@ -1,5 +1,6 @@
 #include "app/demo.h"
 
+#include "game/animation.h"
 #include "scene/scene_json.h"
 
 namespace hybrid {
@@ -54,9 +55,25 @@ Scene DemoRun::sceneToDraw() const {
 }
 
 bool DemoRun::valuesChanged(const Scene& drawn) {
-  Scene s = drawn;
-  s.camera = Camera{};
-  std::string values = sceneToJson(s);
+  std::string values;
+  if (game_) {
+    // The game's frame is its scene at the world's time (when something in it moves), the marble
+    // and the checkpoints passed (Game::drawnScene), with these settings: those, not the whole
+    // scene written out as JSON every frame (0.5 ms of the CPU that also runs the shaders).
+    Scene settings;
+    settings.settings = drawn.settings;
+    values = sceneToJson(settings);
+    double time = sceneAnimates(scene) ? game_->worldTime() : 0.0;
+    glm::dvec3 marble = game_->marble().position;
+    int passed = game_->checkpointsPassed();
+    values.append(reinterpret_cast<const char*>(&time), sizeof time)
+        .append(reinterpret_cast<const char*>(&marble), sizeof marble)
+        .append(reinterpret_cast<const char*>(&passed), sizeof passed);
+  } else {
+    Scene s = drawn;
+    s.camera = Camera{};
+    values = sceneToJson(s);
+  }
   if (values == lastValues_) return false;
   lastValues_ = std::move(values);
   return true;

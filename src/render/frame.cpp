@@ -14,6 +14,7 @@
 #include "core/log.h"
 #include "render/static_shaders.h"
 #include "scene/camera.h"
+#include "scene/scene_json.h"
 
 namespace hybrid {
 
@@ -483,6 +484,7 @@ Status Frame::setScene(const Scene& given, bool bake) {
   auto live = bake ? generateSceneShaders(scene, *program, false, meshInstanceCount()) : sources;
   if (!live) return live.error();
   staticKey_ = staticValuesKey(live->key(), *program);
+  shaderInputs_ = shaderInputsKey(scene, *program, sources->map);
   dynamicOnly_ = false;
   return uploadValues(scene, *program, sources->map);
 }
@@ -497,6 +499,23 @@ void Frame::startBuild(const Scene& scene, SceneShaderSources sources, bool bake
                                   return buildScenePipelines(*ctx, scene, src, *layouts);
                                 }),
                      scene, baked, edit_, key};
+}
+
+// What the shaders' text is made of, without making it: the scene but its SDF tree and its camera,
+// the generated map, the mesh shapes' fields, the instances and the values but the dynamic nodes'
+// (generateSceneShaders and staticValuesKey take nothing else). Equal keys, equal static keys.
+std::string Frame::shaderInputsKey(const Scene& scene, const SdfProgram& program, const GeneratedMap& map) const {
+  Scene rest = scene;
+  rest.sdf.clear();
+  rest.camera = Camera{};
+  std::string key = sceneToJson(rest) + map.glsl;
+  auto add = [&](const void* p, size_t n) { key.append(static_cast<const char*>(p), n); };
+  int counts[2] = {map.paramCount, meshInstanceCount()};
+  add(counts, sizeof counts);
+  for (const auto& f : program.meshFields) add(&f, sizeof f);  // (the pointer: a field is made once per file)
+  std::vector<glm::vec4> values = program.staticParams();
+  add(values.data(), values.size() * sizeof(glm::vec4));
+  return key;
 }
 
 // What the baked variant's text depends on: the structure and every value but the dynamic nodes'.
@@ -518,15 +537,27 @@ Status Frame::requestScene(const Scene& given) {
     destroySkyTexture(ctx_, *sky);
   }
   if (Status e = prepareMeshes(scene, *program)) return e;
+  // The game's frames move dynamic nodes only: when what the shaders' text is made of is as it was
+  // and the pipelines drawing are for it, the values alone, without making the text to compare it
+  // (0.4 ms a frame of the CPU that also runs the shaders).
+  GeneratedMap map = generateMap(*program, minCulledRoots(scene.settings.sdfCulling));
+  std::string inputs = shaderInputsKey(scene, *program, map);
+  if (inputs == shaderInputs_ && (bakedFresh_ || (live_ && live_->structureKey == liveKey_))) {
+    dynamicOnly_ = true;
+    return uploadValues(scene, *program, map);
+  }
   auto sources = generateSceneShaders(scene, *program, false, meshInstanceCount());
   if (!sources) return sources.error();
   // Only dynamic nodes moved (the game's frames): the baked pipelines read them from the buffer
   // too, so they stay fresh, and settling is not put off.
   std::string staticKey = staticValuesKey(sources->key(), *program);
   dynamicOnly_ = staticKey == staticKey_;
-  if (dynamicOnly_ && (bakedFresh_ || (live_ && live_->structureKey == liveKey_)))
+  if (dynamicOnly_ && (bakedFresh_ || (live_ && live_->structureKey == liveKey_))) {
+    shaderInputs_ = std::move(inputs);  // (the same text: the next such frame takes the way above)
     return uploadValues(scene, *program, sources->map);
+  }
   staticKey_ = std::move(staticKey);
+  shaderInputs_ = std::move(inputs);
   ++edit_;
   bakedFresh_ = false;
   liveKey_ = sources->key();
@@ -563,7 +594,7 @@ std::optional<Error> Frame::poll() {
   if (!built) {
     // Forget the failed scene's keys: requested again, it is compiled again (and its error said
     // again), not taken for the drawing pipelines' scene with new values.
-    staticKey_.clear(), liveKey_.clear();
+    staticKey_.clear(), liveKey_.clear(), shaderInputs_.clear();
     return built.error();
   }
   lastCompileMs_ = (*built)->compileMs;

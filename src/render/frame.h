@@ -205,8 +205,10 @@ class Frame {
   uint64_t edit_ = 0;
   std::string liveKey_;  // the live structure the current scene needs
   std::string staticKey_;     // and with it the values but the dynamic nodes' (requestScene)
+  std::string shaderInputs_;  // what staticKey_'s text was made of (shaderInputsKey)
   bool dynamicOnly_ = false;  // the last request changed nothing else
   static std::string staticValuesKey(const std::string& liveKey, const SdfProgram& program);
+  std::string shaderInputsKey(const Scene& scene, const SdfProgram& program, const GeneratedMap& map) const;
   double lastCompileMs_ = 0;
   Scene scene_;
   Timestamps timestamps_;
