@@ -132,6 +132,19 @@ TEST_F(RenderTest, MovingADynamicNodeKeepsTheBakedPipelines) {
   ASSERT_FALSE(f->requestScene(sceneAt(0.5, 1.2)));  // the box is not dynamic
   EXPECT_FALSE(f->lastRequestMovedOnlyDynamicNodes());
   EXPECT_FALSE(f->drawingBaked());
+  // Baked again: the marble moving is values only (no shader text made: Frame::shaderInputsKey),
+  // but not with a setting that the shaders' text holds (ao.mode, a #define), however little else
+  // changed.
+  auto g = frame(64, 48);
+  ASSERT_FALSE(g->setScene(sceneAt(-1, 1), true));
+  ASSERT_FALSE(g->requestScene(sceneAt(0.6, 1)));
+  EXPECT_TRUE(g->lastRequestMovedOnlyDynamicNodes());
+  EXPECT_TRUE(g->drawingBaked());
+  Scene noAo = sceneAt(0.6, 1);
+  noAo.settings.ao = "off";
+  ASSERT_FALSE(g->requestScene(noAo));
+  EXPECT_FALSE(g->lastRequestMovedOnlyDynamicNodes());
+  EXPECT_FALSE(g->drawingBaked());
 }
 
 // A dynamic top-level node turning as a whole (a spinning twisted pillar): only its transform is
