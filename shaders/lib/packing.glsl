@@ -4,18 +4,19 @@
 #ifndef HYBRID_PACKING_GLSL
 #define HYBRID_PACKING_GLSL
 
-// Octahedral normal encoding (Meyer et al. 2010) as two halves.
-uint packNormal(vec3 n) {
+// Octahedral normal encoding (Meyer et al. 2010): a unit vector as a point of [-1, 1]^2, and back.
+vec2 octEncode(vec3 n) {
   n /= abs(n.x) + abs(n.y) + abs(n.z) + 1e-20;
-  vec2 e = n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
-  return packHalf2x16(e);
+  return n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
 }
-vec3 unpackNormal(uint bits) {
-  vec2 e = unpackHalf2x16(bits);
+vec3 octDecode(vec2 e) {
   vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
   if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
   return normalize(n);
 }
+// A sample's normal: the octahedral point as two halves.
+uint packNormal(vec3 n) { return packHalf2x16(octEncode(n)); }
+vec3 unpackNormal(uint bits) { return octDecode(unpackHalf2x16(bits)); }
 
 // A sample: x colour rg (halves), y colour b and layer (halves; the layer's half also holds the
 // sample's object, a top-level SDF node or mesh instance: layer + 4 (object + 1), exact in a half up
@@ -43,19 +44,12 @@ vec2 sampleLayerObject(float tagged) {
 // pass's stores and fetches of it were a fifth of its time.)
 uint epochTag(uint epoch) { return epoch == 0u ? 0u : (epoch - 1u) % 63u + 1u; }
 uvec2 packGeometry(float depth, float layer, vec3 n, uint epoch) {
-  n /= abs(n.x) + abs(n.y) + abs(n.z) + 1e-20;
-  vec2 e = n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
-  uvec2 u = uvec2(round(clamp(e * 0.5 + 0.5, 0.0, 1.0) * 4095.0));
+  uvec2 u = uvec2(round(clamp(octEncode(n) * 0.5 + 0.5, 0.0, 1.0) * 4095.0));
   uint normal = layer == LAYER_SKY ? 0u : u.x | (u.y << 12);
   return uvec2(floatBitsToUint(depth), normal | (uint(layer) << 24) | (epochTag(epoch) << 26));
 }
 float geometryDepth(uvec2 g) { return uintBitsToFloat(g.x); }
 float geometryLayer(uvec2 g) { return float((g.y >> 24) & 3u); }
 uint geometryEpochTag(uvec2 g) { return g.y >> 26; }
-vec3 geometryNormal(uvec2 g) {
-  vec2 e = vec2(uvec2(g.y & 4095u, (g.y >> 12) & 4095u)) / 4095.0 * 2.0 - 1.0;
-  vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
-  if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
-  return normalize(n);
-}
+vec3 geometryNormal(uvec2 g) { return octDecode(vec2(uvec2(g.y & 4095u, (g.y >> 12) & 4095u)) / 4095.0 * 2.0 - 1.0); }
 #endif

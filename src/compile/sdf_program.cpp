@@ -317,7 +317,7 @@ Expected<SdfProgram> buildSdfProgram(const Scene& scene, glm::dvec3 origin) {
     // (a twisted pillar whose every value was the buffer's cost the course's frame 0.9 ms). A node
     // moving below it: every value of the top-level node, bounds and all.
     if (n.dynamic && !movesBelow) std::fill_n(prog.dynamicSlots.begin() + prog.nodes[prog.roots.back()].slots.base, 3, 1);
-    else if (moves(n)) std::fill(prog.dynamicSlots.begin() + first, prog.dynamicSlots.end(), 1);
+    else if (n.dynamic || movesBelow) std::fill(prog.dynamicSlots.begin() + first, prog.dynamicSlots.end(), 1);
     else if (n.dynamicMaterial)  // (each node's material: its slot base + 3's z, sdf_program.cpp's add)
       for (int i = prog.roots.back(); i < int(prog.nodes.size()); ++i) prog.dynamicSlots[prog.nodes[i].slots.base + 3] = 1;
   }

@@ -119,10 +119,7 @@ TEST_F(RenderTest, MovingADynamicNodeKeepsTheBakedPipelines) {
   EXPECT_TRUE(f->drawingBaked());
   f->renderOnce();
   FrameOutputs moved = f->readback();
-  auto fresh = frame(64, 48);
-  ASSERT_FALSE(fresh->setScene(sceneAt(0.5, 1), false));  // (live: every value from the buffer)
-  fresh->renderOnce();
-  FrameOutputs expected = fresh->readback();
+  FrameOutputs expected = render(sceneAt(0.5, 1), 64, 48, false);  // (live: every value from the buffer)
   EXPECT_GT(std::count(expected.layer.pixels.begin(), expected.layer.pixels.end(), 2.0f), 50);
   int differ = 0;
   for (size_t i = 0; i < moved.depth.pixels.size(); ++i)
@@ -184,10 +181,7 @@ TEST_F(RenderTest, ATurningDynamicNodeKeepsTheBakedPipelines) {
     EXPECT_TRUE(f->drawingBaked());
     f->renderOnce();
     FrameOutputs turned = f->readback();
-    auto fresh = frame(64, 48);
-    ASSERT_FALSE(fresh->setScene(sceneAt(degrees), false));
-    fresh->renderOnce();
-    FrameOutputs expected = fresh->readback();
+    FrameOutputs expected = render(sceneAt(degrees), 64, 48, false);
     int differ = 0, turnedSince = 0;  // (pixels unlike the fresh frame's; pixels the turn changed)
     for (size_t i = 0; i < turned.depth.pixels.size(); ++i) {
       differ += std::fabs(turned.depth.pixels[i] - expected.depth.pixels[i]) > 1e-4f ||
@@ -229,10 +223,7 @@ TEST_F(RenderTest, ADynamicMaterialChangesUnderTheBakedPipelines) {
   EXPECT_TRUE(f->drawingBaked());
   f->renderOnce();
   FrameOutputs changed = f->readback();
-  auto fresh = frame(64, 48);
-  ASSERT_FALSE(fresh->setScene(sceneWith(1), false));
-  fresh->renderOnce();
-  FrameOutputs expected = fresh->readback();
+  FrameOutputs expected = render(sceneWith(1), 64, 48, false);
   // The sphere's pixels are blue now, as the fresh frame draws them.
   int blue = 0, differ = 0;
   for (size_t i = 0; i < expected.color.pixels.size() / 4; ++i) {
