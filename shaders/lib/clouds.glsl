@@ -13,7 +13,7 @@ const float CLOUD_PI = 3.14159265;
 struct Cloud {
   vec4 row0, row1, row2;  // index-from-world (world relative to the render origin)
   vec4 cells;             // dims, first cell
-  vec4 origin;            // first voxel of cell 0, step in index units
+  vec4 origin;            // first voxel of cell 0, steps of a ray across its chord of the box (clouds.steps)
   vec4 medium;            // extinction per metre per unit value, albedo, phase g, 0
   vec4 lattice;           // the light maps' points per axis, their spacing (index units) from the box's low corner
   vec4 lightMaps;         // the first sun's map's first texel, texels per map (sun k's: first + k x texels);
@@ -190,7 +190,9 @@ CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
   vec3 u = toIndexDir(c, dir);
   float indexPerMetre = length(u);
   u /= indexPerMetre;
-  float dt = c.origin.w / indexPerMetre;  // the step in metres
+  // The ray's own chord in clouds.steps steps: a short chord (the box's edge, a surface inside the
+  // cloud) is sampled as finely as the long ones, not at the box diagonal's step.
+  float dt = max(t1 - t0, 0.0) / c.origin.w;  // (metres)
   float sigmaScale = c.medium.x, albedo = c.medium.y, g = c.medium.z;
   // Each directional light's direction and its octaves' phases for this ray (constant along it).
   int count = min(int(frame.skyGround.w), MAX_LIGHTS);
@@ -205,9 +207,11 @@ CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
   }
   // Steps of dt from t0 (the last one cut at t1), each sampled at its offset point (the midpoint
   // rule); a sample in an empty cell (density 0 there) moves on from it at once to where a brick
-  // may begin. One lookup a turn: every pixel's ray takes at least one turn per volume.
+  // may begin. One lookup a turn: every pixel's ray takes at least one turn per volume. The ray
+  // stops where what it sees through is below clouds.min_transmittance: what lies behind could
+  // change its light by no more than that fraction.
   float t = t0;
-  for (int i = 0; i < 4096 && t < t1; ++i) {
+  for (int i = 0; i < 4096 && t < t1 && r.transmittance > frame.clouds.y; ++i) {
     float step = min(dt, t1 - t);
     float at = t + offset * step;
     vec3 p = eye + dir * at;
@@ -217,9 +221,10 @@ CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
       continue;
     }
     float sigma = sigmaScale * s.x;
-    int marchToLight = sigma > 0.0 ? int(frame.clouds.z) : 0;
+    // (Where the density is 0 the step scatters nothing: no light march, no light map read.)
+    int marchToLight = sigma > 0.0 ? int(frame.clouds.z) : 0, litSuns = sigma > 0.0 ? suns : 0;
     vec3 light = albedo * frame.cloudAmbient.rgb;  // the sky, scattered isotropically
-    for (int k = 0; k < suns; ++k)
+    for (int k = 0; k < litSuns; ++k)
       light += radiance[k] * scatteredFraction(phases[k], sunOpticalDepth(c, p, toLight[k], k, marchToLight));
     float stepT = exp(-sigma * step);
     r.inscattered += r.transmittance * light * (1.0 - stepT);  // (sigma_s L (1 - T) / sigma_t, albedo in L)

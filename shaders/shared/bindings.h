@@ -159,7 +159,7 @@ struct FrameUniforms {
   // ray's step cap in a mesh's field (reflection.mesh_steps). Read here, not
   // from their texel buffer: every distance the rays take needs them.
   vec4 meshFields;
-  // The clouds pass (shaders/lib/clouds.glsl): x volumes, y steps across a volume's box diagonal,
+  // The clouds pass (shaders/lib/clouds.glsl): x volumes, y the transmittance a ray stops below,
   // z light steps, w 1 for a dense march (no empty cell skipped: the baseline); and the sky's
   // ambient radiance (rgb) that the clouds scatter, with (w) the radius of the sphere around the
   // map's eye that the clouds' sky map is seen on; and the directions the map covers (the clouds'

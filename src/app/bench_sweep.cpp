@@ -19,6 +19,7 @@ const std::pair<const char*, const char*> kReferenceQuality[] = {
     {"sdf.max_steps", "4096"},      {"shadow.max_steps", "1024"},  {"reflection.max_steps", "1024"},
     {"mesh.field_resolution", "256"}, {"quality", "reference"},    {"render.scale", "1"},
     {"clouds.steps", "2048"},       {"clouds.light_steps", "32"},  {"clouds.light_map", "off"},  {"mesh.light_map", "off"},
+    {"clouds.min_transmittance", "0"},
 };
 
 // A point counts at an error level only with (almost) every pixel's hit or miss right: the

@@ -170,8 +170,7 @@ void CloudVolumes::writeRecords(const Scene& scene) {
     for (int row = 0; row < 3; ++row) r[row] = glm::vec4(index[0][row], index[1][row], index[2][row], index[3][row]);
     const BrickVolume& d = v.density;
     r[3] = glm::vec4(glm::vec3(d.cells), float(cellBase_[i]));
-    float diagonal = glm::length(glm::vec3(d.cells) * float(BrickVolume::kBrick));
-    r[4] = glm::vec4(glm::vec3(d.cellOrigin), diagonal / float(steps));
+    r[4] = glm::vec4(glm::vec3(d.cellOrigin), float(steps));
     r[5] = glm::vec4(inst.density, inst.albedo, inst.phaseG, 0.0f);
     int spacing = scene.settings.cloudLightMapVoxels;
     glm::ivec3 n = lattice(i, spacing);

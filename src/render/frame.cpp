@@ -1109,7 +1109,7 @@ std::string Frame::cloudSkyKey() const {
   add(sky.type), add(sky.zenith), add(sky.horizon), add(sky.ground), add(sky.intensity);
   const RenderSettings& s = scene_.settings;
   key += s.cloudLayout;
-  add(s.cloudSteps), add(s.cloudLightSteps), add(s.cloudSkipEmpty), add(s.cloudLightMapVoxels), add(s.cloudLightMap.size());
+  add(s.cloudSteps), add(s.cloudMinTransmittance), add(s.cloudLightSteps), add(s.cloudSkipEmpty), add(s.cloudLightMapVoxels), add(s.cloudLightMap.size());
   add(sampling_.cloudSteps), add(sampling_.cloudLightMap);
   add(renderOrigin(scene_.camera));
   return key;

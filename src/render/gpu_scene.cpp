@@ -356,7 +356,7 @@ gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
   LightingSplit split = lightingSplit(scene);
   u.options = glm::vec4(s.sdfRasterBound ? 1.0f : 0.0f, samplingOf(s).reflectionMaxRoughness, float(rays),
                         float(split.split | split.full << 3));
-  u.clouds = glm::vec4(float(scene.volumes.size()), float(samplingOf(s).cloudSteps), float(s.cloudLightSteps), s.cloudSkipEmpty ? 0.0f : 1.0f);
+  u.clouds = glm::vec4(float(scene.volumes.size()), s.cloudMinTransmittance, float(s.cloudLightSteps), s.cloudSkipEmpty ? 0.0f : 1.0f);
   u.cloudAmbient = glm::vec4(skyAmbient(scene.sky), 0.0f);
   // The plain baseline's fixed epsilon is the footprint at the camera's focus distance (its target).
   double epsPerMetre = s.sdfEpsilonScale * double(pixelAngle);

@@ -106,9 +106,13 @@ const std::vector<Entry>& entries() {
         "on in interactive)"},
        &R::meshLightMap, 0, 0},
       {{"clouds.steps", "int",
-        "march steps across a cloud volume's box diagonal, empty cells skipped (0 = the quality's: 64 reference, 32 "
-        "interactive, whose steps are jittered each frame and accumulated)"},
+        "march steps of a ray across its chord of a cloud volume's box, empty cells skipped (0 = the quality's: 64 "
+        "reference, 32 interactive, whose steps are jittered each frame and accumulated)"},
        &R::cloudSteps, 0, 4096},
+      {{"clouds.min_transmittance", "float",
+        "a cloud ray stops where the transmittance in front of it falls below this: what lies behind changes the "
+        "pixel by at most that fraction of its light (0: every ray to its end)"},
+       &R::cloudMinTransmittance, 0, 0.1},
       {{"clouds.light_steps", "int", "steps of each cloud sample's march toward a directional light"},
        &R::cloudLightSteps, 1, 256},
       {{"clouds.scale", "float",

@@ -48,7 +48,8 @@ struct RenderSettings {
   bool meshFields = true;         // mesh.distance_fields: shadow, AO and reflection rays see the meshes
   int meshFieldResolution = 64;   // mesh.field_resolution: voxels along a mesh's longest side
   std::string meshLightMap = "auto";  // mesh.light_map: auto | on | off (auto: on in interactive)
-  int cloudSteps = 0;             // clouds.steps: march steps across a cloud's box diagonal (0 = the quality's)
+  int cloudSteps = 0;             // clouds.steps: march steps of a ray across its chord of a cloud's box (0 = the quality's)
+  float cloudMinTransmittance = 1e-3f;  // clouds.min_transmittance: a cloud ray stops where it sees through less
   int cloudLightSteps = 6;        // clouds.light_steps: steps of each sample's march toward a light
   float cloudScale = 0;           // clouds.scale: the clouds' rays' scale (0 = the quality's)
   std::string cloudLayout = "bricks";   // clouds.layout: bricks | nanovdb
@@ -65,7 +66,7 @@ struct Sampling {
   bool temporal = false;
   bool conePrepass = false;  // primary rays start where a cone per tile found no surface
   int cloudStride = 1;         // output pixels per cloud ray along each axis (1: every pixel's own)
-  int cloudSteps = 64;         // steps across a cloud's box diagonal
+  int cloudSteps = 64;         // steps of a ray across its chord of a cloud's box
   bool cloudLightMap = false;  // clouds read their light maps instead of marching toward each sun
   bool cloudSkyMap = false;    // reflection rays read the clouds' sky map instead of marching them
   bool meshLightMap = false;   // shadow rays read each mesh instance's light maps instead of marching its field

@@ -420,6 +420,68 @@ TEST_F(RenderTest, SkippingEmptySpaceDrawsWhatTheDenseMarchDrawsWithFewerLookups
   EXPECT_LT(readsSparse, 0.65 * readsDense);
 }
 
+// clouds.steps counts a ray's steps across its own chord of the box, not the box diagonal's: a
+// ray that crosses a corner of a uniform box is sampled as often as one through its middle. With
+// no sun and no ray stopped early, each crossing ray reads the density once a step, give or take
+// the lookups that cross the empty cells around the shape (a skip may land past a step's end).
+TEST_F(RenderTest, ACloudRayTakesItsStepsAcrossItsOwnChord) {
+  const std::string box = cloudFile("uniform_box", "box", "--half 1,0.5,0.75 --voxel 0.02");
+  const Placement p{{0, 2, 0}, {0, 0, 0}, 1.0};
+  const int W = 128, H = 96, steps = 12;
+  std::string json = volumeScene(box, p, 0.8);
+  json.replace(json.find(R"("clouds.steps": 1024)"), 20, R"("clouds.steps": 12, "clouds.min_transmittance": 0)");
+  Scene scene = parse(json);
+  FrameOutputs out = render(scene, W, H);
+  CameraBasis cam = cameraBasis(scene.camera, W, H);
+  int crossing = 0, shortChords = 0, wrong = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      glm::dvec3 d = glm::normalize(pixelRay(cam, i, j, W, H)), lo, ld;
+      toLocal(p, cam.position, d, lo, ld);
+      double t0, t1;
+      // (Rays well inside the shape: every step of theirs in its bricks.)
+      if (!boxChord(lo, ld, glm::dvec3(1, 0.5, 0.75) - 4 * kVoxel, t0, t1)) continue;
+      ++crossing;
+      shortChords += t1 - t0 < 0.5;  // (the longest chords here are about 2.4)
+      float reads = out.cloudReads.at(i, j);
+      if (reads < steps - 2 || reads > steps + 6) {
+        if (++wrong <= 5) ADD_FAILURE() << "pixel (" << i << ", " << j << "), chord " << t1 - t0 << ": " << reads << " lookups";
+      }
+    }
+  std::printf("%d pixels crossing the box, %d of them by a chord under 0.5 m\n", crossing, shortChords);
+  EXPECT_GT(crossing, 1500);
+  EXPECT_GT(shortChords, 50);
+  EXPECT_EQ(wrong, 0);
+}
+
+// A cloud ray stops where the transmittance in front of it falls below clouds.min_transmittance:
+// what it leaves behind could change the pixel by at most that fraction of the light there, and
+// it saves the lookups of the cloud's far side. The cumulus seen in the sun, stopped at 1e-3
+// against marched to its end.
+TEST_F(RenderTest, ACloudRayStopsWhereItSeesThroughTooLittle) {
+  const int W = 128, H = 72;
+  FrameOutputs full = render(cumulusScene(R"("quality": "reference", "clouds.light_map": "on", "clouds.min_transmittance": 0)"), W, H);
+  FrameOutputs stopped = render(cumulusScene(R"("quality": "reference", "clouds.light_map": "on", "clouds.min_transmittance": 0.001)"), W, H);
+  double brightest = 0, worst = 0, readsFull = 0, readsStopped = 0;
+  int opaque = 0;
+  for (size_t k = 0; k < full.linear.pixels.size(); ++k) {
+    brightest = std::max(brightest, double(full.linear.pixels[k]));
+    worst = std::max(worst, double(std::abs(full.linear.pixels[k] - stopped.linear.pixels[k])));
+  }
+  for (size_t k = 0; k < full.cloudReads.pixels.size(); ++k) {
+    readsFull += full.cloudReads.pixels[k], readsStopped += stopped.cloudReads.pixels[k];
+    if (full.transmittance.pixels[k] < 1e-3f) {
+      ++opaque;
+      EXPECT_LT(stopped.transmittance.pixels[k], 1e-3f) << "pixel " << k;
+    }
+  }
+  std::printf("stopped at 1e-3: largest change %.5f (brightest %.3f); lookups %.0f against %.0f (%.2fx), %d opaque pixels\n",
+              worst, brightest, readsStopped, readsFull, readsFull / readsStopped, opaque);
+  EXPECT_GT(opaque, 300);
+  EXPECT_LE(worst, 1e-3 * brightest);
+  EXPECT_LT(readsStopped, 0.8 * readsFull);
+}
+
 // Temporal reuse of the clouds' grid: each frame's steps start at a new offset and the grid is
 // blended with the last frame's, so a still view of a cumulus marched in 16 steps comes nearer a
 // march of 512 steps frame by frame than its first frame is.
