@@ -17,7 +17,7 @@ layout(constant_id = 0) const bool CLOUD_LIGHT_MAP = false;
 layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
 layout(set = 0, binding = BINDING_HDR, rgba16f) uniform image2D lit;
 layout(set = 0, binding = BINDING_TRANSMITTANCE, r32f) uniform writeonly image2D transmittanceOut;
-layout(set = 0, binding = BINDING_CLOUD_READS, r32f) uniform image2D readsOut;
+layout(set = 0, binding = BINDING_CLOUD_READS, rgba32f) uniform image2D readsOut;
 
 void main() {
   uint i = gl_GlobalInvocationID.x;
@@ -30,5 +30,5 @@ void main() {
   vec4 color = imageLoad(lit, px);
   imageStore(lit, px, vec4(color.rgb * r.transmittance + r.inscattered, color.a));
   imageStore(transmittanceOut, px, vec4(r.transmittance));
-  imageStore(readsOut, px, vec4(imageLoad(readsOut, px).r + float(cloudReads)));
+  imageStore(readsOut, px, imageLoad(readsOut, px) + vec4(cloudReads, cloudVoxelReads, 0, 0));
 }

@@ -20,7 +20,7 @@ layout(constant_id = 0) const bool CLOUD_LIGHT_MAP = false;  // (the interactive
 layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
 layout(set = 0, binding = BINDING_CLOUD_GRID, rgba16f) uniform writeonly image2D gridLight;
 layout(set = 0, binding = BINDING_CLOUD_GRID_DEPTH, r32f) uniform writeonly image2D gridDepth;
-layout(set = 0, binding = BINDING_CLOUD_READS, r32f) uniform writeonly image2D readsOut;
+layout(set = 0, binding = BINDING_CLOUD_READS, rgba32f) uniform writeonly image2D readsOut;
 layout(set = 0, binding = BINDING_CLOUD_GRID_HISTORY) uniform sampler2D historyLight;       // (linear)
 layout(set = 0, binding = BINDING_CLOUD_GRID_DEPTH_HISTORY) uniform sampler2D historyDepth;  // (nearest)
 
@@ -52,5 +52,5 @@ void main() {
   imageStore(gridLight, g, light);
   imageStore(gridDepth, g, vec4(depth));  // a view depth: comparable from any pixel's ray
   ivec2 counted = min(g * k, size - 1);
-  imageStore(readsOut, counted, vec4(float(cloudReads)));
+  imageStore(readsOut, counted, vec4(cloudReads, cloudVoxelReads, 0, 0));
 }

@@ -7,7 +7,8 @@
 //       a uniform density of 1 (the analytic test cases), each boundary voxel holding the fraction
 //       of it inside the shape (8^3 subsamples), so the trilinear field's chords are the shape's.
 // The grid is named "density", voxel (i, j, k) centred at (i, j, k) * voxel size; --also NAME
-// writes a copy of it under that name too (a file with two float grids: the loader's error case).
+// writes a copy of it under that name too (a file with two float grids: the loader's error case);
+// --store half saves its values as half floats (OpenVDB's setSaveFloatAsHalf, as many files do).
 #include <openvdb/openvdb.h>
 #include <unistd.h>
 
@@ -23,7 +24,7 @@ namespace {
 
 int usage(const char* what) {
   std::fprintf(stderr, "error: %s\nusage: hybrid_make_cloud cumulus|sphere|box OUT.vdb [--seed N] [--size M] "
-                       "[--voxel H] [--radius R] [--half X,Y,Z] [--also NAME]\n", what);
+                       "[--voxel H] [--radius R] [--half X,Y,Z] [--also NAME] [--store float|half]\n", what);
   return 2;
 }
 
@@ -84,6 +85,7 @@ int main(int argc, char** argv) {
   double half[3] = {0, 0, 0};
   uint32_t seed = 1;
   std::string also;
+  bool storeHalf = false;
   for (int i = 3; i < argc; ++i) {
     std::string a = argv[i];
     if (i + 1 >= argc) return usage((a + " needs a value").c_str());
@@ -92,6 +94,10 @@ int main(int argc, char** argv) {
     if (a == "--also") {
       if (v.empty()) return usage("--also needs a grid name");
       also = v;
+      end = &v.back() + 1;
+    } else if (a == "--store") {
+      if (v != "float" && v != "half") return usage("--store expects float or half");
+      storeHalf = v == "half";
       end = &v.back() + 1;
     } else if (a == "--seed") seed = uint32_t(std::strtoul(v.c_str(), &end, 10));
     else if (a == "--voxel") voxel = std::strtod(v.c_str(), &end);
@@ -153,6 +159,7 @@ int main(int argc, char** argv) {
     return usage(("unknown kind " + kind).c_str());
   }
   grid->pruneGrid();
+  grid->setSaveFloatAsHalf(storeHalf);
   // Renamed when complete: never a half-written file, and writers of the same file at once (tests
   // in parallel) each rename their own whole one.
   std::string partial = out + "." + std::to_string(getpid()) + ".partial";

@@ -37,8 +37,10 @@ vec2 nanoSample(Cloud c, vec3 q, vec3 u) {
   vec3 lo = floor(vec3(i0) / float(dim)) * float(dim), hi = lo + float(dim) - 1.0;
   if (dim > 1 && all(lessThanEqual(vec3(i0 + 1), hi))) {
     vec3 toExit = (mix(lo, hi, greaterThan(u, vec3(0.0))) - q) / mix(u, vec3(1e-20), lessThan(abs(u), vec3(1e-20)));
+    cloudVoxelReads += frame.clouds.w != 0.0 ? 1 : 0;  // (the dense march counts a read at every step)
     return vec2(0.0, max(min(toExit.x, min(toExit.y, toExit.z)), 0.0) + 1e-3);
   }
+  ++cloudVoxelReads;
   float v[8];
   for (int k = 0; k < 8; ++k) {
     ivec3 ijk = i0 + ivec3(k & 1, (k >> 1) & 1, k >> 2);

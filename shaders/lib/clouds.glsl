@@ -36,7 +36,13 @@ vec3 toIndexDir(Cloud c, vec3 d) { return vec3(dot(c.row0.xyz, d), dot(c.row1.xy
 // begin: to the cell's exit, then the cell's gap to the nearest brick; in an empty octant of a
 // brick (4^3 voxels whose samples read only zeros: the cell's y holds the brick's mask of them,
 // brickEmptyOctants), to the octant's exit; 0 where the value can be other than 0.
-int cloudReads = 0;  // density lookups of this invocation (bench's cloud_reads_per_pixel)
+// Two counts (the bench's cloud_reads_per_pixel and cloud_voxel_reads_per_pixel): every lookup,
+// and those that read the grid's values (its voxels, or a light map's lattice: mappedIntegral).
+// The sparse march reads voxels only where they can be other than 0 (elsewhere its two fetches go
+// to the first texel, the same for every lane, and are not used: on llvmpipe a branch around them
+// costs more than such a fetch); the dense march (clouds.skip_empty off, the baseline) reads at
+// every step, as a march through a dense grid of the box would.
+int cloudReads = 0, cloudVoxelReads = 0;
 vec2 cloudSample(Cloud c, vec3 q, vec3 u) {
   ++cloudReads;
   vec3 rel = q + 0.5 - c.origin.xyz;
@@ -44,23 +50,25 @@ vec2 cloudSample(Cloud c, vec3 q, vec3 u) {
   ivec3 ci = ivec3(cell), dims = ivec3(c.cells.xyz);
   vec2 entry = texelFetch(cloudCells, int(c.cells.w) + ci.x + dims.x * (ci.y + dims.y * ci.z)).xy;
   vec3 inCell = q - (c.origin.xyz + cell * 8.0);  // voxels from the cell's first voxel centre
+  vec3 octant = vec3(greaterThanEqual(inCell, vec3(3.5)));
+  bool brick = entry.x >= 0.0;
+  bool emptyOctant = ((int(entry.y) >> int(dot(octant, vec3(1.0, 2.0, 4.0)))) & 1) != 0;
+  bool read = (brick && !emptyOctant) || frame.clouds.w != 0.0;
+  cloudVoxelReads += read ? 1 : 0;
   const int S = MESH_BRICK_STORED;
   vec3 f = clamp(inCell + 1.0, vec3(0.0), vec3(float(S) - 1.001));
   ivec3 i0 = ivec3(f);
   vec3 t = f - vec3(i0);
-  int at = max(int(entry.x), 0) * S * S * S + (i0.z * S + i0.y) * S + i0.x;
+  int at = read ? max(int(entry.x), 0) * S * S * S + (i0.z * S + i0.y) * S + i0.x : 0;
   vec4 z0 = texelFetch(cloudBricks, at), z1 = texelFetch(cloudBricks, at + S * S);
   vec4 alongX = mix(vec4(z0.xz, z1.xz), vec4(z0.yw, z1.yw), t.x);
   vec2 alongY = mix(alongX.xz, alongX.yw, t.y);
   float value = mix(alongY.x, alongY.y, t.z);
   // The box the ray leaves: the cell's, or in a brick the octant's.
-  vec3 octant = vec3(greaterThanEqual(inCell, vec3(3.5)));
-  bool brick = entry.x >= 0.0;
   vec3 lo = brick ? octant * 4.0 - 0.5 : vec3(-0.5);
   vec3 toExit = (mix(lo, lo + (brick ? 4.0 : 8.0), greaterThan(u, vec3(0.0))) - inCell) /
                 mix(u, vec3(1e-20), lessThan(abs(u), vec3(1e-20)));
   float leave = max(min(toExit.x, min(toExit.y, toExit.z)), 0.0);
-  bool emptyOctant = ((int(entry.y) >> int(dot(octant, vec3(1.0, 2.0, 4.0)))) & 1) != 0;
   return brick ? (emptyOctant ? vec2(0.0, leave + 1e-3) : vec2(value, 0.0)) : vec2(0.0, leave + entry.y + 1e-3);
 }
 
@@ -116,7 +124,7 @@ float indexOpticalDepth(Cloud c, vec3 q, vec3 uPerMetre, int steps, bool skip) {
 // The same integral toward sun k from its light map (render/cloud_volumes.h), at index point q
 // clamped into the box: trilinear between the lattice's points, two fetches of neighbour texels.
 float mappedIntegral(Cloud c, vec3 q, int k) {
-  ++cloudReads;
+  ++cloudReads, ++cloudVoxelReads;
   vec3 f = clamp((q - (c.origin.xyz - 0.5)) / c.lattice.w, vec3(0.0), c.lattice.xyz - 1.001);
   ivec3 i0 = ivec3(f), n = ivec3(c.lattice.xyz);
   vec3 t = f - vec3(i0);

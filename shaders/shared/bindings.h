@@ -51,7 +51,7 @@ using uvec4 = glm::uvec4;
 #define BINDING_TRANSMITTANCE 25     // R32F storage: what the primary ray sees through the clouds (AOV)
 #define BINDING_CLOUD_GRID 26        // RGBA16F storage: below clouds.scale 1, the clouds' light (rgb) and transmittance per grid pixel
 #define BINDING_CLOUD_GRID_DEPTH 27  // R32F storage: the distance each grid pixel's ray was marched to
-#define BINDING_CLOUD_READS 28       // R32F storage: density lookups per output pixel (a grid ray's, at its block's first pixel)
+#define BINDING_CLOUD_READS 28       // RGBA32F storage (xy): density lookups and voxel reads per output pixel (a grid ray's, at its block's first pixel)
 #define BINDING_CLOUD_LIGHT_MAP 29    // texel buffer (RGBA16F): each cloud's optical depth toward each sun on a lattice, neighbour texels
 #define BINDING_CLOUD_LIGHT_SCRATCH 30  // storage buffer (float): the light-map pass's lattice values, before packing
 #define BINDING_CLOUD_LIGHT_OUT 31      // storage buffer (uvec2): the light map as the pass writes it (the texel buffer's memory)

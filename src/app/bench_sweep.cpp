@@ -127,7 +127,7 @@ Status setOrFail(Scene& scene, const std::string& key, const std::string& value)
 struct Point {
   std::string method, value;
   FrameTiming timing;
-  double steps = 0, evals = 0, cloudReads = 0;
+  double steps = 0, evals = 0, cloudReads = 0, cloudVoxelReads = 0;
   Errors errors;
 };
 
@@ -268,6 +268,7 @@ Expected<nlohmann::ordered_json> runSweep(Frame& frame, const Scene& scene, cons
       p.steps = meanOf(out.steps);
       p.evals = meanOf(out.evals);
       p.cloudReads = meanOf(out.cloudReads);
+      p.cloudVoxelReads = meanOf(out.cloudVoxelReads);
       p.errors = compare(reference, out);
       points.push_back(p);
       if (options.progress)
@@ -292,7 +293,7 @@ Expected<nlohmann::ordered_json> runSweep(Frame& frame, const Scene& scene, cons
     pj.update(errorsJson(p.errors));
     pj["steps_per_pixel"] = p.steps;
     pj["evals_per_pixel"] = p.evals;
-    if (!scene.volumes.empty()) pj["cloud_reads_per_pixel"] = p.cloudReads;
+    if (!scene.volumes.empty()) pj["cloud_reads_per_pixel"] = p.cloudReads, pj["cloud_voxel_reads_per_pixel"] = p.cloudVoxelReads;
     j["points"].push_back(pj);
   }
   j["at_equal_error"] = atEqualError(points, options.methods, [](const Errors& e) { return e.display.rmse; }, "rmse_srgb");

@@ -374,7 +374,10 @@ int cmdBench(const std::vector<std::string>& args) {
   j["total_ms"] = timing.totalMs;
   j["steps_per_pixel"] = steps;
   j["evals_per_pixel"] = evals;
-  if (!scene->volumes.empty()) j["cloud_reads_per_pixel"] = meanOf(out.cloudReads);
+  if (!scene->volumes.empty()) {
+    j["cloud_reads_per_pixel"] = meanOf(out.cloudReads);
+    j["cloud_voxel_reads_per_pixel"] = meanOf(out.cloudVoxelReads);
+  }
   if (scene->settings.mode == "splat")
     j["splat"] = {{"points", (*frame)->splatPoints()}, {"dropped_points", (*frame)->splatPointsDropped()},
                   {"dropped_cells", (*frame)->splatCellsDropped()}, {"samplings", (*frame)->splatSamplings()},
@@ -432,7 +435,8 @@ int cmdBench(const std::vector<std::string>& args) {
     std::printf("  %-10s %8.2f ms\n  steps/pixel %.2f\n  primitive evaluations/pixel %.1f\n", "total",
                 timing.totalMs, steps, evals);
     if (j.contains("cloud_reads_per_pixel"))
-      std::printf("  cloud density lookups/pixel %.1f\n", j["cloud_reads_per_pixel"].get<double>());
+      std::printf("  cloud density lookups/pixel %.1f (of them, voxel reads %.1f)\n", j["cloud_reads_per_pixel"].get<double>(),
+                  j["cloud_voxel_reads_per_pixel"].get<double>());
     if (j.contains("lighting_tiles")) {
       const auto& l = j["lighting_tiles"];
       std::printf("  lighting tiles: %u with mesh fields and reflection rays, %u with fields, %u with reflections, %u neither"

@@ -76,6 +76,7 @@ static int inspectVdb(const std::string& path, bool json) {
     gj["class"] = g.gridClass;
     gj["voxel_size"] = {g.voxelSize.x, g.voxelSize.y, g.voxelSize.z};
     gj["linear_transform"] = g.linear;
+    gj["saved_as_half"] = g.savedAsHalf;
     gj["active_voxels"] = g.activeVoxels;
     gj["index_bounds"] = {{"min", {g.indexMin.x, g.indexMin.y, g.indexMin.z}}, {"max", {g.indexMax.x, g.indexMax.y, g.indexMax.z}}};
     j["grids"].push_back(gj);
@@ -92,8 +93,8 @@ static int inspectVdb(const std::string& path, bool json) {
   }
   std::printf("%s: VDB with %zu grids (read in %.1f ms)\n", path.c_str(), vdb->grids.size(), ms);
   for (const VdbGridInfo& g : vdb->grids)
-    std::printf("  '%s': %s, %s, voxel size %g, %llu active voxels\n", g.name.c_str(), g.valueType.c_str(),
-                g.gridClass.c_str(), g.voxelSize.x, (unsigned long long)g.activeVoxels);
+    std::printf("  '%s': %s%s, %s, voxel size %g, %llu active voxels\n", g.name.c_str(), g.valueType.c_str(),
+                g.savedAsHalf ? " (saved as half floats)" : "", g.gridClass.c_str(), g.voxelSize.x, (unsigned long long)g.activeVoxels);
   if (vdb->loaded)
     std::printf("  loaded '%s': %zu bricks of 8^3, values %g to %g, background %g\n", vdb->loaded->info.name.c_str(),
                 vdb->loaded->leaves.size(), vdb->loaded->minValue, vdb->loaded->maxValue, vdb->loaded->background);

@@ -18,7 +18,7 @@
 namespace hybrid {
 namespace {
 
-constexpr char kMagic[8] = {'h', 'y', 'b', 'v', 'd', 'b', '0', '1'};
+constexpr char kMagic[8] = {'h', 'y', 'b', 'v', 'd', 'b', '0', '2'};
 constexpr size_t kMaxGrids = 4096, kMaxName = 4096;
 
 struct ByteWriter {
@@ -54,15 +54,15 @@ struct ByteReader {
 
 void putInfo(ByteWriter& w, const VdbGridInfo& g) {
   w.put(g.name), w.put(g.valueType), w.put(g.gridClass);
-  w.put(g.voxelSize), w.put(g.indexToWorld), w.put(uint8_t(g.linear)), w.put(g.activeVoxels);
+  w.put(g.voxelSize), w.put(g.indexToWorld), w.put(uint8_t(g.linear)), w.put(uint8_t(g.savedAsHalf)), w.put(g.activeVoxels);
   w.put(g.indexMin), w.put(g.indexMax);
 }
 
 bool getInfo(ByteReader& r, VdbGridInfo& g) {
-  uint8_t linear = 0;
+  uint8_t linear = 0, half = 0;
   bool ok = r.get(g.name) && r.get(g.valueType) && r.get(g.gridClass) && r.get(g.voxelSize) && r.get(g.indexToWorld) &&
-            r.get(linear) && r.get(g.activeVoxels) && r.get(g.indexMin) && r.get(g.indexMax);
-  g.linear = linear != 0;
+            r.get(linear) && r.get(half) && r.get(g.activeVoxels) && r.get(g.indexMin) && r.get(g.indexMax);
+  g.linear = linear != 0, g.savedAsHalf = half != 0;
   return ok;
 }
 
@@ -71,6 +71,7 @@ VdbGridInfo describe(const openvdb::GridBase& grid) {
   g.name = grid.getName();
   g.valueType = grid.valueType();
   g.gridClass = openvdb::GridBase::gridClassToString(grid.getGridClass());
+  g.savedAsHalf = grid.saveFloatAsHalf();
   const openvdb::math::Transform& xf = grid.transform();
   openvdb::Vec3d vs = xf.voxelSize();
   g.voxelSize = glm::dvec3(vs.x(), vs.y(), vs.z());

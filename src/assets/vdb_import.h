@@ -21,6 +21,7 @@ struct VdbGridInfo {
   glm::dvec3 voxelSize{0};
   glm::dmat4 indexToWorld{1};  // for linear transforms (else identity, and linear = false)
   bool linear = false;
+  bool savedAsHalf = false;  // float values stored as half floats in the file (read back as floats)
   uint64_t activeVoxels = 0;
   glm::ivec3 indexMin{0}, indexMax{-1};  // active voxels' bounds, inclusive (empty: max < min)
 };

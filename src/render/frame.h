@@ -31,6 +31,7 @@ struct FrameOutputs {
   FloatImage evals;   // primitive (shape) evaluations of the SDF pass: march, normal, material
   FloatImage transmittance;  // what the primary ray sees through the clouds (1 where none)
   FloatImage cloudReads;     // the clouds pass's density lookups per pixel (0 where none)
+  FloatImage cloudVoxelReads;  // of those and its light map lookups, the ones that read a grid's values
 };
 
 class Frame {

@@ -47,6 +47,7 @@ void allocateOutputs(FrameOutputs& out, VkExtent2D e) {
   out.linear = floatImage(e, 3);
   out.transmittance = floatImage(e, 1);
   out.cloudReads = floatImage(e, 1);
+  out.cloudVoxelReads = floatImage(e, 1);
 }
 
 }  // namespace
@@ -98,8 +99,11 @@ void Frame::readTransmittance(FrameOutputs& out) {
   if (!hasClouds()) return;
   std::vector<uint8_t> bytes = download(ctx_, targets_.transmittance, VK_IMAGE_LAYOUT_GENERAL, 4);
   std::memcpy(out.transmittance.pixels.data(), bytes.data(), bytes.size());
-  bytes = download(ctx_, targets_.cloudReads, VK_IMAGE_LAYOUT_GENERAL, 4);
-  std::memcpy(out.cloudReads.pixels.data(), bytes.data(), bytes.size());
+  bytes = download(ctx_, targets_.cloudReads, VK_IMAGE_LAYOUT_GENERAL, 16);
+  std::vector<float> counts(bytes.size() / 4);  // (lookups, voxel reads, 0, 0)
+  std::memcpy(counts.data(), bytes.data(), bytes.size());
+  for (size_t k = 0; k < out.cloudReads.pixels.size() && 4 * k + 1 < counts.size(); ++k)
+    out.cloudReads.pixels[k] = counts[4 * k], out.cloudVoxelReads.pixels[k] = counts[4 * k + 1];
 }
 
 // Below render scale 1: the geometry the temporal pass wrote for every output pixel, and the

@@ -59,7 +59,7 @@ Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
                    VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     }
   });
-  t.cloudReads = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, storage | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+  t.cloudReads = createImage(ctx, e, VK_FORMAT_R32G32B32A32_SFLOAT, storage | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
   VkDeviceSize tiles = lightingTileCount(e);
   t.lightingTileBounds = createBuffer(ctx, 4 * LIGHTING_TILE_BOUND_UINTS * tiles, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
   t.lightingTiles = createBuffer(ctx, 16 * LIGHTING_VARIANTS * (1 + tiles),

@@ -22,7 +22,7 @@ struct Targets {
   // depth), twice: one written each frame, the other the last frame's (temporal reuse); GENERAL.
   Image cloudGrid[2], cloudGridDepth[2];
   Buffer cloudFallback;  // the composite's pixels that march their own rays (shaders/lib/cloud_fallback.glsl)
-  Image cloudReads;  // R32F: the clouds pass's density lookups per output pixel
+  Image cloudReads;  // RGBA32F (xy): the clouds pass's density lookups per output pixel, and its voxel reads
   // The lighting pass's tiles: an indirect draw per variant of its shader and room to list every
   // tile for each (their points are a vertex buffer), and each tile's bounds
   // (shaders/lighting_tiles.comp.glsl).

@@ -80,9 +80,9 @@ std::string volumeScene(const std::string& file, const Placement& p, double dens
   return buf;
 }
 
-// The shipped cumulus seen from 16 m in the sun, with `settings` (JSON members).
-Scene cumulusScene(const std::string& settings) {
-  const std::string cumulus = sourcePath("content/clouds/cumulus.vdb");
+// The shipped cumulus (or another file) seen from 16 m in the sun, with `settings` (JSON members).
+Scene cumulusScene(const std::string& settings, const std::string& file = "") {
+  const std::string cumulus = file.empty() ? sourcePath("content/clouds/cumulus.vdb") : file;
   auto s = parseScene(R"({"camera": {"position": [0, 3, 16], "target": [0, 3.5, 0], "fov_y_deg": 50, "near": 0.05, "far": 200},
       "lights": [{"type": "directional", "direction": [0.5, -0.6, -0.4], "intensity": 3}],
       "volumes": [{"file": ")" + cumulus + R"(", "position": [0, 3, 0], "density": 3}],
@@ -180,6 +180,47 @@ TEST_F(RenderTest, ACloudReachingBehindTheCameraIsDrawnWhereItIsSeen) {
     }
   EXPECT_GT(fogged, 200);
   EXPECT_GT(clear, 2000);
+}
+
+// A grid saved as half floats (OpenVDB's setSaveFloatAsHalf, as many production files are) loads
+// as the float grid it was written from, within half's precision: the uniform box (its values, 1
+// and multiples of 1/512, are exact in half) draws the float file's transmittance exactly; the
+// cumulus (the shipped one's generator and seed) loads rounded values, and since the GPU's bricks
+// hold half floats anyway (render/brick_texels.h), draws exactly the float file's image.
+TEST_F(RenderTest, AGridSavedAsHalfFloatsDrawsAsItsFloatGrid) {
+  const std::string full = cloudFile("uniform_box", "box", "--half 1,0.5,0.75 --voxel 0.02");
+  const std::string half = cloudFile("uniform_box_half", "box", "--half 1,0.5,0.75 --voxel 0.02 --store half");
+  auto halfInfo = readVdb(half, std::nullopt, true), fullInfo = readVdb(full, std::nullopt, true);
+  ASSERT_TRUE(halfInfo && fullInfo);
+  EXPECT_TRUE(halfInfo->grids.at(0).savedAsHalf);
+  EXPECT_FALSE(fullInfo->grids.at(0).savedAsHalf);
+  const Placement p{{0, 2, 0}, {0, 0, 0}, 1.0};
+  FrameOutputs a = render(parse(volumeScene(full, p, 0.8)), 128, 96), b = render(parse(volumeScene(half, p, 0.8)), 128, 96);
+  double worst = 0;
+  int cloud = 0;
+  for (size_t k = 0; k < a.transmittance.pixels.size(); ++k) {
+    worst = std::max(worst, double(std::abs(a.transmittance.pixels[k] - b.transmittance.pixels[k])));
+    cloud += a.transmittance.pixels[k] < 0.9f;
+  }
+  std::printf("half against float: largest transmittance difference %.6f over %d cloud pixels\n", worst, cloud);
+  EXPECT_GT(cloud, 1000);
+  EXPECT_EQ(worst, 0.0);
+
+  const std::string cumulusHalf = cloudFile("cumulus_half", "cumulus", "--seed 1 --voxel 0.15 --store half");
+  auto rounded = readVdb(cumulusHalf, std::string(), true), exact = readVdb(sourcePath("content/clouds/cumulus.vdb"), std::string(), true);
+  ASSERT_TRUE(rounded && rounded->loaded && exact && exact->loaded);
+  EXPECT_NE(rounded->loaded->minValue, exact->loaded->minValue) << "the half file should round some values";
+  EXPECT_NEAR(rounded->loaded->minValue, exact->loaded->minValue, 1e-3 * exact->loaded->minValue);
+  FrameOutputs f = render(cumulusScene(R"("quality": "reference")"), 128, 72);
+  FrameOutputs h = render(cumulusScene(R"("quality": "reference")", cumulusHalf), 128, 72);
+  double sum = 0, largest = 0;
+  for (size_t k = 0; k < f.linear.pixels.size(); ++k) {
+    double d = std::abs(double(f.linear.pixels[k] - h.linear.pixels[k]));
+    sum += d * d, largest = std::max(largest, d);
+  }
+  double rmse = std::sqrt(sum / double(f.linear.pixels.size()));
+  std::printf("the cumulus saved as half against as float: linear RMSE %.6f, largest difference %.6f\n", rmse, largest);
+  EXPECT_EQ(largest, 0.0);
 }
 
 // A cloud behind an SDF wall and behind a mesh: transmittance exactly 1 on their pixels; and the
@@ -402,22 +443,30 @@ TEST_F(RenderTest, NanoVdbGridsDrawWhatTheBricksDraw) {
 
 // Empty space skipped (clouds.skip_empty, on: the cells without a brick and the bricks' empty
 // octants crossed at once) draws the cumulus the dense march of its box draws, with fewer density
-// lookups: only the samples' places change (a skip restarts the steps where it lands).
+// lookups, and far fewer of them read voxels (the dense march reads the grid at every step, the
+// sparse one only where a value can be other than 0): only the samples' places change (a skip
+// restarts the steps where it lands).
 TEST_F(RenderTest, SkippingEmptySpaceDrawsWhatTheDenseMarchDrawsWithFewerLookups) {
   const int W = 128, H = 72;
   FrameOutputs sparse = render(cumulusScene(R"("quality": "reference", "clouds.light_map": "on")"), W, H);
   FrameOutputs dense = render(cumulusScene(R"("quality": "reference", "clouds.light_map": "on", "clouds.skip_empty": false)"), W, H);
-  double sum = 0, readsSparse = 0, readsDense = 0, cloud = 0;
+  double sum = 0, readsSparse = 0, readsDense = 0, voxelsSparse = 0, voxelsDense = 0, cloud = 0;
   for (size_t k = 0; k < sparse.linear.pixels.size(); ++k) sum += std::pow(double(dense.linear.pixels[k] - sparse.linear.pixels[k]), 2);
-  for (size_t k = 0; k < sparse.cloudReads.pixels.size(); ++k)
+  for (size_t k = 0; k < sparse.cloudReads.pixels.size(); ++k) {
     readsSparse += sparse.cloudReads.pixels[k], readsDense += dense.cloudReads.pixels[k];
+    voxelsSparse += sparse.cloudVoxelReads.pixels[k], voxelsDense += dense.cloudVoxelReads.pixels[k];
+    EXPECT_LE(sparse.cloudVoxelReads.pixels[k], sparse.cloudReads.pixels[k]);
+    EXPECT_EQ(dense.cloudVoxelReads.pixels[k], dense.cloudReads.pixels[k]) << "the dense march reads voxels at every lookup";
+  }
   for (float t : sparse.transmittance.pixels) cloud += t < 0.5;
   double rmse = std::sqrt(sum / double(sparse.linear.pixels.size()));
-  std::printf("sparse against dense: linear RMSE %.5f over %g cloud pixels; lookups %.0f against %.0f (%.2fx)\n", rmse, cloud,
-              readsSparse, readsDense, readsDense / readsSparse);
+  std::printf("sparse against dense: linear RMSE %.5f over %g cloud pixels; lookups %.0f against %.0f (%.2fx), voxel reads %.0f "
+              "against %.0f (%.2fx)\n",
+              rmse, cloud, readsSparse, readsDense, readsDense / readsSparse, voxelsSparse, voxelsDense, voxelsDense / voxelsSparse);
   EXPECT_GT(cloud, 500);
   EXPECT_LT(rmse, 0.002);
   EXPECT_LT(readsSparse, 0.65 * readsDense);
+  EXPECT_LT(voxelsSparse, 0.45 * voxelsDense);
 }
 
 // clouds.steps counts a ray's steps across its own chord of the box, not the box diagonal's: a
