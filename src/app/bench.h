@@ -1,6 +1,7 @@
 #pragma once
 // Pieces of `hybrid bench`: timing frames, and the speed-against-error sweep (bench_sweep.cpp).
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -13,6 +14,10 @@ namespace hybrid {
 struct FrameTiming {
   std::vector<std::pair<std::string, double>> passes;  // median GPU ms per pass, in frame order
   double totalMs = 0;                                  // median of the per-frame sums
+  // Every timed frame's GPU ms per pass and their sums, in frame order (--compare pairs frame f of
+  // this run with frame f of the baseline's, drawn just before or after it).
+  std::map<std::string, std::vector<double>> frameMs;
+  std::vector<double> frameTotals;
   // What the first warm-up frame built once for the frames after it (the light maps: *_maps
   // passes), GPU ms: not the frame's cost, but what a change of light or object costs again.
   std::vector<std::pair<std::string, double>> builds;
@@ -29,6 +34,7 @@ std::vector<FrameTiming> timeFramesInterleaved(const std::vector<Frame*>& frames
                                               const std::function<void(int, size_t)>& after = {});
 double meanOf(const FloatImage& image);
 double median(std::vector<double> values);  // (0 for none; the mean of the middle two for an even count)
+double quantile(std::vector<double> values, double q);  // linear between the sorted values (0 for none)
 
 // Display-referred error of an 8-bit image against a reference (RGB): RMSE in [0, 1] units and
 // PSNR in dB (infinite when equal).

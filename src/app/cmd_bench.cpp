@@ -24,6 +24,14 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  double at = std::clamp(q, 0.0, 1.0) * double(v.size() - 1);
+  size_t i = size_t(at);
+  return i + 1 < v.size() ? v[i] + (at - double(i)) * (v[i + 1] - v[i]) : v[i];
+}
+
 std::vector<FrameTiming> timeFramesInterleaved(const std::vector<Frame*>& frames, int count,
                                               const std::function<void(int, size_t)>& before,
                                               const std::function<void(int, size_t)>& after) {
@@ -59,6 +67,8 @@ std::vector<FrameTiming> timeFramesInterleaved(const std::vector<Frame*>& frames
   for (size_t k = 0; k < frames.size(); ++k) {
     for (const std::string& name : samples[k].order) timings[k].passes.push_back({name, median(samples[k].passes[name])});
     timings[k].totalMs = median(samples[k].totals);
+    timings[k].frameMs = samples[k].passes;
+    timings[k].frameTotals = samples[k].totals;
   }
   return timings;
 }
@@ -223,14 +233,34 @@ static nlohmann::ordered_json compareWithBaseline(Frame& frame, const std::vecto
   b["evals_per_pixel"] = meanOf(base.evals);
   b["pipeline_compile_ms"] = frame.lastCompileMs();
   j["baseline"] = b;
+  // Each ratio is the median over the frame pairs of baseline / this (frame f of each drawn one after
+  // the other: a burst of load on the shared machine falls on both of a pair), with its quartiles;
+  // the ratio of the two medians where a pass was not timed in every frame of both.
   auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
-  nlohmann::ordered_json r;
-  r["total_ms"] = ratio(t.totalMs, timing.totalMs);
+  nlohmann::ordered_json r, spread;
+  auto paired = [&](const std::string& key, const std::vector<double>* a, const std::vector<double>* b, double medianA,
+                    double medianB) {
+    if (!a || !b || a->size() != b->size() || a->empty()) {
+      r[key] = ratio(medianA, medianB);
+      return;
+    }
+    std::vector<double> pairs;
+    for (size_t f = 0; f < a->size(); ++f) pairs.push_back(ratio((*a)[f], (*b)[f]));
+    r[key] = median(pairs);
+    spread[key] = {quantile(pairs, 0.25), quantile(pairs, 0.75)};
+  };
+  auto framesOf = [](const FrameTiming& ft, const std::string& name) -> const std::vector<double>* {
+    auto it = ft.frameMs.find(name);
+    return it == ft.frameMs.end() ? nullptr : &it->second;
+  };
+  paired("total_ms", &t.frameTotals, &timing.frameTotals, t.totalMs, timing.totalMs);
   for (auto& [name, ms] : t.passes)
     for (auto& [mine, myMs] : timing.passes)
-      if (name == mine && (name == "sdf" || name == "lighting" || name == "resolve")) r[name + "_ms"] = ratio(ms, myMs);
+      if (name == mine && (name == "sdf" || name == "lighting" || name == "resolve"))
+        paired(name + "_ms", framesOf(t, name), framesOf(timing, name), ms, myMs);
   r["evals_per_pixel"] = ratio(meanOf(base.evals), meanOf(out.evals));
   j["ratios"] = r;
+  j["ratio_quartiles"] = spread;
   j["errors"] = imageErrors(base, out);
   return j;
 }
@@ -467,8 +497,8 @@ int cmdBench(const std::vector<std::string>& args) {
                   c["set"].dump().c_str(), c["baseline"]["total_ms"].get<double>(),
                   c["baseline"]["passes"].value("sdf", 0.0), c["baseline"]["evals_per_pixel"].get<double>(),
                   c["baseline"]["steps_per_pixel"].get<double>());
-      std::printf("  baseline / this: %s\n  this against the baseline: %s\n", c["ratios"].dump().c_str(),
-                  c["errors"].dump().c_str());
+      std::printf("  baseline / this (median of the frame pairs): %s\n  their quartiles: %s\n  this against the baseline: %s\n",
+                  c["ratios"].dump().c_str(), c["ratio_quartiles"].dump().c_str(), c["errors"].dump().c_str());
     }
   }
   return Context::validationMessages > 0 ? kExitFailure : kExitOk;

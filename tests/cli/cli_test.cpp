@@ -170,6 +170,23 @@ TEST(Cli, BenchMeasuresTheInteractiveConfigurationOnACameraPath) {
   EXPECT_FALSE(nlohmann::json::parse(ref.output).contains("psnr_db"));
 }
 
+// --compare: the baseline's frames interleaved with this run's; each ratio is the median of the
+// frame pairs' baseline / this, with its quartiles around it. The same settings twice: ratios near 1.
+TEST(Cli, BenchComparesFramePairsWithTheirQuartiles) {
+  std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/default.json";
+  Result r = run("bench " + scene + " --size 64x36 --frames 6 --json --compare ao.mode=off");
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto c = nlohmann::json::parse(r.output)["compare"];
+  for (const char* key : {"total_ms", "sdf_ms", "lighting_ms"}) {
+    ASSERT_TRUE(c["ratios"].contains(key) && c["ratio_quartiles"].contains(key)) << key << ": " << c.dump();
+    double ratio = c["ratios"][key], q1 = c["ratio_quartiles"][key][0], q3 = c["ratio_quartiles"][key][1];
+    EXPECT_GT(ratio, 0.0) << key;
+    EXPECT_LE(q1, ratio) << key;
+    EXPECT_GE(q3, ratio) << key;
+  }
+  EXPECT_GT(c["errors"]["rmse"].get<double>(), 0.0) << "AO off changes the image";
+}
+
 TEST(Cli, UnwritableOutputIsAFailureWithoutPartialFiles) {
   std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/default.json";
   Result r = run("render " + scene + " --size 16x16 --out /no/such/dir/x.png");
