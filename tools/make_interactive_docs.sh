@@ -203,9 +203,10 @@ print("The lighting pass with the meshes' fields against the same pass without t
       "shadow ray reads each instance's light map instead (`mesh.light_map`; the instance's own pixels march "
       "the first three steps of its field first) and a reflection ray takes at most 24 steps in a field "
       "(`reflection.mesh_steps`); \"marched\" is interactive with both off (`--set mesh.light_map=off --set "
-      "reflection.mesh_steps=4096`). PSNR: the still image against the reference; moving: the worst frame of "
-      "`--path fly:2` against the reference at each frame's camera.\n")
-print("| configuration | lighting ms with fields | without | ratio | total ms with | without | PSNR still dB | moving worst dB |")
+      "reflection.mesh_steps=4096`). The ratio is the median over the frame pairs of with / without (bench's "
+      "`ratios`), its quartiles beside it; the milliseconds are each run's medians. PSNR: the still image against the "
+      "reference; moving: the worst frame of `--path fly:2` against the reference at each frame's camera.\n")
+print("| configuration | lighting ms with fields | without | ratio (quartiles) | total ms with | without | PSNR still dB | moving worst dB |")
 print("|---|---|---|---|---|---|---|---|")
 moving = {"interactive": load("helmet_fly"), "marched": load("fields_marched_moving")}
 still = {"interactive": load("helmet_still"), "marched": load("fields_marched_still")}
@@ -214,8 +215,10 @@ for quality in ["reference", "interactive", "marched"]:
     b = j["compare"]["baseline"]
     s = psnr(still[quality], "worst") if quality in still else "—"
     m = psnr(moving[quality], "worst") if quality in moving else "—"
+    q = j["compare"]["ratio_quartiles"]["lighting_ms"]  # (baseline / this: inverted, the order turns)
+    ratio = f"{1 / j['compare']['ratios']['lighting_ms']:.2f}x ({1 / q[1]:.2f}-{1 / q[0]:.2f})"
     print(f"| {quality} | {j['passes']['lighting']:.1f} | {b['passes']['lighting']:.1f} | "
-          f"{j['passes']['lighting'] / b['passes']['lighting']:.2f}x | {j['total_ms']:.1f} | {b['total_ms']:.1f} | {s} | {m} |")
+          f"{ratio} | {j['total_ms']:.1f} | {b['total_ms']:.1f} | {s} | {m} |")
 print()
 print("## The course, played (content/game/course.json)\n")
 print("`hybrid demo content/game/course.json --headless --script content/game/course_run.json --frames 140 "
