@@ -56,10 +56,16 @@ void main() {
   float roughness = normalRoughness.w;
   float depth = linearDepth(texelFetch(depthTex, px, 0).r);
 
-  // Gather over a disc whose radius grows with roughness; skip samples on other surfaces.
+  // Gather over a disc whose radius grows with roughness; skip samples on other surfaces. Each
+  // sample is weighted by 1 / (1 + its luminance) when the disc is wider than a pixel (Karis 2014):
+  // one ray that met a highlight (the sun on a mirror, an HDR spike) is one sample of the lobe, and
+  // an even mean would copy it to every pixel whose disc has a tap on it, a pattern of bright dots.
   float radius = roughness * frame.shadow.w / frame.sampling.x;  // (the blur is in output pixels)
-  vec3 sum = imageLoad(reflectionIn, px).rgb;
-  float weight = 1.0;
+  vec3 own = imageLoad(reflectionIn, px).rgb;
+  const vec3 LUMA = vec3(0.2126, 0.7152, 0.0722);
+  float wOwn = radius >= 0.5 ? 1.0 / (1.0 + dot(own, LUMA)) : 1.0;
+  vec3 sum = own * wOwn;
+  float weight = wOwn;
   if (radius >= 0.5) {
 #ifdef PACKED_SAMPLES
     const int taps = 8;  // (the sampled grid's pixels are twice as far apart: the disc has a quarter of them)
@@ -73,8 +79,10 @@ void main() {
       if (texelFetch(gAux, q, 0).x == LAYER_SKY) continue;
       float dq = linearDepth(texelFetch(depthTex, q, 0).r);
       if (abs(dq - depth) > 0.05 * depth) continue;
-      sum += imageLoad(reflectionIn, q).rgb;
-      weight += 1.0;
+      vec3 c = imageLoad(reflectionIn, q).rgb;
+      float w = 1.0 / (1.0 + dot(c, LUMA));
+      sum += c * w;
+      weight += w;
     }
   }
   vec3 reflected = sum / weight;
