@@ -29,11 +29,24 @@ struct Invalid {  // thrown inside the importer only
 std::string at(const char* array, size_t i) { return std::string("/") + array + "/" + std::to_string(i); }
 
 // Images decode through stb (libstb); KTX2 and WebP have no decoder here.
+// `model`: the model being read, whose buffers and bufferViews are in place when its images are.
 bool loadImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
-               const unsigned char* bytes, int size, void*) {
+               const unsigned char* bytes, int size, void* model) {
   if (image->mimeType == "image/ktx2" || image->mimeType == "image/webp") {
     *err = "/images/" + std::to_string(index) + ": " + image->mimeType + " images are not supported (no decoder in this build)";
     return false;
+  }
+  // (tinygltf hands over an image's bufferView unchecked against its buffer: a fuzzed GLB's image
+  // reached past it, and the decoder read beyond the heap block.)
+  if (image->bufferView >= 0 && model) {
+    const auto& m = *static_cast<const tinygltf::Model*>(model);
+    const tinygltf::BufferView& v = m.bufferViews[size_t(image->bufferView)];
+    const std::vector<unsigned char>& data = m.buffers[size_t(v.buffer)].data;
+    if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset) {
+      *err = "/images/" + std::to_string(index) + ": its bufferView (bytes " + std::to_string(v.byteOffset) + " to " +
+             std::to_string(v.byteOffset + v.byteLength) + ") reaches past its buffer of " + std::to_string(data.size()) + " bytes";
+      return false;
+    }
   }
   int w, h, n;
   unsigned char* data = stbi_load_from_memory(bytes, size, &w, &h, &n, 4);
@@ -652,10 +665,10 @@ Expected<Model> importGltfFromMemory(const uint8_t* data, size_t size, const std
   if (!prepared) return prepared.error();
   const std::vector<uint8_t>& bytes = prepared->bytes;
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(loadImage, nullptr);
+  tinygltf::Model g;
+  loader.SetImageLoader(loadImage, &g);
   loader.SetStoreOriginalJSONForExtrasAndExtensions(false);
   loader.SetFsCallbacks({tinygltf::FileExists, tinygltf::ExpandFilePath, readExternal, tinygltf::WriteWholeFile, nullptr});
-  tinygltf::Model g;
   std::string err, warn;
   bool ok = false;
   try {  // tinygltf throws (std::bad_alloc, nlohmann exceptions) on some malformed files
