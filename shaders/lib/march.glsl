@@ -257,10 +257,11 @@ float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, 
 // the light is then beyond it). With MESH_LIGHT_MAPS an instance's light map in place of its
 // march; on the instance's own pixels after MESH_OWN_STEPS steps of it (its self-shadows are
 // finer than its map: creases and thin parts' shadows a voxel wide).
-// (Measured on the helmet, interactive: PSNR still, fly:2's worst frame, and the lighting against
-// the pass without fields: 0 steps 38.7 dB, 29.6 dB, 1.51x; 3 steps 40.15, 30.05, 1.65x; every
-// step 40.35, 30.11, 1.79x.)
-const int MESH_OWN_STEPS = 3;
+// (Measured on the helmet, interactive: PSNR still, fly:2's worst frame, and the lighting's time
+// over the pass without fields, the median of four processes, alternated: 0 steps 38.87 dB,
+// 29.84 dB, +3.50 ms; 1 step 40.31, 30.36, +3.80; 2 steps 40.32, 30.36, +3.93; 3 steps 40.35,
+// 30.36, +3.98. One step takes the creases' shadows; the steps after it add nothing visible.)
+const int MESH_OWN_STEPS = 1;
 #ifdef TRANSMISSION
 // What the glass lets through toward the light, marched apart from the opaque nodes. A ray that
 // meets it passes the material's transmission times what Fresnel (Schlick, at the entry's angle,
