@@ -61,25 +61,79 @@ void main() {
   float nearT = tFar, nearOff = 2.25;  // (how far off its disc the ray passes, in radii squared)
   ivec2 size = ivec2(frame.resolution.xy);
   // A neighbour's disc matters only where it is nearer than this pixel's point by more than about
-  // a point's cell (a silhouette, a crease), or where this pixel has none: elsewhere its plane and
-  // this pixel's are the same surface's, and only this pixel's point is read.
+  // a point's cell, and nearer than this point's tangent plane at the neighbour's ray (a
+  // silhouette, a crease): elsewhere its plane and this pixel's are the same surface's (on a floor
+  // seen at a grazing angle, the next row down is far nearer), and only this pixel's point is
+  // read. Where this pixel has none (a gap between points), its nearest neighbour's stands in for
+  // it, and every neighbour counts only where that one's disc misses the ray.
   uvec2 own = all(lessThan(px, size)) ? texelFetch(visibility, px.y * size.x + px.x).xy : uvec2(0xffffffffu);
-  float ownDepth = own.y == 0xffffffffu ? 3.4e38 : uintBitsToFloat(own.y);
+  bool hasOwn = own.y != 0xffffffffu;
 #ifdef SPLAT_BRUSH
   // (Strokes overlap one another on purpose: every neighbour's counts, two pixels out.)
   const int REACH = 2;
-  float nearer = 3.4e38;
 #else
   const int REACH = 1;
-  float nearer = ownDepth * (1.0 - 2.0 * frame.march.w);
 #endif
   const int SIDE = 2 * REACH + 1, OWN = SIDE * SIDE / 2;
-  uint splatPoint = 0u;  // the winner's seed (a stroke's colour varies with it)
+  // The neighbours' keys (a loop of constant length: unrolled), and the nearest of them.
+  uvec2 keys[SIDE * SIDE];
+  uvec2 stand = own;
+  int standK = OWN;
   for (int k = 0; k < SIDE * SIDE; ++k) {
     ivec2 q = px + ivec2(k % SIDE - REACH, k / SIDE - REACH);
-    bool inside = all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
-    uvec2 key = k == OWN ? own : inside ? texelFetch(visibility, q.y * size.x + q.x).xy : uvec2(0xffffffffu);
-    if (key.y == 0xffffffffu || (k != OWN && !(uintBitsToFloat(key.y) < nearer))) continue;
+    bool inside = k != OWN && all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, size));
+    keys[k] = k == OWN ? own : inside ? texelFetch(visibility, q.y * size.x + q.x).xy : uvec2(0xffffffffu);
+    bool nearest = !hasOwn && keys[k].y != 0xffffffffu && (stand.y == 0xffffffffu || uintBitsToFloat(keys[k].y) < uintBitsToFloat(stand.y));
+    stand = nearest ? keys[k] : stand, standK = nearest ? k : standK;
+  }
+  bool hasStand = stand.y != 0xffffffffu;
+  float standDepth = hasStand ? uintBitsToFloat(stand.y) : 3.4e38;
+  vec4 standCentre = texelFetch(points, 2 * int(hasStand ? stand.x : 0u)), standNormal = texelFetch(points, 2 * int(hasStand ? stand.x : 0u) + 1);
+  vec3 toStand = standCentre.xyz - origin;
+  if (hasOwn && standDepth * rayLength <= tFar) {  // (the key's view depth, along the unit ray)
+    h = Hit(true, standDepth * rayLength, standDepth * rayLength, 0), splatNormal = standNormal;
+    nearOff = 0.0, nearT = h.t, nearNormal = standNormal;
+  }
+  uint splatPoint = hasStand ? splatSeed(standCentre.xyz) : 0u;  // the winner's seed (a stroke's colour varies with it)
+  if (!hasOwn && hasStand) {  // the stand-in's disc, as a neighbour's
+    float rn = dot(dir, standNormal.xyz), t = dot(toStand, standNormal.xyz) / rn;
+    vec3 off = dir * t - toStand;
+#ifdef SPLAT_BRUSH
+    float offDisc = splatStroke(off, standNormal.xyz, standCentre.w, splatPoint, uvec2(px));
+#else
+    float offDisc = dot(off, off) / (standCentre.w * standCentre.w);
+#endif
+    bool facing = abs(rn) > 1e-4 && t > 0.0 && t <= tFar;
+    if (facing && offDisc <= 1.0) h = Hit(true, t, t, 0), splatNormal = standNormal;
+    if (facing && offDisc < nearOff) nearOff = offDisc, nearT = t, nearNormal = standNormal;
+  }
+#ifdef SPLAT_BRUSH
+  float nearer = 3.4e38;
+#else
+  float nearer = standDepth * (1.0 - 2.0 * frame.march.w);
+#endif
+  // Which neighbours count; then a loop over those alone, their points read there: a group of
+  // pixels inside a surface reads its own points and takes one turn of it, not nine (on llvmpipe
+  // a branch skips nothing; a loop takes turns until every pixel of its group is done, and at
+  // least one).
+  uint counted = 0u;
+  for (int k = 0; k < SIDE * SIDE; ++k) {
+    ivec2 q = px + ivec2(k % SIDE - REACH, k / SIDE - REACH);
+    float depthQ = uintBitsToFloat(keys[k].y);
+    bool valid = k != OWN && k != standK && keys[k].y != 0xffffffffu;
+    bool counts = valid && depthQ < nearer;
+#ifndef SPLAT_BRUSH
+    // (The stand-in's plane at the neighbour's ray, whose forward part is 1: its view depth.)
+    vec3 rayQ = pixelRay(vec2(q));
+    float rn = dot(rayQ, standNormal.xyz), onPlane = dot(toStand, standNormal.xyz) / rn;
+    counts = counts && (abs(rn) < 1e-3 * length(rayQ) || !(onPlane > 0.0) || depthQ < onPlane * (1.0 - 2.0 * frame.march.w));
+#endif
+    counts = counts || valid && !hasOwn && !h.hit;  // (a gap the stand-in does not cover: every one)
+    counted |= counts ? 1u << k : 0u;
+  }
+  for (; counted != 0u; counted &= counted - 1u) {
+    int k = findLSB(counted);
+    uvec2 key = keys[k];
     vec4 centre = texelFetch(points, 2 * int(key.x)), normal = texelFetch(points, 2 * int(key.x) + 1);
     vec3 toCentre = centre.xyz - origin;
     float rn = dot(dir, normal.xyz), t = dot(toCentre, normal.xyz) / rn;  // on the disc's plane
@@ -91,7 +145,6 @@ void main() {
     float offDisc = dot(off, off) / (centre.w * centre.w);
 #endif
     bool facing = abs(rn) > 1e-4 && t > 0.0 && t <= tFar;
-    if (k == OWN) t = uintBitsToFloat(key.y) * rayLength, offDisc = 0.0, facing = t <= tFar;  // (the key's view depth, along the unit ray)
     if (facing && offDisc <= 1.0 && t < h.t) {
       h = Hit(true, t, t, 0), splatNormal = normal;
 #ifdef SPLAT_BRUSH
