@@ -7,7 +7,9 @@
 // depth where the pixel's ray meets the point's tangent plane: on an oblique surface the points
 // that fall in one pixel are far apart in depth, the plane's depth there is the surface's; a
 // nearly edge-on point's, its centre's);
-// depth-tested against the raster depth (the composite of DESIGN.md, per output pixel). The
+// depth-tested against the raster depth (the composite of DESIGN.md, per output pixel) where the
+// scene has meshes (BEHIND_MESHES: elsewhere the raster depth is empty, and its read a fifth of
+// the splat's time; a point behind a mesh would lose the composite later all the same). The
 // points' discs reach past their pixel: the SDF pass (SPLAT_MODE) gathers each pixel's and its
 // neighbours' and keeps the nearest disc its ray meets (one atomic per point, not one per covered
 // pixel: on llvmpipe an atomic and its loop were most of the splat's cost).
@@ -15,10 +17,12 @@
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
 #include "lib/camera.glsl"
 #include "lib/splat.glsl"
-layout(local_size_x = SPLAT_GROUP) in;
+layout(local_size_x = SPLAT_POINT_GROUP) in;
+layout(constant_id = 0) const bool BEHIND_MESHES = true;
 layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
 layout(std430, set = 0, binding = BINDING_SPLAT_COUNTERS) readonly buffer Counters { SplatCounters counters; };
-layout(std430, set = 0, binding = BINDING_SPLAT_POINTS) readonly buffer Points { vec4 points[]; };
+// (The points as a texel buffer: gathered, where a storage buffer is read lane by lane on llvmpipe.)
+layout(set = 0, binding = BINDING_SPLAT_POINTS) uniform samplerBuffer points;
 layout(std430, set = 0, binding = BINDING_SPLAT_VISIBILITY) buffer Visibility { uint64_t visibility[]; };
 layout(push_constant) uniform Splat { int budget, pointBase; } pc;  // (the half that holds the points)
 
@@ -26,8 +30,8 @@ void main() {
   uint i = gl_GlobalInvocationID.x;
   if (i >= min(counters.points, uint(pc.budget))) return;
   i += uint(pc.pointBase);
-  vec4 pr = points[2 * i];
-  vec3 q = pr.xyz - frame.cameraPosition.xyz, n = points[2 * i + 1].xyz;
+  vec4 pr = texelFetch(points, 2 * int(i));
+  vec3 q = pr.xyz - frame.cameraPosition.xyz, n = texelFetch(points, 2 * int(i) + 1).xyz;
   float z = dot(q, frame.cameraForward.xyz);
   if (z <= frame.cameraUp.w) return;
   vec4 clip = frame.viewProjRel * vec4(q, 1.0);
@@ -35,9 +39,11 @@ void main() {
   ivec2 size = ivec2(frame.resolution.xy);
   if (any(lessThan(px, ivec2(0))) || any(greaterThanEqual(px, size))) return;
   float depth = splatPixelDepth(q, n, pr.w, pixelRay(vec2(px)), z);
-  if (reversedDepth(depth) < texelFetch(rasterDepth, px, 0).r) return;  // behind a mesh
+  if (BEHIND_MESHES && reversedDepth(depth) < texelFetch(rasterDepth, px, 0).r) return;  // behind a mesh
   // (Points equally near, as a plane's are, are ordered by their positions' hash in the depth's 8
   // lowest bits, 1.5e-5 of it: not by their numbers, which vary from run to run.)
   uint bits = (floatBitsToUint(depth) & 0xffffff00u) | (splatSeed(pr.xyz) & 0xffu);
-  atomicMin(visibility[px.y * size.x + px.x], (uint64_t(bits) << 32) | uint64_t(i));
+  uint64_t key = (uint64_t(bits) << 32) | uint64_t(i);
+  uint at = px.y * size.x + px.x;
+  atomicMin(visibility[at], key);
 }

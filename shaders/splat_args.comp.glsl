@@ -11,5 +11,5 @@ void main() {
   int consumed = pc.level & 1;
   counters.cells[consumed] = 0u;
   counters.sampleDispatch = uvec4((counters.cells[1 - consumed] + uint(SPLAT_GROUP) - 1u) / uint(SPLAT_GROUP), 1u, 1u, 0u);
-  counters.splatDispatch = uvec4((min(counters.points, uint(pc.budget)) + uint(SPLAT_GROUP) - 1u) / uint(SPLAT_GROUP), 1u, 1u, 0u);
+  counters.splatDispatch = uvec4((min(counters.points, uint(pc.budget)) + uint(SPLAT_POINT_GROUP) - 1u) / uint(SPLAT_POINT_GROUP), 1u, 1u, 0u);
 }

@@ -7,7 +7,7 @@
 #include "shared/bindings.h"
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
 #include "lib/splat_keep.glsl"
-layout(local_size_x = SPLAT_GROUP) in;
+layout(local_size_x = SPLAT_POINT_GROUP) in;
 layout(push_constant) uniform Keep {
   int from, to;  // the two halves' first points
   int budget;

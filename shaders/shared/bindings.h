@@ -202,6 +202,7 @@ struct MeshPush {
 // lists, in turn), the points, what did not fit, and the indirect dispatches of the next level and
 // of the splat.
 #define SPLAT_GROUP 64
+#define SPLAT_POINT_GROUP 256  // (the splat and the keep pass: a point each; fewer groups, 5 % faster on llvmpipe)
 struct SplatCounters {
   uint cells[2];
   uint points;
@@ -211,7 +212,7 @@ struct SplatCounters {
   uint sampledCells;   // cells the sampler read (a resampling after an edit: only those near the nodes it touched)
   uint keptPoints;     // points copied from the last sampling
   uvec4 sampleDispatch;  // groups of SPLAT_GROUP cells of the next level
-  uvec4 splatDispatch;   // groups of SPLAT_GROUP points
+  uvec4 splatDispatch;   // groups of SPLAT_POINT_GROUP points
   // What a sampling keeps of the last one's points (lib/splat_keep.glsl): the box an edit touched
   // (w: 1 when something is kept, 0 when sampling afresh) and the camera the points were sampled
   // from, as FrameUniforms has it (eye and tan(fov/2), right and aspect, up and near, forward and

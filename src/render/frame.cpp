@@ -92,7 +92,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
                                            VK_SHADER_STAGE_COMPUTE_BIT, 32);
   p.splatLayout = createPipelineLayout(ctx,
                                        {{BINDING_FRAME, ubo}, {BINDING_RASTER_DEPTH, tex}, {BINDING_SPLAT_COUNTERS, ssbo},
-                                        {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_VISIBILITY, ssbo}},
+                                        {BINDING_SPLAT_POINTS, texel}, {BINDING_SPLAT_VISIBILITY, ssbo}},
                                        VK_SHADER_STAGE_COMPUTE_BIT, 8);
   p.splatArgsLayout = createPipelineLayout(ctx, {{BINDING_SPLAT_COUNTERS, ssbo}}, VK_SHADER_STAGE_COMPUTE_BIT, 8);
   p.splatKeepLayout = createPipelineLayout(
@@ -117,7 +117,8 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   if (ctx.int64Atomics) {  // (the splat's atomicMin is 64-bit)
     StaticSpirv splat = staticSpirv(StaticShader::splat_comp), args = staticSpirv(StaticShader::splat_args_comp);
     StaticSpirv keep = staticSpirv(StaticShader::splat_keep_comp);
-    p.splat = createComputePipeline(ctx, p.splatLayout.layout, splat.code, splat.bytes);
+    p.splat = createComputePipeline(ctx, p.splatLayout.layout, splat.code, splat.bytes, {0});
+    p.splatBehindMeshes = createComputePipeline(ctx, p.splatLayout.layout, splat.code, splat.bytes, {1});
     p.splatArgs = createComputePipeline(ctx, p.splatArgsLayout.layout, args.code, args.bytes);
     p.splatKeep = createComputePipeline(ctx, p.splatKeepLayout.layout, keep.code, keep.bytes);
   }
@@ -205,7 +206,7 @@ Frame::~Frame() {
   destroyPipelineLayout(ctx_, passes_.cloudLightLayout);
   if (passes_.meshLightMap) vkDestroyPipeline(ctx_.device, passes_.meshLightMap, nullptr);
   destroyPipelineLayout(ctx_, passes_.meshLightLayout);
-  for (VkPipeline pipeline : {passes_.splat, passes_.splatArgs, passes_.splatKeep, passes_.meshPointsSplat, passes_.meshPoints})
+  for (VkPipeline pipeline : {passes_.splat, passes_.splatBehindMeshes, passes_.splatArgs, passes_.splatKeep, passes_.meshPointsSplat, passes_.meshPoints})
     if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyPipelineLayout(ctx_, passes_.splatLayout);
   destroyPipelineLayout(ctx_, passes_.splatArgsLayout);
@@ -670,7 +671,7 @@ void Frame::writeDescriptors() {
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
       .sampled(BINDING_RASTER_DEPTH, t.rasterDepth.view, t.nearest, ro)
       .storageBuffer(BINDING_SPLAT_COUNTERS, splat_->counterBuffer().buffer)
-      .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
+      .texelBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().view)
       .storageBuffer(BINDING_SPLAT_VISIBILITY, splat_->visibility().buffer)
       .apply(ctx_, passes_.splatSet);
   DescriptorWrites().storageBuffer(BINDING_SPLAT_COUNTERS, splat_->counterBuffer().buffer).apply(ctx_, passes_.splatArgsSet);
@@ -962,7 +963,7 @@ void Frame::record(VkCommandBuffer cmd) {
       ++splatSamplings_;
     }
     timestamps_.begin(cmd, "splat");
-    recordSplatPass(cmd, passes_, *splat_);
+    recordSplatPass(cmd, passes_, *splat_, !scene_.meshes.empty());
     timestamps_.end(cmd);
   }
   timestamps_.begin(cmd, "sdf");

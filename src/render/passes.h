@@ -38,7 +38,8 @@ struct PassResources {
   // Splat mode (null without 64-bit buffer atomics): the splat into the visibility buffer, and the
   // sampler's dispatches between its levels, the points an edit's resampling keeps.
   PipelineLayout splatLayout, splatArgsLayout, splatKeepLayout;
-  VkPipeline splat = VK_NULL_HANDLE, splatArgs = VK_NULL_HANDLE, splatKeep = VK_NULL_HANDLE;
+  // (splatBehindMeshes: the splat tested against the raster depth, for a scene with meshes.)
+  VkPipeline splat = VK_NULL_HANDLE, splatBehindMeshes = VK_NULL_HANDLE, splatArgs = VK_NULL_HANDLE, splatKeep = VK_NULL_HANDLE;
   VkDescriptorSet splatSampleSet = VK_NULL_HANDLE, splatSet = VK_NULL_HANDLE, splatArgsSet = VK_NULL_HANDLE;
   VkDescriptorSet splatKeepSet = VK_NULL_HANDLE;
   // glTF point clouds (null without 64-bit buffer atomics): their splat and their resolve into the
@@ -129,7 +130,7 @@ struct SplatKeep {
 };
 void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, const PassResources& r, const SplatPoints& points,
                            glm::vec4 root, float lod, const std::optional<SplatKeep>& keep);
-void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points);
+void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points, bool meshes);
 // A visibility buffer (splat mode's, glTF points') emptied for a splat, after the last frame's
 // resolve read it and before the splat's compute reads the raster depth.
 void clearSplatVisibility(VkCommandBuffer cmd, const Buffer& visibility);

@@ -105,10 +105,10 @@ void clearSplatVisibility(VkCommandBuffer cmd, const Buffer& visibility) {
                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
 }
 
-void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points) {
+void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points, bool meshes) {
   clearSplatVisibility(cmd, points.visibility());
   int32_t push[2] = {points.budget(), points.pointBase()};
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splat);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, meshes ? r.splatBehindMeshes : r.splat);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatLayout.layout, 0, 1, &r.splatSet, 0, nullptr);
   vkCmdPushConstants(cmd, r.splatLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, push);
   vkCmdDispatchIndirect(cmd, points.counterBuffer().buffer, offsetof(gpu::SplatCounters, splatDispatch));
