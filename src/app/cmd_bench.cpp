@@ -1,4 +1,4 @@
-// hybrid bench SCENE [--json] [--size WxH] [--frames N] [--set KEY=VALUE ...] [--hitch]
+// hybrid bench SCENE [--json] [--size WxH] [--frames N] [--set KEY=VALUE ...] [--hitch] [--lighting-variants]
 //              [--sweep PARAM=A:B:N[:log] [--methods M,M] [--csv FILE]] [--compare KEY=VALUE ...]:
 //              median GPU ms per pass.
 #include <algorithm>
@@ -60,7 +60,7 @@ std::vector<FrameTiming> timeFramesInterleaved(const std::vector<Frame*>& frames
       for (auto& [name, ms] : frames[k]->passTimes()) {
         if (!s.passes.count(name)) s.order.push_back(name);
         s.passes[name].push_back(ms);
-        total += ms;
+        total += name.find('[') == std::string::npos ? ms : 0.0;  // (PASS[...]: timed within PASS, counted there)
       }
       s.totals.push_back(total);
     }
@@ -268,7 +268,7 @@ static nlohmann::ordered_json compareWithBaseline(Frame& frame, const std::vecto
 int cmdBench(const std::vector<std::string>& args) {
   std::string scenePath, size = "640x360", sweep, methods, outPath, pathText;
   std::vector<std::string> sets, baselineSets;
-  bool json = false, hitch = false, framesGiven = false, bake = false;
+  bool json = false, hitch = false, framesGiven = false, bake = false, lightingVariants = false;
   SweepOptions sweepOptions;
   int frames = 10;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -276,6 +276,7 @@ int cmdBench(const std::vector<std::string>& args) {
     if (a == "--json") json = true;
     else if (a == "--hitch") hitch = true;
     else if (a == "--bake") bake = true;
+    else if (a == "--lighting-variants") lightingVariants = true;
     else if (a == "--size" || a == "--frames" || a == "--set" || a == "--sweep" || a == "--csv" || a == "--methods" ||
                a == "--compare" || a == "--out" || a == "--path") {
       if (i + 1 >= args.size()) return usageError(a + " needs a value");
@@ -344,6 +345,7 @@ int cmdBench(const std::vector<std::string>& args) {
   auto frame = Frame::create(**ctx, {uint32_t(wh->first), uint32_t(wh->second)});
   if (!frame) return reportError(frame.error(), kExitFailure);
   if (Status e = (*frame)->setScene(*scene)) return reportError(*e);
+  (*frame)->timeLightingVariants(lightingVariants);
 
   // Against the reference configuration at every timed frame's camera (when this is not it).
   Sampling sampling = (*frame)->sampling();

@@ -106,7 +106,8 @@ static const CommandUsage kCommands[] = {
               "                [--compare KEY=VALUE ...]   the same scene with those settings as a baseline\n"
               "                [--bake]                    bake the meshes' distance fields afresh and time it\n"
               "                [--out FILE.png]            the last timed frame\n"
-              "                [--path orbit:DEGREES|fly:METRES|FILE.json]  the timed frames move the camera\n",
+              "                [--path orbit:DEGREES|fly:METRES|FILE.json]  the timed frames move the camera\n"
+              "                [--lighting-variants]       each tiled lighting variant's draw timed apart (a diagnostic)\n",
      "Times SCENE's passes (quality=interactive unless the scene or --set says otherwise) and measures its\n"
      "error against the reference image of the same camera. Speed is a ratio against a baseline run in the\n"
      "same process (--compare), never an absolute bound.\n"},

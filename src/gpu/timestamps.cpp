@@ -19,16 +19,24 @@ void Timestamps::destroy(Context& ctx) {
 void Timestamps::reset(VkCommandBuffer cmd) {
   vkCmdResetQueryPool(cmd, pool_, 0, max_ * 2);
   names_.clear();
+  open_.clear();
 }
 
 void Timestamps::begin(VkCommandBuffer cmd, const char* pass) {
-  if (names_.size() >= max_) return;
+  if (names_.size() >= max_) {
+    open_.push_back(-1);
+    return;
+  }
   vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool_, uint32_t(names_.size() * 2));
+  open_.push_back(int(names_.size()));
   names_.push_back(pass);
 }
 
 void Timestamps::end(VkCommandBuffer cmd) {
-  vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool_, uint32_t(names_.size() * 2 - 1));
+  if (open_.empty()) return;
+  int pass = open_.back();
+  open_.pop_back();
+  if (pass >= 0) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool_, uint32_t(pass * 2 + 1));
 }
 
 std::vector<std::pair<std::string, double>> Timestamps::read(Context& ctx) {

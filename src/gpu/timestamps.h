@@ -1,5 +1,5 @@
 #pragma once
-// GPU pass timings from timestamp queries: one pair per named pass.
+// GPU pass timings from timestamp queries: one pair per named pass (a pass may hold others).
 #include <vulkan/vulkan.h>
 
 #include <string>
@@ -23,6 +23,7 @@ class Timestamps {
   VkQueryPool pool_ = VK_NULL_HANDLE;
   uint32_t max_ = 0;
   std::vector<std::string> names_;
+  std::vector<int> open_;  // the passes begun and not ended, innermost last (-1: past max_, not timed)
   double period_ = 1;
 };
 

@@ -162,7 +162,7 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   f->temporalTiles_ = createTemporalTiles(ctx, {1, 1});
   f->meshPipelines_ = createMeshPipelines(ctx);
   f->noMeshFields_ = createEmptyMeshFields(ctx);
-  f->timestamps_.create(ctx, 16);
+  f->timestamps_.create(ctx, 16 + LIGHTING_VARIANTS);
   return f;
 }
 
@@ -1011,7 +1011,8 @@ void Frame::record(VkCommandBuffer cmd) {
   }
   timestamps_.begin(cmd, "lighting");
   std::optional<VkRect2D> glass = scene->glass ? glassRect(shaded.extent) : std::nullopt;
-  recordLightingPass(cmd, shaded, *scene, passes_, lightingSet, glass ? &*glass : nullptr);
+  recordLightingPass(cmd, shaded, *scene, passes_, lightingSet, glass ? &*glass : nullptr,
+                     timeLightingVariants_ ? &timestamps_ : nullptr);
   timestamps_.end(cmd);
   // 5. Reflection resolve: blur by roughness, weight by the environment BRDF.
   timestamps_.begin(cmd, "resolve");

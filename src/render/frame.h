@@ -65,6 +65,9 @@ class Frame {
   void record(VkCommandBuffer cmd);
   void renderOnce();  // record, submit, wait
   std::vector<std::pair<std::string, double>> passTimes() { return timestamps_.read(ctx_); }
+  // Each of the tiled lighting's variant draws timed apart too, within "lighting" (bench
+  // --lighting-variants): a diagnostic, since the draws then do not overlap.
+  void timeLightingVariants(bool on) { timeLightingVariants_ = on; }
   FrameOutputs readback();
   const Targets& targets() const { return targets_; }
   const Sampling& sampling() const { return sampling_; }
@@ -211,6 +214,7 @@ class Frame {
   static std::string staticValuesKey(const std::string& liveKey, const SdfProgram& program);
   std::string shaderInputsKey(const Scene& scene, const SdfProgram& program, const GeneratedMap& map) const;
   double lastCompileMs_ = 0;
+  bool timeLightingVariants_ = false;
   Scene scene_;
   Timestamps timestamps_;
 };

@@ -53,13 +53,19 @@ void recordLightingTilesPass(VkCommandBuffer cmd, const Targets& t, const PassRe
                 VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT);
 }
 
+// The variants' names as bench lists them (LIGHTING_VARIANT_* bits).
+static const char* const kLightingVariantNames[LIGHTING_VARIANTS] = {
+    "lighting[neither]",         "lighting[fields]",           "lighting[reflections]",
+    "lighting[fields+reflections]", "lighting[one mesh]",      "lighting[fields, one mesh]",
+    "lighting[reflections, one mesh]", "lighting[fields+reflections, one mesh]"};
+
 // Two fullscreen triangles that store to the images, against the depth (read-only): the sky's
 // where nothing was hit, the lighting's everywhere else. (On llvmpipe the lighting shader's own
 // test for the sky skipped no code: a sky pixel cost as much as a lit one.) Tiled (lighting.tiles),
 // the lighting's triangle is the lists of tiles of recordLightingTilesPass instead, each drawn with
 // its variant of the shader, a point per tile.
 void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r,
-                        VkDescriptorSet set, const VkRect2D* glass) {
+                        VkDescriptorSet set, const VkRect2D* glass, Timestamps* variantTimes) {
   const bool tiled = scene.tiled();
   for (const Image* i : {&t.hdr, &t.reflection, &t.resolved, &t.ldr})
     imageBarrier(cmd, *i, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
@@ -83,8 +89,12 @@ void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipeli
     vkCmdBindVertexBuffers(cmd, 0, 1, &t.lightingTiles.buffer, &points);
     for (int v = 0; v < LIGHTING_VARIANTS; ++v) {
       if (!scene.lightingTiles[v]) continue;  // (no tile can sort into it)
+      // (Timed apart, the draws do not overlap as they otherwise may: a diagnostic of where the
+      // time goes, not a figure of the pass.)
+      if (variantTimes) variantTimes->begin(cmd, kLightingVariantNames[v]);
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, scene.lightingTiles[v]);
       vkCmdDrawIndirect(cmd, t.lightingTiles.buffer, 16 * v, 1, 16);
+      if (variantTimes) variantTimes->end(cmd);
     }
   } else {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, scene.lighting);

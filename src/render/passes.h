@@ -74,9 +74,10 @@ void gbufferToSampled(VkCommandBuffer cmd, const Targets& t);  // G-buffer and d
 // With mesh fields, before the lighting: its tiles sorted into those some ray of which can reach a
 // mesh's field and the rest, listed as rectangles for its two shaders (shaders/lighting_tiles.comp.glsl).
 void recordLightingTilesPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
-// `glass`: the glass pass's rectangle, after the lighting (null: none).
+// `glass`: the glass pass's rectangle, after the lighting (null: none). `variantTimes`: each
+// variant's draw of the tiled lighting timed apart (bench --lighting-variants; null: not).
 void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r,
-                        VkDescriptorSet set, const VkRect2D* glass = nullptr);
+                        VkDescriptorSet set, const VkRect2D* glass = nullptr, Timestamps* variantTimes = nullptr);
 void recordResolvePass(VkCommandBuffer cmd, const Targets& t, VkPipeline pipeline, const PassResources& r,
                        VkDescriptorSet set);
 // Every output pixel from this frame's samples and the history (writes history `write`; with

@@ -187,6 +187,29 @@ TEST(Cli, BenchComparesFramePairsWithTheirQuartiles) {
   EXPECT_GT(c["errors"]["rmse"].get<double>(), 0.0) << "AO off changes the image";
 }
 
+// bench --lighting-variants: the tiled lighting's variant draws timed apart, within "lighting",
+// and not counted twice in the total.
+TEST(Cli, BenchTimesTheLightingVariantsWithinTheLighting) {
+  std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/default.json";
+  Result plain = run("bench " + scene + " --size 64x36 --frames 4 --json");
+  Result r = run("bench " + scene + " --size 64x36 --frames 8 --json --lighting-variants");
+  ASSERT_EQ(plain.code, 0) << plain.output;
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto j = nlohmann::json::parse(r.output), p = nlohmann::json::parse(plain.output);
+  double lighting = j["passes"]["lighting"], variants = 0, topLevel = 0;
+  int drawn = 0;
+  for (auto& [name, ms] : j["passes"].items()) {
+    if (name.rfind("lighting[", 0) == 0) variants += ms.get<double>(), ++drawn;
+    else topLevel += ms.get<double>();
+  }
+  for (auto& [name, ms] : p["passes"].items()) EXPECT_EQ(name.find('['), std::string::npos) << name << ": only when asked";
+  EXPECT_EQ(drawn, 2) << "the default scene's tiles: with reflection rays and without";
+  EXPECT_GT(variants, 0.0);
+  EXPECT_LE(variants, 1.1 * lighting + 0.1) << "the variants are drawn within the lighting";
+  // (The total is the median of the frames' sums, the passes' medians of their own: near, not equal.)
+  EXPECT_LT(j["total_ms"].get<double>(), topLevel + 0.5 * variants) << "the total counts each variant once, in the lighting";
+}
+
 TEST(Cli, UnwritableOutputIsAFailureWithoutPartialFiles) {
   std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/default.json";
   Result r = run("render " + scene + " --size 16x16 --out /no/such/dir/x.png");
