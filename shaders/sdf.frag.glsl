@@ -25,6 +25,31 @@ layout(set = 0, binding = BINDING_GAUX) uniform sampler2D meshAux;
 // is read as its two words, little-endian: the point's index, then its depth's bits.)
 layout(set = 0, binding = BINDING_SPLAT_POINTS) uniform samplerBuffer points;
 layout(set = 0, binding = BINDING_SPLAT_VISIBILITY) uniform usamplerBuffer visibility;
+
+// What a pixel's ray has found of the points' discs so far: the nearest disc it meets, and the
+// disc it passes nearest (how far off, in radii squared: the fallback within 1.5 radii).
+struct SplatFound {
+  Hit hit;
+  vec4 normal;  // the hit's point's normal and (w) its material and node
+  uint seed;    // the hit's point's splatSeed (a stroke's colour varies with it)
+  float nearOff, nearT;
+  vec4 nearNormal;
+};
+// Point (centre, normal) against the ray from origin along unit dir, up to tFar, at pixel px.
+void meetDisc(inout SplatFound f, vec3 origin, vec3 dir, float tFar, vec4 centre, vec4 normal, uvec2 px) {
+  vec3 toCentre = centre.xyz - origin;
+  float rn = dot(dir, normal.xyz), t = dot(toCentre, normal.xyz) / rn;  // on the disc's plane
+  vec3 off = dir * t - toCentre;
+  uint seed = splatSeed(centre.xyz);
+#ifdef SPLAT_BRUSH
+  float offDisc = splatStroke(off, normal.xyz, centre.w, seed, px);
+#else
+  float offDisc = dot(off, off) / (centre.w * centre.w);
+#endif
+  bool facing = abs(rn) > 1e-4 && t > 0.0 && t <= tFar;
+  if (facing && offDisc <= 1.0 && t < f.hit.t) f.hit = Hit(true, t, t, 0), f.normal = normal, f.seed = seed;
+  if (facing && offDisc < f.nearOff) f.nearOff = offDisc, f.nearT = t, f.nearNormal = normal;
+}
 #endif
 
 layout(location = 0) out vec4 outAlbedo;
@@ -56,9 +81,7 @@ void main() {
   // meets, up to the raster depth. None: the neighbour's disc that comes nearest the ray, within
   // 1.5 times its radius, its plane extended to the ray (a gap between points is no hole; twice
   // the radius drew the sky seen through a CSG cut as surface, two pixels past its silhouette).
-  Hit h = Hit(false, tFar, tFar, 0);
-  vec4 splatNormal = vec4(0.0), nearNormal = vec4(0.0);
-  float nearT = tFar, nearOff = 2.25;  // (how far off its disc the ray passes, in radii squared)
+  SplatFound found = SplatFound(Hit(false, tFar, tFar, 0), vec4(0.0), 0u, 2.25, tFar, vec4(0.0));
   ivec2 size = ivec2(frame.resolution.xy);
   // A neighbour's disc matters only where it is nearer than this pixel's point by more than about
   // a point's cell, and nearer than this point's tangent plane at the neighbour's ray (a
@@ -90,23 +113,12 @@ void main() {
   float standDepth = hasStand ? uintBitsToFloat(stand.y) : 3.4e38;
   vec4 standCentre = texelFetch(points, 2 * int(hasStand ? stand.x : 0u)), standNormal = texelFetch(points, 2 * int(hasStand ? stand.x : 0u) + 1);
   vec3 toStand = standCentre.xyz - origin;
+  found.seed = hasStand ? splatSeed(standCentre.xyz) : 0u;  // (a fallback's stroke takes its colour)
   if (hasOwn && standDepth * rayLength <= tFar) {  // (the key's view depth, along the unit ray)
-    h = Hit(true, standDepth * rayLength, standDepth * rayLength, 0), splatNormal = standNormal;
-    nearOff = 0.0, nearT = h.t, nearNormal = standNormal;
+    float t = standDepth * rayLength;
+    found = SplatFound(Hit(true, t, t, 0), standNormal, splatSeed(standCentre.xyz), 0.0, t, standNormal);
   }
-  uint splatPoint = hasStand ? splatSeed(standCentre.xyz) : 0u;  // the winner's seed (a stroke's colour varies with it)
-  if (!hasOwn && hasStand) {  // the stand-in's disc, as a neighbour's
-    float rn = dot(dir, standNormal.xyz), t = dot(toStand, standNormal.xyz) / rn;
-    vec3 off = dir * t - toStand;
-#ifdef SPLAT_BRUSH
-    float offDisc = splatStroke(off, standNormal.xyz, standCentre.w, splatPoint, uvec2(px));
-#else
-    float offDisc = dot(off, off) / (standCentre.w * standCentre.w);
-#endif
-    bool facing = abs(rn) > 1e-4 && t > 0.0 && t <= tFar;
-    if (facing && offDisc <= 1.0) h = Hit(true, t, t, 0), splatNormal = standNormal;
-    if (facing && offDisc < nearOff) nearOff = offDisc, nearT = t, nearNormal = standNormal;
-  }
+  if (!hasOwn && hasStand) meetDisc(found, origin, dir, tFar, standCentre, standNormal, uvec2(px));  // (as a neighbour's)
 #ifdef SPLAT_BRUSH
   float nearer = 3.4e38;
 #else
@@ -128,32 +140,18 @@ void main() {
     float rn = dot(rayQ, standNormal.xyz), onPlane = dot(toStand, standNormal.xyz) / rn;
     counts = counts && (abs(rn) < 1e-3 * length(rayQ) || !(onPlane > 0.0) || depthQ < onPlane * (1.0 - 2.0 * frame.march.w));
 #endif
-    counts = counts || valid && !hasOwn && !h.hit;  // (a gap the stand-in does not cover: every one)
+    counts = counts || valid && !hasOwn && !found.hit.hit;  // (a gap the stand-in does not cover: every one)
     counted |= counts ? 1u << k : 0u;
   }
   for (; counted != 0u; counted &= counted - 1u) {
     int k = findLSB(counted);
-    uvec2 key = keys[k];
-    vec4 centre = texelFetch(points, 2 * int(key.x)), normal = texelFetch(points, 2 * int(key.x) + 1);
-    vec3 toCentre = centre.xyz - origin;
-    float rn = dot(dir, normal.xyz), t = dot(toCentre, normal.xyz) / rn;  // on the disc's plane
-    vec3 off = dir * t - toCentre;
-#ifdef SPLAT_BRUSH
-    uint seed = splatSeed(centre.xyz);
-    float offDisc = splatStroke(off, normal.xyz, centre.w, seed, uvec2(px));
-#else
-    float offDisc = dot(off, off) / (centre.w * centre.w);
-#endif
-    bool facing = abs(rn) > 1e-4 && t > 0.0 && t <= tFar;
-    if (facing && offDisc <= 1.0 && t < h.t) {
-      h = Hit(true, t, t, 0), splatNormal = normal;
-#ifdef SPLAT_BRUSH
-      splatPoint = seed;
-#endif
-    }
-    if (facing && offDisc < nearOff) nearOff = offDisc, nearT = t, nearNormal = normal;
+    int point = int(keys[k].x);
+    meetDisc(found, origin, dir, tFar, texelFetch(points, 2 * point), texelFetch(points, 2 * point + 1), uvec2(px));
   }
-  if (!h.hit && nearOff < 2.25) h = Hit(true, nearT, nearT, 0), splatNormal = nearNormal;
+  if (!found.hit.hit && found.nearOff < 2.25) found.hit = Hit(true, found.nearT, found.nearT, 0), found.normal = found.nearNormal;
+  Hit h = found.hit;
+  vec4 splatNormal = found.normal;
+  uint splatPoint = found.seed;
 #else
   Hit h = march(origin, dir, tNear, tFar, int(frame.march.x), frame.tracer.x, frame.tracer.y, frame.tracer.z);
 #endif

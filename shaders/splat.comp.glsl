@@ -43,7 +43,5 @@ void main() {
   // (Points equally near, as a plane's are, are ordered by their positions' hash in the depth's 8
   // lowest bits, 1.5e-5 of it: not by their numbers, which vary from run to run.)
   uint bits = (floatBitsToUint(depth) & 0xffffff00u) | (splatSeed(pr.xyz) & 0xffu);
-  uint64_t key = (uint64_t(bits) << 32) | uint64_t(i);
-  uint at = px.y * size.x + px.x;
-  atomicMin(visibility[at], key);
+  atomicMin(visibility[px.y * size.x + px.x], (uint64_t(bits) << 32) | uint64_t(i));
 }
