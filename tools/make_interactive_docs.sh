@@ -201,7 +201,7 @@ print("The lighting pass with the meshes' fields against the same pass without t
       "ray marches each mesh instance inside its box apart from the SDF map, on the tiles whose rays can reach "
       "it (on the helmet scene nearly all: its point light's shadows and the AO around it). In interactive, a "
       "shadow ray reads each instance's light map instead (`mesh.light_map`; the instance's own pixels march "
-      "the first three steps of its field first) and a reflection ray takes at most 24 steps in a field "
+      "the first step of its field first) and a reflection ray takes at most 24 steps in a field "
       "(`reflection.mesh_steps`); \"marched\" is interactive with both off (`--set mesh.light_map=off --set "
       "reflection.mesh_steps=4096`). The ratio is the median over the frame pairs of with / without (bench's "
       "`ratios`), its quartiles beside it; the milliseconds are each run's medians. PSNR: the still image against the "
