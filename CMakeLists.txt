@@ -70,6 +70,8 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/splat_keep.comp.glsl
   shaders/mesh_points_splat.comp.glsl
   shaders/mesh_points.frag.glsl
+  shaders/upscale.vert.glsl
+  shaders/upscale.frag.glsl
   NANOVDB  # (each cloud shader also with CLOUD_NANOVDB_LIB: clouds.layout nanovdb)
   shaders/clouds.comp.glsl
   shaders/clouds_grid.comp.glsl

@@ -143,10 +143,11 @@ int cmdDemo(const std::vector<std::string>& args) {
     const std::string& a = args[i];
     if (a == "--headless") { o.headless = true; continue; }
     if (a == "--out" || a == "--script" || a == "--frames" || a == "--log" || a == "--fixed-dt" || a == "--size" ||
-        a == "--reference") {
+        a == "--reference" || a == "--window-out") {
       const std::string* v = value(i);
       if (!v) return usageError(a + " needs a value");
       if (a == "--out") o.out = *v, o.outGiven = true;
+      else if (a == "--window-out") o.windowOut = *v;
       else if (a == "--script") scriptPath = *v;
       else if (a == "--log") o.logPath = *v;
       else if (a == "--frames") {
@@ -178,6 +179,8 @@ int cmdDemo(const std::vector<std::string>& args) {
   bool display = std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
   if (o.referenceEvery > 0 && (o.frames == 0 || (display && !o.headless)))
     return usageError("--reference needs --frames N and an offscreen run (--headless)");
+  if (!o.windowOut.empty() && (o.frames == 0 || !display || o.headless))
+    return usageError("--window-out needs --frames N and a window (a display, not --headless)");
   if (o.scenePath.empty()) o.scenePath = contentPath("game/course.json");
   auto scene = loadSceneWithOverrides(o.scenePath, {});
   if (!scene) return reportError(scene.error());

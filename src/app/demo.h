@@ -16,6 +16,7 @@ namespace hybrid {
 struct DemoOptions {
   std::string scenePath, out = "hybrid-demo.png", logPath;
   bool outGiven = false;  // --out: the window writes its last frame there too
+  std::string windowOut;  // --window-out: a window run's last frame as the window shows it (the UI over the frame)
   bool headless = false;
   int frames = 0;        // 0: until the window closes (offscreen: one frame)
   int referenceEvery = 0;  // offscreen: every Nth frame also drawn in the reference configuration, its error logged

@@ -1,4 +1,4 @@
-// The demo window: GLFW + the engine's frame, blitted to the swapchain, with the ImGui panel on top.
+// The demo window: GLFW + the engine's frame, scaled onto the swapchain, with the ImGui panel on top.
 // One frame in flight: the uniform buffers are rewritten only after the previous frame finished.
 #include <vulkan/vulkan.h>  // before GLFW, so it declares glfwCreateWindowSurface
 #define GLFW_INCLUDE_VULKAN
@@ -25,8 +25,10 @@
 #include "assets/mesh_operands.h"
 #include "core/file_io.h"
 #include "core/image_io.h"
+#include "gpu/pipelines.h"
 #include "gpu/swapchain.h"
 #include "render/frame.h"
+#include "render/static_shaders.h"
 #include "scene/scene_json.h"
 
 namespace hybrid {
@@ -37,21 +39,26 @@ void checkVk(VkResult r) {
   if (r < 0) vkFailed(__FILE__, __LINE__, "ImGui Vulkan backend", r);
 }
 
+// The window's one render pass: the frame's output scaled to the window, then the UI over it.
 struct UiPass {
   VkRenderPass renderPass = VK_NULL_HANDLE;
   std::vector<VkFramebuffer> framebuffers;
-  VkDescriptorPool pool = VK_NULL_HANDLE;
+  VkDescriptorPool pool = VK_NULL_HANDLE;  // (ImGui's and the upscale's sets)
+  PipelineLayout upscaleLayout;
+  VkPipeline upscale = VK_NULL_HANDLE;
+  VkDescriptorSet upscaleSet = VK_NULL_HANDLE;
+  VkSampler linear = VK_NULL_HANDLE;
 };
 
 VkRenderPass createUiRenderPass(Context& ctx, VkFormat format) {
   VkAttachmentDescription color{};
   color.format = format;
   color.samples = VK_SAMPLE_COUNT_1_BIT;
-  color.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;  // the blitted frame is below the UI
+  color.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;  // the upscale covers every pixel
   color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   color.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
   color.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  color.initialLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  color.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
   color.finalLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
   VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
   VkSubpassDescription sub{};
@@ -60,10 +67,12 @@ VkRenderPass createUiRenderPass(Context& ctx, VkFormat format) {
   sub.pColorAttachments = &ref;
   VkSubpassDependency dep{};
   dep.srcSubpass = VK_SUBPASS_EXTERNAL;
-  dep.srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
-  dep.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-  dep.dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-  dep.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+  // (The swapchain image: after the acquire's wait, at this stage. The frame's output: written by
+  // its compute passes, read by the upscale.)
+  dep.srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+  dep.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+  dep.dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+  dep.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT;
   VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
   ci.attachmentCount = 1;
   ci.pAttachments = &color;
@@ -97,28 +106,61 @@ VkExtent2D scaled(VkExtent2D e, float s) {
   return {std::max(1u, uint32_t(std::lround(e.width * s))), std::max(1u, uint32_t(std::lround(e.height * s)))};
 }
 
-// Blits the frame's 8-bit output onto the swapchain image (scaled, linear filter) for the UI pass.
-void blitToSwapchain(VkCommandBuffer cmd, const Image& ldr, VkImage target, VkExtent2D targetExtent) {
-  Image swapImage;
-  swapImage.image = target;
-  imageBarrier(cmd, ldr, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-  imageBarrier(cmd, swapImage, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-               VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-  VkImageBlit blit{};
-  blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  blit.srcOffsets[1] = {int32_t(ldr.extent.width), int32_t(ldr.extent.height), 1};
-  blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  blit.dstOffsets[1] = {int32_t(targetExtent.width), int32_t(targetExtent.height), 1};
-  vkCmdBlitImage(cmd, ldr.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit,
-                 VK_FILTER_LINEAR);
-  // Back to the layout the frame's passes (and a readback) expect it in.
-  imageBarrier(cmd, ldr, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_BLIT_BIT,
-               VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
-  imageBarrier(cmd, swapImage, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-               VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+// The upscale's pipeline, in the UI pass: the window's rectangle, the frame's output sampled.
+void createUpscale(Context& ctx, UiPass& ui) {
+  ui.upscaleLayout = createPipelineLayout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}}, VK_SHADER_STAGE_FRAGMENT_BIT);
+  StaticSpirv vs = staticSpirv(StaticShader::upscale_vert), fs = staticSpirv(StaticShader::upscale_frag);
+  GraphicsPipelineDesc d{};
+  d.layout = ui.upscaleLayout.layout;
+  d.vertex = vs.code, d.vertexBytes = vs.bytes;
+  d.fragment = fs.code, d.fragmentBytes = fs.bytes;
+  d.colorFormats = {VK_FORMAT_UNDEFINED};  // (one attachment; the render pass gives its format)
+  d.renderPass = ui.renderPass;
+  ui.upscale = createGraphicsPipeline(ctx, d);
+  ui.upscaleSet = allocateSet(ctx, ui.pool, ui.upscaleLayout.setLayout);
+  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  si.magFilter = si.minFilter = VK_FILTER_LINEAR;
+  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  VK_CHECK(vkCreateSampler(ctx.device, &si, nullptr, &ui.linear));
+}
+
+// The frame's 8-bit output scaled onto the swapchain image, under the UI (in the UI pass).
+void drawUpscale(Context& ctx, VkCommandBuffer cmd, UiPass& ui, const Image& ldr, VkExtent2D target) {
+  // (The set is rewritten each frame: the frame's output is a new image after a resize, and the
+  // last frame that read the set has finished.)
+  DescriptorWrites().sampled(0, ldr.view, ui.linear, VK_IMAGE_LAYOUT_GENERAL).apply(ctx, ui.upscaleSet);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ui.upscale);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ui.upscaleLayout.layout, 0, 1, &ui.upscaleSet, 0, nullptr);
+  setViewport(cmd, target);
+  vkCmdDraw(cmd, 6, 1, 0, 0);
+}
+
+// What the window shows (the swapchain image after the UI pass, in the frame's command buffer)
+// copied to a host buffer, for --window-out.
+void copyShownImage(VkCommandBuffer cmd, VkImage shown, VkExtent2D extent, const Buffer& staging) {
+  Image image;
+  image.image = shown;
+  imageBarrier(cmd, image, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+               VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+  VkBufferImageCopy region{};
+  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  region.imageExtent = {extent.width, extent.height, 1};
+  vkCmdCopyImageToBuffer(cmd, shown, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.buffer, 1, &region);
+  imageBarrier(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+               VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0);
+}
+
+// The copied pixels as RGBA (the swapchain's may be BGRA), opaque.
+Rgba8Image shownImage(const Buffer& staging, VkExtent2D extent, VkFormat format) {
+  Rgba8Image out{int(extent.width), int(extent.height), {}};
+  const auto* p = static_cast<const uint8_t*>(staging.mapped);
+  out.pixels.assign(p, p + size_t(extent.width) * extent.height * 4);
+  for (size_t i = 0; i < out.pixels.size(); i += 4) {
+    if (format == VK_FORMAT_B8G8R8A8_UNORM) std::swap(out.pixels[i], out.pixels[i + 2]);
+    out.pixels[i + 3] = 255;
+  }
+  return out;
 }
 
 // The window's keys under the names scripts use (app/demo_script.h).
@@ -310,6 +352,8 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
   Swapchain sc;
   VK_CHECK(glfwCreateWindowSurface(ctx.instance, window, nullptr, &sc.surface));
   createSwapchain(ctx, sc, {1280, 720});
+  if (!options.windowOut.empty() && !sc.readable)
+    return reportError(Error{options.windowOut, "", "cannot be written: this window's images cannot be copied from"}, kExitFailure);
 
   float renderScale = 0.5f, currentScale = renderScale;  // lavapipe: a quarter of the pixels by default
   auto frameResult = Frame::create(ctx, scaled(sc.extent, renderScale));
@@ -337,6 +381,7 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
   ui.renderPass = createUiRenderPass(ctx, sc.format);
   createFramebuffers(ctx, ui, sc);
   ui.pool = createDescriptorPool(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}}, 16);
+  createUpscale(ctx, ui);
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
@@ -388,6 +433,8 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
   auto lastFileTime = fileTime();
   std::unique_ptr<Frame> referenceFrame;  // made when P asks for the reference
   DemoStats stats;
+  Buffer shown;  // (--window-out: the last frame as the window showed it)
+  VkExtent2D shownExtent{};
   std::string error;
   bool resize = false, firstFrame = true, measuring = false, act0Edited = false;
   auto last = std::chrono::steady_clock::now(), changeStart = last, lastEdit = last;
@@ -611,16 +658,23 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
     frame->record(cmd);
-    blitToSwapchain(cmd, frame->targets().ldr, sc.images[index], sc.extent);
     VkRenderPassBeginInfo rpb{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
     rpb.renderPass = ui.renderPass;
     rpb.framebuffer = ui.framebuffers[index];
     rpb.renderArea = {{0, 0}, sc.extent};
     vkCmdBeginRenderPass(cmd, &rpb, VK_SUBPASS_CONTENTS_INLINE);
+    drawUpscale(ctx, cmd, ui, frame->targets().ldr, sc.extent);
     ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
     vkCmdEndRenderPass(cmd);
+    bool lastFrame = options.frames > 0 && frameIndex == options.frames - 1;
+    if (lastFrame && !options.windowOut.empty()) {
+      destroyBuffer(ctx, shown);
+      shown = createBuffer(ctx, VkDeviceSize(sc.extent.width) * sc.extent.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+      shownExtent = sc.extent;
+      copyShownImage(cmd, sc.images[index], sc.extent, shown);
+    }
     VK_CHECK(vkEndCommandBuffer(cmd));
-    VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT;
+    VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     si.waitSemaphoreCount = 1;
     si.pWaitSemaphores = &acquired;
@@ -650,6 +704,11 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
     vkDeviceWaitIdle(ctx.device);
     if (Status e = writePng(options.out, frame->readback().color)) reportError(*e, kExitFailure);
   }
+  if (shown.buffer) {
+    vkDeviceWaitIdle(ctx.device);
+    if (Status e = writePng(options.windowOut, shownImage(shown, shownExtent, sc.format))) reportError(*e, kExitFailure);
+    destroyBuffer(ctx, shown);
+  }
 
   vkDeviceWaitIdle(ctx.device);
   ImGui_ImplVulkan_Shutdown();
@@ -660,6 +719,9 @@ int runDemoWindow(DemoRun& run, const DemoOptions& options) {
   vkDestroySemaphore(ctx.device, acquired, nullptr);
   vkDestroyFence(ctx.device, fence, nullptr);
   for (VkFramebuffer f : ui.framebuffers) vkDestroyFramebuffer(ctx.device, f, nullptr);
+  vkDestroyPipeline(ctx.device, ui.upscale, nullptr);
+  destroyPipelineLayout(ctx, ui.upscaleLayout);
+  vkDestroySampler(ctx.device, ui.linear, nullptr);
   vkDestroyRenderPass(ctx.device, ui.renderPass, nullptr);
   vkDestroyDescriptorPool(ctx.device, ui.pool, nullptr);
   destroySwapchainImages(ctx, sc);

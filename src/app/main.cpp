@@ -85,6 +85,7 @@ static const CommandUsage kCommands[] = {
      "  --frames N          run N frames, then exit (needed by --script and --log)\n"
      "  --log FILE.jsonl    one JSON object per frame: frame, time, frame_ms, state, marble, mode\n"
      "  --fixed-dt S        the simulation advances S seconds a frame, whatever the frame took\n"
+     "  --window-out FILE.png  a window run's last frame as the window shows it, the UI over the frame\n"
      "  --reference N       offscreen: every Nth frame also drawn in the reference configuration; the log\n"
      "                      gets psnr_db, rmse_srgb and reference_gpu_ms of those frames (gpu_ms, passes_ms of every\n"
      "                      frame), and the run ends with its GPU median per pass and its worst and mean error\n"

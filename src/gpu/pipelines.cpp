@@ -120,7 +120,8 @@ VkPipeline createGraphicsPipeline(Context& ctx, const GraphicsPipelineDesc& d) {
   rendering.pColorAttachmentFormats = d.colorFormats.data();
   rendering.depthAttachmentFormat = d.depthFormat;
   VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-  ci.pNext = &rendering;
+  ci.pNext = d.renderPass ? nullptr : &rendering;
+  ci.renderPass = d.renderPass;
   ci.stageCount = 2;
   ci.pStages = stages;
   ci.pVertexInputState = &vertexInput;

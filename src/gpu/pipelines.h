@@ -37,8 +37,9 @@ VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const st
 VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const uint32_t* spirv, size_t bytes,
                                  const std::vector<int32_t>& specialization = {});
 
-// A graphics pipeline for dynamic rendering: triangle (or line) lists, viewport and scissor dynamic (and
-// the cull mode, when `dynamicCull`), one blend state for every colour attachment.
+// A graphics pipeline for dynamic rendering (or, given `renderPass`, for its first subpass): triangle
+// (or line) lists, viewport and scissor dynamic (and the cull mode, when `dynamicCull`), one blend
+// state for every colour attachment.
 struct GraphicsPipelineDesc {
   VkPipelineLayout layout;
   const uint32_t* vertex;
@@ -54,6 +55,7 @@ struct GraphicsPipelineDesc {
   bool dynamicCull = false;
   bool premultipliedBlend = false;  // src ONE, dst ONE_MINUS_SRC_ALPHA, destination alpha kept
   VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  VkRenderPass renderPass = VK_NULL_HANDLE;  // (the window's UI pass, which ImGui's backend draws in)
 };
 VkPipeline createGraphicsPipeline(Context& ctx, const GraphicsPipelineDesc& desc);
 

@@ -16,6 +16,7 @@ struct Swapchain {
   std::vector<VkImage> images;
   std::vector<VkImageView> views;
   uint32_t minImageCount = 2;
+  bool readable = false;  // its images can be copied from (what the window shows, for --window-out)
 };
 
 // Creates (or re-creates, reusing `sc.surface`) the swapchain at the surface's current size.

@@ -29,6 +29,8 @@ StaticSpirv staticSpirv(StaticShader shader) {
     case StaticShader::splat_keep_comp: return {spirv_splat_keep_comp, sizeof(spirv_splat_keep_comp)};
     case StaticShader::mesh_points_splat_comp: return {spirv_mesh_points_splat_comp, sizeof(spirv_mesh_points_splat_comp)};
     case StaticShader::mesh_points_frag: return {spirv_mesh_points_frag, sizeof(spirv_mesh_points_frag)};
+    case StaticShader::upscale_vert: return {spirv_upscale_vert, sizeof(spirv_upscale_vert)};
+    case StaticShader::upscale_frag: return {spirv_upscale_frag, sizeof(spirv_upscale_frag)};
     case StaticShader::clouds_sky_comp: return {spirv_clouds_sky_comp, sizeof(spirv_clouds_sky_comp)};
     case StaticShader::clouds_fallback_comp: return {spirv_clouds_fallback_comp, sizeof(spirv_clouds_fallback_comp)};
     case StaticShader::clouds_comp_nanovdb: return {spirv_clouds_comp_nanovdb, sizeof(spirv_clouds_comp_nanovdb)};

@@ -31,7 +31,7 @@ Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
   t.resolved = packedResolved ? createImage(ctx, e, VK_FORMAT_R32G32B32A32_UINT, storage)
                               : createImage(ctx, e, VK_FORMAT_R16G16B16A16_SFLOAT,
                                             storage | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-  t.ldr = createImage(ctx, e, VK_FORMAT_R8G8B8A8_UNORM, storage);
+  t.ldr = createImage(ctx, e, VK_FORMAT_R8G8B8A8_UNORM, storage | VK_IMAGE_USAGE_SAMPLED_BIT);  // (the window samples it)
   t.coneStart = createImage(ctx, {(e.width + CONE_TILE - 1) / CONE_TILE, (e.height + CONE_TILE - 1) / CONE_TILE},
                             kConeStartFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
   t.transmittance = createImage(ctx, e, VK_FORMAT_R32_SFLOAT, storage | VK_IMAGE_USAGE_TRANSFER_DST_BIT);

@@ -555,6 +555,42 @@ TEST(Cli, EditorScriptsAddUndoAndDragInAWindow) {
   EXPECT_NEAR(rotated->sdf.back().rotationDeg.y, 0.0, 0.01);
 }
 
+// What the window shows (--window-out): the frame scaled to the window, the panel over it. Halved
+// back to the frame's size, the window's pixels right of the panel are the frame's (a bilinear
+// doubling averaged back: near, not equal); under the panel they are not.
+TEST(Cli, TheWindowShowsTheFrameScaledWithThePanelOverIt) {
+  std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/csg.json";
+  std::string frame = tmp("shown-frame.png"), shown = tmp("shown-window.png");
+  std::string display = std::getenv("DISPLAY") ? "" : "xvfb-run -a -s '-screen 0 1280x720x24' ";
+  Result r = run("demo " + scene + " --frames 6 --out " + frame + " --window-out " + shown, display);
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto f = hybrid::readImage(frame), w = hybrid::readImage(shown);
+  ASSERT_TRUE(f && w);
+  ASSERT_EQ(std::to_string(w->width) + "x" + std::to_string(w->height), "1280x720");
+  ASSERT_EQ(std::to_string(f->width) + "x" + std::to_string(f->height), "640x360");
+  auto halved = [&](int x, int y, int c) {
+    int sum = 0;
+    for (int dy = 0; dy < 2; ++dy)
+      for (int dx = 0; dx < 2; ++dx) sum += w->pixels[(size_t(2 * y + dy) * w->width + 2 * x + dx) * 4 + c];
+    return sum / 4.0;
+  };
+  double squared = 0, panel = 0;
+  int n = 0, m = 0;
+  for (int y = 0; y < 360; ++y)
+    for (int x = 0; x < 640; ++x)
+      for (int c = 0; c < 3; ++c) {
+        double d = halved(x, y, c) - f->pixels[(size_t(y) * 640 + x) * 4 + c];
+        if (x >= 240) squared += d * d, ++n;               // right of the panel (the panel is 430 window pixels wide)
+        if (x >= 20 && x < 200 && y >= 20 && y < 200) panel += std::abs(d), ++m;  // under it
+      }
+  double psnr = 10 * std::log10(255.0 * 255.0 / (squared / n));
+  EXPECT_GT(psnr, 35.0) << "the window's picture is not the frame";
+  EXPECT_GT(panel / m, 10.0) << "no panel over the frame";
+  r = run("demo " + scene + " --headless --frames 2 --window-out " + shown);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.output, "error: --window-out needs --frames N and a window (a display, not --headless) (see `hybrid --help`)\n");
+}
+
 // The window's other paths under a script, validation on: a resize (the swapchain and the frame
 // follow: the log says both sizes), P (the reference configuration drawn at this camera and
 // compared: its error in that frame's log line), and a resize back; the last frame written at the
