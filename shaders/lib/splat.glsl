@@ -20,11 +20,16 @@ uint splatSeed(vec3 centre) {
 // tangent plane (centre q relative to the camera, normal n, disc radius r): the surface's depth in
 // the pixel the point falls in. A nearly edge-on point, or one whose plane the ray meets farther
 // from it than four radii or eight pixels' footprints at its depth (a silhouette's), at its
-// centre's depth z.
+// centre's depth z. (That reach grows as the plane turns from the ray, up to 4 times: a pixel's ray
+// meets a floor seen at a grazing angle far from any point in the pixel, and the centre's depth
+// there was metres nearer than the floor's, outside the shadows on it. Against march, default.json
+// went from 33.2 to 34.1 dB and 0.30 to 0.26 mm mean depth error; csg's and the fractals' mean
+// errors fell by a tenth and their largest by up to four fifths, domain's held, and their PSNR
+// fell 0.06 to 0.12 dB, more where the reach grew up to 16 times.)
 float splatPixelDepth(vec3 q, vec3 n, float r, vec3 ray, float z) {
   float rn = dot(ray, n), t = dot(q, n) / rn;
   vec3 off = ray * t - q;
-  float reach = max(4.0 * r, 8.0 * frame.march.w * z);
+  float reach = max(4.0 * r, 8.0 * frame.march.w * z) / max(abs(rn) / length(ray), 0.25);
   return abs(rn) > 1e-4 * length(ray) && t > 0.0 && dot(off, off) <= reach * reach ? t : z;
 }
 
