@@ -16,18 +16,21 @@ layout(set = 0, binding = BINDING_MESH_POINTS) uniform samplerBuffer records;
 layout(std430, set = 0, binding = BINDING_MESH_POINT_VISIBILITY) buffer Visibility { uint64_t visibility[]; };
 layout(push_constant) uniform Points { int count; } pc;
 
+// (Straight-line code to one atomic under one condition: on llvmpipe, early returns before an
+// atomic made shaders/splat.comp.glsl half again slower.)
 void main() {
   int i = int(gl_GlobalInvocationID.x);
-  if (i >= pc.count) return;
+  bool splats = i < pc.count;
+  i = splats ? i : 0;  // (the first point, in range; it splats nothing)
   vec3 p = texelFetch(records, 4 * i).xyz, q = p - frame.cameraPosition.xyz;
   float z = dot(q, frame.cameraForward.xyz);
-  if (z <= frame.cameraUp.w || z >= frame.cameraForward.w) return;
   vec4 clip = frame.viewProjRel * vec4(q, 1.0);
   ivec2 px = ivec2(floor((clip.xy / clip.w * 0.5 + 0.5) * frame.resolution.xy));
   ivec2 size = ivec2(frame.resolution.xy);
-  if (any(lessThan(px, ivec2(0))) || any(greaterThanEqual(px, size))) return;
-  if (reversedDepth(z) < texelFetch(rasterDepth, px, 0).r) return;  // behind a mesh
+  splats = splats && z > frame.cameraUp.w && z < frame.cameraForward.w && all(greaterThanEqual(px, ivec2(0))) &&
+           all(lessThan(px, size));
+  splats = splats && reversedDepth(z) >= texelFetch(rasterDepth, clamp(px, ivec2(0), size - 1), 0).r;  // (not behind a mesh)
   // (Points equally near are ordered by their positions' hash, as splat mode's are.)
   uint bits = (floatBitsToUint(z) & 0xffffff00u) | (splatSeed(p) & 0xffu);
-  atomicMin(visibility[px.y * size.x + px.x], (uint64_t(bits) << 32) | uint64_t(i));
+  if (splats) atomicMin(visibility[px.y * size.x + px.x], (uint64_t(bits) << 32) | uint64_t(i));
 }

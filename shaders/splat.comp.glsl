@@ -26,22 +26,25 @@ layout(set = 0, binding = BINDING_SPLAT_POINTS) uniform samplerBuffer points;
 layout(std430, set = 0, binding = BINDING_SPLAT_VISIBILITY) buffer Visibility { uint64_t visibility[]; };
 layout(push_constant) uniform Splat { int budget, pointBase; } pc;  // (the half that holds the points)
 
+// Straight-line code to one atomic under one condition: on llvmpipe the early returns this had (past
+// the count, behind the eye, off the screen, behind a mesh) made it 4.9 ms for the default scene's
+// 600,198 points, and this takes 3.0-3.4. (An invocation past the count reads the first point, and
+// splats nothing.)
 void main() {
   uint i = gl_GlobalInvocationID.x;
-  if (i >= min(counters.points, uint(pc.budget))) return;
-  i += uint(pc.pointBase);
+  bool splats = i < min(counters.points, uint(pc.budget));
+  i = uint(pc.pointBase) + (splats ? i : 0u);
   vec4 pr = texelFetch(points, 2 * int(i));
   vec3 q = pr.xyz - frame.cameraPosition.xyz, n = texelFetch(points, 2 * int(i) + 1).xyz;
   float z = dot(q, frame.cameraForward.xyz);
-  if (z <= frame.cameraUp.w) return;
   vec4 clip = frame.viewProjRel * vec4(q, 1.0);
   ivec2 px = ivec2(floor((clip.xy / clip.w * 0.5 + 0.5) * frame.resolution.xy));
   ivec2 size = ivec2(frame.resolution.xy);
-  if (any(lessThan(px, ivec2(0))) || any(greaterThanEqual(px, size))) return;
+  splats = splats && z > frame.cameraUp.w && all(greaterThanEqual(px, ivec2(0))) && all(lessThan(px, size));
   float depth = splatPixelDepth(q, n, pr.w, pixelRay(vec2(px)), z);
-  if (BEHIND_MESHES && reversedDepth(depth) < texelFetch(rasterDepth, px, 0).r) return;  // behind a mesh
+  if (BEHIND_MESHES) splats = splats && reversedDepth(depth) >= texelFetch(rasterDepth, clamp(px, ivec2(0), size - 1), 0).r;
   // (Points equally near, as a plane's are, are ordered by their positions' hash in the depth's 8
   // lowest bits, 1.5e-5 of it: not by their numbers, which vary from run to run.)
   uint bits = (floatBitsToUint(depth) & 0xffffff00u) | (splatSeed(pr.xyz) & 0xffu);
-  atomicMin(visibility[px.y * size.x + px.x], (uint64_t(bits) << 32) | uint64_t(i));
+  if (splats) atomicMin(visibility[px.y * size.x + px.x], (uint64_t(bits) << 32) | uint64_t(i));
 }
