@@ -76,8 +76,8 @@ void main() {
   tFar = sceneRayEnd(origin, dir, tFar);
   float epsPerMetre = frame.march.y * frame.march.w;  // the pixel footprint's (normals)
 #ifdef SPLAT_MODE
-  // The nearest of this pixel's point (splat.comp.glsl: the one whose tangent plane is nearest
-  // along the pixel's ray, at that depth) and the discs of its eight neighbours' points that the ray
+  // The nearest of this pixel's point (splat.comp.glsl: the nearest whose centre fell in the pixel,
+  // its tangent plane met by the pixel's ray) and the discs of its eight neighbours' points that the ray
   // meets, up to the raster depth. None: the neighbour's disc that comes nearest the ray, within
   // 1.5 times its radius, its plane extended to the ray (a gap between points is no hole; twice
   // the radius drew the sky seen through a CSG cut as surface, two pixels past its silhouette).
@@ -114,8 +114,9 @@ void main() {
   vec4 standCentre = texelFetch(points, 2 * int(hasStand ? stand.x : 0u)), standNormal = texelFetch(points, 2 * int(hasStand ? stand.x : 0u) + 1);
   vec3 toStand = standCentre.xyz - origin;
   found.seed = hasStand ? splatSeed(standCentre.xyz) : 0u;  // (a fallback's stroke takes its colour)
-  if (hasOwn && standDepth * rayLength <= tFar) {  // (the key's view depth, along the unit ray)
-    float t = standDepth * rayLength;
+  float ownDepth = splatPixelDepth(toStand, standNormal.xyz, standCentre.w, ray, standDepth);
+  if (hasOwn && ownDepth * rayLength <= tFar) {  // (the point's plane's view depth, along the unit ray)
+    float t = ownDepth * rayLength;
     found = SplatFound(Hit(true, t, t, 0), standNormal, splatSeed(standCentre.xyz), 0.0, t, standNormal);
   }
   if (!hasOwn && hasStand) meetDisc(found, origin, dir, tFar, standCentre, standNormal, uvec2(px));  // (as a neighbour's)

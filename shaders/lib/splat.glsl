@@ -18,7 +18,7 @@ uint splatSeed(vec3 centre) {
 
 // The view depth at which a pixel's ray (unit forward part: its t is the view depth) meets a point's
 // tangent plane (centre q relative to the camera, normal n, disc radius r): the surface's depth in
-// the pixel the point falls in. A nearly edge-on point, or one whose plane the ray meets farther
+// the pixel the point falls in (the SDF pass's, for the pixel's own point). A nearly edge-on point, or one whose plane the ray meets farther
 // from it than four radii or eight pixels' footprints at its depth (a silhouette's), at its
 // centre's depth z. (That reach grows as the plane turns from the ray, up to 4 times: a pixel's ray
 // meets a floor seen at a grazing angle far from any point in the pixel, and the centre's depth
