@@ -130,16 +130,22 @@ void main() {
   // a branch skips nothing; a loop takes turns until every pixel of its group is done, and at
   // least one).
   uint counted = 0u;
+#ifndef SPLAT_BRUSH
+  // The stand-in's plane at a neighbour's ray (whose forward part is 1): its view depth is
+  // a / rn, rn affine in the pixel. A neighbour nearer than the plane by two footprints has
+  // depth |rn| < |a| (1 - 2 footprints) where a rn > 0 (compared so, with no division or root in
+  // the loop; a plane nearly along the ray, or behind it, counts every neighbour).
+  float a = dot(toStand, standNormal.xyz), rn0 = dot(ray, standNormal.xyz), aNear = abs(a) * (1.0 - 2.0 * frame.march.w);
+  float rnX = dot(pixelRay(pixel + vec2(1.0, 0.0)) - ray, standNormal.xyz), rnY = dot(pixelRay(pixel + vec2(0.0, 1.0)) - ray, standNormal.xyz);
+  float edgeOn = 1e-6 * dot(ray, ray);
+#endif
   for (int k = 0; k < SIDE * SIDE; ++k) {
-    ivec2 q = px + ivec2(k % SIDE - REACH, k / SIDE - REACH);
     float depthQ = uintBitsToFloat(keys[k].y);
     bool valid = k != OWN && k != standK && keys[k].y != 0xffffffffu;
     bool counts = valid && depthQ < nearer;
 #ifndef SPLAT_BRUSH
-    // (The stand-in's plane at the neighbour's ray, whose forward part is 1: its view depth.)
-    vec3 rayQ = pixelRay(vec2(q));
-    float rn = dot(rayQ, standNormal.xyz), onPlane = dot(toStand, standNormal.xyz) / rn;
-    counts = counts && (abs(rn) < 1e-3 * length(rayQ) || !(onPlane > 0.0) || depthQ < onPlane * (1.0 - 2.0 * frame.march.w));
+    float rn = rn0 + float(k % SIDE - REACH) * rnX + float(k / SIDE - REACH) * rnY;
+    counts = counts && (rn * rn < edgeOn || !(a * rn > 0.0) || depthQ * abs(rn) < aNear);
 #endif
     counts = counts || valid && !hasOwn && !found.hit.hit;  // (a gap the stand-in does not cover: every one)
     counted |= counts ? 1u << k : 0u;
