@@ -18,14 +18,14 @@ uint splatSeed(vec3 centre) {
 
 // The view depth at which a pixel's ray (unit forward part: its t is the view depth) meets a point's
 // tangent plane (centre q relative to the camera, normal n, disc radius r): the surface's depth in
-// the pixel the point falls in (the SDF pass's, for the pixel's own point). A nearly edge-on point, or one whose plane the ray meets farther
-// from it than four radii or eight pixels' footprints at its depth (a silhouette's), at its
-// centre's depth z. (That reach grows as the plane turns from the ray, up to 4 times: a pixel's ray
-// meets a floor seen at a grazing angle far from any point in the pixel, and the centre's depth
-// there was metres nearer than the floor's, outside the shadows on it. Against march, default.json
-// went from 33.2 to 34.1 dB and 0.30 to 0.26 mm mean depth error; csg's and the fractals' mean
-// errors fell by a tenth and their largest by up to four fifths, domain's held, and their PSNR
-// fell 0.06 to 0.12 dB, more where the reach grew up to 16 times.)
+// the pixel the point falls in (the SDF pass's, for the pixel's own point). A nearly edge-on point,
+// or one whose plane the ray meets farther from it than four radii or eight pixels' footprints at
+// its depth (a silhouette's), at its centre's depth z. (That reach grows as the plane turns from
+// the ray, up to 4 times: a pixel's ray meets a floor seen at a grazing angle far from any point in
+// the pixel, and the centre's depth there was metres nearer than the floor's, outside the shadows
+// on it. Measured when the splat took this depth for its key: the default scene's mean depth error
+// against march 0.30 -> 0.26 mm, 33.2 -> 34.1 dB; the reach grown up to 16 times drew the other
+// scenes' curved silhouettes worse.)
 float splatPixelDepth(vec3 q, vec3 n, float r, vec3 ray, float z) {
   float rn = dot(ray, n), t = dot(q, n) / rn;
   vec3 off = ray * t - q;
