@@ -258,6 +258,21 @@ static nlohmann::ordered_json compareWithBaseline(Frame& frame, const std::vecto
     for (auto& [mine, myMs] : timing.passes)
       if (name == mine && (name == "sdf" || name == "lighting" || name == "resolve"))
         paired(name + "_ms", framesOf(t, name), framesOf(timing, name), ms, myMs);
+  // The SDF layer's primary visibility, frame by frame: the cone prepass, the splat and the SDF pass
+  // (the march, or the splat's resolve), whichever a run has (--compare mode=march against splat).
+  auto primary = [&](const FrameTiming& ft, std::vector<double>& frames) {
+    frames.assign(ft.frameTotals.size(), 0.0);
+    for (const char* name : {"cone", "splat", "sdf"}) {
+      const std::vector<double>* f = framesOf(ft, name);
+      if (!f) continue;  // (a pass the run does not have)
+      if (f->size() != frames.size()) return false;
+      for (size_t i = 0; i < frames.size(); ++i) frames[i] += (*f)[i];
+    }
+    return !frames.empty();
+  };
+  std::vector<double> basePrimary, thisPrimary;
+  if (primary(t, basePrimary) && primary(timing, thisPrimary))
+    paired("primary_ms", &basePrimary, &thisPrimary, median(basePrimary), median(thisPrimary));
   r["evals_per_pixel"] = ratio(meanOf(base.evals), meanOf(out.evals));
   j["ratios"] = r;
   j["ratio_quartiles"] = spread;

@@ -177,7 +177,7 @@ TEST(Cli, BenchComparesFramePairsWithTheirQuartiles) {
   Result r = run("bench " + scene + " --size 64x36 --frames 6 --json --compare ao.mode=off");
   ASSERT_EQ(r.code, 0) << r.output;
   auto c = nlohmann::json::parse(r.output)["compare"];
-  for (const char* key : {"total_ms", "sdf_ms", "lighting_ms"}) {
+  for (const char* key : {"total_ms", "sdf_ms", "lighting_ms", "primary_ms"}) {
     ASSERT_TRUE(c["ratios"].contains(key) && c["ratio_quartiles"].contains(key)) << key << ": " << c.dump();
     double ratio = c["ratios"][key], q1 = c["ratio_quartiles"][key][0], q3 = c["ratio_quartiles"][key][1];
     EXPECT_GT(ratio, 0.0) << key;
@@ -185,6 +185,26 @@ TEST(Cli, BenchComparesFramePairsWithTheirQuartiles) {
     EXPECT_GE(q3, ratio) << key;
   }
   EXPECT_GT(c["errors"]["rmse"].get<double>(), 0.0) << "AO off changes the image";
+}
+
+// primary_ms: the SDF layer's primary visibility frame by frame, whichever of the cone prepass,
+// the splat and the SDF pass a run has: splat mode (splat + resolve) against march (its SDF pass).
+TEST(Cli, BenchComparesThePrimaryVisibilityOfSplatAndMarch) {
+  std::string scene = std::string(HYBRID_SOURCE_DIR) + "/content/scenes/default.json";
+  Result r = run("bench " + scene + " --size 64x36 --frames 6 --json --set quality=reference --set mode=splat --compare mode=march");
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto j = nlohmann::json::parse(r.output);
+  auto c = j["compare"];
+  ASSERT_TRUE(j["passes"].contains("splat") && !c["baseline"]["passes"].contains("splat")) << j.dump();
+  ASSERT_TRUE(c["ratios"].contains("primary_ms")) << c.dump();
+  double ratio = c["ratios"]["primary_ms"], q1 = c["ratio_quartiles"]["primary_ms"][0], q3 = c["ratio_quartiles"]["primary_ms"][1];
+  EXPECT_LE(q1, ratio);
+  EXPECT_GE(q3, ratio);
+  // (Each pair's this-run side is its splat and its resolve: the ratio lies between the medians'
+  // ratios of march over each alone and over their sum.)
+  double march = c["baseline"]["passes"]["sdf"], splat = j["passes"]["splat"], resolve = j["passes"]["sdf"];
+  EXPECT_LT(ratio, march / resolve) << "the splat is part of splat mode's primary visibility";
+  EXPECT_GT(ratio, 0.5 * march / (splat + resolve));
 }
 
 // bench --lighting-variants: the tiled lighting's variant draws timed apart, within "lighting",
