@@ -81,7 +81,10 @@ void main() {
   // meets, up to the raster depth. None: the neighbour's disc that comes nearest the ray, within
   // 1.5 times its radius, its plane extended to the ray (a gap between points is no hole; twice
   // the radius drew the sky seen through a CSG cut as surface, two pixels past its silhouette).
-  SplatFound found = SplatFound(Hit(false, tFar, tFar, 0), vec4(0.0), 0u, 2.25, tFar, vec4(0.0));
+  // A pixel with no point of its own takes one within twice the radius: on a floor seen edge-on the
+  // pixels below keep their nearest centres, at their near edges (csg.json's holes 0.29 -> 0.16 %,
+  // 36.6 -> 36.8 dB against march; the CSG cut's silhouette as it was).
+  SplatFound found = SplatFound(Hit(false, tFar, tFar, 0), vec4(0.0), 0u, 4.0, tFar, vec4(0.0));
   ivec2 size = ivec2(frame.resolution.xy);
   // A neighbour's disc matters only where it is nearer than this pixel's point by more than about
   // a point's cell, and nearer than this point's tangent plane at the neighbour's ray (a
@@ -155,7 +158,7 @@ void main() {
     int point = int(keys[k].x);
     meetDisc(found, origin, dir, tFar, texelFetch(points, 2 * point), texelFetch(points, 2 * point + 1), uvec2(px));
   }
-  if (!found.hit.hit && found.nearOff < 2.25) found.hit = Hit(true, found.nearT, found.nearT, 0), found.normal = found.nearNormal;
+  if (!found.hit.hit && found.nearOff < (hasOwn ? 2.25 : 4.0)) found.hit = Hit(true, found.nearT, found.nearT, 0), found.normal = found.nearNormal;
   Hit h = found.hit;
   vec4 splatNormal = found.normal;
   uint splatPoint = found.seed;
