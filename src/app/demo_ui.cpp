@@ -37,6 +37,10 @@ bool editSettings(RenderSettings& s) {
     } else if (kind == "bool") {
       bool v = value == "true";
       if (ImGui::Checkbox(info.key, &v)) next = v ? "true" : "false";
+    } else if (kind == "name") {  // (taken on Enter: a name half typed is not one yet)
+      char text[80];
+      std::snprintf(text, sizeof text, "%s", value.c_str());
+      if (ImGui::InputText(info.key, text, sizeof text, ImGuiInputTextFlags_EnterReturnsTrue)) next = text;
     } else {  // "a|b|c"
       if (ImGui::BeginCombo(info.key, value.c_str())) {
         size_t start = 0;

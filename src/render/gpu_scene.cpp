@@ -31,6 +31,7 @@ std::string preamble(const Scene& scene, const GeneratedMap& map, const SdfProgr
   const RenderSettings& s = scene.settings;
   std::ostringstream out;
   out << "#version 460\n" << pass;
+  if (!s.debugDefine.empty()) out << "#define " << s.debugDefine << "\n";  // (debug.define: an experiment's switch)
   if (s.sdfMethod == "plain") out << "#define MARCH_PLAIN\n";
   if (s.mode == "splat") out << "#define SPLAT_MODE\n";
   if (s.mode == "splat" && s.splatStyle == "brush") out << "#define SPLAT_BRUSH\n";

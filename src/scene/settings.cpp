@@ -138,6 +138,11 @@ const std::vector<Entry>& entries() {
        &R::cloudLightMapVoxels, 1, 8, {1, 2, 4, 8}},
       {{"clouds.skip_empty", "bool", "cross a cloud's empty cells at once (off: a dense march, the baseline)"},
        &R::cloudSkipEmpty, 0, 1},
+      {{"debug.define", "name",
+        "a preprocessor name defined at the top of the shaders generated for the scene (its SDF, lighting, cone and "
+        "sampler passes), for an experiment behind #ifdef: bench --set debug.define=NAME --compare debug.define= "
+        "times it against the shaders without, frame by frame in one process (empty: none)"},
+       &R::debugDefine, 0, 0},
   };
   return table;
 }
@@ -146,6 +151,16 @@ const Entry* find(const std::string& key) {
   for (const Entry& e : entries())
     if (key == e.info.key) return &e;
   return nullptr;
+}
+
+// A preprocessor name (letters, digits and underscores, not first a digit), or none.
+bool nameAllowed(const std::string& value) {
+  for (size_t i = 0; i < value.size(); ++i) {
+    char c = value[i];
+    bool letter = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+    if (!letter && !(i > 0 && c >= '0' && c <= '9')) return false;
+  }
+  return value.size() <= 64;
 }
 
 bool choiceAllowed(const char* choices, const std::string& value) {
@@ -193,7 +208,12 @@ Status setSetting(RenderSettings& s, const std::string& key, const std::string& 
   };
   auto range = [&] { return " in [" + number(e->min) + ", " + number(e->max) + "]"; };
   if (auto m = std::get_if<std::string RenderSettings::*>(&e->member)) {
-    if (!choiceAllowed(e->info.kind, value)) return Error{"", key, std::string("must be one of ") + e->info.kind};
+    if (std::strcmp(e->info.kind, "name") == 0) {
+      if (!nameAllowed(value))
+        return Error{"", key, "must be a preprocessor name (letters, digits and _, not first a digit; at most 64) or empty"};
+    } else if (!choiceAllowed(e->info.kind, value)) {
+      return Error{"", key, std::string("must be one of ") + e->info.kind};
+    }
     s.*(*m) = value;
   } else if (auto m = std::get_if<bool RenderSettings::*>(&e->member)) {
     if (value == "true" || value == "1") s.*(*m) = true;

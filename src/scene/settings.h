@@ -57,6 +57,7 @@ struct RenderSettings {
   std::string cloudSkyMap = "auto";  // clouds.sky_map: auto | on | off (auto: on in interactive)
   int cloudLightMapVoxels = 1;    // clouds.light_map_voxels: the light map's lattice spacing in voxels
   bool cloudSkipEmpty = true;     // clouds.skip_empty: cross empty cells at once (off: a dense march, the baseline)
+  std::string debugDefine;        // debug.define: a name #defined in the scene's generated shaders (empty: none)
 };
 
 // What the parts of the configuration come to: the march and lighting run on one output pixel in
@@ -88,7 +89,7 @@ inline void defaultQuality(RenderSettings& s, const char* quality) {
 
 struct SettingInfo {
   const char* key;
-  const char* kind;  // "int", "float", "bool", or "a|b|c" for a choice
+  const char* kind;  // "int", "float", "bool", "name" (a preprocessor name, or empty), or "a|b|c" for a choice
   const char* help;
 };
 const std::vector<SettingInfo>& settingsTable();

@@ -246,6 +246,27 @@ TEST_F(RenderTest, CustomFunctionRendersLikeTheBuiltIn) {
     }
 }
 
+// debug.define reaches the scene's generated shaders: the name a structural setting defines
+// (lighting.model phong: LIGHTING_PHONG) draws what that setting draws, and not the default.
+TEST_F(RenderTest, DebugDefineReachesTheGeneratedShaders) {
+  const char* json = R"({"lights": [{"type": "directional", "direction": [-0.4, -0.8, -0.5], "intensity": 3}],
+      "sdf": [{"shape": "plane"}, {"shape": "sphere", "radius": 0.5, "position": [0, 0.5, 0],
+      "material": {"color": [0.9, 0.3, 0.2], "roughness": 0.3}}], "settings": {SETTING}})";
+  auto with = [&](const std::string& setting) {
+    std::string text = json;
+    text.replace(text.find("SETTING"), 7, setting);
+    return parse(text);
+  };
+  Rgba8Image defined = render(with(R"("debug.define": "LIGHTING_PHONG")"), 64, 64).color;
+  Rgba8Image phong = render(with(R"("lighting.model": "phong")"), 64, 64).color;
+  Rgba8Image ggx = render(with(R"("debug.define": "")"), 64, 64).color;
+  ASSERT_EQ(defined.pixels.size(), phong.pixels.size());
+  EXPECT_EQ(defined.pixels, phong.pixels);
+  int differ = 0;
+  for (size_t i = 0; i < ggx.pixels.size(); ++i) differ += std::abs(int(ggx.pixels[i]) - int(defined.pixels[i])) > 1;
+  EXPECT_GT(differ, 200) << "channels more than a level apart: Phong's lit sphere is not GGX's";
+}
+
 TEST_F(RenderTest, CustomFunctionErrorNamesNodeAndLine) {
   Scene scene = parse(R"({"sdf": [{"shape": "plane"}, {"op": "union", "children": [
       {"shape": "custom", "glsl": "float r = 1.0;\nreturn length(p) - radius;"}]}]})");

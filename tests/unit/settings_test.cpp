@@ -26,6 +26,24 @@ TEST(Settings, RejectsBadValuesWithReasons) {
   EXPECT_EQ(s.sdfMaxSteps, 128);  // unchanged by the failures
 }
 
+// debug.define takes a preprocessor name or nothing: text that could break or extend the generated
+// shaders (a second line, a macro with arguments, a number) is refused.
+TEST(Settings, DebugDefineTakesOnlyAPreprocessorName) {
+  RenderSettings s;
+  EXPECT_FALSE(setSetting(s, "debug.define", "EXPERIMENT_2"));
+  EXPECT_EQ(s.debugDefine, "EXPERIMENT_2");
+  EXPECT_FALSE(setSetting(s, "debug.define", "_x"));
+  for (const std::string& bad : {std::string("2X"), std::string("A B"), std::string("X\n#include \"y\""), std::string("F(x)"),
+                                 std::string("X=1"), std::string("-X"), std::string(65, 'X')}) {
+    auto e = setSetting(s, "debug.define", bad);
+    ASSERT_TRUE(e) << bad;
+    EXPECT_NE(e->what.find("must be a preprocessor name"), std::string::npos);
+  }
+  EXPECT_EQ(s.debugDefine, "_x");
+  EXPECT_FALSE(setSetting(s, "debug.define", ""));
+  EXPECT_EQ(s.debugDefine, "");
+}
+
 TEST(Settings, QualityPicksTheConfigurationAndItsPartsOverrideIt) {
   RenderSettings s;
   EXPECT_EQ(samplingOf(s).stride, 1);  // unset: the reference
