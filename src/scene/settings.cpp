@@ -102,7 +102,7 @@ const std::vector<Entry>& entries() {
       {{"mesh.light_map", "auto|on|off",
         "each mesh instance's soft shadow toward each light precomputed on a lattice over its field's box (the "
         "closest approach on the way to the light, rebuilt when the light or the instance moves), so a shadow ray's "
-        "part in a mesh's field is one lookup, not a march; the mesh's own pixels march 3 steps of it first (auto = "
+        "part in a mesh's field is one lookup, not a march; the mesh's own pixels march one step of it first (auto = "
         "on in interactive)"},
        &R::meshLightMap, 0, 0},
       {{"clouds.steps", "int",
