@@ -27,7 +27,8 @@ layout(set = 0, binding = BINDING_SPLAT_POINTS) uniform samplerBuffer points;
 layout(set = 0, binding = BINDING_SPLAT_VISIBILITY) uniform usamplerBuffer visibility;
 
 // What a pixel's ray has found of the points' discs so far: the nearest disc it meets, and the
-// disc it passes nearest (how far off, in radii squared: the fallback within 1.5 radii).
+// disc it passes nearest (how far off, in radii squared: the fallback within 1.5 radii, 2 for a
+// pixel with no point of its own).
 struct SplatFound {
   Hit hit;
   vec4 normal;  // the hit's point's normal and (w) its material and node
@@ -78,13 +79,12 @@ void main() {
 #ifdef SPLAT_MODE
   // The nearest of this pixel's point (splat.comp.glsl: the nearest whose centre fell in the pixel,
   // its tangent plane met by the pixel's ray) and the discs of its eight neighbours' points that the ray
-  // meets, up to the raster depth. None: the neighbour's disc that comes nearest the ray, within
-  // 1.5 times its radius, its plane extended to the ray (a gap between points is no hole; twice
-  // the radius drew the sky seen through a CSG cut as surface, two pixels past its silhouette).
-  // A pixel with no point of its own takes one within twice the radius: on a floor seen edge-on the
-  // pixels below keep their nearest centres, at their near edges (csg.json's holes 0.29 -> 0.16 %,
-  // 36.6 -> 36.8 dB against march; the CSG cut's silhouette as it was).
-  SplatFound found = SplatFound(Hit(false, tFar, tFar, 0), vec4(0.0), 0u, 4.0, tFar, vec4(0.0));
+  // meets, up to the raster depth. None: the neighbour's disc that comes nearest the ray, its plane
+  // extended to the ray (a gap between points is no hole), within 1.5 times its radius (twice drew
+  // the sky seen through a CSG cut as surface, two pixels past its silhouette), or twice where the
+  // pixel has no point of its own: on a floor seen edge-on the pixels below keep their nearest
+  // centres, at their near edges (csg.json's holes 0.29 -> 0.16 %, 36.6 -> 36.8 dB against march;
+  // the CSG cut's silhouette as it was).
   ivec2 size = ivec2(frame.resolution.xy);
   // A neighbour's disc matters only where it is nearer than this pixel's point by more than about
   // a point's cell, and nearer than this point's tangent plane at the neighbour's ray (a
@@ -94,6 +94,8 @@ void main() {
   // it, and every neighbour counts only where that one's disc misses the ray.
   uvec2 own = all(lessThan(px, size)) ? texelFetch(visibility, px.y * size.x + px.x).xy : uvec2(0xffffffffu);
   bool hasOwn = own.y != 0xffffffffu;
+  float reach = hasOwn ? 1.5 : 2.0;  // (of the nearest disc's radius)
+  SplatFound found = SplatFound(Hit(false, tFar, tFar, 0), vec4(0.0), 0u, reach * reach, tFar, vec4(0.0));
 #ifdef SPLAT_BRUSH
   // (Strokes overlap one another on purpose: every neighbour's counts, two pixels out.)
   const int REACH = 2;
@@ -158,7 +160,7 @@ void main() {
     int point = int(keys[k].x);
     meetDisc(found, origin, dir, tFar, texelFetch(points, 2 * point), texelFetch(points, 2 * point + 1), uvec2(px));
   }
-  if (!found.hit.hit && found.nearOff < (hasOwn ? 2.25 : 4.0)) found.hit = Hit(true, found.nearT, found.nearT, 0), found.normal = found.nearNormal;
+  if (!found.hit.hit && found.nearOff < reach * reach) found.hit = Hit(true, found.nearT, found.nearT, 0), found.normal = found.nearNormal;
   Hit h = found.hit;
   vec4 splatNormal = found.normal;
   uint splatPoint = found.seed;
