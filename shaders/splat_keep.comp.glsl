@@ -6,13 +6,14 @@
 // points into the next, where the sampler adds the rest (counting from the copied points).
 #include "shared/bindings.h"
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
-#include "lib/splat_keep.glsl"
 layout(local_size_x = SPLAT_POINT_GROUP) in;
 layout(push_constant) uniform Keep {
   int from, to;  // the two halves' first points
   int budget;
 } pc;
 layout(std430, set = 0, binding = BINDING_SPLAT_COUNTERS) buffer Counters { SplatCounters counters; };
+layout(set = 0, binding = BINDING_SPLAT_KEEP, std140) uniform KeepBlock { SplatKeepParams keep; };
+#include "lib/splat_keep.glsl"
 layout(std430, set = 0, binding = BINDING_SPLAT_POINTS) buffer Points { vec4 points[]; };
 layout(std430, set = 0, binding = BINDING_SPLAT_POINT_CELLS) buffer PointCells { vec4 pointCells[]; };
 
@@ -22,8 +23,7 @@ void main() {
   bool kept = i < min(counters.previousPoints, uint(pc.budget));
   if (kept) {
     cell = pointCells[pc.from + int(i)];
-    kept = splatCellKept(cell.xyz, cell.w, counters.dirtyMin, counters.dirtyMax, counters.lastEye, counters.lastRight,
-                         counters.lastUp, counters.lastForward);
+    kept = splatCellKept(cell.xyz, cell.w);
   }
   // One atomic per subgroup for the places of its kept points (on llvmpipe the atomics, one per
   // point, were most of this pass). (The kept fit: they were fewer than the budget.)

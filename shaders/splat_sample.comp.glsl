@@ -1,8 +1,11 @@
 // Splat mode's sampler, one level of a subdivision per dispatch (render/splat_pass.cpp runs the
 // levels): each cell of this level that lies in the view and that the surface can cross
 // (|map(centre)| within its half diagonal, the Lipschitz bound) is either fine enough, its size at
-// most splat.lod pixels at its distance (level of detail by distance), and becomes a point moved
-// onto the surface by Newton steps along the gradient; or it is split into eight for the next level.
+// most splat.lod pixels at its distance (level of detail by distance), and becomes a leaf; or it is
+// split into eight for the next level. After the last level, one dispatch over the leaves (level
+// -1) moves each onto the surface by Newton steps along the gradient and makes it a point. (In the
+// levels' dispatches about one cell in eight read was a leaf, and llvmpipe's 8-wide groups ran the
+// Newton steps' map calls in nearly every group; over the dense list of leaves, no lane idles.)
 // Its decisions are taken from the reference eye of the cell's distance (lib/splat_keep.glsl), so
 // that after a camera move or an edit most cells decide as before: those are kept (their points
 // copied by splat_keep.comp.glsl), and the sampler reads only the others.
@@ -21,14 +24,18 @@ layout(local_size_x = SPLAT_GROUP) in;
   }
 layout(push_constant) uniform SplatLevel {
   int level, lastLevel;  // a cell of the last level is a point whatever its size
-  int capacity, budget;  // cells per level's list; points
+  int capacity, budget;  // split cells per level's list (eight cells each); points
   float lod;             // splat.lod
   int pointBase;         // the half of the points this sampling fills
+  int leafBase;          // the other half, the last sampling's (the keep pass copied what it kept): the leaves
 } pc;
 layout(std430, set = 0, binding = BINDING_SPLAT_CELLS) buffer Cells { vec4 cells[]; };  // two lists of `capacity`
 layout(std430, set = 0, binding = BINDING_SPLAT_COUNTERS) buffer Counters { SplatCounters counters; };
-layout(std430, set = 0, binding = BINDING_SPLAT_POINTS) writeonly buffer Points { vec4 points[]; };
-layout(std430, set = 0, binding = BINDING_SPLAT_POINT_CELLS) writeonly buffer PointCells { vec4 pointCells[]; };
+layout(set = 0, binding = BINDING_SPLAT_KEEP, std140) uniform KeepBlock { SplatKeepParams keep; };
+// (A leaf: its cell in pointCells[], its gradient, or 0 where not computed, and distance in points[], at
+// the leaf's place in the other half.)
+layout(std430, set = 0, binding = BINDING_SPLAT_POINTS) buffer Points { vec4 points[]; };
+layout(std430, set = 0, binding = BINDING_SPLAT_POINT_CELLS) buffer PointCells { vec4 pointCells[]; };
 #include "lib/splat_keep.glsl"
 
 // The sphere (centre relative to the camera, radius) meets the view's frustum, nearer than the far plane.
@@ -59,44 +66,8 @@ bool splatLeaf(vec3 c, float h, vec3 eye, float near, float e, inout vec3 n, out
   return 2.0 * h * sqrt(max(abs(dot(n, q)) / max(length(q), 1e-20), 1.0 / (most * most))) <= target;
 }
 
-void main() {
-  int in_ = pc.level & 1;
-  uint i = gl_GlobalInvocationID.x;
-  if (i >= counters.cells[in_]) return;
-  vec4 cell = cells[in_ * pc.capacity + int(i)];
-  // (A negative size: the last sampling had a leaf above this cell, so nothing below it was kept.)
-  vec3 c = cell.xyz;
-  float h = abs(cell.w), r = h * 1.7320508;
-  bool noneKept = cell.w < 0.0;
-  vec3 q = c - frame.cameraPosition.xyz;
-  if (!inView(q, r) || (!noneKept && splatCellKept(c, h, counters.dirtyMin, counters.dirtyMax, counters.lastEye,
-                                                    counters.lastRight, counters.lastUp, counters.lastForward)))
-    return;
-  uint unused;
-  SUBGROUP_ADD(counters.sampledCells, 1u, unused);
-  float d = map(c);
-  if (abs(d) > r) return;  // no surface in the cell
-  float e = max(0.25 * h, 1e-5);
-  vec3 n = vec3(0.0), eye;
-  bool fine = splatLeaf(c, h, frame.cameraPosition.xyz, frame.cameraUp.w, e, n, eye);
-  if (!fine && pc.level < pc.lastLevel) {
-    // A leaf of the last sampling (seen from its camera) that is split now has no points below
-    // it to keep.
-    vec3 lastEye;
-    if (!noneKept && counters.dirtyMin.w != 0.0 && counters.lastEye.w >= 0.0)
-      noneKept = splatLeaf(c, h, counters.lastEye.xyz, counters.lastUp.w, e, n, lastEye);
-    uint at;
-    SUBGROUP_ADD(counters.cells[1 - in_], 8u, at);
-    if (at + 8u > uint(pc.capacity)) {
-      atomicAdd(counters.droppedCells, 1u);
-      return;
-    }
-    for (int k = 0; k < 8; ++k) {
-      vec3 corner = vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1) * 2.0 - 1.0;
-      cells[(1 - in_) * pc.capacity + int(at) + k] = vec4(c + corner * (0.5 * h), noneKept ? -0.5 * h : 0.5 * h);
-    }
-    return;
-  }
+void makePoint(vec3 c, float h, float d, vec3 n, vec3 eye) {
+  float r = h * 1.7320508, e = max(0.25 * h, 1e-5);
   // Onto the surface: Newton steps along the gradient (a distance field's has length 1), the first
   // from the centre's distance and gradient; the point's normal is the last step's gradient.
   if (dot(n, n) == 0.0) n = sdfNormal(c, e);
@@ -127,4 +98,74 @@ void main() {
   // cell's half diagonal (a crease between two surfaces draws each side's points on one of them).
   points[2 * k] = vec4(p, 1.5 * r);
   points[2 * k + 1] = vec4(n, s.y * 1024.0 + (s.z + 1.0));
+}
+
+void findCells() {
+  int in_ = pc.level & 1;
+  uint i = gl_GlobalInvocationID.x;
+  if (i >= counters.cells[in_]) return;
+  // The list holds the cells split at the last level, each the parent of eight of this level (at
+  // level 0, the root); each split cell writes one record, not its eight children (on llvmpipe a
+  // storage buffer is written lane by lane). (A negative size: the last sampling had a leaf above
+  // the cell, so nothing below it was kept.)
+  vec4 parent = cells[in_ * pc.capacity + int(i >> 3u)];
+  vec3 c = parent.xyz;
+  float h = abs(parent.w);
+  if (pc.level > 0) {
+    h *= 0.5;
+    c += (vec3(i & 1u, (i >> 1u) & 1u, (i >> 2u) & 1u) * 2.0 - 1.0) * h;
+  }
+  float r = h * 1.7320508;
+  bool noneKept = parent.w < 0.0;
+  vec3 q = c - frame.cameraPosition.xyz;
+  if (!inView(q, r) || (!noneKept && splatCellKept(c, h)))
+    return;
+  uint unused;
+  SUBGROUP_ADD(counters.sampledCells, 1u, unused);
+  float d = map(c);
+  if (abs(d) > r) return;  // no surface in the cell
+  float e = max(0.25 * h, 1e-5);
+  vec3 n = vec3(0.0), eye;
+  bool fine = splatLeaf(c, h, frame.cameraPosition.xyz, frame.cameraUp.w, e, n, eye);
+  if (!fine && pc.level < pc.lastLevel) {
+    // A leaf of the last sampling (seen from its camera) that is split now has no points below
+    // it to keep.
+    vec3 lastEye;
+    if (!noneKept && keep.dirtyMin.w != 0.0 && keep.lastEye.w >= 0.0)
+      noneKept = splatLeaf(c, h, keep.lastEye.xyz, keep.lastUp.w, e, n, lastEye);
+    uint at;
+    SUBGROUP_ADD(counters.cells[1 - in_], 8u, at);
+    if (at + 8u > 8u * uint(pc.capacity)) {
+      atomicAdd(counters.droppedCells, 1u);
+      return;
+    }
+    cells[(1 - in_) * pc.capacity + int(at >> 3u)] = vec4(c, noneKept ? -h : h);
+    return;
+  }
+  uint j;
+  SUBGROUP_ADD(counters.leaves, 1u, j);
+  if (j >= uint(pc.budget)) {
+    atomicAdd(counters.droppedPoints, 1u);
+    return;
+  }
+  pointCells[pc.leafBase + int(j)] = vec4(c, h);
+  points[2 * (pc.leafBase + int(j))] = vec4(n, d);
+}
+
+void placePoint() {
+  uint j = gl_GlobalInvocationID.x;
+  if (j >= min(counters.leaves, uint(pc.budget))) return;
+  vec4 cell = pointCells[pc.leafBase + int(j)], nd = points[2 * (pc.leafBase + int(j))];
+  vec3 c = cell.xyz, n = nd.xyz;
+  float h = cell.w, r = h * 1.7320508, d = nd.w;
+  vec3 camera = frame.cameraPosition.xyz;
+  vec3 eye = splatReferenceEye(camera, max(length(c - camera) - r, frame.cameraUp.w));  // (splatLeaf's)
+  makePoint(c, h, d, n, eye);
+}
+
+void main() {
+  if (pc.level < 0)
+    placePoint();
+  else
+    findCells();
 }

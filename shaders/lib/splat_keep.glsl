@@ -1,5 +1,6 @@
 // Splat mode: which cells a sampling keeps from the last one (their points copied, not sampled
-// again: splat_keep.comp.glsl), and the reference eye of the sampler's decisions. Needs `frame`.
+// again: splat_keep.comp.glsl), and the reference eye of the sampler's decisions. Needs `frame`
+// and `keep` (SplatKeepParams).
 //
 // A cell's level of detail, its points' obliqueness and facing are decided from a reference eye:
 // the camera's position rounded to a lattice whose spacing grows with the cell's distance (a
@@ -15,17 +16,21 @@
 //   distance field everywhere, but those nodes are at least as far as the box, so a cell whose
 //   centre is more than 4 half diagonals from it decides as before (its surface test, the Newton
 //   steps within 2 half diagonals of its centre, the gradients there take the other nodes');
-// - after a camera move, the cell's parent is wholly in view from both cameras, and its distances
-//   from both lie in one band whose lattice rounds both eyes to the same point. (Its parent's: a
-//   parent split then and a leaf now would draw its point over its children's kept ones. A cell
-//   further up is at least four times the leaves' size and rarely becomes a leaf: an oblique one
-//   at splat.lod 1 can. On an orbit of the default scene, the cell's own sphere kept 90 % of the
-//   points a frame, its parent's 87 %, its grandparent's 80 %; on the tests' walk the cell's own
-//   doubled 0.13 % of the points, its parent's none with oblique cells up to 2x, one pixel's
-//   worth up to 4x.)
+// - after a camera move, the cell is wholly in view from both cameras, and the distances its
+//   decisions and its parent's are taken at lie in one band, from both, whose lattice rounds both
+//   eyes to the same point. A decision's distance is a cell's nearest (centre distance less half
+//   diagonal r): the parent's, from d - 3r to d - r, where d is the cell's centre distance; the
+//   cell's, d - r; its descendants', from d - r to d + r. (The parent's: a parent split then and a
+//   leaf now would draw its point over its children's kept ones. A cell further up is at least
+//   four times the leaves' size and rarely becomes a leaf: an oblique one at splat.lod 1 can.
+//   Its view needs no test: a parent split now and then met both views, as its child does.) On an
+//   orbit of the default scene, a degree a frame, the parent's whole sphere (d - 3r to d + 3r, in
+//   view too) had each sampling read 207 k cells and keep 91 % of the points; these bounds, 132 k
+//   and 95 %, the image the same. On the tests' walk the cell's own distance alone doubled 0.13 %
+//   of the points; these bounds none.
 // Both hold for a cell's children when they hold for it (a child's centre is its half diagonal
-// from the parent's, its bounds half the parent's; a child's distances are within the parent's), so
-// a kept cell's subtree is kept whole: the points kept and the points sampled again are the
+// from the parent's, its bounds half the parent's, so its bounds lie within the parent's), so a
+// kept cell's subtree is kept whole: the points kept and the points sampled again are the
 // sampling afresh's.
 #ifndef HYBRID_SPLAT_KEEP_GLSL
 #define HYBRID_SPLAT_KEEP_GLSL
@@ -48,28 +53,26 @@ bool splatWhollyInView(vec3 q, float r, vec3 right, vec3 up, vec3 forward, float
   return z - r > near && z + r < far && abs(x) + r * sqrt(1.0 + tx * tx) <= tx * z && abs(y) + r * sqrt(1.0 + ty * ty) <= ty * z;
 }
 
-bool splatCellKept(vec3 c, float h, vec4 dirtyMin, vec4 dirtyMax, vec4 lastEye, vec4 lastRight, vec4 lastUp, vec4 lastForward) {
-  if (dirtyMin.w == 0.0) return false;  // sampling afresh
+bool splatCellKept(vec3 c, float h) {
+  if (keep.dirtyMin.w == 0.0) return false;  // sampling afresh
   float r = 1.7320508 * h;
-  vec3 outside = max(max(dirtyMin.xyz - c, c - dirtyMax.xyz), vec3(0.0));
+  vec3 outside = max(max(keep.dirtyMin.xyz - c, c - keep.dirtyMax.xyz), vec3(0.0));
   if (length(outside) <= 4.0 * r) return false;  // near what an edit touched
-  if (lastEye.w < 0.0) return true;              // the same camera
-  // (The camera's tests on the sphere that holds the cell's parent: the parent's own decision
-  // stays too, so it does not become a leaf where its children's points are kept.)
-  r *= 3.0;
-  vec3 eye = frame.cameraPosition.xyz, q = c - eye, lastQ = c - lastEye.xyz;
+  if (keep.lastEye.w < 0.0) return true;         // the same camera
+  vec3 eye = frame.cameraPosition.xyz, q = c - eye, lastQ = c - keep.lastEye.xyz;
   float ty = frame.cameraPosition.w, tx = ty * frame.cameraRight.w;
-  float lastTy = lastEye.w, lastTx = lastTy * lastRight.w;
+  float lastTy = keep.lastEye.w, lastTx = lastTy * keep.lastRight.w;
   if (!splatWhollyInView(q, r, frame.cameraRight.xyz, frame.cameraUp.xyz, frame.cameraForward.xyz, tx, ty, frame.cameraUp.w,
                          frame.march.z) ||
-      !splatWhollyInView(lastQ, r, lastRight.xyz, lastUp.xyz, lastForward.xyz, lastTx, lastTy, lastUp.w, lastForward.w))
+      !splatWhollyInView(lastQ, r, keep.lastRight.xyz, keep.lastUp.xyz, keep.lastForward.xyz, lastTx, lastTy, keep.lastUp.w,
+                         keep.lastForward.w))
     return false;
   float d = length(q), lastD = length(lastQ);
-  float band = floor(2.0 * log2(max(d - r, frame.cameraUp.w)));
-  if (floor(2.0 * log2(d + r)) != band || floor(2.0 * log2(max(lastD - r, lastUp.w))) != band ||
+  float band = floor(2.0 * log2(max(d - 3.0 * r, frame.cameraUp.w)));
+  if (floor(2.0 * log2(d + r)) != band || floor(2.0 * log2(max(lastD - 3.0 * r, keep.lastUp.w))) != band ||
       floor(2.0 * log2(lastD + r)) != band)
     return false;
   float s = exp2(band * 0.5) / SPLAT_EYE_LATTICE;
-  return all(equal(floor(eye / s), floor(lastEye.xyz / s)));
+  return all(equal(floor(eye / s), floor(keep.lastEye.xyz / s)));
 }
 #endif

@@ -78,6 +78,7 @@ using uvec4 = glm::uvec4;
 #define BINDING_MESH_LIGHT_MAP 51      // texel buffer (RG32UI): each mesh instance's closest approach toward each light on a lattice, neighbour texels (render/mesh_fields.h)
 #define BINDING_MESH_LIGHT_SCRATCH 52  // storage buffer (vec2): the mesh light-map pass's lattice values, before packing
 #define BINDING_MESH_LIGHT_OUT 53      // storage buffer (uvec2): the mesh light maps as the pass writes them (the texel buffer's memory)
+#define BINDING_SPLAT_KEEP 54  // uniform buffer: what a splat sampling keeps of the last one (SplatKeepParams)
 #define BINDING_SURFACE_DEPTH_OUT 39  // R32F storage: below render scale 1, the temporal pass's surfaces as reversed-Z depth (what the clouds march to)
 #define CLOUD_RECORD_TEXELS 8
 #define MAX_CLOUD_VOLUMES 16  // a scene's volumes (each ray sorts the boxes it crosses)
@@ -199,10 +200,21 @@ struct MeshPush {
 };
 
 // Splat mode's sampler and splat pass (render/splat_pass.cpp): the cells listed per level (two
-// lists, in turn), the points, what did not fit, and the indirect dispatches of the next level and
-// of the splat.
+// lists, in turn), the leaves found, the points, what did not fit, and the indirect dispatches of
+// the next level, of the leaves' points and of the splat.
 #define SPLAT_GROUP 64
 #define SPLAT_POINT_GROUP 256  // (the splat and the keep pass: a point each; fewer groups, 5 % faster on llvmpipe)
+// What a sampling keeps of the last one's points (lib/splat_keep.glsl): the box an edit touched
+// (w: 1 when something is kept, 0 when sampling afresh) and the camera the points were sampled
+// from, as FrameUniforms has it (eye and tan(fov/2), right and aspect, up and near, forward and
+// march far; eye.w < 0: the same camera as now). A uniform buffer, not SplatCounters' fields:
+// llvmpipe reads a storage buffer lane by lane even where every lane reads one address, a uniform
+// buffer once (the keep tests' 24 floats, read per cell and per point, were a fifth of the
+// sampler's time on an orbit).
+struct SplatKeepParams {
+  vec4 dirtyMin, dirtyMax;
+  vec4 lastEye, lastRight, lastUp, lastForward;
+};
 struct SplatCounters {
   uint cells[2];
   uint points;
@@ -213,16 +225,14 @@ struct SplatCounters {
   uint keptPoints;     // points copied from the last sampling
   uvec4 sampleDispatch;  // groups of SPLAT_GROUP cells of the next level
   uvec4 splatDispatch;   // groups of SPLAT_POINT_GROUP points
-  // What a sampling keeps of the last one's points (lib/splat_keep.glsl): the box an edit touched
-  // (w: 1 when something is kept, 0 when sampling afresh) and the camera the points were sampled
-  // from, as FrameUniforms has it (eye and tan(fov/2), right and aspect, up and near, forward and
-  // march far; eye.w < 0: the same camera as now).
-  vec4 dirtyMin, dirtyMax;
-  vec4 lastEye, lastRight, lastUp, lastForward;
+  uvec4 leafDispatch;    // groups of SPLAT_GROUP leaves (the pass that moves them onto the surface)
+  uint leaves;           // leaf cells found, those beyond splat.budget too (the room for them)
+  uint leafPad[3];
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(SplatCounters) == 160);
+static_assert(sizeof(SplatCounters) == 96);
+static_assert(sizeof(SplatKeepParams) == 96);
 static_assert(sizeof(GpuMaterial) == 15 * 16);
 static_assert(sizeof(MeshPush) == 128);
 static_assert(sizeof(GpuLight) == 32);

@@ -492,8 +492,9 @@ int cmdBench(const std::vector<std::string>& args) {
                   l["neither"].get<unsigned>(), l["one_mesh"].get<unsigned>());
     }
     if (j.contains("splat"))
-      std::printf("  splat points %zu (%zu beyond the budget), sampled %d times\n", j["splat"]["points"].get<size_t>(),
-                  j["splat"]["dropped_points"].get<size_t>(), j["splat"]["samplings"].get<int>());
+      std::printf("  splat points %zu (%zu beyond the budget), sampled %d times; the last sampling read %zu cells, kept %zu points\n",
+                  j["splat"]["points"].get<size_t>(), j["splat"]["dropped_points"].get<size_t>(), j["splat"]["samplings"].get<int>(),
+                  j["splat"]["sampled_cells"].get<size_t>(), j["splat"]["kept_points"].get<size_t>());
     std::printf("  configuration %s (render scale %g, temporal %s), camera %s\n", scene->settings.quality.c_str(),
                 1.0 / sampling.stride, sampling.temporal ? "on" : "off", j["path"].get<std::string>().c_str());
     if (j.contains("psnr_db"))

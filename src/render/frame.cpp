@@ -96,7 +96,9 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
                                        VK_SHADER_STAGE_COMPUTE_BIT, 8);
   p.splatArgsLayout = createPipelineLayout(ctx, {{BINDING_SPLAT_COUNTERS, ssbo}}, VK_SHADER_STAGE_COMPUTE_BIT, 8);
   p.splatKeepLayout = createPipelineLayout(
-      ctx, {{BINDING_FRAME, ubo}, {BINDING_SPLAT_COUNTERS, ssbo}, {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_POINT_CELLS, ssbo}},
+      ctx,
+      {{BINDING_FRAME, ubo}, {BINDING_SPLAT_COUNTERS, ssbo}, {BINDING_SPLAT_KEEP, ubo}, {BINDING_SPLAT_POINTS, ssbo},
+       {BINDING_SPLAT_POINT_CELLS, ssbo}},
       VK_SHADER_STAGE_COMPUTE_BIT, 3 * 4);
   p.meshPointsSplatLayout = createPipelineLayout(
       ctx, {{BINDING_FRAME, ubo}, {BINDING_RASTER_DEPTH, tex}, {BINDING_MESH_POINTS, texel}, {BINDING_MESH_POINT_VISIBILITY, ssbo}},
@@ -647,12 +649,14 @@ void Frame::writeDescriptors() {
       .texelBuffer(BINDING_MESH_BRICKS, fields ? fields->bricksView() : noMeshFields_.bricks.view)
       .storageBuffer(BINDING_SPLAT_CELLS, splat_->cells().buffer)
       .storageBuffer(BINDING_SPLAT_COUNTERS, splat_->counterBuffer().buffer)
+      .buffer(BINDING_SPLAT_KEEP, splat_->keepParams().buffer, sizeof(gpu::SplatKeepParams))
       .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
       .storageBuffer(BINDING_SPLAT_POINT_CELLS, splat_->pointCells().buffer)
       .apply(ctx_, passes_.splatSampleSet);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
       .storageBuffer(BINDING_SPLAT_COUNTERS, splat_->counterBuffer().buffer)
+      .buffer(BINDING_SPLAT_KEEP, splat_->keepParams().buffer, sizeof(gpu::SplatKeepParams))
       .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
       .storageBuffer(BINDING_SPLAT_POINT_CELLS, splat_->pointCells().buffer)
       .apply(ctx_, passes_.splatKeepSet);
@@ -1061,10 +1065,13 @@ void Frame::renderOnce() {
 bool Frame::splatOverflowed() {
   if (!splatSampled_) return false;
   splatSampled_ = false;
-  const gpu::SplatCounters& c = splat_->counters();  // (every point tried: those kept and those beyond the budget)
+  const gpu::SplatCounters& c = splat_->counters();
   if (c.droppedPoints == 0 || splat_->budget() == 0) return false;  // (0: march mode's placeholders)
   // Points go as the inverse square of the cell size: a coarser level by the root of the excess.
-  splatLodScale_ *= float(std::sqrt(double(c.points) / double(splat_->budget())) * 1.05);
+  // (Every point tried, those kept and those beyond the budget; or, where the leaves did not fit,
+  // the kept and the leaves, most of which become points.)
+  double tried = std::max(double(c.points), double(c.keptPoints) + double(c.leaves));
+  splatLodScale_ *= float(std::sqrt(tried / double(splat_->budget())) * 1.05);
   return true;
 }
 

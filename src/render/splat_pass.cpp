@@ -13,8 +13,9 @@ constexpr int kSplatLevels = 24;
 struct SampleLevel {
   int32_t level, lastLevel, capacity, budget;
   float lod;
-  int32_t pointBase;
+  int32_t pointBase, leafBase;
 };
+constexpr int32_t kPlacePoints = -1;  // the sampler's level that makes the leaves points
 struct Keep {
   int32_t from, to, budget;
 };
@@ -36,29 +37,31 @@ void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, con
   gpu::SplatCounters start{};
   start.cells[0] = 1;
   start.sampleDispatch = glm::uvec4(1, 1, 1, 0);
+  gpu::SplatKeepParams kept{};
   if (keep) {
     // (No edit: a box no cell is near.)
     const float inf = std::numeric_limits<float>::infinity();
-    start.dirtyMin = keep->dirty ? glm::vec4(keep->dirty->min, 1.0f) : glm::vec4(inf, inf, inf, 1.0f);
-    start.dirtyMax = keep->dirty ? glm::vec4(keep->dirty->max, 1.0f) : glm::vec4(inf, inf, inf, 1.0f);
-    start.lastEye = glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
+    kept.dirtyMin = keep->dirty ? glm::vec4(keep->dirty->min, 1.0f) : glm::vec4(inf, inf, inf, 1.0f);
+    kept.dirtyMax = keep->dirty ? glm::vec4(keep->dirty->max, 1.0f) : glm::vec4(inf, inf, inf, 1.0f);
+    kept.lastEye = glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
     if (const auto& c = keep->lastCamera) {
-      start.lastEye = c->cameraPosition, start.lastRight = c->cameraRight, start.lastUp = c->cameraUp;
-      start.lastForward = glm::vec4(glm::vec3(c->cameraForward), c->march.z);
+      kept.lastEye = c->cameraPosition, kept.lastRight = c->cameraRight, kept.lastUp = c->cameraUp;
+      kept.lastForward = glm::vec4(glm::vec3(c->cameraForward), c->march.z);
     }
   }
   vkCmdUpdateBuffer(cmd, points.cells().buffer, 0, sizeof root, &root);
+  vkCmdUpdateBuffer(cmd, points.keepParams().buffer, 0, sizeof kept, &kept);
   // (Everything but the previous count and the splat's dispatch, which the keep pass reads.)
   const size_t head = offsetof(gpu::SplatCounters, previousPoints), tail = offsetof(gpu::SplatCounters, sampledCells);
-  const size_t keepFrom = offsetof(gpu::SplatCounters, dirtyMin);
+  const size_t leavesFrom = offsetof(gpu::SplatCounters, leafDispatch);
   vkCmdUpdateBuffer(cmd, counters, 0, head, &start);
   vkCmdUpdateBuffer(cmd, counters, tail, offsetof(gpu::SplatCounters, splatDispatch) - tail,
                     reinterpret_cast<const char*>(&start) + tail);
-  vkCmdUpdateBuffer(cmd, counters, keepFrom, sizeof start - keepFrom, reinterpret_cast<const char*>(&start) + keepFrom);
+  vkCmdUpdateBuffer(cmd, counters, leavesFrom, sizeof start - leavesFrom, reinterpret_cast<const char*>(&start) + leavesFrom);
   const VkAccessFlags2 readWrite = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
-                readWrite | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
+                readWrite | VK_ACCESS_2_UNIFORM_READ_BIT | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
   if (keep) {
     Keep push{points.pointBase(), points.nextPointBase(), points.budget()};
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatKeep);
@@ -73,13 +76,23 @@ void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, con
     memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                   readWrite);
   }
-  for (int level = 0; level < kSplatLevels; ++level) {
-    SampleLevel push{level, kSplatLevels - 1, points.capacity(), points.budget(), lod, points.nextPointBase()};
+  // The levels, then the leaves' points (which the last level's arguments sized), then the splat's
+  // arguments from the points.
+  for (int level = 0; level <= kSplatLevels; ++level) {
+    SampleLevel push{level < kSplatLevels ? level : kPlacePoints,
+                     kSplatLevels - 1,
+                     points.capacity(),
+                     points.budget(),
+                     lod,
+                     points.nextPointBase(),
+                     points.pointBase()};
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, scene.splatSample);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.sceneLayouts.splatSample.layout, 0, 1, &r.splatSampleSet, 0,
                             nullptr);
     vkCmdPushConstants(cmd, r.sceneLayouts.splatSample.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-    vkCmdDispatchIndirect(cmd, points.counterBuffer().buffer, offsetof(gpu::SplatCounters, sampleDispatch));
+    vkCmdDispatchIndirect(cmd, counters,
+                          level < kSplatLevels ? offsetof(gpu::SplatCounters, sampleDispatch)
+                                               : offsetof(gpu::SplatCounters, leafDispatch));
     memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, readWrite);
     int32_t args[2] = {level, points.budget()};

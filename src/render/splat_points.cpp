@@ -6,12 +6,15 @@ namespace hybrid {
 
 SplatPoints::SplatPoints(Context& ctx, int budget, VkExtent2D extent) : ctx_(ctx), budget_(budget), extent_(extent) {
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-  // A level's list holds as many cells as there may be points, at least 64 k (the coarse levels).
-  capacity_ = budget > 0 ? std::max(budget, 1 << 16) : 1;
+  // A level's list holds as many cells as there may be points, at least 64 k (the coarse levels),
+  // as the records of the split cells of the level above, eight cells each.
+  capacity_ = budget > 0 ? std::max(budget, 1 << 16) / 8 : 1;
   cells_ = createBuffer(ctx, 2 * size_t(capacity_) * sizeof(glm::vec4), storage, false);
   counters_ = createBuffer(ctx, sizeof(gpu::SplatCounters),
                           storage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
   *static_cast<gpu::SplatCounters*>(counters_.mapped) = {};
+  keepParams_ = createBuffer(ctx, sizeof(gpu::SplatKeepParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                             false);
   // (The SDF pass reads the points and the visibility as texel buffers: on llvmpipe a storage
   // buffer is read lane by lane, a texel fetch as a gather.)
   const VkBufferUsageFlags read = storage | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
@@ -25,7 +28,7 @@ SplatPoints::SplatPoints(Context& ctx, int budget, VkExtent2D extent) : ctx_(ctx
 }
 
 SplatPoints::~SplatPoints() {
-  for (Buffer* b : {&cells_, &counters_, &points_, &pointCells_, &visibility_}) destroyBuffer(ctx_, *b);
+  for (Buffer* b : {&cells_, &counters_, &keepParams_, &points_, &pointCells_, &visibility_}) destroyBuffer(ctx_, *b);
 }
 
 }  // namespace hybrid

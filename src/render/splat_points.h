@@ -22,7 +22,7 @@ class SplatPoints {
 
   int budget() const { return budget_; }
   VkExtent2D extent() const { return extent_; }
-  int capacity() const { return capacity_; }  // cells per level's list
+  int capacity() const { return capacity_; }  // split cells per level's list (their children: eight times as many)
   // What the last sampling left (host-visible: read after the frame's submission finished).
   const gpu::SplatCounters& counters() const { return *static_cast<const gpu::SplatCounters*>(counters_.mapped); }
   size_t points() const { return std::min<size_t>(counters().points, size_t(budget_)); }
@@ -33,6 +33,7 @@ class SplatPoints {
 
   const Buffer& cells() const { return cells_; }
   const Buffer& counterBuffer() const { return counters_; }
+  const Buffer& keepParams() const { return keepParams_; }  // (gpu::SplatKeepParams)
   const Buffer& pointBuffer() const { return points_; }
   const Buffer& pointCells() const { return pointCells_; }
   const Buffer& visibility() const { return visibility_; }
@@ -42,7 +43,7 @@ class SplatPoints {
   int budget_ = 0, capacity_ = 0;
   int half_ = 0;
   VkExtent2D extent_;
-  Buffer cells_, counters_, points_, pointCells_, visibility_;
+  Buffer cells_, counters_, keepParams_, points_, pointCells_, visibility_;
 };
 
 }  // namespace hybrid
