@@ -54,10 +54,9 @@ bool inView(vec3 q, float r) {
 // scene took 1.05 M points; up to 4 pixels, 0.60 M, the splat 10 ms instead of 18, with 0.10 %
 // holes instead of 0.03 % and a mean depth error of 0.3 mm instead of 4.8; 4x at a budget's
 // coarser level of detail drew 2 % holes.) `n`: the gradient at the centre, computed where needed.
-bool splatLeaf(vec3 c, float h, vec3 eye, float near, float e, inout vec3 n, out vec3 referenceEye) {
+bool splatLeaf(vec3 c, float h, vec3 eye, float near, float e, inout vec3 n) {
   float r = 1.7320508 * h;
-  referenceEye = splatReferenceEye(eye, max(length(c - eye) - r, near));
-  vec3 q = c - referenceEye;
+  vec3 q = c - splatReferenceEye(eye, max(length(c - eye) - r, near));
   float target = pc.lod * frame.march.w * max(length(q) - r, near);  // (march.w: a pixel per metre of distance)
   if (2.0 * h <= target) return true;
   float most = clamp(4.0 / pc.lod, 2.0, 4.0);  // the largest an oblique cell may be, over the target
@@ -125,14 +124,13 @@ void findCells() {
   float d = map(c);
   if (abs(d) > r) return;  // no surface in the cell
   float e = max(0.25 * h, 1e-5);
-  vec3 n = vec3(0.0), eye;
-  bool fine = splatLeaf(c, h, frame.cameraPosition.xyz, frame.cameraUp.w, e, n, eye);
+  vec3 n = vec3(0.0);
+  bool fine = splatLeaf(c, h, frame.cameraPosition.xyz, frame.cameraUp.w, e, n);
   if (!fine && pc.level < pc.lastLevel) {
     // A leaf of the last sampling (seen from its camera) that is split now has no points below
     // it to keep.
-    vec3 lastEye;
     if (!noneKept && keep.dirtyMin.w != 0.0 && keep.lastEye.w >= 0.0)
-      noneKept = splatLeaf(c, h, keep.lastEye.xyz, keep.lastUp.w, e, n, lastEye);
+      noneKept = splatLeaf(c, h, keep.lastEye.xyz, keep.lastUp.w, e, n);
     uint at;
     SUBGROUP_ADD(counters.cells[1 - in_], 8u, at);
     if (at + 8u > 8u * uint(pc.capacity)) {
