@@ -35,6 +35,8 @@ struct SplatFound {
   uint seed;    // the hit's point's splatSeed (a stroke's colour varies with it)
   float nearOff, nearT;
   vec4 nearNormal;
+  float planeT;  // the nearest neighbour's plane met within splatPixelDepth's reach (a gap's last resort)
+  vec4 planeNormal;
 };
 // Point (centre, normal) against the ray from origin along unit dir, up to tFar, at pixel px.
 void meetDisc(inout SplatFound f, vec3 origin, vec3 dir, float tFar, vec4 centre, vec4 normal, uvec2 px) {
@@ -50,6 +52,11 @@ void meetDisc(inout SplatFound f, vec3 origin, vec3 dir, float tFar, vec4 centre
   bool facing = abs(rn) > 1e-4 && t > 0.0 && t <= tFar;
   if (facing && offDisc <= 1.0 && t < f.hit.t) f.hit = Hit(true, t, t, 0), f.normal = normal, f.seed = seed;
   if (facing && offDisc < f.nearOff) f.nearOff = offDisc, f.nearT = t, f.nearNormal = normal;
+#ifndef SPLAT_BRUSH
+  float z = dot(toCentre, frame.cameraForward.xyz);
+  float reach = max(4.0 * centre.w, 8.0 * frame.march.w * z) / max(abs(rn), 0.25);
+  if (facing && dot(off, off) <= reach * reach && t < f.planeT) f.planeT = t, f.planeNormal = normal;
+#endif
 }
 #endif
 
@@ -95,7 +102,7 @@ void main() {
   uvec2 own = all(lessThan(px, size)) ? texelFetch(visibility, px.y * size.x + px.x).xy : uvec2(0xffffffffu);
   bool hasOwn = own.y != 0xffffffffu;
   float reach = hasOwn ? 1.5 : 2.0;  // (of the nearest disc's radius)
-  SplatFound found = SplatFound(Hit(false, tFar, tFar, 0), vec4(0.0), 0u, reach * reach, tFar, vec4(0.0));
+  SplatFound found = SplatFound(Hit(false, tFar, tFar, 0), vec4(0.0), 0u, reach * reach, tFar, vec4(0.0), 3.4e38, vec4(0.0));
 #ifdef SPLAT_BRUSH
   // (Strokes overlap one another on purpose: every neighbour's counts, two pixels out.)
   const int REACH = 2;
@@ -122,7 +129,7 @@ void main() {
   float ownDepth = splatPixelDepth(toStand, standNormal.xyz, standCentre.w, ray, standDepth);
   if (hasOwn && ownDepth * rayLength <= tFar) {  // (the point's plane's view depth, along the unit ray)
     float t = ownDepth * rayLength;
-    found = SplatFound(Hit(true, t, t, 0), standNormal, splatSeed(standCentre.xyz), 0.0, t, standNormal);
+    found = SplatFound(Hit(true, t, t, 0), standNormal, splatSeed(standCentre.xyz), 0.0, t, standNormal, 3.4e38, vec4(0.0));
   }
   if (!hasOwn && hasStand) meetDisc(found, origin, dir, tFar, standCentre, standNormal, uvec2(px));  // (as a neighbour's)
 #ifdef SPLAT_BRUSH
@@ -161,6 +168,20 @@ void main() {
     meetDisc(found, origin, dir, tFar, texelFetch(points, 2 * point), texelFetch(points, 2 * point + 1), uvec2(px));
   }
   if (!found.hit.hit && found.nearOff < reach * reach) found.hit = Hit(true, found.nearT, found.nearT, 0), found.normal = found.nearNormal;
+#ifndef SPLAT_BRUSH
+  // A gap that no disc reaches, between two of its neighbours' points (on opposite sides): the
+  // nearest neighbour's plane that its ray meets within splatPixelDepth's reach, as a pixel's own
+  // point's plane is met. On a floor seen at a grazing angle, where the lattice's columns of cells
+  // run along the view (toward the image's centre, and along its diagonals), a pixel between two
+  // columns has no point of its own, and its neighbours' points are the nearest of theirs, metres
+  // nearer than its ray's floor (7 to 18 radii): the default scene had 87 such holes behind the
+  // sphere, 6 with this (csg.json 277 -> 21, domain.json 267 -> 26, fractals.json 276 -> 21;
+  // 0.1-0.2 dB nearer march). (Without the opposite sides' test, 2, 2, 0 and 2 holes, but 9 and
+  // 25 pixels past the default scene's and the fractals' silhouettes.)
+  bool flanked = false;
+  for (int k = 0; k < OWN; ++k) flanked = flanked || keys[k].y != 0xffffffffu && keys[SIDE * SIDE - 1 - k].y != 0xffffffffu;
+  if (!found.hit.hit && !hasOwn && flanked && found.planeT < tFar) found.hit = Hit(true, found.planeT, found.planeT, 0), found.normal = found.planeNormal;
+#endif
   Hit h = found.hit;
   vec4 splatNormal = found.normal;
   uint splatPoint = found.seed;

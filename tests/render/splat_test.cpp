@@ -110,6 +110,25 @@ TEST_F(RenderTest, SplatModeDrawsTheMarchedSurfaces) {
   }
 }
 
+// A floor seen at a grazing angle, straight along the lattice's axis: toward the image's centre
+// the cells' columns run along the view, so a pixel between two columns has no point of its own,
+// and its neighbours' are the nearest of theirs, metres nearer than its ray's floor. The resolve
+// meets their planes (sdf.frag.glsl): before, 36 of the floor's 14,016 pixels were holes, in a
+// column at the centre; with it 2.
+TEST_F(RenderTest, SplatsCoverAFloorSeenAtAGrazingAngle) {
+  Scene scene = parse(R"({"camera": {"position": [0, 1.5, 0], "target": [0, 1.2, -20], "fov_y_deg": 45, "near": 0.05, "far": 150},
+      "sdf": [{"shape": "plane", "normal": [0, 1, 0], "offset": 0}]})");
+  const int W = 192, H = 144;
+  FrameOutputs march = render(scene, W, H);
+  scene.settings.mode = "splat";
+  FrameOutputs splat = render(scene, W, H);
+  Agreement a = agree(march, splat, pixelAngle(scene, H));
+  std::printf("%d floor pixels: %d holes, %d extra\n", a.sdfPixels, a.holes, a.extra);
+  EXPECT_GT(a.sdfPixels, 10000);
+  EXPECT_LE(a.holes, 0.0005 * a.sdfPixels);
+  EXPECT_EQ(a.extra, 0);
+}
+
 // A glTF box through an SDF sphere: where the box is nearer its pixels are the mesh's, where the
 // sphere is nearer the splats', exactly as march mode decides them (off silhouettes).
 TEST_F(RenderTest, SplatsAndMeshesCompositeByDepth) {
