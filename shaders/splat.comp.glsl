@@ -26,17 +26,18 @@ layout(std430, set = 0, binding = BINDING_SPLAT_COUNTERS) readonly buffer Counte
 // (The points as a texel buffer: gathered, where a storage buffer is read lane by lane on llvmpipe.)
 layout(set = 0, binding = BINDING_SPLAT_POINTS) uniform samplerBuffer points;
 layout(std430, set = 0, binding = BINDING_SPLAT_VISIBILITY) buffer Visibility { uint64_t visibility[]; };
-layout(push_constant) uniform Splat { int budget, pointBase; } pc;  // (the half that holds the points)
+layout(push_constant) uniform Splat { int budget; } pc;
 
 // Straight-line code to one atomic under one condition: on llvmpipe the early returns this had (past
 // the count, behind the eye, off the screen, behind a mesh) made it 4.9 ms for the default scene's
 // 600,198 points, and this took 3.0-3.4. (An invocation past the count reads the first point, and
-// splats nothing.)
+// splats nothing; so does an empty slot, whose radius is 0.)
 void main() {
   uint i = gl_GlobalInvocationID.x;
   bool splats = i < min(counters.points, uint(pc.budget));
-  i = uint(pc.pointBase) + (splats ? i : 0u);
+  i = splats ? i : 0u;
   vec4 pr = texelFetch(points, 2 * int(i));
+  splats = splats && pr.w > 0.0;
   vec3 q = pr.xyz - frame.cameraPosition.xyz;
   float z = dot(q, frame.cameraForward.xyz);
   vec4 clip = frame.viewProjRel * vec4(q, 1.0);

@@ -8,7 +8,7 @@
 // Newton steps' map calls in nearly every group; over the dense list of leaves, no lane idles.)
 // Its decisions are taken from the reference eye of the cell's distance (lib/splat_keep.glsl), so
 // that after a camera move or an edit most cells decide as before: those are kept (their points
-// copied by splat_keep.comp.glsl), and the sampler reads only the others.
+// stay in their slots: splat_keep.comp.glsl), and the sampler reads only the others.
 // The scene header (bindings, P[], map(), mapSurface()) is prepended at run time.
 #include "lib/camera.glsl"
 #include "lib/march.glsl"
@@ -26,16 +26,16 @@ layout(push_constant) uniform SplatLevel {
   int level, lastLevel;  // a cell of the last level is a point whatever its size
   int capacity, budget;  // split cells per level's list (eight cells each); points
   float lod;             // splat.lod
-  int pointBase;         // the half of the points this sampling fills
-  int leafBase;          // the other half, the last sampling's (the keep pass copied what it kept): the leaves
+  int leafBase;          // the leaves' first place, past the points' slots (splat.budget)
 } pc;
 layout(std430, set = 0, binding = BINDING_SPLAT_CELLS) buffer Cells { vec4 cells[]; };  // two lists of `capacity`
 layout(std430, set = 0, binding = BINDING_SPLAT_COUNTERS) buffer Counters { SplatCounters counters; };
 layout(set = 0, binding = BINDING_SPLAT_KEEP, std140) uniform KeepBlock { SplatKeepParams keep; };
 // (A leaf: its cell in pointCells[], its gradient, or 0 where not computed, and distance in points[], at
-// the leaf's place in the other half.)
+// the leaf's place past the slots.)
 layout(std430, set = 0, binding = BINDING_SPLAT_POINTS) buffer Points { vec4 points[]; };
 layout(std430, set = 0, binding = BINDING_SPLAT_POINT_CELLS) buffer PointCells { vec4 pointCells[]; };
+layout(std430, set = 0, binding = BINDING_SPLAT_FREE_SLOTS) readonly buffer FreeSlots { uint freeSlots[]; };
 #include "lib/splat_keep.glsl"
 
 // The sphere (centre relative to the camera, radius) meets the view's frustum, nearer than the far plane.
@@ -85,14 +85,16 @@ void makePoint(vec3 c, float h, float d, vec3 n, vec3 eye) {
   // past a silhouette are kept: they cover it.)
   vec3 fromEye = p - eye;
   if (dot(n, fromEye) > 0.3 * length(fromEye)) return;
+  // Its slot: the free ones first (the keep pass listed them), then those past the last one used.
   uint k;
-  SUBGROUP_ADD(counters.points, 1u, k);
+  SUBGROUP_ADD(counters.placed, 1u, k);
+  uint free = counters.freeSlots;
+  k = k < free ? freeSlots[k] : counters.previousPoints + (k - free);
   if (k >= uint(pc.budget)) {
     atomicAdd(counters.droppedPoints, 1u);
     return;
   }
-  pointCells[pc.pointBase + int(k)] = vec4(c, h);
-  k += uint(pc.pointBase);
+  pointCells[k] = vec4(c, h);
   // The disc that covers the surface's part of the cell and half the way into its neighbours': 1.5 times the
   // cell's half diagonal (a crease between two surfaces draws each side's points on one of them).
   points[2 * k] = vec4(p, 1.5 * r);

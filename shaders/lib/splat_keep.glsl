@@ -1,6 +1,6 @@
-// Splat mode: which cells a sampling keeps from the last one (their points copied, not sampled
-// again: splat_keep.comp.glsl), and the reference eye of the sampler's decisions. Needs `frame`
-// and `keep` (SplatKeepParams).
+// Splat mode: which cells a sampling keeps from the last one (their points left in their slots,
+// not sampled again: splat_keep.comp.glsl), and the reference eye of the sampler's decisions.
+// Needs `frame` and `keep` (SplatKeepParams).
 //
 // A cell's level of detail, its points' obliqueness and facing are decided from a reference eye:
 // the camera's position rounded to a lattice whose spacing grows with the cell's distance (a

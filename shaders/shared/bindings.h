@@ -79,6 +79,7 @@ using uvec4 = glm::uvec4;
 #define BINDING_MESH_LIGHT_SCRATCH 52  // storage buffer (vec2): the mesh light-map pass's lattice values, before packing
 #define BINDING_MESH_LIGHT_OUT 53      // storage buffer (uvec2): the mesh light maps as the pass writes them (the texel buffer's memory)
 #define BINDING_SPLAT_KEEP 54  // uniform buffer: what a splat sampling keeps of the last one (SplatKeepParams)
+#define BINDING_SPLAT_FREE_SLOTS 55  // storage buffer (uint): the point slots a sampling fills first, those the keep pass freed or found empty
 #define BINDING_SURFACE_DEPTH_OUT 39  // R32F storage: below render scale 1, the temporal pass's surfaces as reversed-Z depth (what the clouds march to)
 #define CLOUD_RECORD_TEXELS 8
 #define MAX_CLOUD_VOLUMES 16  // a scene's volumes (each ray sorts the boxes it crosses)
@@ -215,19 +216,25 @@ struct SplatKeepParams {
   vec4 dirtyMin, dirtyMax;
   vec4 lastEye, lastRight, lastUp, lastForward;
 };
+// The points stay in their slots from one sampling to the next: a sampling that keeps part of the
+// last one frees the slots of the points it does not keep (and lists the slots already empty), and
+// fills those first, then the slots past the last one used. The splat reads every slot up to that
+// one and skips the empty ones (a radius of 0).
 struct SplatCounters {
   uint cells[2];
-  uint points;
+  uint points;        // the slots in use and empty up to the last one used (the splat reads those)
   uint droppedCells;  // cells not split for want of room (their surface has no points)
   uint droppedPoints; // beyond splat.budget
-  uint previousPoints; // the points before this sampling (those an edit's resampling keeps are copied from them)
+  uint previousPoints; // `points` before this sampling (the slots the keep pass reads; 0 afresh)
   uint sampledCells;   // cells the sampler read (a resampling after an edit: only those near the nodes it touched)
-  uint keptPoints;     // points copied from the last sampling
+  uint keptPoints;     // points kept from the last sampling
   uvec4 sampleDispatch;  // groups of SPLAT_GROUP cells of the next level
-  uvec4 splatDispatch;   // groups of SPLAT_POINT_GROUP points
+  uvec4 splatDispatch;   // groups of SPLAT_POINT_GROUP slots
   uvec4 leafDispatch;    // groups of SPLAT_GROUP leaves (the pass that moves them onto the surface)
   uint leaves;           // leaf cells found, those beyond splat.budget too (the room for them)
-  uint leafPad[3];
+  uint placed;           // points this sampling made, those beyond splat.budget too
+  uint freeSlots;        // the empty slots below previousPoints, listed (BINDING_SPLAT_FREE_SLOTS)
+  uint pad;
 };
 
 #ifdef __cplusplus

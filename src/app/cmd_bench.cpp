@@ -428,7 +428,8 @@ int cmdBench(const std::vector<std::string>& args) {
   if (scene->settings.mode == "splat")
     j["splat"] = {{"points", (*frame)->splatPoints()}, {"dropped_points", (*frame)->splatPointsDropped()},
                   {"dropped_cells", (*frame)->splatCellsDropped()}, {"samplings", (*frame)->splatSamplings()},
-                  {"sampled_cells", (*frame)->splatSampledCells()}, {"kept_points", (*frame)->splatKeptPoints()}};
+                  {"sampled_cells", (*frame)->splatSampledCells()}, {"kept_points", (*frame)->splatKeptPoints()},
+                  {"empty_slots", (*frame)->splatEmptySlots()}};
   // The lighting's tiles per variant of its shader: with the meshes' fields, with reflection rays.
   // (Fields: of every instance or of one, LIGHTING_VARIANT_ONE_MESH, counted apart too.)
   auto tiles = (*frame)->lightingTiles();
@@ -492,9 +493,11 @@ int cmdBench(const std::vector<std::string>& args) {
                   l["neither"].get<unsigned>(), l["one_mesh"].get<unsigned>());
     }
     if (j.contains("splat"))
-      std::printf("  splat points %zu (%zu beyond the budget), sampled %d times; the last sampling read %zu cells, kept %zu points\n",
+      std::printf("  splat points %zu (%zu beyond the budget), sampled %d times; the last sampling read %zu cells, kept %zu points, "
+                  "left %zu slots empty\n",
                   j["splat"]["points"].get<size_t>(), j["splat"]["dropped_points"].get<size_t>(), j["splat"]["samplings"].get<int>(),
-                  j["splat"]["sampled_cells"].get<size_t>(), j["splat"]["kept_points"].get<size_t>());
+                  j["splat"]["sampled_cells"].get<size_t>(), j["splat"]["kept_points"].get<size_t>(),
+                  j["splat"]["empty_slots"].get<size_t>());
     std::printf("  configuration %s (render scale %g, temporal %s), camera %s\n", scene->settings.quality.c_str(),
                 1.0 / sampling.stride, sampling.temporal ? "on" : "off", j["path"].get<std::string>().c_str());
     if (j.contains("psnr_db"))

@@ -93,13 +93,13 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.splatLayout = createPipelineLayout(ctx,
                                        {{BINDING_FRAME, ubo}, {BINDING_RASTER_DEPTH, tex}, {BINDING_SPLAT_COUNTERS, ssbo},
                                         {BINDING_SPLAT_POINTS, texel}, {BINDING_SPLAT_VISIBILITY, ssbo}},
-                                       VK_SHADER_STAGE_COMPUTE_BIT, 8);
+                                       VK_SHADER_STAGE_COMPUTE_BIT, 4);
   p.splatArgsLayout = createPipelineLayout(ctx, {{BINDING_SPLAT_COUNTERS, ssbo}}, VK_SHADER_STAGE_COMPUTE_BIT, 8);
   p.splatKeepLayout = createPipelineLayout(
       ctx,
       {{BINDING_FRAME, ubo}, {BINDING_SPLAT_COUNTERS, ssbo}, {BINDING_SPLAT_KEEP, ubo}, {BINDING_SPLAT_POINTS, ssbo},
-       {BINDING_SPLAT_POINT_CELLS, ssbo}},
-      VK_SHADER_STAGE_COMPUTE_BIT, 3 * 4);
+       {BINDING_SPLAT_POINT_CELLS, ssbo}, {BINDING_SPLAT_FREE_SLOTS, ssbo}},
+      VK_SHADER_STAGE_COMPUTE_BIT, 0);
   p.meshPointsSplatLayout = createPipelineLayout(
       ctx, {{BINDING_FRAME, ubo}, {BINDING_RASTER_DEPTH, tex}, {BINDING_MESH_POINTS, texel}, {BINDING_MESH_POINT_VISIBILITY, ssbo}},
       VK_SHADER_STAGE_COMPUTE_BIT, 4);
@@ -652,6 +652,7 @@ void Frame::writeDescriptors() {
       .buffer(BINDING_SPLAT_KEEP, splat_->keepParams().buffer, sizeof(gpu::SplatKeepParams))
       .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
       .storageBuffer(BINDING_SPLAT_POINT_CELLS, splat_->pointCells().buffer)
+      .storageBuffer(BINDING_SPLAT_FREE_SLOTS, splat_->freeSlots().buffer)
       .apply(ctx_, passes_.splatSampleSet);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
@@ -659,6 +660,7 @@ void Frame::writeDescriptors() {
       .buffer(BINDING_SPLAT_KEEP, splat_->keepParams().buffer, sizeof(gpu::SplatKeepParams))
       .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
       .storageBuffer(BINDING_SPLAT_POINT_CELLS, splat_->pointCells().buffer)
+      .storageBuffer(BINDING_SPLAT_FREE_SLOTS, splat_->freeSlots().buffer)
       .apply(ctx_, passes_.splatKeepSet);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
@@ -948,8 +950,9 @@ void Frame::record(VkCommandBuffer cmd) {
     glm::vec4 root = splatRoot();
     const Camera &now = scene_.camera, &then = splatCamera_;
     bool sameProjection = now.fovYDeg == then.fovYDeg && now.near == then.near && now.far == then.far;
+    // (And when a quarter of the slots up to the last one used is empty: the splat reads them all.)
     bool fresh = splatOverflowed() || splatStale_ || !sameProjection || renderOrigin(now) != renderOrigin(then) ||
-                 root != splatSampledRoot_;
+                 root != splatSampledRoot_ || 4 * splat_->emptySlots() > splat_->counters().points;
     bool moved = !sameCamera(then, now);
     if (fresh || moved || splatDirty_) {
       std::optional<SplatKeep> keep;  // (splat.keep false: afresh, the baseline)
@@ -957,7 +960,6 @@ void Frame::record(VkCommandBuffer cmd) {
       timestamps_.begin(cmd, "splat_sample");
       recordSplatSamplePass(cmd, *scene, passes_, *splat_, root, scene_.settings.splatLod * splatLodScale_, keep);
       timestamps_.end(cmd);
-      splat_->flip();  // (the splat reads the half just filled)
       splatStale_ = false;
       splatSampled_ = true;
       splatDirty_.reset();
@@ -1070,7 +1072,7 @@ bool Frame::splatOverflowed() {
   // Points go as the inverse square of the cell size: a coarser level by the root of the excess.
   // (Every point tried, those kept and those beyond the budget; or, where the leaves did not fit,
   // the kept and the leaves, most of which become points.)
-  double tried = std::max(double(c.points), double(c.keptPoints) + double(c.leaves));
+  double tried = double(c.keptPoints) + double(std::max(c.placed, c.leaves));
   splatLodScale_ *= float(std::sqrt(tried / double(splat_->budget())) * 1.05);
   return true;
 }
@@ -1199,7 +1201,7 @@ bool Frame::overHistory() const { return blends() || hasClouds(); }
 Status Frame::modeSupported(const Scene& scene) const {
   if (scene.settings.mode == "splat" && !passes_.splat)
     return Error{scene.path, "/settings/mode", "splat mode needs 64-bit buffer atomics, which this Vulkan device lacks"};
-  // (The points, two halves of two vec4 each, are one storage buffer.)
+  // (The points' slots and as many leaves, two vec4 each, are one storage buffer.)
   size_t bytes = 4 * size_t(scene.settings.splatBudget) * sizeof(glm::vec4);
   if (scene.settings.mode == "splat" && bytes > ctx_.properties.limits.maxStorageBufferRange)
     return Error{scene.path, "/settings/splat.budget",

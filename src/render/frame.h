@@ -92,6 +92,8 @@ class Frame {
   // resampling reads only the cells near what it touched and keeps the other points).
   size_t splatSampledCells() const { return splat_ ? splat_->counters().sampledCells : 0; }
   size_t splatKeptPoints() const { return splat_ ? splat_->counters().keptPoints : 0; }
+  // The point slots up to the last one used that hold no point (the splat reads them too).
+  size_t splatEmptySlots() const { return splat_ ? splat_->emptySlots() : 0; }
 
  private:
   explicit Frame(Context& ctx) : ctx_(ctx) {}

@@ -194,8 +194,9 @@ SceneLayouts createSceneLayouts(Context& ctx) {
                                         {BINDING_CULL_LISTS, texel}, {BINDING_MESH_INSTANCES, texel},
                                         {BINDING_MESH_CELLS, texel}, {BINDING_MESH_BRICKS, texel},
                                         {BINDING_SPLAT_CELLS, ssbo}, {BINDING_SPLAT_COUNTERS, ssbo}, {BINDING_SPLAT_KEEP, ubo},
-                                        {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_POINT_CELLS, ssbo}},
-                                       VK_SHADER_STAGE_COMPUTE_BIT, 7 * 4);
+                                        {BINDING_SPLAT_POINTS, ssbo}, {BINDING_SPLAT_POINT_CELLS, ssbo},
+                                        {BINDING_SPLAT_FREE_SLOTS, ssbo}},
+                                       VK_SHADER_STAGE_COMPUTE_BIT, 6 * 4);
   l.lighting = createPipelineLayout(ctx,
                                     {{BINDING_FRAME, ubo}, {BINDING_SCENE, ubo}, {BINDING_CULL_PARAMS, texel},
                                      {BINDING_CULL_LISTS, texel}, {BINDING_DEPTH, tex},

@@ -13,27 +13,26 @@ constexpr int kSplatLevels = 24;
 struct SampleLevel {
   int32_t level, lastLevel, capacity, budget;
   float lod;
-  int32_t pointBase, leafBase;
+  int32_t leafBase;
 };
 constexpr int32_t kPlacePoints = -1;  // the sampler's level that makes the leaves points
-struct Keep {
-  int32_t from, to, budget;
-};
 }  // namespace
 
 void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, const PassResources& r, const SplatPoints& points,
                            glm::vec4 root, float lod, const std::optional<SplatKeep>& keep) {
-  // The root cell, no points yet, one group for level 0, what is kept; the count of the last
-  // sampling's points set aside for the keep pass, whose dispatch is the last splat's. (The last
-  // frame's splat read the points.)
+  // The root cell, one group for level 0, what is kept; when keeping, the slots in use set aside for
+  // the keep pass, whose dispatch is the last splat's, else no points. (The last frame's splat read
+  // the points.)
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
                 VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT);
   const VkBuffer counters = points.counterBuffer().buffer;
-  VkBufferCopy previous{offsetof(gpu::SplatCounters, points), offsetof(gpu::SplatCounters, previousPoints), sizeof(uint32_t)};
-  vkCmdCopyBuffer(cmd, counters, counters, 1, &previous);
-  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  if (keep) {
+    VkBufferCopy previous{offsetof(gpu::SplatCounters, points), offsetof(gpu::SplatCounters, previousPoints), sizeof(uint32_t)};
+    vkCmdCopyBuffer(cmd, counters, counters, 1, &previous);
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  }
   gpu::SplatCounters start{};
   start.cells[0] = 1;
   start.sampleDispatch = glm::uvec4(1, 1, 1, 0);
@@ -51,30 +50,30 @@ void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, con
   }
   vkCmdUpdateBuffer(cmd, points.cells().buffer, 0, sizeof root, &root);
   vkCmdUpdateBuffer(cmd, points.keepParams().buffer, 0, sizeof kept, &kept);
-  // (Everything but the previous count and the splat's dispatch, which the keep pass reads.)
-  const size_t head = offsetof(gpu::SplatCounters, previousPoints), tail = offsetof(gpu::SplatCounters, sampledCells);
-  const size_t leavesFrom = offsetof(gpu::SplatCounters, leafDispatch);
-  vkCmdUpdateBuffer(cmd, counters, 0, head, &start);
-  vkCmdUpdateBuffer(cmd, counters, tail, offsetof(gpu::SplatCounters, splatDispatch) - tail,
-                    reinterpret_cast<const char*>(&start) + tail);
-  vkCmdUpdateBuffer(cmd, counters, leavesFrom, sizeof start - leavesFrom, reinterpret_cast<const char*>(&start) + leavesFrom);
+  // (Everything but the splat's dispatch, which the keep pass reads, and, when keeping, the slots in
+  // use and their count set aside.)
+  auto clear = [&](size_t from, size_t to) {
+    vkCmdUpdateBuffer(cmd, counters, from, to - from, reinterpret_cast<const char*>(&start) + from);
+  };
+  using C = gpu::SplatCounters;
+  if (keep) {
+    clear(0, offsetof(C, points));
+    clear(offsetof(C, droppedCells), offsetof(C, previousPoints));
+  } else {
+    clear(0, offsetof(C, sampledCells));
+  }
+  clear(offsetof(C, sampledCells), offsetof(C, splatDispatch));
+  clear(offsetof(C, leafDispatch), sizeof(C));
   const VkAccessFlags2 readWrite = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
                 readWrite | VK_ACCESS_2_UNIFORM_READ_BIT | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT);
   if (keep) {
-    Keep push{points.pointBase(), points.nextPointBase(), points.budget()};
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatKeep);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatKeepLayout.layout, 0, 1, &r.splatKeepSet, 0, nullptr);
-    vkCmdPushConstants(cmd, r.splatKeepLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
     vkCmdDispatchIndirect(cmd, counters, offsetof(gpu::SplatCounters, splatDispatch));
-    // (The count kept: the points so far.)
     memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                  VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT | readWrite);
-    VkBufferCopy kept{offsetof(gpu::SplatCounters, points), offsetof(gpu::SplatCounters, keptPoints), sizeof(uint32_t)};
-    vkCmdCopyBuffer(cmd, counters, counters, 1, &kept);
-    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                  readWrite);
+                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, readWrite);
   }
   // The levels, then the leaves' points (which the last level's arguments sized), then the splat's
   // arguments from the points.
@@ -84,8 +83,7 @@ void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, con
                      points.capacity(),
                      points.budget(),
                      lod,
-                     points.nextPointBase(),
-                     points.pointBase()};
+                     points.leafBase()};
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, scene.splatSample);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.sceneLayouts.splatSample.layout, 0, 1, &r.splatSampleSet, 0,
                             nullptr);
@@ -120,7 +118,7 @@ void clearSplatVisibility(VkCommandBuffer cmd, const Buffer& visibility) {
 
 void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points, bool meshes) {
   clearSplatVisibility(cmd, points.visibility());
-  int32_t push[2] = {points.budget(), points.pointBase()};
+  int32_t push[1] = {points.budget()};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, meshes ? r.splatBehindMeshes : r.splat);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatLayout.layout, 0, 1, &r.splatSet, 0, nullptr);
   vkCmdPushConstants(cmd, r.splatLayout.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, push);

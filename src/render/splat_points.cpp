@@ -18,17 +18,26 @@ SplatPoints::SplatPoints(Context& ctx, int budget, VkExtent2D extent) : ctx_(ctx
   // (The SDF pass reads the points and the visibility as texel buffers: on llvmpipe a storage
   // buffer is read lane by lane, a texel fetch as a gather.)
   const VkBufferUsageFlags read = storage | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
-  const size_t halves = 2 * size_t(std::max(budget, 1));
-  points_ = createBuffer(ctx, 2 * halves * sizeof(glm::vec4), read, false);  // (two vec4 a point)
+  const size_t slots = size_t(std::max(budget, 1)), slotsAndLeaves = 2 * slots;
+  points_ = createBuffer(ctx, 2 * slotsAndLeaves * sizeof(glm::vec4), read, false);  // (two vec4 a point)
   points_.view = createBufferView(ctx, points_, VK_FORMAT_R32G32B32A32_SFLOAT);
-  pointCells_ = createBuffer(ctx, halves * sizeof(glm::vec4), storage, false);
+  pointCells_ = createBuffer(ctx, slotsAndLeaves * sizeof(glm::vec4), storage, false);
+  freeSlots_ = createBuffer(ctx, slots * sizeof(uint32_t), storage, false);
   size_t pixels = budget > 0 ? size_t(extent.width) * extent.height : 1;
   visibility_ = createBuffer(ctx, pixels * sizeof(uint64_t), read, false);
   visibility_.view = createBufferView(ctx, visibility_, VK_FORMAT_R32G32_UINT);
 }
 
 SplatPoints::~SplatPoints() {
-  for (Buffer* b : {&cells_, &counters_, &keepParams_, &points_, &pointCells_, &visibility_}) destroyBuffer(ctx_, *b);
+  for (Buffer* b : {&cells_, &counters_, &keepParams_, &points_, &pointCells_, &freeSlots_, &visibility_}) destroyBuffer(ctx_, *b);
 }
+
+size_t SplatPoints::emptySlots() const {
+  // (Those the keep pass listed that the sampling did not fill.)
+  const gpu::SplatCounters& c = counters();
+  return c.freeSlots > c.placed ? c.freeSlots - c.placed : 0;
+}
+
+size_t SplatPoints::points() const { return std::min<size_t>(counters().points, size_t(budget_)) - emptySlots(); }
 
 }  // namespace hybrid

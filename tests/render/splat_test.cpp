@@ -374,3 +374,46 @@ TEST_F(RenderTest, SplatCameraMoveResamplesOnlyWhatChanged) {
 }
 
 }  // namespace hybrid::test
+
+namespace hybrid::test {
+
+// The points stay in their slots: an edit or a camera move empties the slots of the points it does
+// not keep, and the sampler fills those first. A sphere shrunk to a sixth of its radius empties
+// most of its slots, in view: the splat skips them (the frame is a sampling afresh's, not the old
+// sphere's), and the next sampling, with more than a quarter of the slots empty, is afresh.
+TEST_F(RenderTest, SplatSlotsLeftEmptyAreSkippedThenCompacted) {
+  Scene scene = parse(R"({"camera": {"position": [0, 1.5, 4], "target": [0, 0.4, 0], "near": 0.05, "far": 50},
+      "sdf": [{"shape": "sphere", "radius": 0.6, "position": [-1.6, 0.6, 0]},
+              {"shape": "box", "half_size": [0.45, 0.45, 0.45], "position": [-0.3, 0.45, 0]},
+              {"shape": "torus", "major_radius": 0.45, "minor_radius": 0.15, "position": [0.9, 0.5, 0]}],
+      "settings": {"mode": "splat"}})");
+  const int W = 192, H = 128;
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(scene));
+  f->renderOnce();
+  const size_t before = f->splatPoints();
+  scene.sdf[0].a.x = 0.1f;  // (its radius)
+  ASSERT_FALSE(f->setScene(scene));
+  f->renderOnce();
+  std::printf("%zu points, after the edit %zu: %zu kept, %zu slots empty\n", before, f->splatPoints(), f->splatKeptPoints(),
+              f->splatEmptySlots());
+  EXPECT_GT(f->splatKeptPoints(), 0u);
+  EXPECT_GT(4 * f->splatEmptySlots(), f->splatPoints() + f->splatEmptySlots());
+  FrameOutputs moved = f->readback();
+  auto g = frame(W, H);
+  ASSERT_FALSE(g->setScene(scene));
+  g->renderOnce();
+  EXPECT_EQ(f->splatPoints(), g->splatPoints());
+  int sdf = 0, differ = differingPixels(g->readback(), moved, &sdf);
+  std::printf("%d of %d SDF pixels differ from a sampling afresh\n", differ, sdf);
+  EXPECT_GT(sdf, 2000);
+  EXPECT_LE(differ, 0.001 * sdf) << "pixels whose layer or depth differ from a sampling afresh";
+  scene.camera.position.x += 0.02f;
+  f->setCamera(scene.camera);
+  f->renderOnce();
+  EXPECT_EQ(f->splatSamplings(), 3);
+  EXPECT_EQ(f->splatKeptPoints(), 0u);
+  EXPECT_EQ(f->splatEmptySlots(), 0u);
+}
+
+}  // namespace hybrid::test
