@@ -37,6 +37,7 @@ layout(std430, set = 0, binding = BINDING_SPLAT_POINTS) buffer Points { vec4 poi
 layout(std430, set = 0, binding = BINDING_SPLAT_POINT_CELLS) buffer PointCells { vec4 pointCells[]; };
 layout(std430, set = 0, binding = BINDING_SPLAT_FREE_SLOTS) readonly buffer FreeSlots { uint freeSlots[]; };
 #include "lib/splat_keep.glsl"
+#include "lib/splat.glsl"
 
 // The sphere (centre relative to the camera, radius) meets the view's frustum, nearer than the far plane.
 bool inView(vec3 q, float r) {
@@ -97,7 +98,9 @@ void makePoint(vec3 c, float h, float d, vec3 n, vec3 eye) {
   pointCells[k] = vec4(c, h);
   // The disc that covers the surface's part of the cell and half the way into its neighbours': 1.5 times the
   // cell's half diagonal (a crease between two surfaces draws each side's points on one of them).
-  points[2 * k] = vec4(p, 1.5 * r);
+  // (The radius's 8 lowest bits, at most 3e-5 of it, hold its position's hash: the splat's order of
+  // points equally near, which it then need not compute.)
+  points[2 * k] = vec4(p, uintBitsToFloat((floatBitsToUint(1.5 * r) & 0xffffff00u) | (splatSeed(p) & 0xffu)));
   points[2 * k + 1] = vec4(n, s.y * 1024.0 + (s.z + 1.0));
 }
 
