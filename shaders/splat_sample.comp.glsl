@@ -57,7 +57,7 @@ bool inView(vec3 q, float r) {
 // coarser level of detail drew 2 % holes.) `n`: the gradient at the centre, computed where needed.
 bool splatLeaf(vec3 c, float h, vec3 eye, float near, float e, inout vec3 n) {
   float r = 1.7320508 * h;
-  vec3 q = c - splatReferenceEye(eye, max(length(c - eye) - r, near));
+  vec3 q = c - splatReferenceEye(eye, c, r, near);
   float target = pc.lod * frame.march.w * max(length(q) - r, near);  // (march.w: a pixel per metre of distance)
   if (2.0 * h <= target) return true;
   float most = clamp(4.0 / pc.lod, 2.0, 4.0);  // the largest an oblique cell may be, over the target
@@ -162,7 +162,7 @@ void placePoint() {
   vec3 c = cell.xyz, n = nd.xyz;
   float h = cell.w, r = h * 1.7320508, d = nd.w;
   vec3 camera = frame.cameraPosition.xyz;
-  vec3 eye = splatReferenceEye(camera, max(length(c - camera) - r, frame.cameraUp.w));  // (splatLeaf's)
+  vec3 eye = splatReferenceEye(camera, c, r, frame.cameraUp.w);  // (splatLeaf's)
   makePoint(c, h, d, n, eye);
 }
 

@@ -329,7 +329,8 @@ namespace hybrid::test {
 // obliqueness and facing are taken from the eye rounded to a lattice that grows with distance, so
 // most cells decide as before and keep their points. After a walk of small steps the frame is
 // (within 0.1 % of the pixels) the one a sampling afresh at the last camera draws, from a fraction
-// of the cells each step.
+// of the cells each step. (With the bands taken from the eye's own distance, a step read 19 % of
+// an afresh sampling's cells and kept 85 % of the points; from the rounded eyes, 6 % and 96 %.)
 TEST_F(RenderTest, SplatCameraMoveResamplesOnlyWhatChanged) {
   Scene scene = parse(R"({"camera": {"position": [0, 1.5, 4], "target": [0, 0.4, 0], "near": 0.05, "far": 50},
       "sdf": [{"shape": "plane", "normal": [0, 1, 0], "offset": 0},
@@ -355,8 +356,8 @@ TEST_F(RenderTest, SplatCameraMoveResamplesOnlyWhatChanged) {
   EXPECT_EQ(f->splatSamplings(), 1 + steps);
   std::printf("afresh: %zu cells; a step: %zu cells read, %zu of %zu points kept (mean)\n", allCells, cells / steps,
               kept / steps, points / steps);
-  EXPECT_LT(cells / steps, allCells / 2);
-  EXPECT_GT(kept, points / 2);
+  EXPECT_LT(cells / steps, allCells / 8);
+  EXPECT_GT(kept, points * 9 / 10);
   FrameOutputs walked = f->readback();
   auto g = frame(W, H);
   ASSERT_FALSE(g->setScene(scene));
