@@ -134,7 +134,7 @@ void findCells() {
   if (!fine && pc.level < pc.lastLevel) {
     // A leaf of the last sampling (seen from its camera) that is split now has no points below
     // it to keep.
-    if (!noneKept && keep.dirtyMin.w != 0.0 && keep.lastEye.w >= 0.0)
+    if (!noneKept && keep.dirtyMin[0].w != 0.0 && keep.lastEye.w >= 0.0)
       noneKept = splatLeaf(c, h, keep.lastEye.xyz, keep.lastUp.w, e, n);
     uint at;
     SUBGROUP_ADD(counters.cells[1 - in_], 8u, at);

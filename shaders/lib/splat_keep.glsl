@@ -10,7 +10,7 @@
 // PSNR; on an orbit of a degree a frame they kept 54, 74 and 90 % of the points.)
 //
 // A cell is kept, and the sampler stops there, when its whole subtree would decide as before:
-// - after an edit, the cell is far from the box of the nodes it touched. The edit changes the
+// - after an edit, the cell is far from the boxes of the nodes it touched. The edit changes the
 //   distance field everywhere, but those nodes are at least as far as the box, so a cell whose
 //   centre is more than 4 half diagonals from it decides as before (its surface test, the Newton
 //   steps within 2 half diagonals of its centre, the gradients there take the other nodes');
@@ -82,10 +82,12 @@ bool splatWhollyInView(vec3 q, float r, vec3 right, vec3 up, vec3 forward, float
 }
 
 bool splatCellKept(vec3 c, float h) {
-  if (keep.dirtyMin.w == 0.0) return false;  // sampling afresh
+  if (keep.dirtyMin[0].w == 0.0) return false;  // sampling afresh
   float r = 1.7320508 * h;
-  vec3 outside = max(max(keep.dirtyMin.xyz - c, c - keep.dirtyMax.xyz), vec3(0.0));
-  if (length(outside) <= 4.0 * r) return false;  // near what an edit touched
+  bool near = false;  // what an edit touched
+  for (int k = 0; k < SPLAT_DIRTY_BOXES; ++k)
+    near = near || length(max(max(keep.dirtyMin[k].xyz - c, c - keep.dirtyMax[k].xyz), vec3(0.0))) <= 4.0 * r;
+  if (near) return false;
   if (keep.lastEye.w < 0.0) return true;         // the same camera
   vec3 eye = frame.cameraPosition.xyz, q = c - eye, lastQ = c - keep.lastEye.xyz;
   float ty = frame.cameraPosition.w, tx = ty * frame.cameraRight.w;

@@ -205,15 +205,19 @@ struct MeshPush {
 // the next level, of the leaves' points and of the splat.
 #define SPLAT_GROUP 64
 #define SPLAT_POINT_GROUP 256  // (the splat and the keep pass: a point each; fewer groups, 5 % faster on llvmpipe)
-// What a sampling keeps of the last one's points (lib/splat_keep.glsl): the box an edit touched
-// (w: 1 when something is kept, 0 when sampling afresh) and the camera the points were sampled
+// What a sampling keeps of the last one's points (lib/splat_keep.glsl): the boxes the edits
+// touched, up to SPLAT_DIRTY_BOXES (the first's w: 1 when something is kept, 0 when sampling
+// afresh; an unused box is at infinity) and the camera the points were sampled
 // from, as FrameUniforms has it (eye and tan(fov/2), right and aspect, up and near, forward and
 // march far; eye.w < 0: the same camera as now). A uniform buffer, not SplatCounters' fields:
 // llvmpipe reads a storage buffer lane by lane even where every lane reads one address, a uniform
 // buffer once (the keep tests' 24 floats, read per cell and per point, were a fifth of the
 // sampler's time on an orbit).
+// (Several boxes, not their union: the game's marble and its course's spinning pillar, 15 m apart,
+// made a box over most of the view, sampled again at every frame.)
+#define SPLAT_DIRTY_BOXES 4
 struct SplatKeepParams {
-  vec4 dirtyMin, dirtyMax;
+  vec4 dirtyMin[SPLAT_DIRTY_BOXES], dirtyMax[SPLAT_DIRTY_BOXES];
   vec4 lastEye, lastRight, lastUp, lastForward;
 };
 // The points stay in their slots from one sampling to the next: a sampling that keeps part of the
@@ -239,7 +243,7 @@ struct SplatCounters {
 
 #ifdef __cplusplus
 static_assert(sizeof(SplatCounters) == 96);
-static_assert(sizeof(SplatKeepParams) == 96);
+static_assert(sizeof(SplatKeepParams) == (2 * SPLAT_DIRTY_BOXES + 4) * 16);
 static_assert(sizeof(GpuMaterial) == 15 * 16);
 static_assert(sizeof(MeshPush) == 128);
 static_assert(sizeof(GpuLight) == 32);

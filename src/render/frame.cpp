@@ -376,13 +376,11 @@ void Frame::noteSplatEdit(const SdfProgram& program, const GeneratedMap& map) {
   splatSource_ = std::move(source);
   if (edit.fresh || splatStale_) {
     splatStale_ = true;
-    splatDirty_.reset();
+    splatDirty_.clear();
     splatLodScale_ = 1;
     return;
   }
-  if (!edit.box) return;
-  if (splatDirty_) edit.box = SplatDirtyBox{glm::min(splatDirty_->min, edit.box->min), glm::max(splatDirty_->max, edit.box->max)};
-  splatDirty_ = edit.box;
+  for (const SplatDirtyBox& box : edit.boxes) addSplatDirtyBox(splatDirty_, box);
 }
 
 // glTF points placed again (values, the render origin, the output's size); on a device without
@@ -954,7 +952,7 @@ void Frame::record(VkCommandBuffer cmd) {
     bool fresh = splatOverflowed() || splatStale_ || !sameProjection || renderOrigin(now) != renderOrigin(then) ||
                  root != splatSampledRoot_ || 4 * splat_->emptySlots() > splat_->counters().points;
     bool moved = !sameCamera(then, now);
-    if (fresh || moved || splatDirty_) {
+    if (fresh || moved || !splatDirty_.empty()) {
       std::optional<SplatKeep> keep;  // (splat.keep false: afresh, the baseline)
       if (!fresh && scene_.settings.splatKeep) keep = SplatKeep{splatDirty_, moved ? std::optional(splatUniforms_) : std::nullopt};
       timestamps_.begin(cmd, "splat_sample");
@@ -962,7 +960,7 @@ void Frame::record(VkCommandBuffer cmd) {
       timestamps_.end(cmd);
       splatStale_ = false;
       splatSampled_ = true;
-      splatDirty_.reset();
+      splatDirty_.clear();
       splatSampledRoot_ = root;
       splatUniforms_ = uniforms_;
       splatCamera_ = scene_.camera;

@@ -195,7 +195,7 @@ class Frame {
   glm::vec4 splatSampledRoot_{0.0f};  // and the root cell
   gpu::FrameUniforms splatUniforms_{};  // the uniforms of that camera
   SplatSource splatSource_;                  // the scene they were sampled from (its last values)
-  std::optional<SplatDirtyBox> splatDirty_;  // edits since: the box to sample again
+  SplatDirtyBoxes splatDirty_;  // edits since: the boxes to sample again
   void noteSplatEdit(const SdfProgram& program, const GeneratedMap& map);
   bool placeMeshPoints(const Scene& scene);
   int splatSamplings_ = 0;

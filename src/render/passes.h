@@ -119,14 +119,18 @@ void recordMeshLightMapPass(VkCommandBuffer cmd, const PassResources& r, const s
 void recordTonemapPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
 // Splat mode: the points sampled from the scene's surfaces into the points' next half, level by
 // level from the `root` cell (centre, half size; render-origin relative): afresh, or keeping the
-// last sampling's points where nothing changed for them (lib/splat_keep.glsl): after an edit
-// (the box of the nodes it touched) and a camera move (the camera they were sampled from); then,
+// last sampling's points where nothing changed for them (lib/splat_keep.glsl): after edits
+// (the boxes of the nodes they touched) and a camera move (the camera they were sampled from); then,
 // every frame, splatted into the visibility buffer that the SDF pass (SPLAT_MODE) resolves.
 struct SplatDirtyBox {
   glm::vec3 min, max;
 };
+// The boxes the edits since the last sampling touched, at most SPLAT_DIRTY_BOXES: a box more is
+// merged into the one whose union with it is smallest.
+using SplatDirtyBoxes = std::vector<SplatDirtyBox>;
+void addSplatDirtyBox(SplatDirtyBoxes& boxes, const SplatDirtyBox& box);
 struct SplatKeep {
-  std::optional<SplatDirtyBox> dirty;  // none: no edit
+  SplatDirtyBoxes dirty;  // empty: no edit
   std::optional<gpu::FrameUniforms> lastCamera;  // none: the same camera
 };
 void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, const PassResources& r, const SplatPoints& points,

@@ -41,20 +41,17 @@ SplatEdit splatEdit(const SplatSource& before, const SplatSource& after) {
     edit.fresh = true;
     return edit;
   }
-  auto grow = [&](const Bound& b) {
-    glm::vec3 lo = b.centre - b.radius, hi = b.centre + b.radius;
-    if (!edit.box) edit.box = SplatDirtyBox{lo, hi};
-    else edit.box = SplatDirtyBox{glm::min(edit.box->min, lo), glm::max(edit.box->max, hi)};
+  auto box = [](const Bound& a, const Bound& b) {
+    return SplatDirtyBox{glm::min(a.centre - a.radius, b.centre - b.radius), glm::max(a.centre + a.radius, b.centre + b.radius)};
   };
   for (size_t k = 0; k < after.rootValues.size(); ++k) {
     if (before.rootValues[k] == after.rootValues[k]) continue;
     const Bound &was = before.rootBounds[k], &is = after.rootBounds[k];
     if (!was.finite() || !is.finite()) {  // (a plane, a repeat: it reaches every cell)
-      edit = {true, std::nullopt};
+      edit = {true, {}};
       return edit;
     }
-    grow(was);
-    grow(is);
+    edit.boxes.push_back(box(was, is));
   }
   return edit;
 }

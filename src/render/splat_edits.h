@@ -21,12 +21,12 @@ struct SplatSource {
 SplatSource splatSource(const SdfProgram& program, const GeneratedMap& map, const RenderSettings& settings);
 
 // What the points need after `after` replaced `before`: nothing; sampling afresh (another key or
-// another number of top-level nodes, an unbounded node changed); or sampling the box around the
-// changed top-level nodes' bounds, before and after. (A material's values are read when shading:
-// only a node's own change of material moves its points' material.)
+// another number of top-level nodes, an unbounded node changed); or sampling the boxes around the
+// changed top-level nodes' bounds, before and after, one a node. (A material's values are read
+// when shading: only a node's own change of material moves its points' material.)
 struct SplatEdit {
   bool fresh = false;
-  std::optional<SplatDirtyBox> box;
+  std::vector<SplatDirtyBox> boxes;
 };
 SplatEdit splatEdit(const SplatSource& before, const SplatSource& after);
 

@@ -40,8 +40,11 @@ void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, con
   if (keep) {
     // (No edit: a box no cell is near.)
     const float inf = std::numeric_limits<float>::infinity();
-    kept.dirtyMin = keep->dirty ? glm::vec4(keep->dirty->min, 1.0f) : glm::vec4(inf, inf, inf, 1.0f);
-    kept.dirtyMax = keep->dirty ? glm::vec4(keep->dirty->max, 1.0f) : glm::vec4(inf, inf, inf, 1.0f);
+    for (size_t k = 0; k < SPLAT_DIRTY_BOXES; ++k) {
+      bool used = k < keep->dirty.size();
+      kept.dirtyMin[k] = used ? glm::vec4(keep->dirty[k].min, 1.0f) : glm::vec4(inf, inf, inf, 1.0f);
+      kept.dirtyMax[k] = used ? glm::vec4(keep->dirty[k].max, 1.0f) : glm::vec4(inf, inf, inf, 1.0f);
+    }
     kept.lastEye = glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
     if (const auto& c = keep->lastCamera) {
       kept.lastEye = c->cameraPosition, kept.lastRight = c->cameraRight, kept.lastUp = c->cameraUp;
@@ -126,6 +129,22 @@ void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoi
   // (The SDF pass reads the visibility and the points as texel buffers.)
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                 VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+}
+
+void addSplatDirtyBox(SplatDirtyBoxes& boxes, const SplatDirtyBox& box) {
+  auto merged = [&](const SplatDirtyBox& a) { return SplatDirtyBox{glm::min(a.min, box.min), glm::max(a.max, box.max)}; };
+  auto volume = [](const SplatDirtyBox& b) {
+    glm::vec3 e = b.max - b.min;
+    return double(e.x) * e.y * e.z;
+  };
+  if (boxes.size() < SPLAT_DIRTY_BOXES) {
+    boxes.push_back(box);
+    return;
+  }
+  size_t best = 0;
+  for (size_t k = 1; k < boxes.size(); ++k)
+    if (volume(merged(boxes[k])) < volume(merged(boxes[best]))) best = k;
+  boxes[best] = merged(boxes[best]);
 }
 
 }  // namespace hybrid

@@ -418,3 +418,43 @@ TEST_F(RenderTest, SplatSlotsLeftEmptyAreSkippedThenCompacted) {
 }
 
 }  // namespace hybrid::test
+
+namespace hybrid::test {
+
+// Edits far apart sample again near each, not over the box around both: the two end spheres of a
+// row, 6 m apart, moved in one edit read a few cells more than one of them alone, and the frame is
+// a sampling afresh's.
+TEST_F(RenderTest, SplatEditsFarApartResampleEachItsBounds) {
+  Scene scene = parse(R"({"camera": {"position": [0, 1.5, 6], "target": [0, 0.4, 0], "near": 0.05, "far": 50},
+      "sdf": [{"shape": "sphere", "radius": 0.3, "position": [-3, 0.3, 0]},
+              {"shape": "box", "half_size": [0.25, 0.25, 0.25], "position": [-1.5, 0.25, 0]},
+              {"shape": "torus", "major_radius": 0.25, "minor_radius": 0.08, "position": [0, 0.3, 0]},
+              {"shape": "box", "half_size": [0.25, 0.25, 0.25], "position": [1.5, 0.25, 0]},
+              {"shape": "sphere", "radius": 0.3, "position": [3, 0.3, 0]}],
+      "settings": {"mode": "splat"}})");
+  const int W = 192, H = 128;
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(scene));
+  f->renderOnce();
+  scene.sdf[0].position.x += 0.05f;
+  ASSERT_FALSE(f->setScene(scene));
+  f->renderOnce();
+  const size_t one = f->splatSampledCells();
+  scene.sdf[0].position.x += 0.05f;
+  scene.sdf[4].position.x -= 0.05f;
+  ASSERT_FALSE(f->setScene(scene));
+  f->renderOnce();
+  const size_t both = f->splatSampledCells();
+  std::printf("cells read: one sphere moved %zu, both %zu\n", one, both);
+  EXPECT_LT(both, 3 * one);
+  FrameOutputs kept = f->readback();
+  auto g = frame(W, H);
+  ASSERT_FALSE(g->setScene(scene));
+  g->renderOnce();
+  int sdf = 0, differ = differingPixels(g->readback(), kept, &sdf);
+  std::printf("%d of %d SDF pixels differ from a sampling afresh\n", differ, sdf);
+  EXPECT_GT(sdf, 500);
+  EXPECT_LE(differ, 0.001 * sdf);
+}
+
+}  // namespace hybrid::test
