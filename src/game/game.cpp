@@ -99,13 +99,16 @@ void Game::update(const KeyInput& keys, double dt) {
 }
 
 // The follow camera eases (k of the way) towards its place behind the marble; while fallen it
-// stays looking at where the marble went over.
+// stays looking at where the marble went over. Within a micrometre it is there: an ease alone
+// moves it by less and less for seconds after the marble stops, and the frame then takes every
+// frame for a moving camera (no still history; splat mode samples again at each).
 void Game::follow(double k) {
   double distance = std::max(2.5, 10.0 * spec_.marbleRadius), height = 0.45 * distance;
   glm::dvec3 focus = state_ == GameState::fell ? look_ : marble_.state().position + glm::dvec3(0, spec_.marbleRadius, 0);
   glm::dvec3 eye = focus - forward() * distance + glm::dvec3(0, height, 0);
-  eye_ += (eye - eye_) * k;
-  look_ += (focus - look_) * k;
+  auto ease = [k](glm::dvec3& at, const glm::dvec3& to) { at = glm::length(to - at) * (1.0 - k) < 1e-6 ? to : at + (to - at) * k; };
+  ease(eye_, eye);
+  ease(look_, focus);
   snapCamera_ = false;
 }
 

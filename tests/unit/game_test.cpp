@@ -6,6 +6,7 @@
 #include "compile/sdf_codegen.h"
 #include "compile/sdf_program.h"
 #include "game/game.h"
+#include "scene/camera.h"
 #include "scene/scene_json.h"
 
 using namespace hybrid;
@@ -75,6 +76,27 @@ TEST(Game, LeftAndRightAreTheCamerasAndTheCameraFollows) {
   for (int i = 0; i < 120; ++i) game->update({}, 1.0 / 60);
   Camera c1 = game->camera();  // it follows: the marble stays ahead of it
   EXPECT_LT(glm::length(glm::dvec3(c1.target) - game->marble().position), 0.5);
+}
+
+// Once the marble rests the camera comes to stand, exactly, within two seconds: the frame then
+// reuses a still history (and splat mode's points) instead of taking every frame for a move. (The
+// ease alone stopped changing the camera's doubles after 316 frames; with the snap, 91.) The marble
+// is driven against a wall and let go there.
+TEST(Game, TheCameraStandsOnceTheMarbleRests) {
+  auto game = gameOf(floorWith(R"(, {"shape": "box", "position": [0, 1, -3.1], "half_size": [5, 1, 0.1]})"));
+  ASSERT_TRUE(game);
+  for (int i = 0; i < 180; ++i) game->update(holding({"W"}), 1.0 / 60);
+  int standing = -1;
+  Camera last = game->camera();
+  for (int i = 0; i < 600 && standing < 0; ++i) {  // ten seconds
+    game->update({}, 1.0 / 60);
+    Camera now = game->camera();
+    if (sameCamera(now, last) && glm::length(game->marble().velocity) == 0.0) standing = i;
+    last = now;
+  }
+  std::printf("the camera stands after %d frames\n", standing);
+  EXPECT_GE(standing, 0);
+  EXPECT_LT(standing, 120);
 }
 
 // A wall across the way at z = -3 (an SDF box 0.2 m thick), or a glTF box there: driven into it at
