@@ -226,8 +226,18 @@ TEST(Cli, BenchTimesTheLightingVariantsWithinTheLighting) {
   EXPECT_EQ(drawn, 2) << "the default scene's tiles: with reflection rays and without";
   EXPECT_GT(variants, 0.0);
   EXPECT_LE(variants, 1.1 * lighting + 0.1) << "the variants are drawn within the lighting";
-  // (The total is the median of the frames' sums, the passes' medians of their own: near, not equal.)
-  EXPECT_LT(j["total_ms"].get<double>(), topLevel + 0.5 * variants) << "the total counts each variant once, in the lighting";
+  // The total is the median of the frames' sums and the passes' the medians of their own, so only
+  // one timed frame makes them comparable: its total is the sum of its top-level passes exactly.
+  // (Compared over 8 frames, the noise of a loaded machine was larger than the variants.)
+  Result one = run("bench " + scene + " --size 64x36 --frames 1 --json --lighting-variants");
+  ASSERT_EQ(one.code, 0) << one.output;
+  auto o = nlohmann::json::parse(one.output);
+  double oneTopLevel = 0, oneVariants = 0;
+  for (auto& [name, ms] : o["passes"].items())
+    (name.find('[') == std::string::npos ? oneTopLevel : oneVariants) += ms.get<double>();
+  ASSERT_GT(oneVariants, 0.0);
+  EXPECT_NEAR(o["total_ms"].get<double>(), oneTopLevel, 1e-9 * oneTopLevel)
+      << "the total counts each variant once, in the lighting (variants " << oneVariants << " ms)";
 }
 
 TEST(Cli, UnwritableOutputIsAFailureWithoutPartialFiles) {
