@@ -115,7 +115,7 @@ void findCells() {
   vec4 parent = cells[in_ * pc.capacity + int(i >> 3u)];
   vec3 c = parent.xyz;
   float h = abs(parent.w);
-  if (pc.level > 0) {
+  if (splatOpaque(pc.level) > 0) {
     h *= 0.5;
     c += (vec3(i & 1u, (i >> 1u) & 1u, (i >> 2u) & 1u) * 2.0 - 1.0) * h;
   }
@@ -131,10 +131,10 @@ void findCells() {
   float e = max(0.25 * h, 1e-5);
   vec3 n = vec3(0.0);
   bool fine = splatLeaf(c, h, frame.cameraPosition.xyz, frame.cameraUp.w, e, n);
-  if (!fine && pc.level < pc.lastLevel) {
+  if (!fine && splatOpaque(pc.level) < pc.lastLevel) {
     // A leaf of the last sampling (seen from its camera) that is split now has no points below
     // it to keep.
-    if (!noneKept && keep.dirtyMin[0].w != 0.0 && keep.lastEye.w >= 0.0)
+    if (!noneKept && splatOpaque(keep.dirtyMin[0].w) != 0.0 && splatOpaque(keep.lastEye.w) >= 0.0)
       noneKept = splatLeaf(c, h, keep.lastEye.xyz, keep.lastUp.w, e, n);
     uint at;
     SUBGROUP_ADD(counters.cells[1 - in_], 8u, at);
@@ -167,7 +167,7 @@ void placePoint() {
 }
 
 void main() {
-  if (pc.level < 0)
+  if (splatOpaque(pc.level) < 0)
     placePoint();
   else
     findCells();

@@ -1,6 +1,6 @@
 // Splat mode: which cells a sampling keeps from the last one (their points left in their slots,
 // not sampled again: splat_keep.comp.glsl), and the reference eye of the sampler's decisions.
-// Needs `frame` and `keep` (SplatKeepParams).
+// Needs `frame`, `keep` (SplatKeepParams) and `counters` (SplatCounters).
 //
 // A cell's level of detail, its points' obliqueness and facing are decided from a reference eye:
 // the camera's position rounded to a lattice whose spacing grows with the cell's distance (a
@@ -34,6 +34,16 @@
 // sampling afresh's.
 #ifndef HYBRID_SPLAT_KEEP_GLSL
 #define HYBRID_SPLAT_KEEP_GLSL
+
+// A uniform as a branch of the sampler or the keep pass reads it: plus a storage buffer's 0, so
+// that the branch is not on push constants or uniform-buffer values alone. Mesa 22.3's lavapipe
+// compiles a shader again with such values as constants ("inlined uniforms") at every bind of its
+// pipeline, with no cache of what it compiled, once the first time removed half the shader; the
+// sampler binds its pipeline at every level. The game's course, an edit a frame, the camera
+// still: 31 k cells read a sampling, 300 ms a frame with the branches on the uniforms, 21 ms
+// without (with Mesa's disk cache; without it, 10-15 s). Needs `counters` (SplatCounters).
+int splatOpaque(int x) { return x + int(counters.zero); }
+float splatOpaque(float x) { return x + float(counters.zero); }
 
 #ifndef SPLAT_EYE_LATTICE
 #define SPLAT_EYE_LATTICE 4.0  // the lattice's spacing: the band's distance over this
@@ -82,13 +92,13 @@ bool splatWhollyInView(vec3 q, float r, vec3 right, vec3 up, vec3 forward, float
 }
 
 bool splatCellKept(vec3 c, float h) {
-  if (keep.dirtyMin[0].w == 0.0) return false;  // sampling afresh
+  if (splatOpaque(keep.dirtyMin[0].w) == 0.0) return false;  // sampling afresh
   float r = 1.7320508 * h;
   bool near = false;  // what an edit touched
   for (int k = 0; k < SPLAT_DIRTY_BOXES; ++k)
     near = near || length(max(max(keep.dirtyMin[k].xyz - c, c - keep.dirtyMax[k].xyz), vec3(0.0))) <= 4.0 * r;
   if (near) return false;
-  if (keep.lastEye.w < 0.0) return true;         // the same camera
+  if (splatOpaque(keep.lastEye.w) < 0.0) return true;         // the same camera
   vec3 eye = frame.cameraPosition.xyz, q = c - eye, lastQ = c - keep.lastEye.xyz;
   float ty = frame.cameraPosition.w, tx = ty * frame.cameraRight.w;
   float lastTy = keep.lastEye.w, lastTx = lastTy * keep.lastRight.w;

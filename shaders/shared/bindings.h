@@ -238,7 +238,7 @@ struct SplatCounters {
   uint leaves;           // leaf cells found, those beyond splat.budget too (the room for them)
   uint placed;           // points this sampling made, those beyond splat.budget too
   uint freeSlots;        // the empty slots below previousPoints, listed (BINDING_SPLAT_FREE_SLOTS)
-  uint pad;
+  uint zero;             // always 0: what the sampler's branches on its uniforms add (lib/splat_keep.glsl's splatOpaque)
 };
 
 #ifdef __cplusplus

@@ -110,6 +110,9 @@ static int runDemoHeadless(DemoRun& run, const DemoOptions& o) {
     }
     gpuMs.push_back(total);
     extra["gpu_ms"] = std::round(total * 1000) / 1000;
+    if (drawn.settings.mode == "splat")  // (what the sampler did this frame: why a frame costs what it does)
+      extra["splat"] = {{"points", f.splatPoints()}, {"samplings", f.splatSamplings()}, {"sampled_cells", f.splatSampledCells()},
+                        {"kept_points", f.splatKeptPoints()}, {"empty_slots", f.splatEmptySlots()}};
     if (reference && i % o.referenceEvery == 0) {
       Scene r = drawn;
       makeReference(r.settings);

@@ -83,7 +83,7 @@ static const CommandUsage kCommands[] = {
      "  --size WxH          the offscreen frame (1280x720)\n"
      "  --script FILE.json  key, mouse and resize events by frame: {\"events\": [{\"frame\": 0, \"down\": [\"W\"]}, ...]}\n"
      "  --frames N          run N frames, then exit (needed by --script and --log)\n"
-     "  --log FILE.jsonl    one JSON object per frame: frame, time, frame_ms, state, marble, mode\n"
+     "  --log FILE.jsonl    one JSON object per frame: frame, time, frame_ms, state, marble, mode (splat mode: splat)\n"
      "  --fixed-dt S        the simulation advances S seconds a frame, whatever the frame took\n"
      "  --window-out FILE.png  a window run's last frame as the window shows it, the UI over the frame\n"
      "  --reference N       offscreen: every Nth frame also drawn in the reference configuration; the log\n"
