@@ -68,6 +68,7 @@ hybrid_static_shaders(hybrid_static_spirv
   shaders/splat.comp.glsl
   shaders/splat_args.comp.glsl
   shaders/splat_keep.comp.glsl
+  shaders/splat_compact.comp.glsl
   shaders/mesh_points_splat.comp.glsl
   shaders/mesh_points.frag.glsl
   shaders/upscale.vert.glsl

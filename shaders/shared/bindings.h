@@ -239,10 +239,12 @@ struct SplatCounters {
   uint placed;           // points this sampling made, those beyond splat.budget too
   uint freeSlots;        // the empty slots below previousPoints, listed (BINDING_SPLAT_FREE_SLOTS)
   uint zero;             // always 0: what the sampler's branches on its uniforms add (lib/splat_keep.glsl's splatOpaque)
+  uint holes, moved;     // the compaction's (splat_compact.comp.glsl): empty slots listed below the new end, points moved
+  uint pad0, pad1;
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(SplatCounters) == 96);
+static_assert(sizeof(SplatCounters) == 112);
 static_assert(sizeof(SplatKeepParams) == (2 * SPLAT_DIRTY_BOXES + 4) * 16);
 static_assert(sizeof(GpuMaterial) == 15 * 16);
 static_assert(sizeof(MeshPush) == 128);

@@ -98,8 +98,8 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.splatKeepLayout = createPipelineLayout(
       ctx,
       {{BINDING_FRAME, ubo}, {BINDING_SPLAT_COUNTERS, ssbo}, {BINDING_SPLAT_KEEP, ubo}, {BINDING_SPLAT_POINTS, ssbo},
-       {BINDING_SPLAT_POINT_CELLS, ssbo}, {BINDING_SPLAT_FREE_SLOTS, ssbo}},
-      VK_SHADER_STAGE_COMPUTE_BIT, 0);
+       {BINDING_SPLAT_POINT_CELLS, ssbo}, {BINDING_SPLAT_FREE_SLOTS, ssbo}, {BINDING_SPLAT_CELLS, ssbo}},
+      VK_SHADER_STAGE_COMPUTE_BIT, 0);  // (and the compaction's: the cells' room holds its list)
   p.meshPointsSplatLayout = createPipelineLayout(
       ctx, {{BINDING_FRAME, ubo}, {BINDING_RASTER_DEPTH, tex}, {BINDING_MESH_POINTS, texel}, {BINDING_MESH_POINT_VISIBILITY, ssbo}},
       VK_SHADER_STAGE_COMPUTE_BIT, 4);
@@ -118,11 +118,13 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   }
   if (ctx.int64Atomics) {  // (the splat's atomicMin is 64-bit)
     StaticSpirv splat = staticSpirv(StaticShader::splat_comp), args = staticSpirv(StaticShader::splat_args_comp);
-    StaticSpirv keep = staticSpirv(StaticShader::splat_keep_comp);
+    StaticSpirv keep = staticSpirv(StaticShader::splat_keep_comp), compact = staticSpirv(StaticShader::splat_compact_comp);
     p.splat = createComputePipeline(ctx, p.splatLayout.layout, splat.code, splat.bytes, {0});
     p.splatBehindMeshes = createComputePipeline(ctx, p.splatLayout.layout, splat.code, splat.bytes, {1});
     p.splatArgs = createComputePipeline(ctx, p.splatArgsLayout.layout, args.code, args.bytes);
     p.splatKeep = createComputePipeline(ctx, p.splatKeepLayout.layout, keep.code, keep.bytes);
+    p.splatListHoles = createComputePipeline(ctx, p.splatKeepLayout.layout, compact.code, compact.bytes, {1});
+    p.splatMoveIntoHoles = createComputePipeline(ctx, p.splatKeepLayout.layout, compact.code, compact.bytes, {0});
   }
   std::vector<Binding> all = p.sceneLayouts.lighting.bindings;
   for (auto* l : {&p.sceneLayouts.sdf, &p.resolveLayout, &p.tonemapLayout, &p.temporalLayout, &p.historyDepthLayout,
@@ -208,7 +210,7 @@ Frame::~Frame() {
   destroyPipelineLayout(ctx_, passes_.cloudLightLayout);
   if (passes_.meshLightMap) vkDestroyPipeline(ctx_.device, passes_.meshLightMap, nullptr);
   destroyPipelineLayout(ctx_, passes_.meshLightLayout);
-  for (VkPipeline pipeline : {passes_.splat, passes_.splatBehindMeshes, passes_.splatArgs, passes_.splatKeep, passes_.meshPointsSplat, passes_.meshPoints})
+  for (VkPipeline pipeline : {passes_.splat, passes_.splatBehindMeshes, passes_.splatArgs, passes_.splatKeep, passes_.splatListHoles, passes_.splatMoveIntoHoles, passes_.meshPointsSplat, passes_.meshPoints})
     if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyPipelineLayout(ctx_, passes_.splatLayout);
   destroyPipelineLayout(ctx_, passes_.splatArgsLayout);
@@ -659,6 +661,7 @@ void Frame::writeDescriptors() {
       .storageBuffer(BINDING_SPLAT_POINTS, splat_->pointBuffer().buffer)
       .storageBuffer(BINDING_SPLAT_POINT_CELLS, splat_->pointCells().buffer)
       .storageBuffer(BINDING_SPLAT_FREE_SLOTS, splat_->freeSlots().buffer)
+      .storageBuffer(BINDING_SPLAT_CELLS, splat_->cells().buffer)
       .apply(ctx_, passes_.splatKeepSet);
   DescriptorWrites()
       .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
@@ -948,13 +951,19 @@ void Frame::record(VkCommandBuffer cmd) {
     glm::vec4 root = splatRoot();
     const Camera &now = scene_.camera, &then = splatCamera_;
     bool sameProjection = now.fovYDeg == then.fovYDeg && now.near == then.near && now.far == then.far;
-    // (And when a quarter of the slots up to the last one used is empty: the splat reads them all.)
     bool fresh = splatOverflowed() || splatStale_ || !sameProjection || renderOrigin(now) != renderOrigin(then) ||
-                 root != splatSampledRoot_ || 4 * splat_->emptySlots() > splat_->counters().points;
+                 root != splatSampledRoot_;
     bool moved = !sameCamera(then, now);
     if (fresh || moved || !splatDirty_.empty()) {
       std::optional<SplatKeep> keep;  // (splat.keep false: afresh, the baseline)
       if (!fresh && scene_.settings.splatKeep) keep = SplatKeep{splatDirty_, moved ? std::optional(splatUniforms_) : std::nullopt};
+      // When a quarter of the slots up to the last one used is empty (the splat reads them all), the
+      // points past the new end first moved into the empty slots below it.
+      if (keep && 4 * splat_->emptySlots() > splat_->counters().points) {
+        timestamps_.begin(cmd, "splat_compact");
+        recordSplatCompactPass(cmd, passes_, *splat_);
+        timestamps_.end(cmd);
+      }
       timestamps_.begin(cmd, "splat_sample");
       recordSplatSamplePass(cmd, *scene, passes_, *splat_, root, scene_.settings.splatLod * splatLodScale_, keep);
       timestamps_.end(cmd);

@@ -40,6 +40,7 @@ struct PassResources {
   PipelineLayout splatLayout, splatArgsLayout, splatKeepLayout;
   // (splatBehindMeshes: the splat tested against the raster depth, for a scene with meshes.)
   VkPipeline splat = VK_NULL_HANDLE, splatBehindMeshes = VK_NULL_HANDLE, splatArgs = VK_NULL_HANDLE, splatKeep = VK_NULL_HANDLE;
+  VkPipeline splatListHoles = VK_NULL_HANDLE, splatMoveIntoHoles = VK_NULL_HANDLE;  // (splat_compact.comp.glsl)
   VkDescriptorSet splatSampleSet = VK_NULL_HANDLE, splatSet = VK_NULL_HANDLE, splatArgsSet = VK_NULL_HANDLE;
   VkDescriptorSet splatKeepSet = VK_NULL_HANDLE;
   // glTF point clouds (null without 64-bit buffer atomics): their splat and their resolve into the
@@ -136,6 +137,9 @@ struct SplatKeep {
 void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, const PassResources& r, const SplatPoints& points,
                            glm::vec4 root, float lod, const std::optional<SplatKeep>& keep);
 void recordSplatPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points, bool meshes);
+// Before such a sampling, the points past the new end moved into the empty slots below it (from the
+// last sampling's counters, which the host reads: its submission finished).
+void recordSplatCompactPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points);
 // A visibility buffer (splat mode's, glTF points') emptied for a splat, after the last frame's
 // resolve read it and before the splat's compute reads the raster depth.
 void clearSplatVisibility(VkCommandBuffer cmd, const Buffer& visibility);

@@ -107,6 +107,36 @@ void recordSplatSamplePass(VkCommandBuffer cmd, const ScenePipelines& scene, con
   }
 }
 
+void recordSplatCompactPass(VkCommandBuffer cmd, const PassResources& r, const SplatPoints& points) {
+  const gpu::SplatCounters& c = points.counters();
+  const uint32_t empty = uint32_t(points.emptySlots()), end = c.points - empty;
+  const VkBuffer counters = points.counterBuffer().buffer;
+  // (After the last frame's splat read the points and the counters.)
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  const uint32_t zeros[2] = {0, 0};
+  vkCmdUpdateBuffer(cmd, counters, offsetof(gpu::SplatCounters, holes), sizeof zeros, zeros);
+  const VkAccessFlags2 readWrite = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                readWrite);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatKeepLayout.layout, 0, 1, &r.splatKeepSet, 0, nullptr);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatListHoles);
+  vkCmdDispatch(cmd, (empty + SPLAT_POINT_GROUP - 1) / SPLAT_POINT_GROUP, 1, 1);
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, readWrite);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatMoveIntoHoles);
+  vkCmdDispatch(cmd, (c.points - end + SPLAT_POINT_GROUP - 1) / SPLAT_POINT_GROUP, 1, 1);
+  // The slots in use end there, and none below is empty.
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, readWrite, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
+  vkCmdUpdateBuffer(cmd, counters, offsetof(gpu::SplatCounters, points), sizeof end, &end);
+  vkCmdUpdateBuffer(cmd, counters, offsetof(gpu::SplatCounters, freeSlots), sizeof c.placed, &c.placed);
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT | readWrite);
+}
+
 void clearSplatVisibility(VkCommandBuffer cmd, const Buffer& visibility) {
   // Nothing yet at any pixel (all ones: the largest key); the last frame's resolve read it.
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,

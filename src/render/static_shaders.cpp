@@ -27,6 +27,7 @@ StaticSpirv staticSpirv(StaticShader shader) {
     case StaticShader::splat_comp: return {spirv_splat_comp, sizeof(spirv_splat_comp)};
     case StaticShader::splat_args_comp: return {spirv_splat_args_comp, sizeof(spirv_splat_args_comp)};
     case StaticShader::splat_keep_comp: return {spirv_splat_keep_comp, sizeof(spirv_splat_keep_comp)};
+    case StaticShader::splat_compact_comp: return {spirv_splat_compact_comp, sizeof(spirv_splat_compact_comp)};
     case StaticShader::mesh_points_splat_comp: return {spirv_mesh_points_splat_comp, sizeof(spirv_mesh_points_splat_comp)};
     case StaticShader::mesh_points_frag: return {spirv_mesh_points_frag, sizeof(spirv_mesh_points_frag)};
     case StaticShader::upscale_vert: return {spirv_upscale_vert, sizeof(spirv_upscale_vert)};

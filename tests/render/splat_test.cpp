@@ -381,7 +381,9 @@ namespace hybrid::test {
 // The points stay in their slots: an edit or a camera move empties the slots of the points it does
 // not keep, and the sampler fills those first. A sphere shrunk to a sixth of its radius empties
 // most of its slots, in view: the splat skips them (the frame is a sampling afresh's, not the old
-// sphere's), and the next sampling, with more than a quarter of the slots empty, is afresh.
+// sphere's). Before the next sampling, with more than a quarter of the slots empty, the points past
+// the new end move into the empty slots below it: the sampling keeps them, the slots in use are
+// as many as the points, and the frame is still a sampling afresh's.
 TEST_F(RenderTest, SplatSlotsLeftEmptyAreSkippedThenCompacted) {
   Scene scene = parse(R"({"camera": {"position": [0, 1.5, 4], "target": [0, 0.4, 0], "near": 0.05, "far": 50},
       "sdf": [{"shape": "sphere", "radius": 0.6, "position": [-1.6, 0.6, 0]},
@@ -409,12 +411,26 @@ TEST_F(RenderTest, SplatSlotsLeftEmptyAreSkippedThenCompacted) {
   std::printf("%d of %d SDF pixels differ from a sampling afresh\n", differ, sdf);
   EXPECT_GT(sdf, 2000);
   EXPECT_LE(differ, 0.001 * sdf) << "pixels whose layer or depth differ from a sampling afresh";
+  const size_t slotsBefore = f->splatPoints() + f->splatEmptySlots();
   scene.camera.position.x += 0.02f;
   f->setCamera(scene.camera);
   f->renderOnce();
+  const size_t slotsAfter = f->splatPoints() + f->splatEmptySlots();
+  std::printf("the next sampling: %zu points, %zu kept, %zu slots in use (%zu before)\n", f->splatPoints(), f->splatKeptPoints(),
+              slotsAfter, slotsBefore);
   EXPECT_EQ(f->splatSamplings(), 3);
-  EXPECT_EQ(f->splatKeptPoints(), 0u);
-  EXPECT_EQ(f->splatEmptySlots(), 0u);
+  EXPECT_GT(f->splatKeptPoints(), f->splatPoints() * 9 / 10) << "compacted, not sampled afresh";
+  EXPECT_LT(4 * f->splatEmptySlots(), slotsAfter);
+  EXPECT_LT(slotsAfter, slotsBefore - f->splatPoints() / 4);
+  FrameOutputs compacted = f->readback();
+  auto h = frame(W, H);
+  ASSERT_FALSE(h->setScene(scene));
+  h->renderOnce();
+  EXPECT_EQ(f->splatPoints(), h->splatPoints());
+  int sdfAfter = 0, differAfter = differingPixels(h->readback(), compacted, &sdfAfter);
+  std::printf("compacted: %d of %d SDF pixels differ from a sampling afresh\n", differAfter, sdfAfter);
+  EXPECT_GT(sdfAfter, 2000);
+  EXPECT_LE(differAfter, 0.001 * sdfAfter) << "pixels whose layer or depth differ from a sampling afresh";
 }
 
 }  // namespace hybrid::test
