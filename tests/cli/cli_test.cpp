@@ -200,11 +200,22 @@ TEST(Cli, BenchComparesThePrimaryVisibilityOfSplatAndMarch) {
   double ratio = c["ratios"]["primary_ms"], q1 = c["ratio_quartiles"]["primary_ms"][0], q3 = c["ratio_quartiles"]["primary_ms"][1];
   EXPECT_LE(q1, ratio);
   EXPECT_GE(q3, ratio);
-  // (Each pair's this-run side is its splat and its resolve: the ratio lies between the medians'
-  // ratios of march over each alone and over their sum.)
-  double march = c["baseline"]["passes"]["sdf"], splat = j["passes"]["splat"], resolve = j["passes"]["sdf"];
-  EXPECT_LT(ratio, march / resolve) << "the splat is part of splat mode's primary visibility";
-  EXPECT_GT(ratio, 0.5 * march / (splat + resolve));
+  // Each pair's this-run side is its splat and its resolve. Compared on one timed frame, where the
+  // passes' medians are that frame's own: the ratio is march's SDF pass over their sum exactly.
+  // (Over several frames, a median of the frames' ratios against the medians' ratios: noise.)
+  Result one = run("bench " + scene + " --size 64x36 --frames 1 --json --set quality=reference --set mode=splat --compare mode=march");
+  ASSERT_EQ(one.code, 0) << one.output;
+  auto o = nlohmann::json::parse(one.output);
+  auto primary = [](const nlohmann::json& passes) {
+    double ms = 0;
+    for (const char* pass : {"cone", "splat", "sdf"}) ms += passes.contains(pass) ? passes[pass].get<double>() : 0.0;
+    return ms;
+  };
+  double march = primary(o["compare"]["baseline"]["passes"]), splatMode = primary(o["passes"]);
+  ASSERT_GT(o["passes"]["splat"].get<double>(), 0.0);
+  EXPECT_NEAR(o["compare"]["ratios"]["primary_ms"].get<double>(), march / splatMode, 1e-9 * march / splatMode)
+      << "the splat is part of splat mode's primary visibility, with the resolve";
+  EXPECT_LT(o["compare"]["ratios"]["primary_ms"].get<double>(), march / o["passes"]["sdf"].get<double>());
 }
 
 // bench --lighting-variants: the tiled lighting's variant draws timed apart, within "lighting",
