@@ -127,11 +127,10 @@ void recordSplatCompactPass(VkCommandBuffer cmd, const PassResources& r, const S
                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, readWrite);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.splatMoveIntoHoles);
   vkCmdDispatch(cmd, (c.points - end + SPLAT_POINT_GROUP - 1) / SPLAT_POINT_GROUP, 1, 1);
-  // The slots in use end there, and none below is empty.
+  // The slots in use end there. (The free list and its count are the sampling's to clear.)
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, readWrite, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
                 VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
   vkCmdUpdateBuffer(cmd, counters, offsetof(gpu::SplatCounters, points), sizeof end, &end);
-  vkCmdUpdateBuffer(cmd, counters, offsetof(gpu::SplatCounters, freeSlots), sizeof c.placed, &c.placed);
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                 VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                 VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT | readWrite);
