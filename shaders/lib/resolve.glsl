@@ -42,15 +42,17 @@ vec2 envBRDF(float roughness, float nv) {
   return vec2(-1.04, 1.04) * a004 + r.zw;
 }
 
+// Straight-line code, as in the temporal pass: llvmpipe runs both sides of a branch, and after an
+// early return every image read and write of the rest runs under a partial mask, lane by lane. So
+// no pixel returns early: one past the grid's edge shades the edge's pixel again (and stores the
+// same value there), the sky's pixels take the whole path and keep their own colour at the end, and
+// a tap that does not count is read and weighted 0.
 void main() {
-  ivec2 px = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = ivec2(frame.sampledSize.xy);  // this pass's grid (the output's at render scale 1)
-  if (px.x >= size.x || px.y >= size.y) return;
+  ivec2 px = min(ivec2(gl_GlobalInvocationID.xy), size - 1);
   vec4 color = imageLoad(hdrIn, px);
-  if (texelFetch(gAux, px, 0).x == LAYER_SKY) {
-    storeResolved(px, color.rgb, LAYER_SKY, -1.0, 1.0 / 0.0, vec3(0.0));
-    return;
-  }
+  vec4 aux = texelFetch(gAux, px, 0);
+  bool sky = aux.x == LAYER_SKY;
   vec4 albedoMetallic = texelFetch(gAlbedo, px, 0);
   vec4 normalRoughness = texelFetch(gNormal, px, 0);
   float roughness = normalRoughness.w;
@@ -61,29 +63,27 @@ void main() {
   // one ray that met a highlight (the sun on a mirror, an HDR spike) is one sample of the lobe, and
   // an even mean would copy it to every pixel whose disc has a tap on it, a pattern of bright dots.
   float radius = roughness * frame.shadow.w / frame.sampling.x;  // (the blur is in output pixels)
+  bool blurs = radius >= 0.5;
   vec3 own = imageLoad(reflectionIn, px).rgb;
   const vec3 LUMA = vec3(0.2126, 0.7152, 0.0722);
-  float wOwn = radius >= 0.5 ? 1.0 / (1.0 + dot(own, LUMA)) : 1.0;
+  float wOwn = blurs ? 1.0 / (1.0 + dot(own, LUMA)) : 1.0;
   vec3 sum = own * wOwn;
   float weight = wOwn;
-  if (radius >= 0.5) {
 #ifdef PACKED_SAMPLES
-    const int taps = 8;  // (the sampled grid's pixels are twice as far apart: the disc has a quarter of them)
+  const int taps = 8;  // (the sampled grid's pixels are twice as far apart: the disc has a quarter of them)
 #else
-    const int taps = 16;
+  const int taps = 16;
 #endif
-    for (int i = 0; i < taps; ++i) {
-      float a = float(i) * 2.39996323;  // golden angle
-      float rr = radius * sqrt((float(i) + 0.5) / float(taps));
-      ivec2 q = clamp(px + ivec2(round(rr * vec2(cos(a), sin(a)))), ivec2(0), size - 1);
-      if (texelFetch(gAux, q, 0).x == LAYER_SKY) continue;
-      float dq = linearDepth(texelFetch(depthTex, q, 0).r);
-      if (abs(dq - depth) > 0.05 * depth) continue;
-      vec3 c = imageLoad(reflectionIn, q).rgb;
-      float w = 1.0 / (1.0 + dot(c, LUMA));
-      sum += c * w;
-      weight += w;
-    }
+  for (int i = 0; i < taps; ++i) {
+    float a = float(i) * 2.39996323;  // golden angle
+    float rr = radius * sqrt((float(i) + 0.5) / float(taps));
+    ivec2 q = clamp(px + ivec2(round(rr * vec2(cos(a), sin(a)))), ivec2(0), size - 1);
+    float dq = linearDepth(texelFetch(depthTex, q, 0).r);
+    bool counts = blurs && texelFetch(gAux, q, 0).x != LAYER_SKY && !(abs(dq - depth) > 0.05 * depth);
+    vec3 c = imageLoad(reflectionIn, q).rgb;
+    float w = 1.0 / (1.0 + dot(c, LUMA));
+    sum += counts ? c * w : vec3(0.0);
+    weight += counts ? w : 0.0;
   }
   vec3 reflected = sum / weight;
 
@@ -92,16 +92,15 @@ void main() {
   float nv = clamp(dot(n, -dir), 0.0, 1.0);
   vec3 f0 = mix(vec3(0.04), albedoMetallic.rgb, albedoMetallic.a);
   vec2 ab = envBRDF(roughness, nv);
-  color.rgb += reflected * (f0 * ab.x + ab.y);
-  vec4 aux = texelFetch(gAux, px, 0);
+  vec3 lit = color.rgb + reflected * (f0 * ab.x + ab.y);
   float layer = aux.x;
 #ifdef PACKED_SAMPLES
   // A mesh sample goes out less its emission and divided by its albedo (lib/packing.glsl): the
   // temporal pass puts back those of the output pixel it lands on, which the mesh G-buffer has at
   // full resolution.
-  if (layer == LAYER_MESH)
-    color.rgb = max(color.rgb - texelFetch(gEmissive, px, 0).rgb, vec3(0.0)) / max(albedoMetallic.rgb, vec3(MIN_ALBEDO));
+  vec3 emissive = texelFetch(gEmissive, px, 0).rgb;
+  lit = layer == LAYER_MESH ? max(lit - emissive, vec3(0.0)) / max(albedoMetallic.rgb, vec3(MIN_ALBEDO)) : lit;
 #endif
-  storeResolved(px, color.rgb, layer, aux.w, depth, n);
+  storeResolved(px, sky ? color.rgb : lit, layer, sky ? -1.0 : aux.w, sky ? 1.0 / 0.0 : depth, sky ? vec3(0.0) : n);
 }
 #endif
