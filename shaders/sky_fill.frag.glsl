@@ -7,7 +7,8 @@
 #include "shared/bindings.h"
 layout(early_fragment_tests) in;
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
-#define SKY_EITHER  // (the scene's kind of sky: frame.skyZenith.w)
+#define SKY_EITHER  // (the scene's kind of sky: SKY_CUBE)
+layout(constant_id = 0) const bool SKY_CUBE = false;
 #include "lib/camera.glsl"
 #include "lib/sky.glsl"
 layout(set = 0, binding = BINDING_HDR, rgba16f) uniform writeonly image2D hdrOut;

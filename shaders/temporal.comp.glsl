@@ -16,7 +16,8 @@
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
 #include "lib/camera.glsl"
 #include "lib/packing.glsl"
-#define SKY_EITHER  // (the scene's kind of sky: frame.skyZenith.w)
+#define SKY_EITHER  // (the scene's kind of sky: SKY_CUBE)
+layout(constant_id = 5) const bool SKY_CUBE = false;
 #include "lib/sky.glsl"
 
 layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;

@@ -11,12 +11,14 @@ vec3 skyGradient(vec3 d) {
   return (y >= 0.0 ? up : down) * frame.skyHorizon.w;
 }
 // Sky radiance in direction d: a zenith-horizon-ground gradient, or the cubemap; in the static
-// shaders (SKY_EITHER, compiled once for every scene) whichever frame.skyZenith.w names.
+// shaders (SKY_EITHER, compiled once for every scene) whichever their specialization constant
+// SKY_CUBE names, declared before this file. (A select on the frame's uniform, as it was, ran both:
+// llvmpipe filtered the cubemap at every sky pixel of a gradient sky.)
 vec3 skyColor(vec3 d) {
 #if defined(SKY_CUBEMAP)
   return skyCubeColor(d);
 #elif defined(SKY_EITHER)
-  return frame.skyZenith.w > 0.5 ? skyCubeColor(d) : skyGradient(d);
+  return SKY_CUBE ? skyCubeColor(d) : skyGradient(d);
 #else
   return skyGradient(d);
 #endif

@@ -48,14 +48,20 @@ void destroyPipelineLayout(Context& ctx, PipelineLayout& pl) {
   pl = {};
 }
 
+namespace {
+// Constant_id i the i-th int of `values` (entries: room for them, kept alive with the info).
+VkSpecializationInfo specializationInfo(const std::vector<int32_t>& values, std::vector<VkSpecializationMapEntry>& entries) {
+  entries.clear();
+  for (size_t i = 0; i < values.size(); ++i) entries.push_back({uint32_t(i), uint32_t(i * sizeof(int32_t)), sizeof(int32_t)});
+  return VkSpecializationInfo{uint32_t(entries.size()), entries.data(), values.size() * sizeof(int32_t), values.data()};
+}
+}  // namespace
+
 VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const uint32_t* spirv, size_t bytes,
                                  const std::vector<int32_t>& specialization) {
   VkShaderModule module = createShaderModule(ctx, spirv, bytes);
   std::vector<VkSpecializationMapEntry> entries;
-  for (size_t i = 0; i < specialization.size(); ++i)
-    entries.push_back({uint32_t(i), uint32_t(i * sizeof(int32_t)), sizeof(int32_t)});
-  VkSpecializationInfo si{uint32_t(entries.size()), entries.data(), specialization.size() * sizeof(int32_t),
-                          specialization.data()};
+  VkSpecializationInfo si = specializationInfo(specialization, entries);
   VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, module, "main",
               specialization.empty() ? nullptr : &si};
@@ -73,9 +79,12 @@ VkPipeline createComputePipeline(Context& ctx, VkPipelineLayout layout, const st
 VkPipeline createGraphicsPipeline(Context& ctx, const GraphicsPipelineDesc& d) {
   VkShaderModule vs = createShaderModule(ctx, d.vertex, d.vertexBytes);
   VkShaderModule fs = createShaderModule(ctx, d.fragment, d.fragmentBytes);
+  std::vector<VkSpecializationMapEntry> entries;
+  VkSpecializationInfo si = specializationInfo(d.fragmentSpecialization, entries);
   VkPipelineShaderStageCreateInfo stages[2] = {
       {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vs, "main"},
-      {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, fs, "main"}};
+      {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, fs, "main",
+       d.fragmentSpecialization.empty() ? nullptr : &si}};
   VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
   vertexInput.vertexBindingDescriptionCount = uint32_t(d.bindings.size());
   vertexInput.pVertexBindingDescriptions = d.bindings.data();

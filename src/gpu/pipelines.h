@@ -56,6 +56,7 @@ struct GraphicsPipelineDesc {
   bool premultipliedBlend = false;  // src ONE, dst ONE_MINUS_SRC_ALPHA, destination alpha kept
   VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
   VkRenderPass renderPass = VK_NULL_HANDLE;  // (the window's UI pass, which ImGui's backend draws in)
+  std::vector<int32_t> fragmentSpecialization;  // the fragment shader's constant_id 0, 1, ... (int each)
 };
 VkPipeline createGraphicsPipeline(Context& ctx, const GraphicsPipelineDesc& desc);
 

@@ -61,7 +61,10 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
     d.depthFormat = VK_FORMAT_D32_SFLOAT;
     d.depthWrite = false;
     d.depthCompare = VK_COMPARE_OP_EQUAL;  // the fullscreen triangle's depth 0 where the sky is (reversed Z)
-    p.skyFill = createGraphicsPipeline(ctx, d);
+    for (int cube = 0; cube < 2; ++cube) {
+      d.fragmentSpecialization = {cube};  // SKY_CUBE
+      p.skyFill[cube] = createGraphicsPipeline(ctx, d);
+    }
     StaticSpirv tiles = staticSpirv(StaticShader::lighting_tiles_comp);
     for (int runs = 0; runs < 2; ++runs)
       p.lightingTiles[runs] = createComputePipeline(ctx, p.sceneLayouts.lighting.layout, tiles.code, tiles.bytes, {runs});
@@ -190,15 +193,12 @@ Frame::~Frame() {
   vkDestroyDescriptorPool(ctx_.device, passes_.pool, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolve, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.tonemap, nullptr);
-  for (auto& modes : passes_.temporal)
-    for (auto& strides : modes)
-      for (auto& motions : strides)
-        for (auto& variants : motions)
-          for (VkPipeline pipeline : variants)
-            if (pipeline) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
+  VkPipeline* temporal = &passes_.temporal[0][0][0][0][0][0];  // (every variant, made or not)
+  for (size_t i = 0; i < sizeof passes_.temporal / sizeof(VkPipeline); ++i)
+    if (temporal[i]) vkDestroyPipeline(ctx_.device, temporal[i], nullptr);
   vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
-  vkDestroyPipeline(ctx_.device, passes_.skyFill, nullptr);
+  for (VkPipeline pipeline : passes_.skyFill) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   for (VkPipeline pipeline : passes_.lightingTiles) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyPipelineLayout(ctx_, passes_.historyDepthLayout);
   for (int v = 0; v < 4; ++v)
@@ -1024,7 +1024,7 @@ void Frame::record(VkCommandBuffer cmd) {
   }
   timestamps_.begin(cmd, "lighting");
   std::optional<VkRect2D> glass = scene->glass ? glassRect(shaded.extent) : std::nullopt;
-  recordLightingPass(cmd, shaded, *scene, passes_, lightingSet, glass ? &*glass : nullptr,
+  recordLightingPass(cmd, shaded, *scene, passes_, scene_.sky.type == Sky::Type::cubemap, lightingSet, glass ? &*glass : nullptr,
                      timeLightingVariants_ ? &timestamps_ : nullptr);
   timestamps_.end(cmd);
   // 5. Reflection resolve: blur by roughness, weight by the environment BRDF.
@@ -1087,11 +1087,12 @@ bool Frame::splatOverflowed() {
 // One variant per history mode, surface-depth output, stride (2 or 4: render scale 0.5 or 0.25),
 // motion mode and tiles, made when first needed (most runs need a few).
 VkPipeline Frame::temporalPipeline(int mode, bool surfaceDepth, int stride, int motion, int tiles) {
-  VkPipeline& p = passes_.temporal[mode][surfaceDepth][stride == 4][motion][tiles];
+  bool cubeSky = scene_.sky.type == Sky::Type::cubemap;
+  VkPipeline& p = passes_.temporal[mode][surfaceDepth][stride == 4][motion][tiles][cubeSky];
   if (!p) {
     StaticSpirv temporal = staticSpirv(StaticShader::temporal_comp);
     p = createComputePipeline(ctx_, passes_.temporalLayout.layout, temporal.code, temporal.bytes,
-                              {mode, surfaceDepth ? 1 : 0, stride, motion, tiles});
+                              {mode, surfaceDepth ? 1 : 0, stride, motion, tiles, cubeSky ? 1 : 0});
   }
   return p;
 }

@@ -65,7 +65,7 @@ static const char* const kLightingVariantNames[LIGHTING_VARIANTS] = {
 // the lighting's triangle is the lists of tiles of recordLightingTilesPass instead, each drawn with
 // its variant of the shader, a point per tile.
 void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r,
-                        VkDescriptorSet set, const VkRect2D* glass, Timestamps* variantTimes) {
+                        bool cubeSky, VkDescriptorSet set, const VkRect2D* glass, Timestamps* variantTimes) {
   const bool tiled = scene.tiled();
   for (const Image* i : {&t.hdr, &t.reflection, &t.resolved, &t.ldr})
     imageBarrier(cmd, *i, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
@@ -82,7 +82,7 @@ void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipeli
   setViewport(cmd, t.extent);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.sceneLayouts.lighting.layout, 0, 1, &set,
                           0, nullptr);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.skyFill);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.skyFill[cubeSky]);
   vkCmdDraw(cmd, 3, 1, 0, 0);
   if (tiled) {
     VkDeviceSize points = 16 * LIGHTING_VARIANTS;

@@ -19,10 +19,10 @@ struct PassResources {
   VkPipeline resolve = VK_NULL_HANDLE, tonemap = VK_NULL_HANDLE;
   // Per history mode (shaders/shared/bindings.h), surface-depth output, stride (2 or 4), motion mode and
   // tiles, made on first use.
-  VkPipeline temporal[HISTORY_MODES][2][2][MOTION_MODES][TILE_MODES] = {};
+  VkPipeline temporal[HISTORY_MODES][2][2][MOTION_MODES][TILE_MODES][2] = {};  // (last: the sky a cubemap)
   VkPipeline temporalTiles = VK_NULL_HANDLE;  // the temporal pass's tiles sorted into sky and not
   VkPipeline resolveSampled = VK_NULL_HANDLE;  // the resolve on the sampled grid, packing for the temporal pass
-  VkPipeline skyFill = VK_NULL_HANDLE;  // the lighting pass's sky pixels (the scene lighting layout; depth-tested)
+  VkPipeline skyFill[2] = {};  // the lighting pass's sky pixels (the scene lighting layout; depth-tested), [a cubemap sky]
   // The lighting pass's tiles sorted into those with mesh fields and without, then listed as runs
   // (its layout too).
   VkPipeline lightingTiles[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
@@ -78,7 +78,7 @@ void recordLightingTilesPass(VkCommandBuffer cmd, const Targets& t, const PassRe
 // `glass`: the glass pass's rectangle, after the lighting (null: none). `variantTimes`: each
 // variant's draw of the tiled lighting timed apart (bench --lighting-variants; null: not).
 void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r,
-                        VkDescriptorSet set, const VkRect2D* glass = nullptr, Timestamps* variantTimes = nullptr);
+                        bool cubeSky, VkDescriptorSet set, const VkRect2D* glass = nullptr, Timestamps* variantTimes = nullptr);
 void recordResolvePass(VkCommandBuffer cmd, const Targets& t, VkPipeline pipeline, const PassResources& r,
                        VkDescriptorSet set);
 // Every output pixel from this frame's samples and the history (writes history `write`; with
