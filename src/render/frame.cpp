@@ -1085,7 +1085,7 @@ bool Frame::splatOverflowed() {
 }
 
 // One variant per history mode, surface-depth output, stride (2 or 4: render scale 0.5 or 0.25),
-// motion mode and tiles, made when first needed (most runs need a few).
+// motion mode, tiles and the scene's kind of sky, made when first needed (most runs need a few).
 VkPipeline Frame::temporalPipeline(int mode, bool surfaceDepth, int stride, int motion, int tiles) {
   bool cubeSky = scene_.sky.type == Sky::Type::cubemap;
   VkPipeline& p = passes_.temporal[mode][surfaceDepth][stride == 4][motion][tiles][cubeSky];

@@ -17,9 +17,9 @@ struct PassResources {
   SceneLayouts sceneLayouts;
   PipelineLayout resolveLayout, tonemapLayout, temporalLayout;
   VkPipeline resolve = VK_NULL_HANDLE, tonemap = VK_NULL_HANDLE;
-  // Per history mode (shaders/shared/bindings.h), surface-depth output, stride (2 or 4), motion mode and
-  // tiles, made on first use.
-  VkPipeline temporal[HISTORY_MODES][2][2][MOTION_MODES][TILE_MODES][2] = {};  // (last: the sky a cubemap)
+  // Per history mode (shaders/shared/bindings.h), surface-depth output, stride (2 or 4), motion mode,
+  // tiles and whether the sky is a cubemap (SKY_CUBE), made on first use.
+  VkPipeline temporal[HISTORY_MODES][2][2][MOTION_MODES][TILE_MODES][2] = {};
   VkPipeline temporalTiles = VK_NULL_HANDLE;  // the temporal pass's tiles sorted into sky and not
   VkPipeline resolveSampled = VK_NULL_HANDLE;  // the resolve on the sampled grid, packing for the temporal pass
   VkPipeline skyFill[2] = {};  // the lighting pass's sky pixels (the scene lighting layout; depth-tested), [a cubemap sky]
