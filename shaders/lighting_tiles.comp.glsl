@@ -46,6 +46,14 @@ layout(set = 0, binding = BINDING_LIGHTING_TILES, std430) buffer Tiles {
 // Per tile, from 0: the largest reversed depth of a lit pixel, the smallest's complement (both by
 // atomicMax), and which of the reflection directions' bins its rays go in (atomicOr).
 layout(set = 0, binding = BINDING_LIGHTING_TILE_BOUNDS, std430) buffer Bounds { uint bounds[]; };
+// The tiles again for the reflection resolve (a workgroup per tile): those with a pixel that marched
+// a reflection ray, whose reflections the resolve blurs, and the rest, where no pixel's is blurred
+// (lib/resolve.glsl) and a shader with no taps draws them.
+layout(set = 0, binding = BINDING_RESOLVE_TILES, std430) buffer ResolveTiles {
+  uvec4 blurredDispatch;  // (x: the tiles listed from list[0]; y, z: 1)
+  uvec4 plainDispatch;    // (x: the tiles listed from list[tiles]; y, z: 1)
+  uint list[];
+} resolveTiles;
 
 // The directions' bins: a cube's faces (the axis and its sign), each in four quadrants.
 uint directionBin(vec3 d) {
@@ -172,6 +180,9 @@ void listTile(int t, ivec2 size, ivec2 count) {
   vec2 centre = (vec2(t % count.x, t / count.x) * float(LIGHTING_TILE) + 0.5 * float(LIGHTING_TILE) - 0.25) / vec2(size) * 2.0 - 1.0;
   if (variant >= 0)
     tiles.point[variant * count.x * count.y + atomicAdd(tiles.draws[variant].y, 1u)] = vec4(centre, float(LIGHTING_TILE), float(mesh));
+  // (The bins: its pixels that marched a reflection ray, each binned by its direction.)
+  if (bounds[t * LIGHTING_TILE_BOUND_UINTS + 2] != 0u) resolveTiles.list[atomicAdd(resolveTiles.blurredDispatch.x, 1u)] = uint(t);
+  else resolveTiles.list[count.x * count.y + atomicAdd(resolveTiles.plainDispatch.x, 1u)] = uint(t);
 }
 
 void main() {

@@ -7,7 +7,12 @@
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
 #include "lib/camera.glsl"
 
-layout(local_size_x = COMPUTE_GROUP_X, local_size_y = COMPUTE_GROUP_Y) in;
+layout(local_size_x = LIGHTING_TILE, local_size_y = LIGHTING_TILE) in;  // (with tiles, a workgroup is one)
+layout(constant_id = 0) const int TILES = RESOLVE_ALL;  // RESOLVE_*: the lighting's tiles this dispatch covers
+layout(set = 0, binding = BINDING_RESOLVE_TILES, std430) readonly buffer ResolveTiles {
+  uvec4 blurredDispatch, plainDispatch;
+  uint list[];  // (blurred tiles from 0, plain ones from the tile count: shaders/lighting_tiles.comp.glsl)
+} tiles;
 layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
 layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D gAlbedo;
 layout(set = 0, binding = BINDING_GNORMAL) uniform sampler2D gNormal;
@@ -49,7 +54,13 @@ vec2 envBRDF(float roughness, float nv) {
 // a tap that does not count is read and weighted 0.
 void main() {
   ivec2 size = ivec2(frame.sampledSize.xy);  // this pass's grid (the output's at render scale 1)
-  ivec2 px = min(ivec2(gl_GlobalInvocationID.xy), size - 1);
+  ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+  if (TILES != RESOLVE_ALL) {  // the workgroup is the tile its list names
+    ivec2 count = (textureSize(depthTex, 0) + LIGHTING_TILE - 1) / LIGHTING_TILE;
+    uint t = tiles.list[(TILES == RESOLVE_PLAIN ? count.x * count.y : 0) + gl_WorkGroupID.x];
+    px = ivec2(int(t) % count.x, int(t) / count.x) * LIGHTING_TILE + ivec2(gl_LocalInvocationID.xy);
+  }
+  px = min(px, size - 1);
   vec4 color = imageLoad(hdrIn, px);
   vec4 aux = texelFetch(gAux, px, 0);
   bool sky = aux.x == LAYER_SKY;
@@ -62,21 +73,29 @@ void main() {
   // sample is weighted by 1 / (1 + its luminance) when the disc is wider than a pixel (Karis 2014):
   // one ray that met a highlight (the sun on a mirror, an HDR spike) is one sample of the lobe, and
   // an even mean would copy it to every pixel whose disc has a tap on it, a pattern of bright dots.
+  // Only a reflection that was marched is blurred: the blur spreads the one ray a pixel marched over
+  // its lobe. A surface rougher than reflection.max_roughness marched none and took the sky along its
+  // mirror direction, which is as smooth as the sky (with reflections off, every surface's is
+  // blurred, as before). So a tile with no marched pixel is drawn with no taps (RESOLVE_PLAIN): the
+  // same image, and on the course, nearly every tile, half of this pass's time.
+  bool marched = dot(normalRoughness.xyz, normalRoughness.xyz) > 0.0 &&
+                 ((int(frame.options.z) & LIGHTING_RAYS_REFLECTION) == 0 || roughness <= frame.options.y);
   float radius = roughness * frame.shadow.w / frame.sampling.x;  // (the blur is in output pixels)
-  bool blurs = radius >= 0.5;
+  bool blurs = marched && radius >= 0.5;
   vec3 own = imageLoad(reflectionIn, px).rgb;
   const vec3 LUMA = vec3(0.2126, 0.7152, 0.0722);
   float wOwn = blurs ? 1.0 / (1.0 + dot(own, LUMA)) : 1.0;
   vec3 sum = own * wOwn;
   float weight = wOwn;
 #ifdef PACKED_SAMPLES
-  const int taps = 8;  // (the sampled grid's pixels are twice as far apart: the disc has a quarter of them)
+  const int disc = 8;  // (the sampled grid's pixels are twice as far apart: the disc has a quarter of them)
 #else
-  const int taps = 16;
+  const int disc = 16;
 #endif
+  const int taps = TILES == RESOLVE_PLAIN ? 0 : disc;
   for (int i = 0; i < taps; ++i) {
     float a = float(i) * 2.39996323;  // golden angle
-    float rr = radius * sqrt((float(i) + 0.5) / float(taps));
+    float rr = radius * sqrt((float(i) + 0.5) / float(disc));
     ivec2 q = clamp(px + ivec2(round(rr * vec2(cos(a), sin(a)))), ivec2(0), size - 1);
     float dq = linearDepth(texelFetch(depthTex, q, 0).r);
     bool counts = blurs && texelFetch(gAux, q, 0).x != LAYER_SKY && !(abs(dq - depth) > 0.05 * depth);

@@ -80,6 +80,7 @@ using uvec4 = glm::uvec4;
 #define BINDING_MESH_LIGHT_OUT 53      // storage buffer (uvec2): the mesh light maps as the pass writes them (the texel buffer's memory)
 #define BINDING_SPLAT_KEEP 54  // uniform buffer: what a splat sampling keeps of the last one (SplatKeepParams)
 #define BINDING_SPLAT_FREE_SLOTS 55  // storage buffer (uint): the point slots a sampling fills first, those the keep pass freed or found empty
+#define BINDING_RESOLVE_TILES 56  // storage buffer: the lighting's tiles sorted for the reflection resolve, blurred and not (shaders/lighting_tiles.comp.glsl)
 #define BINDING_SURFACE_DEPTH_OUT 39  // R32F storage: below render scale 1, the temporal pass's surfaces as reversed-Z depth (what the clouds march to)
 #define CLOUD_RECORD_TEXELS 8
 #define MAX_CLOUD_VOLUMES 16  // a scene's volumes (each ray sorts the boxes it crosses)
@@ -102,6 +103,13 @@ using uvec4 = glm::uvec4;
 #define TILES_SURFACE 1
 #define TILES_SKY 2
 #define TILE_MODES 3
+// Which of the lighting's tiles a resolve dispatch covers (a specialisation constant too): all of
+// them, those with a pixel that marched a reflection ray (blurred: the list's first half) or those
+// with none (their second half: no pixel's reflection is blurred, and the shader reads no taps).
+#define RESOLVE_ALL 0
+#define RESOLVE_BLURRED 1
+#define RESOLVE_PLAIN 2
+#define RESOLVE_MODES 3
 #define LIGHTING_TILE 8  // the lighting pass's pixels per side of a tile (with the mesh fields or without)
 #define LIGHTING_TILE_BOUND_UINTS 3  // a tile's depth range and reflection directions (shaders/lighting_tiles.comp.glsl)
 // The lighting shader's variants (bits; FrameUniforms::options.w: those its tiles split by, and

@@ -437,6 +437,9 @@ int cmdBench(const std::vector<std::string>& args) {
   if (uint32_t all = std::accumulate(tiles.begin(), tiles.end(), 0u); all > 0)
     j["lighting_tiles"] = {{"fields_and_reflections", tiles[F | R] + tiles[F | R | ONE]}, {"fields", tiles[F] + tiles[F | ONE]},
                            {"reflections", tiles[R]}, {"neither", tiles[0]}, {"one_mesh", tiles[F | ONE] + tiles[F | R | ONE]}};
+  // The resolve's share of them: tiles with a marched reflection (blurred), and the rest.
+  if (auto resolve = (*frame)->resolveTiles(); resolve[0] + resolve[1] > 0)
+    j["resolve_tiles"] = {{"blurred", resolve[0]}, {"plain", resolve[1]}};
   j["pipeline_compile_ms"] = (*frame)->lastCompileMs();
   j["quality"] = {{"config", scene->settings.quality}, {"render_scale", 1.0 / sampling.stride}, {"temporal", sampling.temporal}};
   j["path"] = path.kind == CameraPath::Kind::still ? "still" : path.text;
@@ -492,6 +495,9 @@ int cmdBench(const std::vector<std::string>& args) {
                   l["fields_and_reflections"].get<unsigned>(), l["fields"].get<unsigned>(), l["reflections"].get<unsigned>(),
                   l["neither"].get<unsigned>(), l["one_mesh"].get<unsigned>());
     }
+    if (j.contains("resolve_tiles"))
+      std::printf("  resolve tiles: %u blurred (a pixel marched a reflection ray), %u plain\n",
+                  j["resolve_tiles"]["blurred"].get<unsigned>(), j["resolve_tiles"]["plain"].get<unsigned>());
     if (j.contains("splat"))
       std::printf("  splat points %zu (%zu beyond the budget), sampled %d times; the last sampling read %zu cells, kept %zu points, "
                   "left %zu slots empty\n",

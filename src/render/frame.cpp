@@ -28,7 +28,8 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
   p.resolveLayout = createPipelineLayout(ctx,
                                          {{BINDING_FRAME, ubo}, {BINDING_DEPTH, tex}, {BINDING_GALBEDO, tex},
                                           {BINDING_GNORMAL, tex}, {BINDING_GAUX, tex}, {BINDING_GEMISSIVE, tex}, {BINDING_HDR, img},
-                                          {BINDING_REFLECTION, img}, {BINDING_OUTPUT, img}},
+                                          {BINDING_REFLECTION, img}, {BINDING_OUTPUT, img},
+                                          {BINDING_RESOLVE_TILES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}},
                                          VK_SHADER_STAGE_COMPUTE_BIT);
   p.tonemapLayout = createPipelineLayout(ctx, {{BINDING_FRAME, ubo}, {BINDING_HDR, img}, {BINDING_OUTPUT, img}},
                                          VK_SHADER_STAGE_COMPUTE_BIT);
@@ -42,8 +43,10 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
       VK_SHADER_STAGE_COMPUTE_BIT);
   StaticSpirv resolve = staticSpirv(StaticShader::resolve_comp), tonemap = staticSpirv(StaticShader::tonemap_comp),
               resolveSampled = staticSpirv(StaticShader::resolve_sampled_comp);
-  p.resolve = createComputePipeline(ctx, p.resolveLayout.layout, resolve.code, resolve.bytes);
-  p.resolveSampled = createComputePipeline(ctx, p.resolveLayout.layout, resolveSampled.code, resolveSampled.bytes);
+  for (int mode = 0; mode < RESOLVE_MODES; ++mode) {
+    p.resolve[mode] = createComputePipeline(ctx, p.resolveLayout.layout, resolve.code, resolve.bytes, {mode});
+    p.resolveSampled[mode] = createComputePipeline(ctx, p.resolveLayout.layout, resolveSampled.code, resolveSampled.bytes, {mode});
+  }
   StaticSpirv temporalTiles = staticSpirv(StaticShader::temporal_tiles_comp);
   p.temporalTiles = createComputePipeline(ctx, p.temporalLayout.layout, temporalTiles.code, temporalTiles.bytes);
   p.historyDepthLayout = createPipelineLayout(ctx, {{BINDING_FRAME, ubo}, {BINDING_HISTORY_GEOMETRY, tex}},
@@ -191,12 +194,14 @@ Frame::~Frame() {
   destroyEmptyMeshFields(ctx_, noMeshFields_);
   destroyMeshPipelines(ctx_, meshPipelines_);
   vkDestroyDescriptorPool(ctx_.device, passes_.pool, nullptr);
-  vkDestroyPipeline(ctx_.device, passes_.resolve, nullptr);
+  for (int mode = 0; mode < RESOLVE_MODES; ++mode) {
+    vkDestroyPipeline(ctx_.device, passes_.resolve[mode], nullptr);
+    vkDestroyPipeline(ctx_.device, passes_.resolveSampled[mode], nullptr);
+  }
   vkDestroyPipeline(ctx_.device, passes_.tonemap, nullptr);
   VkPipeline* temporal = &passes_.temporal[0][0][0][0][0][0];  // (every variant, made or not)
   for (size_t i = 0; i < sizeof passes_.temporal / sizeof(VkPipeline); ++i)
     if (temporal[i]) vkDestroyPipeline(ctx_.device, temporal[i], nullptr);
-  vkDestroyPipeline(ctx_.device, passes_.resolveSampled, nullptr);
   vkDestroyPipeline(ctx_.device, passes_.historyDepth, nullptr);
   for (VkPipeline pipeline : passes_.skyFill) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   for (VkPipeline pipeline : passes_.lightingTiles) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
@@ -709,6 +714,7 @@ void Frame::writeDescriptors() {
         .sampled(BINDING_CLOUD_SKY, cloudSky_.view, history_.linear, VK_IMAGE_LAYOUT_GENERAL)
         .storageBuffer(BINDING_LIGHTING_TILES, g->lightingTiles.buffer)
         .storageBuffer(BINDING_LIGHTING_TILE_BOUNDS, g->lightingTileBounds.buffer)
+        .storageBuffer(BINDING_RESOLVE_TILES, g->resolveTiles.buffer)
         .apply(ctx_, g == &targets_ ? passes_.lightingSet : passes_.sampledLightingSet);
     DescriptorWrites()
         .buffer(BINDING_FRAME, frameUniforms_.buffer, frameUniforms_.size)
@@ -720,6 +726,7 @@ void Frame::writeDescriptors() {
         .storage(BINDING_HDR, g->hdr.view)
         .storage(BINDING_REFLECTION, g->reflection.view)
         .storage(BINDING_OUTPUT, g->resolved.view)
+        .storageBuffer(BINDING_RESOLVE_TILES, g->resolveTiles.buffer)
         .apply(ctx_, g == &targets_ ? passes_.resolveSet : passes_.sampledResolveSet);
   }
   // Temporal set i writes history i and reads the other.
@@ -1029,8 +1036,10 @@ void Frame::record(VkCommandBuffer cmd) {
   timestamps_.end(cmd);
   // 5. Reflection resolve: blur by roughness, weight by the environment BRDF.
   timestamps_.begin(cmd, "resolve");
-  if (sampled) recordResolvePass(cmd, shaded, passes_.resolveSampled, passes_, passes_.sampledResolveSet);
-  else recordResolvePass(cmd, shaded, passes_.resolve, passes_, passes_.resolveSet);
+  // (Over the lighting's tiles where they split by reflection rays: then some tiles march none.)
+  tiledResolve_ = scene->tiled() && (lightingSplit(scene_).split & LIGHTING_VARIANT_REFLECTIONS) ? &shaded : nullptr;
+  if (sampled) recordResolvePass(cmd, shaded, passes_.resolveSampled, passes_, passes_.sampledResolveSet, tiledResolve_);
+  else recordResolvePass(cmd, shaded, passes_.resolve, passes_, passes_.resolveSet, tiledResolve_);
   timestamps_.end(cmd);
   // 5a. Below render scale 1: every output pixel from this frame's samples and the history.
   if (sampled) {
@@ -1106,6 +1115,11 @@ std::array<uint32_t, LIGHTING_VARIANTS> Frame::lightingTiles() const {
   const uint32_t* draws = tiledLighting_ ? static_cast<const uint32_t*>(tiledLighting_->lightingTiles.mapped) : nullptr;
   for (int v = 0; draws && v < LIGHTING_VARIANTS; ++v) counts[v] = draws[4 * v + 1];  // (the draws' instance counts)
   return counts;
+}
+
+std::array<uint32_t, 2> Frame::resolveTiles() const {
+  const uint32_t* dispatches = tiledResolve_ ? static_cast<const uint32_t*>(tiledResolve_->resolveTiles.mapped) : nullptr;
+  return dispatches ? std::array<uint32_t, 2>{dispatches[0], dispatches[4]} : std::array<uint32_t, 2>{};
 }
 
 int Frame::meshInstanceCount() const {

@@ -82,6 +82,9 @@ class Frame {
   // The last frame's lighting tiles (after it finished) drawn with each variant of the lighting
   // shader (LIGHTING_VARIANT_* bits; lighting.tiles); all 0 when the lighting was not tiled.
   std::array<uint32_t, LIGHTING_VARIANTS> lightingTiles() const;
+  // The last frame's resolve tiles (after it finished): those blurred and those not (lib/resolve.glsl);
+  // both 0 when the resolve was not tiled.
+  std::array<uint32_t, 2> resolveTiles() const;
   // Splat mode: the points of the last sampling (after the frame that sampled them finished), how
   // many did not fit the budget, and how many samplings the frame has run.
   size_t splatPoints() const { return splat_ ? splat_->points() : 0; }
@@ -171,6 +174,7 @@ class Frame {
   std::string volumeKey_;         // the volumes last read (files and grids)
   int cloudLightMapsBuilt_ = 0, cloudSkyMapsDrawn_ = 0, meshLightMapsBuilt_ = 0;
   const Targets* tiledLighting_ = nullptr;  // the targets whose lighting the last frame tiled (none: null)
+  const Targets* tiledResolve_ = nullptr;   // and whose resolve it tiled
   bool cloudReuse_ = false;          // this frame's clouds' grid takes the last one's as history
   glm::ivec4 cloudPreviousGrid_{0};  // the last frame's grid rectangle
   int cloudGridStride_ = 0, cloudGridIndex_ = 0;

@@ -207,7 +207,8 @@ SceneLayouts createSceneLayouts(Context& ctx) {
                                      {BINDING_CLOUD_CELLS, texel}, {BINDING_CLOUD_BRICKS, texel},
                                      {BINDING_CLOUD_LIGHT_MAP, texel}, {BINDING_CLOUD_SKY, tex},
                                      {BINDING_MESH_LIGHT_MAP, texel},
-                                     {BINDING_LIGHTING_TILES, ssbo}, {BINDING_LIGHTING_TILE_BOUNDS, ssbo}},
+                                     {BINDING_LIGHTING_TILES, ssbo}, {BINDING_LIGHTING_TILE_BOUNDS, ssbo},
+                                     {BINDING_RESOLVE_TILES, ssbo}},
                                     VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT);  // (compute: its tiles)
   return l;
 }

@@ -37,6 +37,8 @@ void recordLightingTilesPass(VkCommandBuffer cmd, const Targets& t, const PassRe
   uint32_t empty[4 * LIGHTING_VARIANTS];
   for (uint32_t v = 0; v < LIGHTING_VARIANTS; ++v) empty[4 * v] = 1, empty[4 * v + 1] = 0, empty[4 * v + 2] = 0, empty[4 * v + 3] = v * tiles;
   vkCmdUpdateBuffer(cmd, t.lightingTiles.buffer, 0, sizeof empty, empty);
+  const uint32_t noResolveTiles[8] = {0, 1, 1, 0, 0, 1, 1, 0};
+  vkCmdUpdateBuffer(cmd, t.resolveTiles.buffer, 0, sizeof noResolveTiles, noResolveTiles);
   vkCmdFillBuffer(cmd, t.lightingTileBounds.buffer, 0, VK_WHOLE_SIZE, 0);  // (nothing lit until a pixel says more)
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
@@ -49,8 +51,10 @@ void recordLightingTilesPass(VkCommandBuffer cmd, const Targets& t, const PassRe
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.lightingTiles[1]);
   vkCmdDispatch(cmd, (columns + LIGHTING_TILE - 1) / LIGHTING_TILE, (rows + LIGHTING_TILE - 1) / LIGHTING_TILE, 1);  // (per tile)
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT,
-                VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT);
+                VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT |
+                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT |
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT);  // (and the resolve's lists)
 }
 
 // The variants' names as bench lists them (LIGHTING_VARIANT_* bits).

@@ -16,12 +16,14 @@ namespace hybrid {
 struct PassResources {
   SceneLayouts sceneLayouts;
   PipelineLayout resolveLayout, tonemapLayout, temporalLayout;
-  VkPipeline resolve = VK_NULL_HANDLE, tonemap = VK_NULL_HANDLE;
+  // The resolve per RESOLVE_* mode (every pixel, the lighting's blurred tiles, its plain ones), at
+  // the output's pixels and on the sampled grid (packing for the temporal pass).
+  VkPipeline resolve[RESOLVE_MODES] = {}, resolveSampled[RESOLVE_MODES] = {};
+  VkPipeline tonemap = VK_NULL_HANDLE;
   // Per history mode (shaders/shared/bindings.h), surface-depth output, stride (2 or 4), motion mode,
   // tiles and whether the sky is a cubemap (SKY_CUBE), made on first use.
   VkPipeline temporal[HISTORY_MODES][2][2][MOTION_MODES][TILE_MODES][2] = {};
   VkPipeline temporalTiles = VK_NULL_HANDLE;  // the temporal pass's tiles sorted into sky and not
-  VkPipeline resolveSampled = VK_NULL_HANDLE;  // the resolve on the sampled grid, packing for the temporal pass
   VkPipeline skyFill[2] = {};  // the lighting pass's sky pixels (the scene lighting layout; depth-tested), [a cubemap sky]
   // The lighting pass's tiles sorted into those with mesh fields and without, then listed as runs
   // (its layout too).
@@ -73,14 +75,18 @@ void recordSampledSdfPass(VkCommandBuffer cmd, const Targets& output, const Targ
 void recordConePass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r);
 void gbufferToSampled(VkCommandBuffer cmd, const Targets& t);  // G-buffer and depth, from attachments to sampled
 // With mesh fields, before the lighting: its tiles sorted into those some ray of which can reach a
-// mesh's field and the rest, listed as rectangles for its two shaders (shaders/lighting_tiles.comp.glsl).
+// mesh's field and the rest, listed as rectangles for its two shaders (shaders/lighting_tiles.comp.glsl);
+// and, for the resolve, into those with a pixel that marches a reflection ray and the rest.
 void recordLightingTilesPass(VkCommandBuffer cmd, const Targets& t, const PassResources& r, VkDescriptorSet set);
 // `glass`: the glass pass's rectangle, after the lighting (null: none). `variantTimes`: each
 // variant's draw of the tiled lighting timed apart (bench --lighting-variants; null: not).
 void recordLightingPass(VkCommandBuffer cmd, const Targets& t, const ScenePipelines& scene, const PassResources& r,
                         bool cubeSky, VkDescriptorSet set, const VkRect2D* glass = nullptr, Timestamps* variantTimes = nullptr);
-void recordResolvePass(VkCommandBuffer cmd, const Targets& t, VkPipeline pipeline, const PassResources& r,
-                       VkDescriptorSet set);
+// `pipelines`: resolve's or resolveSampled's. `tiled`: over the lighting's tiles as its tiles' pass
+// sorted them for the resolve (t.resolveTiles), each list dispatched indirectly with its mode's
+// pipeline; else every pixel with RESOLVE_ALL's.
+void recordResolvePass(VkCommandBuffer cmd, const Targets& t, const VkPipeline pipelines[RESOLVE_MODES], const PassResources& r,
+                       VkDescriptorSet set, bool tiled);
 // Every output pixel from this frame's samples and the history (writes history `write`; with
 // `forBlend`, then copies its colour to the output's resolved image for the blended meshes): one
 // invocation per sample once converged (`tiles` null: `pipelines[0]` over `invocations`), else per

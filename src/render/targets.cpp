@@ -66,6 +66,10 @@ Targets createTargets(Context& ctx, VkExtent2D e, bool packedResolved) {
                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
                                      VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                  true);  // (mapped: Frame::lightingTiles reads the two counts)
+  t.resolveTiles = createBuffer(ctx, 32 + 4 * 2 * tiles,
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                                     VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                 true);
   t.nearest = createClampedSampler(ctx, VK_FILTER_NEAREST);
   return t;
 }
@@ -77,6 +81,7 @@ void destroyTargets(Context& ctx, Targets& t) {
   destroyBuffer(ctx, t.cloudFallback);
   destroyBuffer(ctx, t.lightingTiles);
   destroyBuffer(ctx, t.lightingTileBounds);
+  destroyBuffer(ctx, t.resolveTiles);
   if (t.nearest) vkDestroySampler(ctx.device, t.nearest, nullptr);
   t = {};
 }

@@ -27,6 +27,9 @@ struct Targets {
   // tile for each (their points are a vertex buffer), and each tile's bounds
   // (shaders/lighting_tiles.comp.glsl).
   Buffer lightingTiles, lightingTileBounds;
+  // The same tiles for the reflection resolve: two indirect dispatches (blurred tiles, plain ones),
+  // then room to list every tile twice (mapped: Frame::resolveTiles reads the two counts).
+  Buffer resolveTiles;
   VkSampler nearest = VK_NULL_HANDLE;
 };
 

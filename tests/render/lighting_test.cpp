@@ -190,6 +190,7 @@ TEST_F(RenderTest, BlendedMeshesComposeOverTheScene) {
 // gold ball that reflects it, AO beside it; much of the floor is far from both crates and too rough
 // to reflect. (A crate's shadow and reflection are there: without the fields the image differs. A
 // one-field shader reading the first crate's field wherever it is drawn differs on 389 channels.)
+// The resolve too: its tiles with no pixel that marched a reflection ray are drawn with no taps.
 TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
   std::string json = R"({
     "camera": {"position": [0, 9, 6], "target": [0, 0, 0], "fov_y_deg": 50},
@@ -218,6 +219,12 @@ TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
   EXPECT_GT(oneMesh, 0u) << "the crates are apart: most tiles' rays reach one of them";
   EXPECT_GT(tiles[REFLECTIONS] + tiles[FIELDS | REFLECTIONS] + tiles[FIELDS | REFLECTIONS | ONE], 0u) << "the gold ball";
   EXPECT_GT(tiles[0], (fields + tiles[REFLECTIONS]) / 2) << "much of the floor needs neither";
+  // The resolve's tiles: the gold ball's blur its marched reflections; the rough floor's march none,
+  // and are drawn with no taps.
+  auto resolveTiles = f->resolveTiles();
+  EXPECT_GT(resolveTiles[0], 0u) << "the gold ball";
+  EXPECT_GT(resolveTiles[1], 2 * resolveTiles[0]) << "much of the floor blurs no reflection";
+  EXPECT_EQ(resolveTiles[0] + resolveTiles[1], uint32_t(((W + LIGHTING_TILE - 1) / LIGHTING_TILE) * ((H + LIGHTING_TILE - 1) / LIGHTING_TILE)));
   FrameOutputs everywhere = render(with(R"("lighting.tiles": false)"), W, H);
   FrameOutputs none = render(with(R"("mesh.distance_fields": false)"), W, H);
   ASSERT_EQ(tiled.color.pixels.size(), everywhere.color.pixels.size());
