@@ -27,8 +27,10 @@ layout(constant_id = 2) const int STRIDE = 2;  // frame.sampling.x: 2 or 4
 layout(constant_id = 3) const int MOTION = MOTION_ANY;  // MOTION_*
 layout(constant_id = 4) const int TILES = TILES_ALL;  // TILES_*: the tiles this dispatch covers
 layout(set = 0, binding = BINDING_TEMPORAL_TILES, std430) readonly buffer Tiles {
-  uvec4 surfaceDispatch, skyDispatch;
-  uint list[];  // (surface tiles from 0, sky tiles from the tile count)
+  uvec4 surfaceDispatch, skyDispatch, stillDispatch;
+  // (Surface tiles with something moved from 0, sky tiles from the tile count, surface tiles with
+  // nothing moved from twice that: those the variant without object motion draws.)
+  uint list[];
 } tiles;
 layout(set = 0, binding = BINDING_SAMPLED_COLOR, rgba32ui) uniform readonly uimage2D samples;  // lib/packing.glsl
 layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
@@ -284,7 +286,8 @@ void main() {
   ivec2 b = ivec2(gl_GlobalInvocationID.xy);
   if (TILES != TILES_ALL) {
     ivec2 count = (grid + 1 + TEMPORAL_TILE - 1) / TEMPORAL_TILE;
-    uint t = tiles.list[(TILES == TILES_SKY ? count.x * count.y : 0) + gl_WorkGroupID.x];
+    int from = TILES == TILES_SKY ? count.x * count.y : TILES == TILES_STILL ? 2 * count.x * count.y : 0;
+    uint t = tiles.list[from + gl_WorkGroupID.x];
     b = ivec2(int(t) % count.x, int(t) / count.x) * TEMPORAL_TILE + ivec2(gl_LocalInvocationID.xy);
   }
   ivec2 s = b - 1, origin = outputPixel(s);

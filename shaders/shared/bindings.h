@@ -98,11 +98,13 @@ using uvec4 = glm::uvec4;
 #define MOTION_ANY 1
 #define MOTION_MODES 2
 // Which tiles a temporal dispatch covers (a specialisation constant too): all of them, those that
-// see a surface (the list's first half) or those that see only the sky (its second half).
+// see a surface that moved (the list's first third), those that see only the sky (its second) or
+// those that see surfaces that did not move (its last: drawn by the variant with MOTION_NONE).
 #define TILES_ALL 0
 #define TILES_SURFACE 1
 #define TILES_SKY 2
-#define TILE_MODES 3
+#define TILES_STILL 3
+#define TILE_MODES 4
 // Which of the lighting's tiles a resolve dispatch covers (a specialisation constant too): all of
 // them, those with a pixel that marched a reflection ray (blurred: the list's first half) or those
 // with none (their second half: no pixel's reflection is blurred, and the shader reads no taps).

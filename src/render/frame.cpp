@@ -48,7 +48,8 @@ Expected<std::unique_ptr<Frame>> Frame::create(Context& ctx, VkExtent2D extent) 
     p.resolveSampled[mode] = createComputePipeline(ctx, p.resolveLayout.layout, resolveSampled.code, resolveSampled.bytes, {mode});
   }
   StaticSpirv temporalTiles = staticSpirv(StaticShader::temporal_tiles_comp);
-  p.temporalTiles = createComputePipeline(ctx, p.temporalLayout.layout, temporalTiles.code, temporalTiles.bytes);
+  for (int meshMoved = 0; meshMoved < 2; ++meshMoved)
+    p.temporalTiles[meshMoved] = createComputePipeline(ctx, p.temporalLayout.layout, temporalTiles.code, temporalTiles.bytes, {meshMoved});
   p.historyDepthLayout = createPipelineLayout(ctx, {{BINDING_FRAME, ubo}, {BINDING_HISTORY_GEOMETRY, tex}},
                                               VK_SHADER_STAGE_FRAGMENT_BIT);
   {
@@ -187,7 +188,7 @@ Frame::~Frame() {
   destroyBuffer(ctx_, cullParams_);
   destroyBuffer(ctx_, objectMotion_);
   destroyBuffer(ctx_, temporalTiles_);
-  vkDestroyPipeline(ctx_.device, passes_.temporalTiles, nullptr);
+  for (VkPipeline pipeline : passes_.temporalTiles) vkDestroyPipeline(ctx_.device, pipeline, nullptr);
   destroyBuffer(ctx_, cullLists_);
   destroySkyTexture(ctx_, sky_);
   meshes_.reset();
@@ -1047,9 +1048,12 @@ void Frame::record(VkCommandBuffer cmd) {
     // (Converged: one invocation per sample; else one per block of stride x stride output pixels,
     // a row and a column more than the samples for the blocks before the phase's first, in tiles.)
     bool converged = historyMode_ == HISTORY_CONVERGED;
-    auto variant = [&](int tiles) { return temporalPipeline(historyMode_, hasClouds(), sampling_.stride, motionMode_, tiles); };
-    VkPipeline pipelines[2] = {variant(converged ? TILES_ALL : TILES_SURFACE), converged ? VK_NULL_HANDLE : variant(TILES_SKY)};
-    TemporalTiles tiles{temporalTiles_.buffer, temporalTileCount(sampled_.extent)};
+    auto variant = [&](int tiles, int motion) { return temporalPipeline(historyMode_, hasClouds(), sampling_.stride, motion, tiles); };
+    // (The surface tiles where something moved, the sky's, those where nothing did.)
+    VkPipeline pipelines[3] = {variant(converged ? TILES_ALL : TILES_SURFACE, motionMode_),
+                               converged ? VK_NULL_HANDLE : variant(TILES_SKY, MOTION_NONE),
+                               converged ? VK_NULL_HANDLE : variant(TILES_STILL, MOTION_NONE)};
+    TemporalTiles tiles{temporalTiles_.buffer, temporalTileCount(sampled_.extent), meshMoved_};
     recordTemporalPass(cmd, targets_, history_, historyIndex_, pipelines, passes_, overHistory(), sampled_.extent,
                        converged ? nullptr : &tiles);
     if (blends()) recordHistoryDepthPass(cmd, targets_, historyIndex_, passes_);
@@ -1269,8 +1273,10 @@ void Frame::writeObjectMotion() {
   bool known = scene_.settings.objectMotion && rootWorldLastFrame_.size() == rootWorld_.size();
   auto* rows = static_cast<glm::vec4*>(objectMotion_.mapped);
   int moved = 0;
+  meshMoved_ = false;
   for (size_t k = 0; k < rootWorld_.size() && 3 * (k + 1) * sizeof(glm::vec4) <= objectMotion_.size; ++k) {
     bool moves = known && rootWorldLastFrame_[k] != rootWorld_[k];
+    meshMoved_ = meshMoved_ || (moves && k >= scene_.sdf.size());  // (the mesh instances come after the nodes)
     glm::dmat4 move = moves ? fromWorld * rootWorldLastFrame_[k] * glm::inverse(rootWorld_[k]) * toWorld : glm::dmat4(1.0);
     for (int r = 0; r < 3; ++r) rows[3 * k + r] = glm::vec4(glm::dvec4(move[0][r], move[1][r], move[2][r], move[3][r]));
     moved += moves;

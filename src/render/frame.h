@@ -161,6 +161,7 @@ class Frame {
   // instances) now and when the last frame was recorded, and the texel buffer of their moves
   // (BINDING_OBJECT_MOTION).
   std::vector<glm::dmat4> rootWorld_, rootWorldLastFrame_;
+  bool meshMoved_ = false;  // a mesh instance moved since the last frame (writeObjectMotion)
   SceneExtent sceneExtent_;  // where the map's surfaces can be (FrameUniforms.sceneSphere)
   Buffer objectMotion_;
   Buffer temporalTiles_;  // the temporal pass's two indirect dispatches and their tiles (render/targets.h)

@@ -3,7 +3,7 @@
 namespace hybrid {
 
 void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const History& history, int write,
-                        const VkPipeline pipelines[2], const PassResources& r, bool forBlend, VkExtent2D invocations,
+                        const VkPipeline pipelines[3], const PassResources& r, bool forBlend, VkExtent2D invocations,
                         const TemporalTiles* tiles) {
   // (The history it reads was written by this pass in an earlier submission: the barrier covers it.)
   storageWriteBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
@@ -13,19 +13,19 @@ void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const Histor
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines[0]);
     dispatchFullscreen(cmd, invocations);
   } else {
-    // The two indirect dispatches' counts from zero, then the tiles sorted into them.
-    const uint32_t empty[8] = {0, 1, 1, 0, 0, 1, 1, 0};
+    // The three indirect dispatches' counts from zero, then the tiles sorted into them.
+    const uint32_t empty[12] = {0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0};
     vkCmdUpdateBuffer(cmd, tiles->buffer, 0, sizeof empty, empty);
     memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                   VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.temporalTiles);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r.temporalTiles[tiles->meshMoved]);
     vkCmdDispatch(cmd, (tiles->tileCount + 63) / 64, 1, 1);
     memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                   VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-    for (int sky = 0; sky < 2; ++sky) {
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines[sky]);
-      vkCmdDispatchIndirect(cmd, tiles->buffer, VkDeviceSize(16 * sky));
+    for (int list = 0; list < 3; ++list) {
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines[list]);
+      vkCmdDispatchIndirect(cmd, tiles->buffer, VkDeviceSize(16 * list));
     }
   }
   computeBarrier(cmd);

@@ -258,7 +258,8 @@ TEST_F(TemporalTest, AMovedNodeLeavesNoGhost) {
 // was, so the first frame after the move shows the panel nearly as the reference does (what is
 // left is at the tiles' edges, where the clamp to this frame's samples cuts a thin line). Through
 // the camera alone (temporal.object_motion off) its history is the tile that stood there before,
-// and edges two pixels wide show the wrong tile.
+// and edges two pixels wide show the wrong tile. (The temporal pass's tiles that see the panel are
+// its moving ones; sorted with those where nothing moved, its error is the camera's alone.)
 TEST_F(TemporalTest, AMovedNodeCarriesItsHistoryWithIt) {
   const int W = 160, H = 96;
   std::string tiles;
