@@ -27,11 +27,12 @@ layout(constant_id = 2) const int STRIDE = 2;  // frame.sampling.x: 2 or 4
 layout(constant_id = 3) const int MOTION = MOTION_ANY;  // MOTION_*
 layout(constant_id = 4) const int TILES = TILES_ALL;  // TILES_*: the tiles this dispatch covers
 layout(set = 0, binding = BINDING_TEMPORAL_TILES, std430) readonly buffer Tiles {
-  uvec4 surfaceDispatch, skyDispatch, stillDispatch;
-  // (Surface tiles with something moved from 0, sky tiles from the tile count, surface tiles with
-  // nothing moved from twice that: those the variant without object motion draws.)
-  uint list[];
+  uvec4 dispatch[TEMPORAL_TILE_LISTS];
+  uint list[];  // (list TILES - 1 from its index x the tile count: shaders/temporal_tiles.comp.glsl)
 } tiles;
+// A surface tile with no mesh pixel: none of its pixels reads the mesh G-buffer (there is no mesh
+// there: what the full variant would read is nothing).
+const bool NO_MESH = TILES == TILES_SURFACE + TILES_NO_MESH_BIT || TILES == TILES_SURFACE + TILES_NO_MESH_BIT + TILES_STILL_BIT;
 layout(set = 0, binding = BINDING_SAMPLED_COLOR, rgba32ui) uniform readonly uimage2D samples;  // lib/packing.glsl
 layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
 layout(set = 0, binding = BINDING_GALBEDO) uniform sampler2D meshAlbedo;  // the output's mesh G-buffer
@@ -162,7 +163,7 @@ void reconstruct(ivec2 q, Sample t0, Sample t1, Sample t2, Sample t3) {
   // mesh, the sky, the answer when every sample saw a mesh).
   vec3 rayQ = pixelRay(vec2(q));
   Surface c0 = carry(t0, q, rayQ), c1 = carry(t1, q, rayQ), c2 = carry(t2, q, rayQ), c3 = carry(t3, q, rayQ);
-  float raster = texelFetch(rasterDepth, q, 0).r;
+  float raster = NO_MESH ? 0.0 : texelFetch(rasterDepth, q, 0).r;
   float zMesh = raster > 0.0 ? linearDepth(raster) : INF;
   // Colours are compared and mixed as what q's surface is lit by: at a mesh pixel less its emission
   // and divided by its albedo (mesh samples come so), both put back at the end; so textures stay
@@ -286,8 +287,7 @@ void main() {
   ivec2 b = ivec2(gl_GlobalInvocationID.xy);
   if (TILES != TILES_ALL) {
     ivec2 count = (grid + 1 + TEMPORAL_TILE - 1) / TEMPORAL_TILE;
-    int from = TILES == TILES_SKY ? count.x * count.y : TILES == TILES_STILL ? 2 * count.x * count.y : 0;
-    uint t = tiles.list[from + gl_WorkGroupID.x];
+    uint t = tiles.list[(TILES - 1) * count.x * count.y + gl_WorkGroupID.x];
     b = ivec2(int(t) % count.x, int(t) / count.x) * TEMPORAL_TILE + ivec2(gl_LocalInvocationID.xy);
   }
   ivec2 s = b - 1, origin = outputPixel(s);
@@ -305,7 +305,7 @@ void main() {
   Sample t2 = loadSample(clamp(s + ivec2(0, 1), ivec2(0), grid - 1)), t3 = loadSample(clamp(s + ivec2(1, 1), ivec2(0), grid - 1));
   // The sampled pixel, as shaded (a mesh sample comes divided by its albedo).
   if (all(greaterThanEqual(s, ivec2(0))) && all(lessThan(origin, size))) {
-    bool mesh = t0.layer == LAYER_MESH;
+    bool mesh = !NO_MESH && t0.layer == LAYER_MESH;  // (a mesh sample's pixel is a mesh pixel)
     vec3 color = t0.color * (mesh ? max(texelFetch(meshAlbedo, origin, 0).rgb, vec3(MIN_ALBEDO)) : vec3(1.0)) +
                  (mesh ? texelFetch(meshEmissive, origin, 0).rgb : vec3(0.0));
     imageStore(historyOut, origin, vec4(color, 1.0));

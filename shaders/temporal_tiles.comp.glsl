@@ -9,8 +9,10 @@
 // own.) A surface tile whose samples saw nothing that moved since the last frame (and no mesh,
 // while a mesh instance moved) is listed apart, for the variant that reprojects through the
 // camera's motion alone (MOTION_NONE: the same reprojection, the identity's three fetches per
-// candidate skipped: the marble rolling moved a few tiles of the course, and every tile paid).
-// One invocation per tile: a few hundred, each reading its tile's samples and raster depth.
+// candidate skipped: the marble rolling moved a few tiles of the course, and every tile paid); and
+// one with no mesh pixel, for the variant that reads no mesh G-buffer (at each of its pixels the
+// full variant would find no mesh). One invocation per tile: a few hundred, each reading its
+// tile's samples and raster depth.
 #include "shared/bindings.h"
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
 #include "lib/camera.glsl"
@@ -20,9 +22,8 @@ layout(constant_id = 0) const bool MESH_MOVED = false;  // a mesh instance moved
 layout(set = 0, binding = BINDING_SAMPLED_COLOR, rgba32ui) uniform readonly uimage2D samples;
 layout(set = 0, binding = BINDING_RASTER_DEPTH) uniform sampler2D rasterDepth;
 layout(set = 0, binding = BINDING_TEMPORAL_TILES, std430) buffer Tiles {
-  uvec4 surfaceDispatch;  // (x: the tiles listed from list[0]; y, z: 1)
-  uvec4 skyDispatch;      // (x: the tiles listed from list[tiles]; y, z: 1)
-  uvec4 stillDispatch;    // (x: the surface tiles with nothing moved, listed from list[2 tiles]; y, z: 1)
+  // Per list (TILES_* mode - 1): the tiles listed from list[its index x tiles] (x; y, z: 1).
+  uvec4 dispatch[TEMPORAL_TILE_LISTS];
   uint list[];
 } tiles;
 layout(set = 0, binding = BINDING_OBJECT_MOTION) uniform samplerBuffer objectMotion;
@@ -56,8 +57,6 @@ void main() {
     for (int x = from.x; x <= to.x; ++x) mesh = mesh || texelFetch(rasterDepth, ivec2(x, y), 0).r > 0.0;
   surface = surface || mesh;
   moving = moving || MESH_MOVED && mesh;
-  int tileCount = count.x * count.y;
-  if (!surface) tiles.list[tileCount + atomicAdd(tiles.skyDispatch.x, 1u)] = uint(t);
-  else if (moving) tiles.list[atomicAdd(tiles.surfaceDispatch.x, 1u)] = uint(t);
-  else tiles.list[2 * tileCount + atomicAdd(tiles.stillDispatch.x, 1u)] = uint(t);
+  int mode = surface ? TILES_SURFACE + (moving ? 0 : TILES_STILL_BIT) + (mesh ? 0 : TILES_NO_MESH_BIT) : TILES_SKY;
+  tiles.list[(mode - 1) * count.x * count.y + atomicAdd(tiles.dispatch[mode - 1].x, 1u)] = uint(t);
 }

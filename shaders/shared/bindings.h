@@ -98,13 +98,16 @@ using uvec4 = glm::uvec4;
 #define MOTION_ANY 1
 #define MOTION_MODES 2
 // Which tiles a temporal dispatch covers (a specialisation constant too): all of them, those that
-// see a surface that moved (the list's first third), those that see only the sky (its second) or
-// those that see surfaces that did not move (its last: drawn by the variant with MOTION_NONE).
+// see only the sky, or those that see a surface, by two bits: nothing moved there (drawn by the
+// variant with MOTION_NONE), no mesh pixel there (the mesh G-buffer's reads compiled out). Tile
+// list TILES - 1 holds them (shaders/temporal_tiles.comp.glsl).
 #define TILES_ALL 0
-#define TILES_SURFACE 1
-#define TILES_SKY 2
-#define TILES_STILL 3
-#define TILE_MODES 4
+#define TILES_SKY 1
+#define TILES_SURFACE 2
+#define TILES_STILL_BIT 1
+#define TILES_NO_MESH_BIT 2
+#define TILE_MODES 6
+#define TEMPORAL_TILE_LISTS 5
 // Which of the lighting's tiles a resolve dispatch covers (a specialisation constant too): all of
 // them, those with a pixel that marched a reflection ray (blurred: the list's first half) or those
 // with none (their second half: no pixel's reflection is blurred, and the shader reads no taps).

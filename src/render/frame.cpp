@@ -1049,10 +1049,14 @@ void Frame::record(VkCommandBuffer cmd) {
     // a row and a column more than the samples for the blocks before the phase's first, in tiles.)
     bool converged = historyMode_ == HISTORY_CONVERGED;
     auto variant = [&](int tiles, int motion) { return temporalPipeline(historyMode_, hasClouds(), sampling_.stride, motion, tiles); };
-    // (The surface tiles where something moved, the sky's, those where nothing did.)
-    VkPipeline pipelines[3] = {variant(converged ? TILES_ALL : TILES_SURFACE, motionMode_),
-                               converged ? VK_NULL_HANDLE : variant(TILES_SKY, MOTION_NONE),
-                               converged ? VK_NULL_HANDLE : variant(TILES_STILL, MOTION_NONE)};
+    // (Per tile list: the sky's, then the surface's by TILES_STILL_BIT and TILES_NO_MESH_BIT.)
+    VkPipeline pipelines[TEMPORAL_TILE_LISTS] = {};
+    if (converged) pipelines[0] = variant(TILES_ALL, motionMode_);
+    for (int list = 0; !converged && list < TEMPORAL_TILE_LISTS; ++list) {
+      int tiles = list + 1;
+      bool still = tiles == TILES_SKY || ((tiles - TILES_SURFACE) & TILES_STILL_BIT);
+      pipelines[list] = variant(tiles, still ? MOTION_NONE : motionMode_);
+    }
     TemporalTiles tiles{temporalTiles_.buffer, temporalTileCount(sampled_.extent), meshMoved_};
     recordTemporalPass(cmd, targets_, history_, historyIndex_, pipelines, passes_, overHistory(), sampled_.extent,
                        converged ? nullptr : &tiles);

@@ -23,8 +23,8 @@ struct PassResources {
   // Per history mode (shaders/shared/bindings.h), surface-depth output, stride (2 or 4), motion mode,
   // tiles and whether the sky is a cubemap (SKY_CUBE), made on first use.
   VkPipeline temporal[HISTORY_MODES][2][2][MOTION_MODES][TILE_MODES][2] = {};
-  // The temporal pass's tiles sorted into sky, surface that moved and surface that did not, [while
-  // a mesh instance moved].
+  // The temporal pass's tiles sorted into sky and surface (that moved or not, with a mesh or not),
+  // [while a mesh instance moved].
   VkPipeline temporalTiles[2] = {};
   VkPipeline skyFill[2] = {};  // the lighting pass's sky pixels (the scene lighting layout; depth-tested), [a cubemap sky]
   // The lighting pass's tiles sorted into those with mesh fields and without, then listed as runs
@@ -92,17 +92,17 @@ void recordResolvePass(VkCommandBuffer cmd, const Targets& t, const VkPipeline p
 // Every output pixel from this frame's samples and the history (writes history `write`; with
 // `forBlend`, then copies its colour to the output's resolved image for the blended meshes): one
 // invocation per sample once converged (`tiles` null: `pipelines[0]` over `invocations`), else per
-// block of stride x stride output pixels, the tiles of blocks sorted into those that see a surface
-// that moved, those that see only the sky and those that see surfaces that did not move (`tiles`:
-// the buffer, its `tileCount`, whether a mesh instance moved), each dispatched indirectly with its
-// pipeline (`pipelines[0]`, `[1]` and `[2]`).
+// block of stride x stride output pixels, the tiles of blocks sorted into those that see only the
+// sky and those that see a surface, by whether something there moved and whether a mesh is there
+// (`tiles`: the buffer, its `tileCount`, whether a mesh instance moved), each list dispatched
+// indirectly with its pipeline (`pipelines[TILES_* mode - 1]`).
 struct TemporalTiles {
   VkBuffer buffer;
   uint32_t tileCount;
   bool meshMoved;
 };
 void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const History& history, int write,
-                        const VkPipeline pipelines[3], const PassResources& r, bool forBlend, VkExtent2D invocations,
+                        const VkPipeline pipelines[TEMPORAL_TILE_LISTS], const PassResources& r, bool forBlend, VkExtent2D invocations,
                         const TemporalTiles* tiles);
 // Below render scale 1, when blended meshes follow: the output's depth from the temporal pass's
 // geometry `written` (the depth buffer held the meshes only).

@@ -43,8 +43,8 @@ struct History {
 };
 History createHistory(Context& ctx, VkExtent2D extent);
 // The temporal pass's tiles for a sampled grid: how many (TEMPORAL_TILE x TEMPORAL_TILE blocks
-// each, the grid's blocks and a row and a column more), and their buffer (three indirect dispatch
-// commands, then room to list every tile three times: shaders/temporal_tiles.comp.glsl).
+// each, the grid's blocks and a row and a column more), and their buffer (an indirect dispatch
+// command per list, then room to list every tile in each: shaders/temporal_tiles.comp.glsl).
 uint32_t temporalTileCount(VkExtent2D grid);
 Buffer createTemporalTiles(Context& ctx, VkExtent2D grid);
 void destroyHistory(Context& ctx, History& h);

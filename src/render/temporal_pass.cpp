@@ -3,7 +3,7 @@
 namespace hybrid {
 
 void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const History& history, int write,
-                        const VkPipeline pipelines[3], const PassResources& r, bool forBlend, VkExtent2D invocations,
+                        const VkPipeline pipelines[TEMPORAL_TILE_LISTS], const PassResources& r, bool forBlend, VkExtent2D invocations,
                         const TemporalTiles* tiles) {
   // (The history it reads was written by this pass in an earlier submission: the barrier covers it.)
   storageWriteBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
@@ -13,8 +13,9 @@ void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const Histor
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines[0]);
     dispatchFullscreen(cmd, invocations);
   } else {
-    // The three indirect dispatches' counts from zero, then the tiles sorted into them.
-    const uint32_t empty[12] = {0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0};
+    // The indirect dispatches' counts from zero, then the tiles sorted into them.
+    uint32_t empty[4 * TEMPORAL_TILE_LISTS];
+    for (int list = 0; list < TEMPORAL_TILE_LISTS; ++list) empty[4 * list] = 0, empty[4 * list + 1] = empty[4 * list + 2] = 1, empty[4 * list + 3] = 0;
     vkCmdUpdateBuffer(cmd, tiles->buffer, 0, sizeof empty, empty);
     memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                   VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
@@ -23,7 +24,7 @@ void recordTemporalPass(VkCommandBuffer cmd, const Targets& output, const Histor
     memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                   VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-    for (int list = 0; list < 3; ++list) {
+    for (int list = 0; list < TEMPORAL_TILE_LISTS; ++list) {
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines[list]);
       vkCmdDispatchIndirect(cmd, tiles->buffer, VkDeviceSize(16 * list));
     }
