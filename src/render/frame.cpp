@@ -1032,7 +1032,7 @@ void Frame::record(VkCommandBuffer cmd) {
   }
   timestamps_.begin(cmd, "lighting");
   std::optional<VkRect2D> glass = scene->glass ? glassRect(shaded.extent) : std::nullopt;
-  recordLightingPass(cmd, shaded, *scene, passes_, scene_.sky.type == Sky::Type::cubemap, lightingSet, glass ? &*glass : nullptr,
+  recordLightingPass(cmd, shaded, *scene, passes_, cubeSky(), lightingSet, glass ? &*glass : nullptr,
                      timeLightingVariants_ ? &timestamps_ : nullptr);
   timestamps_.end(cmd);
   // 5. Reflection resolve: blur by roughness, weight by the environment BRDF.
@@ -1104,12 +1104,11 @@ bool Frame::splatOverflowed() {
 // One variant per history mode, surface-depth output, stride (2 or 4: render scale 0.5 or 0.25),
 // motion mode, tiles and the scene's kind of sky, made when first needed (most runs need a few).
 VkPipeline Frame::temporalPipeline(int mode, bool surfaceDepth, int stride, int motion, int tiles) {
-  bool cubeSky = scene_.sky.type == Sky::Type::cubemap;
-  VkPipeline& p = passes_.temporal[mode][surfaceDepth][stride == 4][motion][tiles][cubeSky];
+  VkPipeline& p = passes_.temporal[mode][surfaceDepth][stride == 4][motion][tiles][cubeSky()];
   if (!p) {
     StaticSpirv temporal = staticSpirv(StaticShader::temporal_comp);
     p = createComputePipeline(ctx_, passes_.temporalLayout.layout, temporal.code, temporal.bytes,
-                              {mode, surfaceDepth ? 1 : 0, stride, motion, tiles, cubeSky ? 1 : 0});
+                              {mode, surfaceDepth ? 1 : 0, stride, motion, tiles, cubeSky() ? 1 : 0});
   }
   return p;
 }

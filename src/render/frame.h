@@ -114,6 +114,8 @@ class Frame {
   VkPipeline temporalPipeline(int mode, bool surfaceDepth, int stride, int motion, int tiles);
   bool blends() const;  // the scene has alpha-blended meshes
   bool hasClouds() const;  // the scene has cloud volumes (the clouds pass runs)
+  // The scene's sky is a cubemap (the static shaders' SKY_CUBE specialisation).
+  bool cubeSky() const { return scene_.sky.type == Sky::Type::cubemap; }
   CloudsDispatch cloudsDispatch();  // this frame's clouds pass (and the next one's history)
   void prepareCloudPipelines();
   int cloudVariant() const {  // (PassResources' clouds pipelines)
