@@ -84,10 +84,13 @@ const std::vector<Entry>& entries() {
       {{"ao.distance", "float", "AO reach in metres"}, &R::aoDistance, 1e-4, 100},
       {{"reflection.enabled", "bool", "mirror reflection rays"}, &R::reflections, 0, 1},
       {{"reflection.max_steps", "int", "reflection-ray step cap"}, &R::reflectionMaxSteps, 1, 4096},
-      {{"reflection.blur", "float", "blur radius in pixels at roughness 1"}, &R::reflectionBlur, 0, 64},
+      {{"reflection.blur", "float",
+        "blur radius in pixels at roughness 1 (a marched reflection's: a surface rougher than reflection.max_roughness "
+        "takes the sky unblurred)"},
+       &R::reflectionBlur, 0, 64},
       {{"reflection.max_roughness", "float",
         "the roughest surface that marches a reflection ray; rougher ones take the sky along the mirror direction, "
-        "occluded by AO, as a ray that leaves the scene (0 = the quality's: 1 reference, every surface; 0.5 interactive)"},
+        "occluded by AO, as a ray that leaves the scene, unblurred (0 = the quality's: 1 reference, every surface; 0.5 interactive)"},
        &R::reflectionMaxRoughness, 0, 1},
       {{"reflection.mesh_steps", "int",
         "a reflection ray's step cap inside each mesh's field (past it, the ray has missed the mesh and goes on in the "
