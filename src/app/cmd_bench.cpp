@@ -440,6 +440,16 @@ int cmdBench(const std::vector<std::string>& args) {
   // The resolve's share of them: tiles with a marched reflection (blurred), and the rest.
   if (auto resolve = (*frame)->resolveTiles(); resolve[0] + resolve[1] > 0)
     j["resolve_tiles"] = {{"blurred", resolve[0]}, {"plain", resolve[1]}};
+  // The temporal pass's tiles by list: the sky's, then the surfaces' by whether something there
+  // moved and whether a mesh is there.
+  if (auto temporal = (*frame)->temporalTiles(); std::accumulate(temporal.begin(), temporal.end(), 0u) > 0) {
+    auto list = [&](int bits) { return temporal[TILES_SURFACE + bits - 1]; };
+    j["temporal_tiles"] = {{"sky", temporal[TILES_SKY - 1]},
+                           {"moved", list(0)},
+                           {"moved_no_mesh", list(TILES_NO_MESH_BIT)},
+                           {"still", list(TILES_STILL_BIT)},
+                           {"still_no_mesh", list(TILES_STILL_BIT | TILES_NO_MESH_BIT)}};
+  }
   j["pipeline_compile_ms"] = (*frame)->lastCompileMs();
   j["quality"] = {{"config", scene->settings.quality}, {"render_scale", 1.0 / sampling.stride}, {"temporal", sampling.temporal}};
   j["path"] = path.kind == CameraPath::Kind::still ? "still" : path.text;
@@ -494,6 +504,13 @@ int cmdBench(const std::vector<std::string>& args) {
                   " (of the fields' tiles, %u reach one mesh)\n",
                   l["fields_and_reflections"].get<unsigned>(), l["fields"].get<unsigned>(), l["reflections"].get<unsigned>(),
                   l["neither"].get<unsigned>(), l["one_mesh"].get<unsigned>());
+    }
+    if (j.contains("temporal_tiles")) {
+      const auto& tt = j["temporal_tiles"];
+      std::printf("  temporal tiles: %u sky; with a surface, %u where something moved and %u where nothing did (with no mesh: %u, %u)\n",
+                  tt["sky"].get<unsigned>(), tt["moved"].get<unsigned>() + tt["moved_no_mesh"].get<unsigned>(),
+                  tt["still"].get<unsigned>() + tt["still_no_mesh"].get<unsigned>(), tt["moved_no_mesh"].get<unsigned>(),
+                  tt["still_no_mesh"].get<unsigned>());
     }
     if (j.contains("resolve_tiles"))
       std::printf("  resolve tiles: %u blurred (a pixel marched a reflection ray), %u plain\n",

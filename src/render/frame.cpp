@@ -1043,6 +1043,7 @@ void Frame::record(VkCommandBuffer cmd) {
   else recordResolvePass(cmd, shaded, passes_.resolve, passes_, passes_.resolveSet, tiledResolve_);
   timestamps_.end(cmd);
   // 5a. Below render scale 1: every output pixel from this frame's samples and the history.
+  temporalTiled_ = sampled && historyMode_ != HISTORY_CONVERGED;
   if (sampled) {
     timestamps_.begin(cmd, "temporal");
     // (Converged: one invocation per sample; else one per block of stride x stride output pixels,
@@ -1127,6 +1128,13 @@ std::array<uint32_t, LIGHTING_VARIANTS> Frame::lightingTiles() const {
 std::array<uint32_t, 2> Frame::resolveTiles() const {
   const uint32_t* dispatches = tiledResolve_ ? static_cast<const uint32_t*>(tiledResolve_->resolveTiles.mapped) : nullptr;
   return dispatches ? std::array<uint32_t, 2>{dispatches[0], dispatches[4]} : std::array<uint32_t, 2>{};
+}
+
+std::array<uint32_t, TEMPORAL_TILE_LISTS> Frame::temporalTiles() const {
+  std::array<uint32_t, TEMPORAL_TILE_LISTS> counts{};
+  const uint32_t* dispatches = temporalTiled_ ? static_cast<const uint32_t*>(temporalTiles_.mapped) : nullptr;
+  for (int list = 0; dispatches && list < TEMPORAL_TILE_LISTS; ++list) counts[list] = dispatches[4 * list];
+  return counts;
 }
 
 int Frame::meshInstanceCount() const {

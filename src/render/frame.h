@@ -85,6 +85,10 @@ class Frame {
   // The last frame's resolve tiles (after it finished): those blurred and those not (lib/resolve.glsl);
   // both 0 when the resolve was not tiled.
   std::array<uint32_t, 2> resolveTiles() const;
+  // The last frame's temporal tiles (after it finished) per list, TILES_* mode - 1: the sky's, then
+  // the surfaces' by TILES_STILL_BIT and TILES_NO_MESH_BIT; all 0 when the pass took no tiles
+  // (converged, or at render scale 1).
+  std::array<uint32_t, TEMPORAL_TILE_LISTS> temporalTiles() const;
   // Splat mode: the points of the last sampling (after the frame that sampled them finished), how
   // many did not fit the budget, and how many samplings the frame has run.
   size_t splatPoints() const { return splat_ ? splat_->points() : 0; }
@@ -178,6 +182,7 @@ class Frame {
   int cloudLightMapsBuilt_ = 0, cloudSkyMapsDrawn_ = 0, meshLightMapsBuilt_ = 0;
   const Targets* tiledLighting_ = nullptr;  // the targets whose lighting the last frame tiled (none: null)
   const Targets* tiledResolve_ = nullptr;   // and whose resolve it tiled
+  bool temporalTiled_ = false;  // the last frame's temporal pass sorted its tiles
   bool cloudReuse_ = false;          // this frame's clouds' grid takes the last one's as history
   glm::ivec4 cloudPreviousGrid_{0};  // the last frame's grid rectangle
   int cloudGridStride_ = 0, cloudGridIndex_ = 0;

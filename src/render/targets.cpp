@@ -116,7 +116,8 @@ uint32_t temporalTileCount(VkExtent2D grid) {
 Buffer createTemporalTiles(Context& ctx, VkExtent2D grid) {
   VkDeviceSize bytes = TEMPORAL_TILE_LISTS * (16 + sizeof(uint32_t) * VkDeviceSize(temporalTileCount(grid)));
   return createBuffer(ctx, bytes,
-                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                      true);  // (mapped: Frame::temporalTiles reads the counts)
 }
 
 void destroyHistory(Context& ctx, History& h) {

@@ -3,6 +3,7 @@
 // disocclusion takes no history, and a moved node leaves no ghost.
 #include <cmath>
 #include <functional>
+#include <numeric>
 
 #include "render/render_fixture.h"
 
@@ -332,6 +333,47 @@ TEST_F(TemporalTest, AMovedMeshCarriesItsHistoryWithIt) {
   std::printf("the box face's mean error (8-bit levels) in the first frame after its move: %.2f with its own motion, %.2f with the camera's alone\n",
               carried, cameraOnly);
   EXPECT_LT(carried, 0.5 * cameraOnly);
+}
+
+// The temporal pass's tiles: those that see a node that moved take its motion; the others, and
+// every tile once nothing moves, are sorted where nothing moved (the variant without object
+// motion), those with no mesh pixel apart (the variant that reads no mesh G-buffer). Every tile is
+// in one list.
+TEST_F(TemporalTest, TilesAreSortedByWhatMovedAndWhereMeshesAre) {
+  const int W = 160, H = 96;
+  const std::string box = sourcePath("../shared/assets/gltf/khronos-sample-models/Box/glTF-Embedded/Box.gltf");
+  auto scene = [&](double x) {
+    Scene s = parse(R"({"camera": {"position": [0, 0, 5], "target": [0, 0, 0], "fov_y_deg": 40, "near": 0.05, "far": 100},
+      "lights": [{"type": "directional", "direction": [0.2, -0.3, -1], "intensity": 2}],
+      "meshes": [{"file": ")" + box + R"(", "position": [1.3, 0, 0], "scale": 0.6}],
+      "sdf": [{"shape": "box", "half_size": [8, 6, 0.1], "position": [0, 0, -1]},
+              {"shape": "sphere", "radius": 0.3, "position": [-1.3, 0, 0]}],
+      "settings": {"shadow.enabled": false, "ao.mode": "off", "reflection.enabled": false, "mesh.distance_fields": false}})");
+    s.sdf[1].position.x = x;
+    return interactive(s);
+  };
+  auto f = frame(W, H);
+  ASSERT_FALSE(f->setScene(scene(-1.3)));
+  draw(*f, 8);
+  ASSERT_FALSE(f->setScene(scene(-1.2)));
+  draw(*f, 1);
+  auto list = [](const std::array<uint32_t, TEMPORAL_TILE_LISTS>& t, int bits) { return t[TILES_SURFACE + bits - 1]; };
+  auto total = [](const std::array<uint32_t, TEMPORAL_TILE_LISTS>& t) { return std::accumulate(t.begin(), t.end(), 0u); };
+  auto moved = f->temporalTiles();
+  std::printf("temporal tiles after the move: %u sky; moved %u, with no mesh %u; still %u, with no mesh %u\n", moved[TILES_SKY - 1],
+              list(moved, 0), list(moved, TILES_NO_MESH_BIT), list(moved, TILES_STILL_BIT), list(moved, TILES_STILL_BIT | TILES_NO_MESH_BIT));
+  const uint32_t tiles = ((W / 2 + TEMPORAL_TILE) / TEMPORAL_TILE) * ((H / 2 + TEMPORAL_TILE) / TEMPORAL_TILE);
+  EXPECT_EQ(total(moved), tiles);
+  EXPECT_EQ(moved[TILES_SKY - 1], 0u) << "the wall fills the view";
+  EXPECT_GT(list(moved, TILES_NO_MESH_BIT), 0u) << "the sphere's tiles";
+  EXPECT_EQ(list(moved, 0), 0u) << "no mesh moved, and the sphere is away from the box";
+  EXPECT_GT(list(moved, TILES_STILL_BIT), 0u) << "the box's tiles";
+  EXPECT_GT(list(moved, TILES_STILL_BIT | TILES_NO_MESH_BIT), 4 * list(moved, TILES_NO_MESH_BIT)) << "the wall's";
+  draw(*f, 1);  // nothing moved since
+  auto still = f->temporalTiles();
+  EXPECT_EQ(total(still), tiles);
+  EXPECT_EQ(list(still, 0) + list(still, TILES_NO_MESH_BIT), 0u);
+  EXPECT_EQ(list(still, TILES_STILL_BIT), list(moved, TILES_STILL_BIT)) << "the same tiles see the box";
 }
 
 // Below render scale 1 a blended mesh behind an SDF sphere stays hidden by it: the depth buffer
