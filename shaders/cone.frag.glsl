@@ -28,6 +28,7 @@ void main() {
     float d = map(origin + dir * t) - t * spread;
     if (d < 0.01 * t * spread + 1e-5) break;  // the cone touches a surface (or the camera is inside one)
     t += d;
+    if (t >= tFar || i + 1 >= int(frame.march.x)) break;  // (the loop's test, a turn early: lib/march.glsl)
   }
   outStart = t;
 }

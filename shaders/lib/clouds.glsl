@@ -117,6 +117,7 @@ float indexOpticalDepth(Cloud c, vec3 q, vec3 uPerMetre, int steps, bool skip) {
     vec2 s = CLOUD_DENSITY(c, q + uPerMetre * at, u);
     integral += s.x * step;
     t = s.y > 0.0 && skip ? max(at + s.y / indexPerMetre, t + step) : t + step;
+    if (i + 1 >= steps || t >= end) break;  // (the loop's test, a turn early: lib/march.glsl)
   }
   return integral;
 }
@@ -226,6 +227,7 @@ CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
     vec2 s = CLOUD_DENSITY(c, toIndex(c, p), u);
     if (s.y > 0.0 && frame.clouds.w == 0.0) {
       t = max(at + s.y / indexPerMetre, t + step);
+      if (t >= t1) break;
       continue;
     }
     float sigma = sigmaScale * s.x;
@@ -238,6 +240,7 @@ CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
     r.inscattered += r.transmittance * light * (1.0 - stepT);  // (sigma_s L (1 - T) / sigma_t, albedo in L)
     r.transmittance *= stepT;
     t += step;
+    if (t >= t1 || r.transmittance <= frame.clouds.y) break;  // (the loop's test, a turn early: lib/march.glsl)
   }
   return r;
 }

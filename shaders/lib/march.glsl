@@ -41,6 +41,11 @@
 
 const int HIT_REFINE_STEPS = 3;
 
+// Loops that end at the top of a turn (a count run out, the ray past its end) test it at the bottom
+// of the turn before as well: on llvmpipe a loop turns again while any lane is active, and a turn
+// in which every lane leaves at its top still runs its body under an empty mask (a map() or field
+// lookup for nothing). The tests at the top stay, for the rays that take no turn.
+
 // Where a ray from o along unit d can last meet the map's surfaces, at most tEnd: where it leaves
 // the sphere that holds every bounded top-level node, or where it meets a top-level plane it heads
 // for (from the plane's open side), whichever is later. Past it a march finds nothing: a ray into
@@ -142,6 +147,8 @@ Hit marchField(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, fl
       step = d * relax;
       if (t + step > tEnd) step = max(d, tEnd - t);  // a relaxed step ends at tEnd, to be checked there
       t += step;
+      // (The map's march keeps its exit at the top alone: its rays end by hits, nearly all.)
+      if (meshField && t > tEnd && step <= prevD) break;
       continue;
     }
     if (refine > HIT_REFINE_STEPS) {  // the check midway: a solid between the stop and the kept point
@@ -241,6 +248,7 @@ float shadowPenumbra(vec3 origin, vec3 n, float offset, vec3 dir, float tStart, 
     nearestRatio = counts ? min(nearestRatio, ratio) : nearestRatio;
     prev = e;
     t += d;
+    if (t >= tEnd ? (meshField || tEnd >= 1e6 || lightBeyondEnd) : i + 1 >= maxSteps) break;
   }
   nearest.z = t;
   return clamp(res, 0.0, 1.0);
@@ -335,12 +343,13 @@ float normalAO(vec3 p, vec3 n, int samples, float reach) {
   float occlusion = 0.0;
   float weight = 1.0;
   float total = 0.0;
-  for (int i = 1; i <= samples; ++i) {
+  for (int i = 1;; ++i) {
     float h = reach * float(i) / float(samples);
     float d = SCENE_DISTANCE(p + n * h);
     occlusion += weight * clamp(h - d, 0.0, h) / h;
     total += weight;
     weight *= 0.7;
+    if (i >= samples) break;
   }
   return clamp(1.0 - occlusion / total, 0.0, 1.0);
 }
