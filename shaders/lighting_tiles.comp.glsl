@@ -28,7 +28,10 @@
 //   smooth enough to march one, within the cone around their directions' bins) see a field only
 //   inside its box; an AO sample at height h counts only what is nearer than h, and a field's
 //   distance is at least the distance to its box: a box farther than twice ao.distance cannot
-//   occlude.
+//   occlude;
+// - with light maps, a shadow ray takes a step of an instance's field only from a mesh's own pixel
+//   or where the instance's maps are stale (the instance or a light moving): a tile with neither
+//   takes the maps alone (LIGHTING_VARIANT_MAPS_ONLY).
 #include "shared/bindings.h"
 layout(set = 0, binding = BINDING_FRAME, std140) uniform FrameBlock { FrameUniforms frame; };
 #include "lib/camera.glsl"
@@ -37,6 +40,7 @@ layout(constant_id = 0) const bool LIST = false;  // the second dispatch: an inv
 layout(local_size_x = LIGHTING_TILE, local_size_y = LIGHTING_TILE) in;
 layout(set = 0, binding = BINDING_DEPTH) uniform sampler2D depthTex;
 layout(set = 0, binding = BINDING_GNORMAL) uniform sampler2D gNormal;
+layout(set = 0, binding = BINDING_GAUX) uniform sampler2D gAux;
 layout(set = 0, binding = BINDING_LIGHTING_TILES, std430) buffer Tiles {
   // A draw per variant (LIGHTING_VARIANT_* bits): (vertexCount, instanceCount, firstVertex,
   // firstInstance), its points from point[variant x tiles].
@@ -44,7 +48,8 @@ layout(set = 0, binding = BINDING_LIGHTING_TILES, std430) buffer Tiles {
   vec4 point[];          // a tile's point: its centre in normalised device coordinates, its size in pixels
 } tiles;
 // Per tile, from 0: the largest reversed depth of a lit pixel, the smallest's complement (both by
-// atomicMax), and which of the reflection directions' bins its rays go in (atomicOr).
+// atomicMax), which of the reflection directions' bins its rays go in and whether a mesh's pixel is
+// there (atomicOr).
 layout(set = 0, binding = BINDING_LIGHTING_TILE_BOUNDS, std430) buffer Bounds { uint bounds[]; };
 // The tiles again for the reflection resolve (a workgroup per tile): those with a pixel that marched
 // a reflection ray, whose reflections the resolve blurs, and the rest, where no pixel's is blurred
@@ -82,12 +87,14 @@ void boundPixel(ivec2 px, ivec2 size, ivec2 count) {
   vec3 r = reflect(normalize(pixelRay(vec2(outputPixel(px)))), normalize(nr.xyz));
   uint nearest = subgroupMax(lit ? floatBitsToUint(d) : 0u), farthest = subgroupMax(lit ? ~floatBitsToUint(d) : 0u);
   uint bins = subgroupOr(reflects ? 1u << directionBin(r) : 0u);
+  uint meshPixel = subgroupOr(lit && (inside ? texelFetch(gAux, px, 0).x : 0.0) == LAYER_MESH ? 1u : 0u);
   ivec2 tile = px / LIGHTING_TILE;
   int at = (tile.y * count.x + tile.x) * LIGHTING_TILE_BOUND_UINTS;
   if (nearest != 0u && subgroupElect()) {
     atomicMax(bounds[at], nearest);
     atomicMax(bounds[at + 1], farthest);
     atomicOr(bounds[at + 2], bins);
+    atomicOr(bounds[at + 3], meshPixel);
   }
 }
 
@@ -145,6 +152,7 @@ int sortTile(int t, ivec2 size, ivec2 count, out int mesh) {
   int flags = int(frame.options.z);  // LIGHTING_RAYS_*: what the lighting shader marches
   float aoReach = (flags & LIGHTING_RAYS_AO) != 0 ? 2.0 * frame.ambientOcclusion.y : -1e30;
   int reached = 0;  // (instances this tile's rays can reach; mesh: the last of them)
+  bool stale = false;  // (a reached instance's light maps, texel 9.w, lib/mesh_field.glsl)
   for (int i = 0; i < int(frame.meshFields.x); ++i) {
     bool any = false;
     MeshInstance m = meshInstance(i);
@@ -163,10 +171,13 @@ int sortTile(int t, ivec2 size, ivec2 count, out int mesh) {
     }
     any = any || reflects && coneMeets(c, radius, axis, cosAngle, texelFetch(meshInstances, meshInstanceRecord(i) + 8));
     reached += any ? 1 : 0;
+    stale = stale || any && texelFetch(meshInstances, meshInstanceRecord(i) + 9).w > 0.0;
     mesh = any ? i : mesh;
   }
-  int split = int(frame.options.w) & 7, full = int(frame.options.w) >> 3;
+  int split = int(frame.options.w) & 15, full = int(frame.options.w) >> 4;
+  bool mapsOnly = reached > 0 && bounds[at + 3] == 0u && !stale;  // (no ray starts on an instance)
   int needs = (reached > 0 ? LIGHTING_VARIANT_FIELDS : 0) | (reached == 1 ? LIGHTING_VARIANT_ONE_MESH : 0) |
+              (mapsOnly ? LIGHTING_VARIANT_MAPS_ONLY : 0) |
               (reflects ? LIGHTING_VARIANT_REFLECTIONS : 0);
   return (full & ~split) | (needs & split);
 }

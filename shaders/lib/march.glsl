@@ -316,7 +316,12 @@ float softShadow(vec3 origin, vec3 n, float offset, vec3 dir, float tMin, float 
   float res = 1.0;
 #ifdef MESH_FIELDS
   for (int i = 0; i < MESH_INSTANCES; ++i)
-#ifdef MESH_LIGHT_MAPS
+#if defined(MESH_SHADOW_MAPS_ONLY)
+    // (A tile with no mesh pixel and no map stale, shaders/lighting_tiles.comp.glsl: no ray starts
+    // on an instance's surface, so none takes a step of its field. On llvmpipe a loop's body runs
+    // once even where every pixel's count is 0: here it is not compiled at all.)
+    res = min(res, meshLightMapShadow(i, light, origin, dir, tMin, tMax, k));
+#elif defined(MESH_LIGHT_MAPS)
   {
     // (A stale map, texel 9.w: the instance or its light is moving; its field is marched whole.)
     vec4 lattice = MESH_LATTICE(i);

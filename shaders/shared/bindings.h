@@ -116,14 +116,16 @@ using uvec4 = glm::uvec4;
 #define RESOLVE_PLAIN 2
 #define RESOLVE_MODES 3
 #define LIGHTING_TILE 8  // the lighting pass's pixels per side of a tile (with the mesh fields or without)
-#define LIGHTING_TILE_BOUND_UINTS 3  // a tile's depth range and reflection directions (shaders/lighting_tiles.comp.glsl)
+#define LIGHTING_TILE_BOUND_UINTS 4  // a tile's depth range, reflection directions, whether a mesh is drawn there (shaders/lighting_tiles.comp.glsl)
 // The lighting shader's variants (bits; FrameUniforms::options.w: those its tiles split by, and
-// the full one's, three bits up): with the meshes' fields (of every instance, or of the one the
-// tile's rays can reach), with reflection rays marched.
+// the full one's, four bits up): with the meshes' fields (of every instance, or of the one the
+// tile's rays can reach; their shadows from the light maps alone where no pixel is a mesh's),
+// with reflection rays marched.
 #define LIGHTING_VARIANT_FIELDS 1
 #define LIGHTING_VARIANT_REFLECTIONS 2
 #define LIGHTING_VARIANT_ONE_MESH 4  // (with FIELDS: the tile's rays can reach one instance, the point's w)
-#define LIGHTING_VARIANTS 8
+#define LIGHTING_VARIANT_MAPS_ONLY 8  // (with FIELDS and light maps: no mesh pixel in the tile, no map stale)
+#define LIGHTING_VARIANTS 16
 // What the lighting shader marches (FrameUniforms::options.z, bits): its tiles' test needs to know.
 #define LIGHTING_RAYS_SHADOW 1
 #define LIGHTING_RAYS_REFLECTION 2

@@ -431,12 +431,19 @@ int cmdBench(const std::vector<std::string>& args) {
                   {"sampled_cells", (*frame)->splatSampledCells()}, {"kept_points", (*frame)->splatKeptPoints()},
                   {"empty_slots", (*frame)->splatEmptySlots()}};
   // The lighting's tiles per variant of its shader: with the meshes' fields, with reflection rays.
-  // (Fields: of every instance or of one, LIGHTING_VARIANT_ONE_MESH, counted apart too.)
+  // (Fields: of every instance or of one, LIGHTING_VARIANT_ONE_MESH, and their shadows from the light
+  // maps alone, LIGHTING_VARIANT_MAPS_ONLY, counted apart too.)
   auto tiles = (*frame)->lightingTiles();
-  const int F = LIGHTING_VARIANT_FIELDS, R = LIGHTING_VARIANT_REFLECTIONS, ONE = LIGHTING_VARIANT_ONE_MESH;
+  auto countOf = [&](int has, int lacks) {
+    uint32_t n = 0;
+    for (int v = 0; v < LIGHTING_VARIANTS; ++v) n += (v & has) == has && !(v & lacks) ? tiles[v] : 0;
+    return n;
+  };
+  const int F = LIGHTING_VARIANT_FIELDS, R = LIGHTING_VARIANT_REFLECTIONS;
   if (uint32_t all = std::accumulate(tiles.begin(), tiles.end(), 0u); all > 0)
-    j["lighting_tiles"] = {{"fields_and_reflections", tiles[F | R] + tiles[F | R | ONE]}, {"fields", tiles[F] + tiles[F | ONE]},
-                           {"reflections", tiles[R]}, {"neither", tiles[0]}, {"one_mesh", tiles[F | ONE] + tiles[F | R | ONE]}};
+    j["lighting_tiles"] = {{"fields_and_reflections", countOf(F | R, 0)}, {"fields", countOf(F, R)},
+                           {"reflections", countOf(R, F)}, {"neither", countOf(0, F | R)},
+                           {"one_mesh", countOf(F | LIGHTING_VARIANT_ONE_MESH, 0)}, {"maps_only", countOf(F | LIGHTING_VARIANT_MAPS_ONLY, 0)}};
   // The resolve's share of them: tiles with a marched reflection (blurred), and the rest.
   if (auto resolve = (*frame)->resolveTiles(); resolve[0] + resolve[1] > 0)
     j["resolve_tiles"] = {{"blurred", resolve[0]}, {"plain", resolve[1]}};
@@ -501,9 +508,9 @@ int cmdBench(const std::vector<std::string>& args) {
     if (j.contains("lighting_tiles")) {
       const auto& l = j["lighting_tiles"];
       std::printf("  lighting tiles: %u with mesh fields and reflection rays, %u with fields, %u with reflections, %u neither"
-                  " (of the fields' tiles, %u reach one mesh)\n",
+                  " (of the fields' tiles, %u reach one mesh, %u hold no mesh pixel and take the light maps alone)\n",
                   l["fields_and_reflections"].get<unsigned>(), l["fields"].get<unsigned>(), l["reflections"].get<unsigned>(),
-                  l["neither"].get<unsigned>(), l["one_mesh"].get<unsigned>());
+                  l["neither"].get<unsigned>(), l["one_mesh"].get<unsigned>(), l["maps_only"].get<unsigned>());
     }
     if (j.contains("temporal_tiles")) {
       const auto& tt = j["temporal_tiles"];

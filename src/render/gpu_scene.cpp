@@ -139,6 +139,7 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
     bool withFields = meshFields && (variant & LIGHTING_VARIANT_FIELDS);
     bool skyOnly = scene.settings.reflections && !(variant & LIGHTING_VARIANT_REFLECTIONS);
     return expandIncludes(preamble(scene, out.map, program, bake, "", meshShapes || withFields) +
+                          (variant & LIGHTING_VARIANT_MAPS_ONLY ? "#define MESH_SHADOW_MAPS_ONLY\n" : "") +
                           (withFields ? (variant & LIGHTING_VARIANT_ONE_MESH ? oneField : fields) : "") +
                           (skyOnly ? "#undef REFLECTIONS\n#define REFLECTION_SKY\n" : "") + clouds +
                           entrySource("lighting.frag.glsl"));
@@ -151,7 +152,7 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
   // Tiled: each variant a tile can sort into (those bits the tiles do not split by are the full one's).
   for (int v = 0; split.split && v < LIGHTING_VARIANTS; ++v) {
     if ((v & ~split.split) != (split.full & ~split.split)) continue;
-    if ((v & LIGHTING_VARIANT_ONE_MESH) && !(v & LIGHTING_VARIANT_FIELDS)) continue;  // (one mesh of none)
+    if ((v & (LIGHTING_VARIANT_ONE_MESH | LIGHTING_VARIANT_MAPS_ONLY)) && !(v & LIGHTING_VARIANT_FIELDS)) continue;  // (of no field)
     auto variant = v == split.full ? light : lighting(v);
     if (!variant) return variant.error();
     out.lightingTiles[v] = *variant;
@@ -328,7 +329,9 @@ LightingSplit lightingSplit(const Scene& scene) {
   split.full = (fields ? LIGHTING_VARIANT_FIELDS : 0) | (reflections ? LIGHTING_VARIANT_REFLECTIONS : 0);
   if (!s.lightingTiles) return split;
   // (Every surface marches a reflection ray at a roughness limit of 1: nothing to split there.)
+  bool lightMaps = fields && samplingOf(s).meshLightMap && s.shadows;
   split.split = (fields ? LIGHTING_VARIANT_FIELDS : 0) | (fields && scene.meshes.size() > 1 ? LIGHTING_VARIANT_ONE_MESH : 0) |
+                (lightMaps ? LIGHTING_VARIANT_MAPS_ONLY : 0) |
                 (reflections && samplingOf(s).reflectionMaxRoughness < 1 ? LIGHTING_VARIANT_REFLECTIONS : 0);
   return split;
 }
@@ -358,7 +361,7 @@ gpu::FrameUniforms frameUniforms(const Scene& scene, VkExtent2D extent) {
              (s.ao == "normal" ? LIGHTING_RAYS_AO : 0);
   LightingSplit split = lightingSplit(scene);
   u.options = glm::vec4(s.sdfRasterBound ? 1.0f : 0.0f, samplingOf(s).reflectionMaxRoughness, float(rays),
-                        float(split.split | split.full << 3));
+                        float(split.split | split.full << 4));
   u.clouds = glm::vec4(float(scene.volumes.size()), s.cloudMinTransmittance, float(s.cloudLightSteps), s.cloudSkipEmpty ? 0.0f : 1.0f);
   u.cloudAmbient = glm::vec4(skyAmbient(scene.sky), 0.0f);
   // The plain baseline's fixed epsilon is the footprint at the camera's focus distance (its target).

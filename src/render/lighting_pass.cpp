@@ -61,7 +61,9 @@ void recordLightingTilesPass(VkCommandBuffer cmd, const Targets& t, const PassRe
 static const char* const kLightingVariantNames[LIGHTING_VARIANTS] = {
     "lighting[neither]",         "lighting[fields]",           "lighting[reflections]",
     "lighting[fields+reflections]", "lighting[one mesh]",      "lighting[fields, one mesh]",
-    "lighting[reflections, one mesh]", "lighting[fields+reflections, one mesh]"};
+    "lighting[reflections, one mesh]", "lighting[fields+reflections, one mesh]", "",
+    "lighting[fields, maps only]", "", "lighting[fields+reflections, maps only]", "",
+    "lighting[fields, one mesh, maps only]", "", "lighting[fields+reflections, one mesh, maps only]"};
 
 // Two fullscreen triangles that store to the images, against the depth (read-only): the sky's
 // where nothing was hit, the lighting's everywhere else. (On llvmpipe the lighting shader's own

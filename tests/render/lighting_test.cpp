@@ -191,6 +191,9 @@ TEST_F(RenderTest, BlendedMeshesComposeOverTheScene) {
 // to reflect. (A crate's shadow and reflection are there: without the fields the image differs. A
 // one-field shader reading the first crate's field wherever it is drawn differs on 389 channels.)
 // The resolve too: its tiles with no pixel that marched a reflection ray are drawn with no taps.
+// With light maps, a tile with no crate's pixel takes the maps alone; the crates' own tiles take a
+// step of their fields first. (A crate is a box: that step changes none of its pixels here, so the
+// count is what fails when the maps alone are drawn on the crates' tiles too.)
 TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
   std::string json = R"({
     "camera": {"position": [0, 9, 6], "target": [0, 0, 0], "fov_y_deg": 50},
@@ -208,33 +211,49 @@ TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
     return parse(text);
   };
   const int W = 192, H = 128;
-  auto f = frame(W, H);
-  ASSERT_FALSE(f->setScene(with(R"("lighting.tiles": true)"), true));
-  f->renderOnce();
-  FrameOutputs tiled = f->readback();
-  auto tiles = f->lightingTiles();
-  const int FIELDS = LIGHTING_VARIANT_FIELDS, REFLECTIONS = LIGHTING_VARIANT_REFLECTIONS, ONE = LIGHTING_VARIANT_ONE_MESH;
-  uint32_t oneMesh = tiles[FIELDS | ONE] + tiles[FIELDS | REFLECTIONS | ONE];
-  uint32_t fields = tiles[FIELDS] + tiles[FIELDS | REFLECTIONS] + oneMesh;
-  EXPECT_GT(oneMesh, 0u) << "the crates are apart: most tiles' rays reach one of them";
-  EXPECT_GT(tiles[REFLECTIONS] + tiles[FIELDS | REFLECTIONS] + tiles[FIELDS | REFLECTIONS | ONE], 0u) << "the gold ball";
-  EXPECT_GT(tiles[0], (fields + tiles[REFLECTIONS]) / 2) << "much of the floor needs neither";
-  // The resolve's tiles: the gold ball's blur its marched reflections; the rough floor's march none,
-  // and are drawn with no taps.
-  auto resolveTiles = f->resolveTiles();
-  EXPECT_GT(resolveTiles[0], 0u) << "the gold ball";
-  EXPECT_GT(resolveTiles[1], 2 * resolveTiles[0]) << "much of the floor blurs no reflection";
-  EXPECT_EQ(resolveTiles[0] + resolveTiles[1], uint32_t(((W + LIGHTING_TILE - 1) / LIGHTING_TILE) * ((H + LIGHTING_TILE - 1) / LIGHTING_TILE)));
-  FrameOutputs everywhere = render(with(R"("lighting.tiles": false)"), W, H);
-  FrameOutputs none = render(with(R"("mesh.distance_fields": false)"), W, H);
-  ASSERT_EQ(tiled.color.pixels.size(), everywhere.color.pixels.size());
-  int differ = 0, fromFields = 0;
-  for (size_t i = 0; i < tiled.color.pixels.size(); ++i) {
-    differ += std::abs(int(tiled.color.pixels[i]) - int(everywhere.color.pixels[i])) > 1;
-    fromFields += std::abs(int(everywhere.color.pixels[i]) - int(none.color.pixels[i])) > 8;
+  // Marched fields (the reference's), then the interactive configuration's light maps: there a tile
+  // with no crate's pixel takes the maps alone (LIGHTING_VARIANT_MAPS_ONLY), no step of a field.
+  for (const std::string maps : {R"("mesh.light_map": "off")", R"("mesh.light_map": "on")"}) {
+    SCOPED_TRACE(maps);
+    auto f = frame(W, H);
+    ASSERT_FALSE(f->setScene(with(R"("lighting.tiles": true, )" + maps), true));
+    f->renderOnce();
+    FrameOutputs tiled = f->readback();
+    auto tiles = f->lightingTiles();
+    auto countOf = [&](int has, int lacks) {
+      uint32_t n = 0;
+      for (int v = 0; v < LIGHTING_VARIANTS; ++v) n += (v & has) == has && !(v & lacks) ? tiles[v] : 0;
+      return n;
+    };
+    const int FIELDS = LIGHTING_VARIANT_FIELDS, REFLECTIONS = LIGHTING_VARIANT_REFLECTIONS;
+    uint32_t oneMesh = countOf(FIELDS | LIGHTING_VARIANT_ONE_MESH, 0), fields = countOf(FIELDS, 0);
+    uint32_t mapsOnly = countOf(FIELDS | LIGHTING_VARIANT_MAPS_ONLY, 0);
+    EXPECT_GT(oneMesh, 0u) << "the crates are apart: most tiles' rays reach one of them";
+    EXPECT_GT(countOf(REFLECTIONS, 0), 0u) << "the gold ball";
+    EXPECT_GT(countOf(0, FIELDS | REFLECTIONS), (fields + countOf(REFLECTIONS, FIELDS)) / 2) << "much of the floor needs neither";
+    if (maps.find("on") != std::string::npos) {
+      EXPECT_GT(mapsOnly, 0u) << "the floor in the crates' shadows";
+      EXPECT_LT(mapsOnly, fields) << "the crates' own tiles march a step of their fields";
+    } else {
+      EXPECT_EQ(mapsOnly, 0u) << "no light maps";
+    }
+    // The resolve's tiles: the gold ball's blur its marched reflections; the rough floor's march none,
+    // and are drawn with no taps.
+    auto resolveTiles = f->resolveTiles();
+    EXPECT_GT(resolveTiles[0], 0u) << "the gold ball";
+    EXPECT_GT(resolveTiles[1], 2 * resolveTiles[0]) << "much of the floor blurs no reflection";
+    EXPECT_EQ(resolveTiles[0] + resolveTiles[1], uint32_t(((W + LIGHTING_TILE - 1) / LIGHTING_TILE) * ((H + LIGHTING_TILE - 1) / LIGHTING_TILE)));
+    FrameOutputs everywhere = render(with(R"("lighting.tiles": false, )" + maps), W, H);
+    FrameOutputs none = render(with(R"("mesh.distance_fields": false)"), W, H);
+    ASSERT_EQ(tiled.color.pixels.size(), everywhere.color.pixels.size());
+    int differ = 0, fromFields = 0;
+    for (size_t i = 0; i < tiled.color.pixels.size(); ++i) {
+      differ += std::abs(int(tiled.color.pixels[i]) - int(everywhere.color.pixels[i])) > 1;
+      fromFields += std::abs(int(everywhere.color.pixels[i]) - int(none.color.pixels[i])) > 8;
+    }
+    EXPECT_EQ(differ, 0) << "channels differing by more than one level";
+    EXPECT_GT(fromFields, 200) << "the crate's shadows and reflection must be in the image";
   }
-  EXPECT_EQ(differ, 0) << "channels differing by more than one level";
-  EXPECT_GT(fromFields, 200) << "the crate's shadows and reflection must be in the image";
 }
 
 // The meshes' light maps (mesh.light_map) give the shadows the march gives: a crate on a floor
