@@ -42,17 +42,21 @@ vec3 directLight(vec3 p, vec3 origin, float offset, vec3 n, vec3 v, vec3 albedo,
     bool directional = light.positionOrDirection.w == LIGHT_DIRECTIONAL;
     vec3 radiance = light.colorRadius.rgb / (directional ? 1.0 : max(dist * dist, 1e-4));
     if (directional) ++sun;
-    if (dot(n, l) <= 0.0) continue;
-    float s = 1.0;
+    // (No `continue` for a light behind the surface: a lane that continues reaches the next turn's
+    // test, and the loop's exit at the bottom, lib/march.glsl, would wait a turn for it.)
+    if (dot(n, l) > 0.0) {
+      float s = 1.0;
 #ifdef SHADOWS
-    if (shadows) s = softShadow(origin, n, offset, l, shadowStart, dist, toLight.k, int(frame.shadow.x), i, object);
+      if (shadows) s = softShadow(origin, n, offset, l, shadowStart, dist, toLight.k, int(frame.shadow.x), i, object);
 #ifdef CLOUD_VOLUMES
-    // (A surface's light path crosses a whole cloud: twice a cloud sample's steps toward the light.)
-    if (shadows && light.positionOrDirection.w == LIGHT_DIRECTIONAL)
-      s *= cloudsTransmittance(origin, l, sun, CLOUD_VOLUMES, 2 * int(frame.clouds.z));
+      // (A surface's light path crosses a whole cloud: twice a cloud sample's steps toward the light.)
+      if (shadows && light.positionOrDirection.w == LIGHT_DIRECTIONAL)
+        s *= cloudsTransmittance(origin, l, sun, CLOUD_VOLUMES, 2 * int(frame.clouds.z));
 #endif
 #endif
-    sum += surface(n, v, l, albedo, metallic, roughness) * radiance * s;
+      sum += surface(n, v, l, albedo, metallic, roughness) * radiance * s;
+    }
+    if (i + 1 >= count) break;  // (the loop's test, a turn early: lib/march.glsl)
   }
   return sum;
 }

@@ -234,8 +234,10 @@ CloudLight marchCloud(Cloud c, vec3 eye, vec3 dir, float tScene, float offset) {
     // (Where the density is 0 the step scatters nothing: no light march, no light map read.)
     int marchToLight = sigma > 0.0 ? int(frame.clouds.z) : 0, litSuns = sigma > 0.0 ? suns : 0;
     vec3 light = albedo * frame.cloudAmbient.rgb;  // the sky, scattered isotropically
-    for (int k = 0; k < litSuns; ++k)
+    for (int k = 0; k < litSuns; ++k) {
       light += radiance[k] * scatteredFraction(phases[k], sunOpticalDepth(c, p, toLight[k], k, marchToLight));
+      if (k + 1 >= litSuns) break;  // (the loop's test, a turn early: lib/march.glsl)
+    }
     float stepT = exp(-sigma * step);
     r.inscattered += r.transmittance * light * (1.0 - stepT);  // (sigma_s L (1 - T) / sigma_t, albedo in L)
     r.transmittance *= stepT;
@@ -262,12 +264,14 @@ CloudLight marchClouds(vec3 eye, vec3 dir, float tScene, float offset) {
       float entry = max(seg.x, 0.0);
       bool crossed = seg.y > entry && entry < tScene, after = entry > lastEntry || (entry == lastEntry && v > last);
       if (crossed && after && entry < best) best = entry, next = v;
+      if (v + 1 >= volumes) break;  // (the loop's test, a turn early: lib/march.glsl)
     }
     if (next < 0) break;
     CloudLight r = marchCloud(cloud(next), eye, dir, tScene, offset);
     sum.inscattered += sum.transmittance * r.inscattered;
     sum.transmittance *= r.transmittance;
     lastEntry = best, last = next;
+    if (n + 1 >= volumes) break;
   }
   return sum;
 }
@@ -280,6 +284,7 @@ vec3 cloudsSpan(vec3 eye, vec3 dir) {
     vec2 seg = cloudSegment(cloud(v), eye, dir);
     bool crossed = seg.y > max(seg.x, 0.0);
     span = crossed ? vec3(min(span.x, max(seg.x, 0.0)), max(span.y, seg.y), 1.0) : span;
+    if (v + 1 >= int(frame.clouds.x)) break;  // (the loop's test, a turn early: lib/march.glsl)
   }
   return span;
 }
