@@ -294,6 +294,8 @@ struct Generator {
 
   // The culled roots' union: candidates of the point's cell, structure by structure, and a bound on
   // every root not listed (cull_grid.glsl). Loops, not branches: llvmpipe runs both sides of an if.
+  // Each loop's exit is tested at the bottom of its last turn too (shaders/lib/march.glsl: on
+  // llvmpipe the turn in which every lane leaves at its top still evaluates a candidate).
   void culledMap(bool material) {
     int k = result.structureCount;
     out << (material ? "vec2 mapMaterialCulled(vec3 p) {\n" : "float mapCulled(vec3 p) {\n")
@@ -301,9 +303,10 @@ struct Generator {
         << (material ? "  vec2 d = vec2(c.bound, 0.0);\n" : "  float d = c.bound;\n");
     for (int s = 0; s < k; ++s) {
       std::string f = std::string(material ? "ms" : "ns") + std::to_string(s) + "_0(p, CL(i))";
-      out << "  for (int i = CL(c.offsets + " << s << "); i < CL(c.offsets + " << s + 1 << "); ++i)";
-      if (material) out << " { vec2 e = " << f << "; if (e.x < d.x) d = e; }\n";
-      else out << " d = min(d, " << f << ");\n";
+      out << "  for (int i = CL(c.offsets + " << s << "), end = CL(c.offsets + " << s + 1 << "); i < end; ++i) {";
+      if (material) out << " vec2 e = " << f << "; if (e.x < d.x) d = e;";
+      else out << " d = min(d, " << f << ");";
+      out << " if (i + 1 >= end) break; }\n";
     }
     out << "  return d;\n}\n";
   }
