@@ -88,6 +88,7 @@ SDF_FN real sdMandelbulb(vec3 p, real power, int iterations) {
     real zr = pow(r, power);
     z = zr * vec3(sin(theta) * cos(phi), cos(theta), sin(theta) * sin(phi)) + p;
     r = length(z);
+    if (i + 1 >= iterations || !(r < 2.0)) break;  // (the loop's test, a turn early: lib/march.glsl)
   }
   return r > 1e-20 ? 0.5 * log(r) * r / dr : 0.0;
 }
@@ -116,6 +117,7 @@ SDF_FN real sdJulia(vec3 p, vec4 c, int iterations) {
     md2 *= 4.0 * mz2;
     z = vec4(z.x * z.x - z.y * z.y - z.z * z.z - z.w * z.w, 2.0 * z.x * z.y, 2.0 * z.x * z.z, 2.0 * z.x * z.w) + c;
     mz2 = dot(z, z);
+    if (i + 1 >= iterations || !(mz2 < 4.0)) break;  // (the same)
   }
   return mz2 > 1e-20 ? 0.25 * sqrt(mz2 / md2) * log(mz2) : 0.0;
 }
