@@ -147,7 +147,8 @@ Hit marchField(vec3 origin, vec3 dir, float tStart, float tEnd, int maxSteps, fl
       step = d * relax;
       if (t + step > tEnd) step = max(d, tEnd - t);  // a relaxed step ends at tEnd, to be checked there
       t += step;
-      // (The map's march keeps its exit at the top alone: its rays end by hits, nearly all.)
+      // (The map's march keeps its exit at the top alone: its rays end by hits, nearly all, and the
+      // test in every turn made the primary pass 3-7 % slower, paired, on default, helmet, fractals.)
       if (meshField && t > tEnd && step <= prevD) break;
       continue;
     }
