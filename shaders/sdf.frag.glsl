@@ -166,6 +166,7 @@ void main() {
     int k = findLSB(counted);
     int point = int(keys[k].x);
     meetDisc(found, origin, dir, tFar, texelFetch(points, 2 * point), texelFetch(points, 2 * point + 1), uvec2(px));
+    if ((counted & (counted - 1u)) == 0u) break;  // (the loop's test, a turn early: lib/march.glsl)
   }
   if (!found.hit.hit && found.nearOff < reach * reach) found.hit = Hit(true, found.nearT, found.nearT, 0), found.normal = found.nearNormal;
 #ifndef SPLAT_BRUSH
