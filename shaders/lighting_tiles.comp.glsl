@@ -179,7 +179,9 @@ int sortTile(int t, ivec2 size, ivec2 count, out int mesh) {
   int needs = (reached > 0 ? LIGHTING_VARIANT_FIELDS : 0) | (reached == 1 ? LIGHTING_VARIANT_ONE_MESH : 0) |
               (mapsOnly ? LIGHTING_VARIANT_MAPS_ONLY : 0) |
               (reflects ? LIGHTING_VARIANT_REFLECTIONS : 0);
-  return (full & ~split) | (needs & split);
+  int variant = (full & ~split) | (needs & split);
+  // (The maps alone are compiled without reflection rays and one mesh only: render/gpu_scene.cpp.)
+  return (variant & (LIGHTING_VARIANT_REFLECTIONS | LIGHTING_VARIANT_ONE_MESH)) != 0 ? variant & ~LIGHTING_VARIANT_MAPS_ONLY : variant;
 }
 
 // Tile t sorted, and listed for its variant's draw as a point of its size at its centre (less a

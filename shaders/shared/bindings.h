@@ -124,7 +124,7 @@ using uvec4 = glm::uvec4;
 #define LIGHTING_VARIANT_FIELDS 1
 #define LIGHTING_VARIANT_REFLECTIONS 2
 #define LIGHTING_VARIANT_ONE_MESH 4  // (with FIELDS: the tile's rays can reach one instance, the point's w)
-#define LIGHTING_VARIANT_MAPS_ONLY 8  // (with FIELDS and light maps: no mesh pixel in the tile, no map stale)
+#define LIGHTING_VARIANT_MAPS_ONLY 8  // (FIELDS alone, light maps: no mesh pixel in the tile, no map stale)
 #define LIGHTING_VARIANTS 16
 // What the lighting shader marches (FrameUniforms::options.z, bits): its tiles' test needs to know.
 #define LIGHTING_RAYS_SHADOW 1

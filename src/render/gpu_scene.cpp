@@ -153,6 +153,7 @@ Expected<SceneShaderSources> generateSceneShaders(const Scene& scene, const SdfP
   for (int v = 0; split.split && v < LIGHTING_VARIANTS; ++v) {
     if ((v & ~split.split) != (split.full & ~split.split)) continue;
     if ((v & (LIGHTING_VARIANT_ONE_MESH | LIGHTING_VARIANT_MAPS_ONLY)) && !(v & LIGHTING_VARIANT_FIELDS)) continue;  // (of no field)
+    if ((v & LIGHTING_VARIANT_MAPS_ONLY) && (v & (LIGHTING_VARIANT_REFLECTIONS | LIGHTING_VARIANT_ONE_MESH))) continue;
     auto variant = v == split.full ? light : lighting(v);
     if (!variant) return variant.error();
     out.lightingTiles[v] = *variant;
@@ -328,10 +329,13 @@ LightingSplit lightingSplit(const Scene& scene) {
   LightingSplit split;
   split.full = (fields ? LIGHTING_VARIANT_FIELDS : 0) | (reflections ? LIGHTING_VARIANT_REFLECTIONS : 0);
   if (!s.lightingTiles) return split;
+  // The light maps alone (no step of a field) only where the tiles do not split by one mesh, and
+  // without reflection rays: one variant more to compile, not four (the course's compile took twice
+  // as long with all of them, for 13 of its 468 tiles).
   // (Every surface marches a reflection ray at a roughness limit of 1: nothing to split there.)
   bool lightMaps = fields && samplingOf(s).meshLightMap && s.shadows;
   split.split = (fields ? LIGHTING_VARIANT_FIELDS : 0) | (fields && scene.meshes.size() > 1 ? LIGHTING_VARIANT_ONE_MESH : 0) |
-                (lightMaps ? LIGHTING_VARIANT_MAPS_ONLY : 0) |
+                (lightMaps && scene.meshes.size() == 1 ? LIGHTING_VARIANT_MAPS_ONLY : 0) |
                 (reflections && samplingOf(s).reflectionMaxRoughness < 1 ? LIGHTING_VARIANT_REFLECTIONS : 0);
   return split;
 }

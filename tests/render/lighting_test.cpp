@@ -191,9 +191,9 @@ TEST_F(RenderTest, BlendedMeshesComposeOverTheScene) {
 // to reflect. (A crate's shadow and reflection are there: without the fields the image differs. A
 // one-field shader reading the first crate's field wherever it is drawn differs on 389 channels.)
 // The resolve too: its tiles with no pixel that marched a reflection ray are drawn with no taps.
-// With light maps, a tile with no crate's pixel takes the maps alone; the crates' own tiles take a
-// step of their fields first. (A crate is a box: that step changes none of its pixels here, so the
-// count is what fails when the maps alone are drawn on the crates' tiles too.)
+// With light maps and one crate, a tile with no crate's pixel and no reflection ray takes the maps
+// alone; the crate's own tiles take a step of its field first. (A crate is a box: that step changes
+// none of its pixels here, so the count is what fails when the maps alone are drawn on its tiles.)
 TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
   std::string json = R"({
     "camera": {"position": [0, 9, 6], "target": [0, 0, 0], "fov_y_deg": 50},
@@ -202,19 +202,24 @@ TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
     "sdf": [{"shape": "plane", "material": {"roughness": 0.8}},
             {"shape": "sphere", "radius": 0.4, "position": [1.3, 0.4, 0.2],
              "material": {"color": [1, 0.8, 0.4], "metallic": 1, "roughness": 0.1}}],
-    "meshes": [{"file": ")" + sourcePath("content/game/crate.gltf") + R"(", "position": [0, 0.4, 0], "scale": 0.8},
-               {"file": ")" + sourcePath("content/game/crate.gltf") + R"(", "position": [-2.2, 0.3, 2.2], "scale": 0.6}],
+    "meshes": [{"file": ")" + sourcePath("content/game/crate.gltf") + R"(", "position": [0, 0.4, 0], "scale": 0.8}SECOND],
     "settings": {"quality": "reference", "ao.mode": "normal", "reflection.max_roughness": 0.5, SETTINGS}})";
+  const std::string second = R"(, {"file": ")" + sourcePath("content/game/crate.gltf") + R"(", "position": [-2.2, 0.3, 2.2], "scale": 0.6})";
+  bool oneCrate = false;
   auto with = [&](const std::string& settings) {
     std::string text = json;
+    text.replace(text.find("SECOND"), 6, oneCrate ? "" : second);
     text.replace(text.find("SETTINGS"), 8, settings);
     return parse(text);
   };
   const int W = 192, H = 128;
-  // Marched fields (the reference's), then the interactive configuration's light maps: there a tile
-  // with no crate's pixel takes the maps alone (LIGHTING_VARIANT_MAPS_ONLY), no step of a field.
-  for (const std::string maps : {R"("mesh.light_map": "off")", R"("mesh.light_map": "on")"}) {
-    SCOPED_TRACE(maps);
+  // Marched fields (the reference's), then the interactive configuration's light maps, then those
+  // with the first crate alone: there a tile with no crate's pixel and no reflection ray takes the
+  // maps alone (LIGHTING_VARIANT_MAPS_ONLY; not split where the tiles split by one mesh).
+  for (int config = 0; config < 3; ++config) {
+    const std::string maps = config == 0 ? R"("mesh.light_map": "off")" : R"("mesh.light_map": "on")";
+    oneCrate = config == 2;
+    SCOPED_TRACE(maps + (oneCrate ? ", one crate" : ""));
     auto f = frame(W, H);
     ASSERT_FALSE(f->setScene(with(R"("lighting.tiles": true, )" + maps), true));
     f->renderOnce();
@@ -228,14 +233,16 @@ TEST_F(RenderTest, LightingTilesDrawTheImageOfTheFullShader) {
     const int FIELDS = LIGHTING_VARIANT_FIELDS, REFLECTIONS = LIGHTING_VARIANT_REFLECTIONS;
     uint32_t oneMesh = countOf(FIELDS | LIGHTING_VARIANT_ONE_MESH, 0), fields = countOf(FIELDS, 0);
     uint32_t mapsOnly = countOf(FIELDS | LIGHTING_VARIANT_MAPS_ONLY, 0);
-    EXPECT_GT(oneMesh, 0u) << "the crates are apart: most tiles' rays reach one of them";
+    if (!oneCrate) {
+      EXPECT_GT(oneMesh, 0u) << "the crates are apart: most tiles' rays reach one of them";
+    }
     EXPECT_GT(countOf(REFLECTIONS, 0), 0u) << "the gold ball";
     EXPECT_GT(countOf(0, FIELDS | REFLECTIONS), (fields + countOf(REFLECTIONS, FIELDS)) / 2) << "much of the floor needs neither";
-    if (maps.find("on") != std::string::npos) {
-      EXPECT_GT(mapsOnly, 0u) << "the floor in the crates' shadows";
-      EXPECT_LT(mapsOnly, fields) << "the crates' own tiles march a step of their fields";
+    if (oneCrate) {
+      EXPECT_GT(mapsOnly, 0u) << "the floor in the crate's shadows";
+      EXPECT_LT(mapsOnly, countOf(FIELDS, REFLECTIONS)) << "the crate's own tiles march a step of its field";
     } else {
-      EXPECT_EQ(mapsOnly, 0u) << "no light maps";
+      EXPECT_EQ(mapsOnly, 0u) << (config == 0 ? "no light maps" : "split by one mesh");
     }
     // The resolve's tiles: the gold ball's blur its marched reflections; the rough floor's march none,
     // and are drawn with no taps.
