@@ -5,8 +5,8 @@
 // instance record, 0); then MESH_RECORD_TEXELS per record, the mesh shapes' first, then the
 // instances': world-to-local rows (3), (box min, voxel size), (cells, first cell), (first voxel of
 // cell 0, local-to-world scale), (albedo, metallic), (roughness, world voxel, 0, 0), (the box's
-// bounding sphere in the world: centre relative to the render origin, radius). (The header
-// and the instances' bounding spheres are in the frame uniforms too: FrameUniforms::meshFields.)
+// bounding sphere in the world: centre relative to the render origin, radius). (The header is in
+// the frame uniforms too: FrameUniforms::meshFields.)
 #ifndef HYBRID_BRICK_FIELD_GLSL
 #define HYBRID_BRICK_FIELD_GLSL
 
