@@ -57,13 +57,13 @@ void recordLightingTilesPass(VkCommandBuffer cmd, const Targets& t, const PassRe
                     VK_ACCESS_2_SHADER_STORAGE_READ_BIT);  // (and the resolve's lists)
 }
 
-// The variants' names as bench lists them (LIGHTING_VARIANT_* bits).
+// The variants' names as bench lists them (LIGHTING_VARIANT_* bits; empty: a variant no tile can
+// sort into, render/gpu_scene.cpp: one mesh or the maps alone without fields, the maps alone with
+// reflections or one mesh).
 static const char* const kLightingVariantNames[LIGHTING_VARIANTS] = {
-    "lighting[neither]",         "lighting[fields]",           "lighting[reflections]",
-    "lighting[fields+reflections]", "lighting[one mesh]",      "lighting[fields, one mesh]",
-    "lighting[reflections, one mesh]", "lighting[fields+reflections, one mesh]", "",
-    "lighting[fields, maps only]", "", "lighting[fields+reflections, maps only]", "",
-    "lighting[fields, one mesh, maps only]", "", "lighting[fields+reflections, one mesh, maps only]"};
+    "lighting[neither]", "lighting[fields]", "lighting[reflections]", "lighting[fields+reflections]",
+    "", "lighting[fields, one mesh]", "", "lighting[fields+reflections, one mesh]",
+    "", "lighting[fields, maps only]", "", "", "", "", "", ""};
 
 // Two fullscreen triangles that store to the images, against the depth (read-only): the sky's
 // where nothing was hit, the lighting's everywhere else. (On llvmpipe the lighting shader's own
